@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.25)
+project(RasterSurfaceStone LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(STONE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(STONE_BUILD_LAB "Build the GLFW + ImGui lab window" OFF)
+
+# ---- Interface targets: warnings and sanitizers ------------------------------------------------
+add_library(stone_warnings INTERFACE)
+target_compile_options(stone_warnings INTERFACE -Wall -Wextra)
+
+add_library(stone_sanitizers INTERFACE)
+if(STONE_SANITIZE)
+  target_compile_options(stone_sanitizers INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                    -fno-sanitize-recover=undefined)
+  target_link_options(stone_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---- External packages (Debian 12) -------------------------------------------------------------
+find_package(glm REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(Threads REQUIRED)
+
+# ---- The renderer library: sources in pipeline order -------------------------------------------
+add_library(renderer STATIC
+  # maths and resources
+  renderer/src/math.cpp
+  renderer/src/color.cpp
+  renderer/src/mesh.cpp
+  renderer/src/polygon.cpp
+  renderer/src/mesh_normals.cpp
+  renderer/src/mesh_obj.cpp
+  renderer/src/mesh_openmesh.cpp
+  renderer/src/mesh_io.cpp
+  renderer/src/texture.cpp
+  renderer/src/image_io.cpp
+  renderer/src/scene.cpp
+  renderer/src/scene_io.cpp
+  # lighting
+  renderer/src/shading.cpp
+  # pipeline: vertex -> setup -> raster/pixel/merge -> stars -> resolve
+  renderer/src/thread_pool.cpp
+  renderer/src/framebuffer.cpp
+  renderer/src/vertex_stage.cpp
+  renderer/src/primitive_setup.cpp
+  renderer/src/rasterizer.cpp
+  renderer/src/star_field.cpp
+  renderer/src/render.cpp
+  renderer/src/resolve.cpp
+)
+target_include_directories(renderer PUBLIC renderer/include PRIVATE renderer/src)
+target_compile_definitions(renderer PRIVATE STONE_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
+target_link_libraries(renderer
+  PUBLIC glm::glm Threads::Threads stone_sanitizers
+  PRIVATE stone_warnings OpenMeshCore nlohmann_json::nlohmann_json PkgConfig::STB)
+
+# ---- Front ends --------------------------------------------------------------------------------
+add_executable(stonelab-cli app/cli/main.cpp)
+target_link_libraries(stonelab-cli PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json)
+
+add_executable(stone-circle-gen app/gen/stone_circle_gen.cpp)
+target_link_libraries(stone-circle-gen PRIVATE renderer stone_warnings)
+
+if(STONE_BUILD_LAB)
+  add_subdirectory(third_party)
+  add_executable(stonelab app/lab/main.cpp)
+  target_link_libraries(stonelab PRIVATE renderer stone_warnings imgui_glfw_gl3)
+endif()
+
+# ---- Tests -------------------------------------------------------------------------------------
+enable_testing()
+add_subdirectory(tests)

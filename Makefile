@@ -1,0 +1,27 @@
+# Thin wrapper over CMake. `make run` and `make test` set a fresh Debian 12 machine up by themselves.
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+
+.PHONY: deps configure build run test format clean
+
+deps:
+	sh scripts/install-deps.sh
+
+configure: deps
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+run: build
+	./$(BUILD_DIR)/bin/stonelab-cli render --out $(BUILD_DIR)/stone_circle.png
+	@echo "rendered the built-in scene: $(BUILD_DIR)/stone_circle.png"
+
+test: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+format:
+	find app renderer tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD_DIR)

@@ -1,0 +1,317 @@
+// stonelab-cli: the headless front end. Subcommands:
+//   render  draw a scene (or a mesh) to a PNG, any view
+//   info    describe a mesh file: counts, attributes, materials, textures, bounds, warnings
+// Every failure prints one "error: ..." line on stderr and exits non-zero.
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stone/error.h"
+#include "stone/image_io.h"
+#include "stone/mesh_io.h"
+#include "stone/render.h"
+#include "stone/resolve.h"
+#include "stone/scene_io.h"
+
+namespace {
+
+using stone::Error;
+
+const char* kUsage =
+    "usage: stonelab-cli <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  render --out FILE.png [scene options] [--view VIEW]\n"
+    "  info MESH [--json]\n"
+    "\n"
+    "scene options:\n"
+    "  --scene FILE          scene JSON (default: the built-in Stone Circle)\n"
+    "  --mesh FILE           replace the scene's mesh (.obj .ply .off .stl); frames it unless\n"
+    "                        --eye is given\n"
+    "  --size WxH            image size (default 1280x720)\n"
+    "  --shading MODEL       flat | gouraud | phong | pbr\n"
+    "  --eye X,Y,Z --target X,Y,Z --fov DEG --near N --far F\n"
+    "  --time SECONDS        animation time (point-light pulse)\n"
+    "  --threads N           worker threads (0 = one per hardware thread)\n"
+    "  --filter nearest|bilinear   --wrap repeat|clamp   --affine   --no-texture\n"
+    "  --no-cull             draw back faces\n"
+    "  --no-stars            hide the star field\n"
+    "\n"
+    "views: color normals depth overdraw lighting uv\n";
+
+// ---- Argument parsing --------------------------------------------------------------------------
+
+class Args {
+  public:
+    Args(int argc, char** argv, int first) {
+        for (int i = first; i < argc; ++i) items_.emplace_back(argv[i]);
+    }
+    bool done() const { return pos_ >= items_.size(); }
+    std::string next() { return items_[pos_++]; }
+    std::string value(const std::string& flag) {
+        if (done()) throw Error(flag + " needs a value");
+        return next();
+    }
+
+  private:
+    std::vector<std::string> items_;
+    std::size_t pos_ = 0;
+};
+
+float parse_number(const std::string& flag, const std::string& text) {
+    float v = 0.0f;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (ec != std::errc() || ptr != end || !std::isfinite(v))
+        throw Error(flag + " expects a finite number (got '" + text + "')");
+    return v;
+}
+
+int parse_int(const std::string& flag, const std::string& text, int lo, int hi) {
+    int v = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (ec != std::errc() || ptr != end || v < lo || v > hi)
+        throw Error(flag + " expects an integer from " + std::to_string(lo) + " to " +
+                    std::to_string(hi) + " (got '" + text + "')");
+    return v;
+}
+
+glm::vec3 parse_vec3(const std::string& flag, const std::string& text) {
+    glm::vec3 v(0.0f);
+    std::size_t start = 0;
+    for (int i = 0; i < 3; ++i) {
+        const std::size_t comma = text.find(',', start);
+        if ((i < 2) != (comma != std::string::npos))
+            throw Error(flag + " expects X,Y,Z (got '" + text + "')");
+        v[i] = parse_number(flag, text.substr(start, comma == std::string::npos ? std::string::npos
+                                                                                : comma - start));
+        start = comma + 1;
+    }
+    return v;
+}
+
+void parse_size(const std::string& text, int& w, int& h) {
+    const std::size_t x = text.find('x');
+    if (x == std::string::npos) throw Error("--size expects WxH (got '" + text + "')");
+    w = parse_int("--size", text.substr(0, x), 1, 16384);
+    h = parse_int("--size", text.substr(x + 1), 1, 16384);
+}
+
+// Options every scene-drawing command takes.
+struct SceneOptions {
+    std::string scenePath;
+    std::string meshPath;
+    std::optional<stone::ShadingModel> shading;
+    std::optional<glm::vec3> eye, target;
+    std::optional<float> fov, nearPlane, farPlane;
+    bool noStars = false;
+    stone::RenderSettings settings;
+
+    // Consumes `flag` (and its value) if it is a scene option.
+    bool parse(const std::string& flag, Args& args) {
+        if (flag == "--scene")
+            scenePath = args.value(flag);
+        else if (flag == "--mesh")
+            meshPath = args.value(flag);
+        else if (flag == "--size")
+            parse_size(args.value(flag), settings.width, settings.height);
+        else if (flag == "--shading") {
+            const std::string name = args.value(flag);
+            shading = stone::parse_shading_model(name);
+            if (!shading)
+                throw Error("--shading must be flat, gouraud, phong or pbr (got '" + name + "')");
+        } else if (flag == "--eye")
+            eye = parse_vec3(flag, args.value(flag));
+        else if (flag == "--target")
+            target = parse_vec3(flag, args.value(flag));
+        else if (flag == "--fov")
+            fov = parse_number(flag, args.value(flag));
+        else if (flag == "--near")
+            nearPlane = parse_number(flag, args.value(flag));
+        else if (flag == "--far")
+            farPlane = parse_number(flag, args.value(flag));
+        else if (flag == "--time")
+            settings.timeSeconds = parse_number(flag, args.value(flag));
+        else if (flag == "--threads")
+            settings.threads = parse_int(flag, args.value(flag), 0, 256);
+        else if (flag == "--no-cull")
+            settings.backfaceCulling = false;
+        else if (flag == "--no-stars")
+            noStars = true;
+        else if (flag == "--affine")
+            settings.perspectiveCorrect = false;
+        else if (flag == "--no-texture")
+            settings.textures = false;
+        else if (flag == "--filter") {
+            const std::string v = args.value(flag);
+            if (v == "nearest")
+                settings.filter = stone::TextureFilter::Nearest;
+            else if (v == "bilinear")
+                settings.filter = stone::TextureFilter::Bilinear;
+            else
+                throw Error("--filter must be nearest or bilinear (got '" + v + "')");
+        } else if (flag == "--wrap") {
+            const std::string v = args.value(flag);
+            if (v == "repeat")
+                settings.wrap = stone::TextureWrap::Repeat;
+            else if (v == "clamp")
+                settings.wrap = stone::TextureWrap::Clamp;
+            else
+                throw Error("--wrap must be repeat or clamp (got '" + v + "')");
+        } else
+            return false;
+        return true;
+    }
+
+    // Loads the scene and applies the overrides; warnings go to stderr.
+    stone::Scene build() const {
+        stone::LoadedScene loaded =
+            stone::load_scene(scenePath.empty() ? stone::builtin_scene_path() : scenePath);
+        for (const std::string& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
+        stone::Scene scene = std::move(loaded.scene);
+        const float aspect = float(settings.width) / float(settings.height);
+        if (!meshPath.empty()) {
+            stone::LoadedMesh mesh = stone::load_mesh(meshPath);
+            for (const std::string& w : mesh.warnings) std::cerr << "warning: " << w << "\n";
+            if (!eye)
+                scene.camera = stone::frame_bounds(stone::compute_bounds(mesh.mesh),
+                                                   scene.camera.fovYDegrees, aspect);
+            scene.mesh = std::make_shared<const stone::Mesh>(std::move(mesh.mesh));
+            scene.meshPath = meshPath;
+        }
+        if (shading) scene.shading = *shading;
+        if (eye) scene.camera.eye = *eye;
+        if (target) scene.camera.target = *target;
+        if (fov) scene.camera.fovYDegrees = *fov;
+        if (nearPlane) scene.camera.nearPlane = *nearPlane;
+        if (farPlane) scene.camera.farPlane = *farPlane;
+        if (noStars) scene.stars.enabled = false;
+        return scene;
+    }
+};
+
+// ---- render ------------------------------------------------------------------------------------
+
+int command_render(Args& args) {
+    SceneOptions options;
+    std::string out;
+    stone::View view = stone::View::Color;
+    while (!args.done()) {
+        const std::string flag = args.next();
+        if (options.parse(flag, args)) continue;
+        if (flag == "--out")
+            out = args.value(flag);
+        else if (flag == "--view") {
+            const std::string name = args.value(flag);
+            const auto v = stone::parse_view(name);
+            if (!v)
+                throw Error(
+                    "--view must be color, normals, depth, overdraw, lighting or uv (got '" + name +
+                    "')");
+            view = *v;
+        } else
+            throw Error("render: unknown option '" + flag + "'");
+    }
+    if (out.empty()) throw Error("render: --out FILE.png is required");
+    const stone::Scene scene = options.build();
+    stone::RenderSettings settings = options.settings;
+    settings.debugBuffers = stone::buffer_for_view(view);
+    stone::Renderer renderer;
+    stone::Framebuffer fb;
+    const stone::RenderStats stats = renderer.render(scene, settings, fb);
+    stone::write_png(out, stone::resolve(fb, view));
+    std::printf("triangles in %llu / culled %llu / clipped %llu / drawn %llu, %.2f ms -> %s\n",
+                (unsigned long long)stats.trianglesIn, (unsigned long long)stats.trianglesCulled,
+                (unsigned long long)stats.trianglesClipped,
+                (unsigned long long)stats.trianglesDrawn, stats.times.totalMs, out.c_str());
+    return 0;
+}
+
+// ---- info --------------------------------------------------------------------------------------
+
+int command_info(Args& args) {
+    std::string path;
+    bool asJson = false;
+    while (!args.done()) {
+        const std::string a = args.next();
+        if (a == "--json")
+            asJson = true;
+        else if (!a.empty() && a[0] == '-')
+            throw Error("info: unknown option '" + a + "'");
+        else if (path.empty())
+            path = a;
+        else
+            throw Error("info: one mesh at a time (got '" + path + "' and '" + a + "')");
+    }
+    if (path.empty()) throw Error("info: give a mesh file");
+    const stone::LoadedMesh loaded = stone::load_mesh(path);
+    const stone::Mesh& mesh = loaded.mesh;
+    const stone::Bounds b = stone::compute_bounds(mesh);
+    nlohmann::json textures = nlohmann::json::array();
+    nlohmann::json materials = nlohmann::json::array();
+    for (const stone::Material& m : mesh.materials) {
+        materials.push_back({{"name", m.name},
+                             {"base_color", {m.baseColor.x, m.baseColor.y, m.baseColor.z}},
+                             {"specular_intensity", m.specularIntensity},
+                             {"specular_power", m.specularPower},
+                             {"texture", m.texturePath}});
+        if (!m.texturePath.empty())
+            textures.push_back({{"path", m.texturePath}, {"found", !m.textureMissing}});
+    }
+    if (asJson) {
+        nlohmann::json j = {
+            {"file", path},
+            {"vertices", mesh.positions.size()},
+            {"triangles", mesh.triangle_count()},
+            {"materials", materials},
+            {"textures", textures},
+            {"normals_from_file", mesh.normalsFromFile},
+            {"uvs_from_file", mesh.uvsFromFile},
+            {"bounds",
+             {{"min", {b.min.x, b.min.y, b.min.z}}, {"max", {b.max.x, b.max.y, b.max.z}}}},
+            {"warnings", loaded.warnings}};
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    std::printf("file       %s\nvertices   %zu\ntriangles  %zu\n", path.c_str(),
+                mesh.positions.size(), mesh.triangle_count());
+    std::printf("normals    %s\nuvs        %s\n",
+                mesh.normalsFromFile ? "from file" : "computed (smooth, 60 degree crease)",
+                mesh.uvsFromFile ? "from file" : "none");
+    std::printf("bounds     (%g, %g, %g) .. (%g, %g, %g)\n", b.min.x, b.min.y, b.min.z, b.max.x,
+                b.max.y, b.max.z);
+    std::printf("materials  %zu\n", mesh.materials.size());
+    for (const stone::Material& m : mesh.materials)
+        std::printf("  %s  Kd (%g, %g, %g)%s%s%s\n", m.name.c_str(), m.baseColor.x, m.baseColor.y,
+                    m.baseColor.z, m.texturePath.empty() ? "" : "  map_Kd ", m.texturePath.c_str(),
+                    m.textureMissing ? " (missing)" : "");
+    std::printf("warnings   %zu\n", loaded.warnings.size());
+    for (const std::string& w : loaded.warnings) std::printf("  %s\n", w.c_str());
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+        std::fputs(kUsage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    const std::string command = argv[1];
+    try {
+        Args args(argc, argv, 2);
+        if (command == "render") return command_render(args);
+        if (command == "info") return command_info(args);
+        throw Error("unknown command '" + command + "' (try --help)");
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return 1;
+    }
+}

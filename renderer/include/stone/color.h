@@ -1,0 +1,31 @@
+// Colour helpers. Lighting works on linear float RGB; packed 0xAARRGGBB values appear only at
+// the edges (scene inputs, 8-bit output).
+#pragma once
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+
+namespace stone {
+
+using PackedColor = std::uint32_t;  // 0xAARRGGBB
+
+// Per-channel saturating addition (alpha included): each channel is min(a + b, 255).
+PackedColor combine_colors(PackedColor a, PackedColor b);
+// Per-channel product (alpha included): a * b / 255, rounded to nearest.
+PackedColor modulate_colors(PackedColor a, PackedColor b);
+
+// Float versions: combine is saturate(a + b) per channel, modulate is a * b.
+glm::vec3 combine_colors(glm::vec3 a, glm::vec3 b);
+glm::vec3 modulate_colors(glm::vec3 a, glm::vec3 b);
+
+// 0xAARRGGBB <-> RGB in [0, 1] (alpha dropped / set). pack saturates and rounds.
+glm::vec3 unpack_color(PackedColor c);
+PackedColor pack_color(glm::vec3 rgb, std::uint8_t alpha = 0xFF);
+
+// sRGB transfer functions (IEC 61966-2-1), exact piecewise form.
+float srgb_to_linear(float encoded);
+float linear_to_srgb(float linear);
+glm::vec3 srgb_to_linear(glm::vec3 encoded);
+glm::vec3 linear_to_srgb(glm::vec3 linear);
+
+}  // namespace stone

@@ -1,0 +1,64 @@
+// The renderer: draws a Scene into a Framebuffer. The stages run in DESIGN.md's order:
+// vertex -> primitive setup (cull, clip) -> rasterization -> pixel -> output merge; resolve.h turns
+// the float buffers into 8-bit images.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "stone/framebuffer.h"
+#include "stone/scene.h"
+#include "stone/texture.h"
+
+namespace stone {
+
+struct RenderSettings {
+    int width = 1280;
+    int height = 720;
+    bool backfaceCulling = true;
+    int threads = 0;  // 0 = one per hardware thread
+    bool textures = true;
+    TextureFilter filter = TextureFilter::Bilinear;
+    TextureWrap wrap = TextureWrap::Repeat;
+    bool perspectiveCorrect = true;  // false = affine interpolation, the lower-accuracy rung
+    float timeSeconds = 0.0f;        // animation time (the point-light pulse)
+    std::uint32_t debugBuffers = 0;  // DebugBuffer bits
+};
+
+struct StageTimes {
+    double vertexMs = 0.0;
+    double setupMs = 0.0;   // culling, clipping, snapping, binning
+    double rasterMs = 0.0;  // coverage, interpolation, shading, output merge
+    double starsMs = 0.0;
+    double totalMs = 0.0;
+};
+
+struct RenderStats {
+    std::uint64_t trianglesIn = 0;
+    std::uint64_t trianglesCulled = 0;   // back-facing (after snapping)
+    std::uint64_t trianglesClipped = 0;  // needed clipping against the near/far plane or guard band
+    std::uint64_t trianglesDropped = 0;  // non-finite, degenerate or wholly outside
+    std::uint64_t trianglesDrawn = 0;    // reached rasterization
+    std::uint64_t pixelsShaded = 0;
+    StageTimes times;
+};
+
+// Owns the worker threads (made for settings.threads, remade when it changes) and per-frame
+// scratch memory; holds no scene state, so one Renderer can
+// draw any number of scenes and views. Not itself thread-safe: one render() at a time.
+class Renderer {
+  public:
+    Renderer();
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    RenderStats render(const Scene& scene, const RenderSettings& settings,
+                       Framebuffer& framebuffer);
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace stone

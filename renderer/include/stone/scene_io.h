@@ -1,0 +1,31 @@
+// Scene files (JSON): documented in docs/scene-format.md. The lab saves and loads the same format.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "stone/scene.h"
+
+namespace stone {
+
+struct LoadedScene {
+    Scene scene;
+    std::vector<std::string> warnings;  // unknown keys, mesh loader warnings
+};
+
+// Reads the scene and the mesh it names (relative to the scene file). A wrong type or value
+// throws stone::Error naming the key path (e.g. "lights.point[0].radius") and the problem.
+LoadedScene load_scene(const std::string& path);
+// Same, from JSON text; `baseDir` resolves the mesh path.
+LoadedScene parse_scene(const std::string& jsonText, const std::string& baseDir,
+                        const std::string& nameForMessages);
+
+// Writes the scene; the mesh path is stored as given in scene.meshPath.
+std::string serialize_scene(const Scene& scene);
+void save_scene(const std::string& path, const Scene& scene);
+
+// The built-in Stone Circle scene (assets/stone_circle.json), found next to the executable's
+// install or source tree; throws stone::Error if it cannot be found.
+std::string builtin_scene_path();
+
+}  // namespace stone

@@ -1,0 +1,41 @@
+// Image files through stb_image / stb_image_write (libstb-dev); the only file that includes them.
+#include "stone/image_io.h"
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include <sys/stat.h>
+#include <memory>
+
+#include "stone/error.h"
+
+namespace stone {
+
+Texture load_texture(const std::string& path) {
+    struct stat st {};
+    if (stat(path.c_str(), &st) != 0) throw Error(path + ": texture not found");
+    if (S_ISDIR(st.st_mode)) throw Error(path + ": is a directory, not an image");
+    int w = 0, h = 0, channels = 0;
+    if (!stbi_info(path.c_str(), &w, &h, &channels))
+        throw Error(path + ": not a readable image (" + stbi_failure_reason() + ")");
+    if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
+        throw Error(path + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
+                    ", larger than the " + std::to_string(kMaxTextureSide) + "x" +
+                    std::to_string(kMaxTextureSide) + " limit");
+    std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load(path.c_str(), &w, &h, &channels, 3),
+                                                   stbi_image_free);
+    if (!data) throw Error(path + ": cannot decode image (" + stbi_failure_reason() + ")");
+    std::vector<glm::vec3> texels(std::size_t(w) * h);
+    for (std::size_t i = 0; i < texels.size(); ++i)
+        texels[i] =
+            glm::vec3(data.get()[3 * i], data.get()[3 * i + 1], data.get()[3 * i + 2]) / 255.0f;
+    return make_texture(w, h, std::move(texels));
+}
+
+void write_png(const std::string& path, const Image8& image) {
+    if (!stbi_write_png(path.c_str(), image.width, image.height, 4, image.rgba.data(),
+                        image.width * 4))
+        throw Error(path + ": cannot write PNG");
+}
+
+}  // namespace stone

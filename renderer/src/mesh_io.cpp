@@ -1,0 +1,73 @@
+// load_mesh: picks the reader by extension, reads the file within the size limit.
+#include "stone/mesh_io.h"
+
+#include <sys/stat.h>
+#include <algorithm>
+#include <fstream>
+
+#include "mesh_loading.h"
+#include "stone/error.h"
+
+namespace stone {
+
+bool read_text_file(const std::string& path, std::string& out) {
+    struct stat st {};
+    if (stat(path.c_str(), &st) != 0) return false;
+    if (S_ISDIR(st.st_mode)) throw Error(path + ": is a directory, not a file");
+    if (std::size_t(st.st_size) > kMaxMeshFileBytes)
+        throw Error(path + ": file is " + std::to_string(st.st_size) + " bytes, above the " +
+                    std::to_string(kMaxMeshFileBytes) + "-byte limit");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    out.assign(std::size_t(st.st_size), '\0');
+    in.read(out.data(), std::streamsize(out.size()));
+    out.resize(std::size_t(in.gcount()));
+    return true;
+}
+
+void check_text_encoding(const std::string& text, const std::string& name) {
+    const auto starts = [&](const char* bom, std::size_t n) {
+        return text.compare(0, n, bom, n) == 0;
+    };
+    if (starts("\xFF\xFE", 2) || starts("\xFE\xFF", 2))
+        throw Error(name + ": file is UTF-16 (or UTF-32) text; save it as UTF-8 or ASCII");
+    const std::size_t probe = std::min<std::size_t>(text.size(), 4096);
+    std::size_t nul = 0;
+    for (std::size_t i = 0; i < probe; ++i) nul += text[i] == '\0';
+    if (nul > 0) {
+        // ASCII stored as UTF-16 has every other byte zero.
+        if (nul * 3 >= probe) throw Error(name + ": file looks like UTF-16 text; save it as UTF-8");
+        throw Error(name + ": file holds binary data, not text");
+    }
+}
+
+namespace {
+
+std::string extension_of(const std::string& path) {
+    const std::size_t dot = path.find_last_of('.');
+    const std::size_t slash = path.find_last_of('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string ext = path.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+}  // namespace
+
+LoadedMesh load_mesh(const std::string& path) {
+    const std::string ext = extension_of(path);
+    if (ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
+        throw Error(path + ": unsupported mesh format '" + ext +
+                    "' (use .obj, .ply, .off or .stl)");
+    std::string data;
+    if (!read_text_file(path, data)) throw Error(path + ": cannot open file");
+    if (data.empty()) throw Error(path + ": file is empty");
+    if (ext == "obj") {
+        const std::size_t slash = path.find_last_of('/');
+        return parse_obj(data, slash == std::string::npos ? "" : path.substr(0, slash), path);
+    }
+    return load_with_openmesh(path, data);
+}
+
+}  // namespace stone

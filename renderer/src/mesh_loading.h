@@ -1,0 +1,30 @@
+// Helpers shared by the mesh loaders (internal to the renderer).
+#pragma once
+
+#include <array>
+#include <glm/vec3.hpp>
+#include <string>
+#include <vector>
+
+#include "stone/mesh_io.h"
+
+namespace stone {
+
+// Reads a whole file; false when it cannot be opened. Throws stone::Error for a directory or a
+// file above kMaxMeshFileBytes (checked before reading).
+bool read_text_file(const std::string& path, std::string& out);
+
+// Throws stone::Error for text the OBJ/MTL readers cannot take: UTF-16/32 (by BOM or by NUL bytes
+// between ASCII characters) or other binary data.
+void check_text_encoding(const std::string& text, const std::string& name);
+
+// Triangulates a simple polygon (corners in order) by ear clipping in the plane of its Newell
+// normal; returns corner-index triples. Convex and concave polygons alike; a polygon with no ear
+// left (self-intersecting or degenerate) is finished as a fan.
+std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<glm::vec3>& polygon);
+
+// PLY, OFF and STL through OpenMesh's readers; `data` is the file's bytes (already read, used to
+// check the header's counts against what the reader returned).
+LoadedMesh load_with_openmesh(const std::string& path, const std::string& data);
+
+}  // namespace stone

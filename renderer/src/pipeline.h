@@ -1,0 +1,113 @@
+// Types passed between the pipeline stages (internal to the renderer). The stages, in order:
+//   vertex_stage.cpp     object -> world -> clip; Gouraud lighting per vertex
+//   primitive_setup.cpp  back-face culling, homogeneous clipping, w-divide, viewport, 16.8 snap
+//   rasterizer.cpp       tiles, edge functions, top-left rule, interpolation, pixel stage, merge
+//   star_field.cpp       depth-tested points behind the scene
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+#include <vector>
+
+#include "stone/framebuffer.h"
+#include "stone/render.h"
+#include "stone/scene.h"
+#include "stone/shading.h"
+
+namespace stone {
+
+// ---- Fixed point and guard band --------------------------------------------------------------
+
+constexpr int kSubpixelBits = 8;  // 16.8 fixed point
+constexpr std::int32_t kSubpixelOne = 1 << kSubpixelBits;
+// Triangles are clipped to the viewport grown by this many pixels on each side. With the largest
+// supported framebuffer side (kMaxFramebufferSide) snapped coordinates stay below 2^23, so edge
+// function products (two differences of < 2^24) stay below 2^48 and fit int64 with room to spare.
+constexpr int kGuardBandPixels = 4096;
+constexpr int kMaxFramebufferSide = 16384;
+constexpr int kTileSize = 64;
+
+// ---- Attributes interpolated across a triangle -----------------------------------------------
+
+enum Attribute : int {
+    kAttrWorldPos = 0,   // 3
+    kAttrNormal = 3,     // 3
+    kAttrUv = 6,         // 2
+    kAttrDiffuse = 8,    // 3, Gouraud / flat light
+    kAttrSpecular = 11,  // 3
+    kAttrCount = 14,
+};
+
+struct ClipVertex {
+    glm::vec4 clip;
+    std::array<float, kAttrCount> attr;
+};
+
+// ---- Per-frame state shared by the stages ----------------------------------------------------
+
+struct FrameMaterial {
+    glm::vec3 baseColor;     // linear for PBR, display values otherwise
+    const Texture* texture;  // null: untextured (or textures off)
+    float specularIntensity;
+    float specularPower;
+    float metallic;
+    float roughness;
+};
+
+struct FrameUniforms {
+    glm::mat4 clipFromWorld;
+    glm::mat4 worldFromObject;
+    glm::mat3 worldNormalFromObject;
+    glm::vec3 cameraPosition;
+    FrameLights lights;
+    std::vector<FrameMaterial> materials;
+    ShadingModel shading;
+    RenderSettings settings;
+    float nearPlane;
+    float farPlane;
+};
+
+// A triangle ready to rasterize: snapped, counter-clockwise on screen (positive area in the edge
+// function convention), attributes pre-divided by w for perspective-correct interpolation.
+struct RasterTriangle {
+    std::int32_t x[3];
+    std::int32_t y[3];
+    std::int64_t area2;                   // twice the signed area in fixed-point units squared, > 0
+    std::int32_t minX, minY, maxX, maxY;  // pixel bounds (inclusive), inside the viewport
+    float z[3];                           // window depth in [0, 1]
+    float invW[3];                        // 1 / w (1 for affine interpolation)
+    std::array<float, kAttrCount> attrOverW[3];
+    std::uint32_t material;
+};
+
+struct SetupCounts {
+    std::uint64_t culled = 0;
+    std::uint64_t clipped = 0;
+    std::uint64_t dropped = 0;
+    std::uint64_t drawn = 0;
+};
+
+// ---- Stage entry points ----------------------------------------------------------------------
+
+// Vertices [first, last) of the mesh to clip space plus attributes.
+void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
+                      const std::vector<std::uint32_t>& vertexMaterial, std::size_t first,
+                      std::size_t last, ClipVertex* out);
+
+// Triangles [first, last): cull, clip, snap; appends to `out`.
+void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
+                         const std::vector<ClipVertex>& vertices,
+                         const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
+                         std::size_t last, std::vector<RasterTriangle>& out, SetupCounts& counts);
+
+// Rasterizes and shades `triangles` (in order) inside one tile; returns pixels shaded.
+std::uint64_t rasterize_tile(const FrameUniforms& u, const RasterTriangle* const* triangles,
+                             std::size_t count, int tileX0, int tileY0, int tileX1, int tileY1,
+                             Framebuffer& fb);
+
+void draw_star_field(const StarField& stars, const FrameUniforms& u, Framebuffer& fb);
+
+}  // namespace stone

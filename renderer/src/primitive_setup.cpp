@@ -1,0 +1,238 @@
+// Primitive setup: drops non-finite triangles, clips in homogeneous space (near and far planes
+// always, x/y against the guard band only when needed), divides by w, maps to the viewport, snaps
+// to 16.8 fixed point, culls back faces by their snapped winding and drops degenerate results.
+#include <cmath>
+#include <glm/geometric.hpp>
+
+#include "pipeline.h"
+#include "stone/math.h"
+
+namespace stone {
+
+namespace {
+
+constexpr int kPlaneCount = 6;
+constexpr int kMaxClipVertices = 3 + kPlaneCount;
+
+// Signed distances to the clip planes (inside >= 0): near (w = near), far (z = w), then the
+// guard band left, right, bottom, top.
+struct ClipPlanes {
+    double nearPlane;
+    double gx;  // guard band half-width in NDC units
+    double gy;
+
+    double distance(int plane, const glm::dvec4& c) const {
+        switch (plane) {
+            case 0:
+                return c.w - nearPlane;
+            case 1:
+                return c.w - c.z;
+            case 2:
+                return c.x + gx * c.w;
+            case 3:
+                return gx * c.w - c.x;
+            case 4:
+                return c.y + gy * c.w;
+            default:
+                return gy * c.w - c.y;
+        }
+    }
+
+    unsigned outcode(const glm::dvec4& c) const {
+        unsigned code = 0;
+        for (int p = 0; p < kPlaneCount; ++p)
+            if (distance(p, c) < 0.0) code |= 1u << p;
+        return code;
+    }
+};
+
+// Outside the viewport proper (not the guard band): a triangle wholly beyond one of these edges
+// covers no pixel.
+unsigned viewport_outcode(const glm::dvec4& c) {
+    return (c.x < -c.w ? 1u : 0u) | (c.x > c.w ? 2u : 0u) | (c.y < -c.w ? 4u : 0u) |
+           (c.y > c.w ? 8u : 0u);
+}
+
+// Clipping runs in double precision: an intersection computed from vertices at 1e12 still lands
+// on the guard band to well under a subpixel.
+struct PolyVertex {
+    glm::dvec4 clip;
+    std::array<float, kAttrCount> attr;
+};
+
+PolyVertex lerp(const PolyVertex& a, const PolyVertex& b, double t) {
+    PolyVertex r;
+    r.clip = a.clip + (b.clip - a.clip) * t;
+    for (int i = 0; i < kAttrCount; ++i)
+        r.attr[i] = float(double(a.attr[i]) + (double(b.attr[i]) - a.attr[i]) * t);
+    return r;
+}
+
+// Sutherland-Hodgman against every plane in `planesToClip`; returns the vertex count.
+int clip_polygon(const ClipPlanes& planes, unsigned planesToClip, PolyVertex* poly, int count) {
+    PolyVertex scratch[kMaxClipVertices];
+    PolyVertex* in = poly;
+    PolyVertex* out = scratch;
+    for (int p = 0; p < kPlaneCount && count > 0; ++p) {
+        if (!(planesToClip & (1u << p))) continue;
+        int outCount = 0;
+        for (int i = 0; i < count; ++i) {
+            const PolyVertex& a = in[i];
+            const PolyVertex& b = in[(i + 1) % count];
+            const double da = planes.distance(p, a.clip);
+            const double db = planes.distance(p, b.clip);
+            if (da >= 0.0) out[outCount++] = a;
+            if ((da >= 0.0) != (db >= 0.0)) {
+                PolyVertex v = lerp(a, b, da / (da - db));
+                // Land exactly on the near plane so rounding never leaves w below it.
+                if (p == 0) v.clip.w = std::fmax(v.clip.w, planes.nearPlane);
+                out[outCount++] = v;
+            }
+        }
+        count = outCount;
+        std::swap(in, out);
+    }
+    if (in != poly)
+        for (int i = 0; i < count; ++i) poly[i] = in[i];
+    return count;
+}
+
+struct ScreenVertex {
+    std::int32_t x, y;
+    float z, invW;
+};
+
+ScreenVertex to_screen(const glm::dvec4& clip, int width, int height) {
+    const double invW = 1.0 / clip.w;
+    const double sx = (clip.x * invW * 0.5 + 0.5) * width;
+    const double sy = (0.5 - clip.y * invW * 0.5) * height;
+    const float z = saturate(float(clip.z * invW * 0.5 + 0.5));
+    return {std::int32_t(std::lrint(sx * kSubpixelOne)),
+            std::int32_t(std::lrint(sy * kSubpixelOne)), z, float(invW)};
+}
+
+// Pixel index range whose centres (i + 0.5) can lie in [lo, hi] (fixed point).
+std::int32_t first_pixel(std::int32_t lo) {
+    return (lo - kSubpixelOne / 2 + kSubpixelOne - 1) >> kSubpixelBits;
+}
+std::int32_t last_pixel(std::int32_t hi) {
+    return (hi - kSubpixelOne / 2) >> kSubpixelBits;
+}
+
+// Flat shading: one light evaluation per face, at its centroid with the face normal.
+void apply_flat_shading(const FrameUniforms& u, const FrameMaterial& m, PolyVertex* v) {
+    glm::vec3 p[3];
+    for (int i = 0; i < 3; ++i)
+        p[i] = {v[i].attr[kAttrWorldPos], v[i].attr[kAttrWorldPos + 1],
+                v[i].attr[kAttrWorldPos + 2]};
+    const glm::vec3 normal = safe_normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+    const glm::vec3 centroid = (p[0] + p[1] + p[2]) / 3.0f;
+    const LightSample light = shade_blinn_phong(u.lights,
+                                                {centroid, normal, m.baseColor, m.specularIntensity,
+                                                 m.specularPower, m.metallic, m.roughness},
+                                                u.cameraPosition);
+    for (int i = 0; i < 3; ++i)
+        for (int c = 0; c < 3; ++c) {
+            v[i].attr[kAttrNormal + c] = normal[c];
+            v[i].attr[kAttrDiffuse + c] = light.diffuse[c];
+            v[i].attr[kAttrSpecular + c] = light.specular[c];
+        }
+}
+
+}  // namespace
+
+void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
+                         const std::vector<ClipVertex>& vertices,
+                         const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
+                         std::size_t last, std::vector<RasterTriangle>& out, SetupCounts& counts) {
+    const int width = u.settings.width;
+    const int height = u.settings.height;
+    const ClipPlanes planes{u.nearPlane,
+                            (float(width) * 0.5f + kGuardBandPixels) / (float(width) * 0.5f),
+                            (float(height) * 0.5f + kGuardBandPixels) / (float(height) * 0.5f)};
+    const bool perspective = u.settings.perspectiveCorrect;
+
+    for (std::size_t t = first; t < last; ++t) {
+        PolyVertex poly[kMaxClipVertices];
+        bool finite = true;
+        unsigned orCode = 0;
+        unsigned andCode = ~0u;
+        unsigned andViewport = ~0u;
+        for (int i = 0; i < 3; ++i) {
+            const ClipVertex& in = vertices[mesh.indices[3 * t + i]];
+            poly[i] = {glm::dvec4(in.clip), in.attr};
+            const glm::dvec4& c = poly[i].clip;
+            finite = finite && std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) &&
+                     std::isfinite(c.w);
+            const unsigned code = planes.outcode(c);
+            orCode |= code;
+            andCode &= code;
+            andViewport &= viewport_outcode(c);
+        }
+        // Wholly beyond one plane, or beyond one viewport edge in front of the eye.
+        if (!finite || andCode != 0 || (andViewport != 0 && (orCode & 1u) == 0)) {
+            ++counts.dropped;
+            continue;
+        }
+        const std::uint32_t material = triangleMaterial[t];
+        if (u.shading == ShadingModel::Flat) apply_flat_shading(u, u.materials[material], poly);
+
+        int count = 3;
+        if (orCode != 0) {
+            ++counts.clipped;
+            count = clip_polygon(planes, orCode, poly, count);
+        }
+        ScreenVertex s[kMaxClipVertices];
+        for (int i = 0; i < count; ++i) s[i] = to_screen(poly[i].clip, width, height);
+
+        bool anyDrawn = false;
+        bool anyCulled = false;
+        for (int i = 1; i + 1 < count; ++i) {
+            int idx[3] = {0, i, i + 1};
+            const std::int64_t area2 =
+                std::int64_t(s[idx[1]].x - s[idx[0]].x) * (s[idx[2]].y - s[idx[0]].y) -
+                std::int64_t(s[idx[1]].y - s[idx[0]].y) * (s[idx[2]].x - s[idx[0]].x);
+            if (area2 == 0) continue;
+            // Counter-clockwise in NDC (front) is clockwise on the y-down screen: negative here.
+            const bool backFacing = area2 > 0;
+            if (backFacing && u.settings.backfaceCulling) {
+                anyCulled = true;
+                continue;
+            }
+            if (!backFacing) std::swap(idx[1], idx[2]);
+
+            RasterTriangle r;
+            r.area2 = backFacing ? area2 : -area2;
+            std::int32_t minX = INT32_MAX, minY = INT32_MAX, maxX = INT32_MIN, maxY = INT32_MIN;
+            for (int k = 0; k < 3; ++k) {
+                const ScreenVertex& sv = s[idx[k]];
+                r.x[k] = sv.x;
+                r.y[k] = sv.y;
+                r.z[k] = sv.z;
+                r.invW[k] = perspective ? sv.invW : 1.0f;
+                for (int a = 0; a < kAttrCount; ++a)
+                    r.attrOverW[k][a] = poly[idx[k]].attr[a] * r.invW[k];
+                minX = std::min(minX, sv.x);
+                minY = std::min(minY, sv.y);
+                maxX = std::max(maxX, sv.x);
+                maxY = std::max(maxY, sv.y);
+            }
+            r.minX = std::max(first_pixel(minX), 0);
+            r.minY = std::max(first_pixel(minY), 0);
+            r.maxX = std::min(last_pixel(maxX), width - 1);
+            r.maxY = std::min(last_pixel(maxY), height - 1);
+            if (r.minX > r.maxX || r.minY > r.maxY) continue;  // covers no pixel centre
+            r.material = material;
+            out.push_back(r);
+            anyDrawn = true;
+        }
+        if (anyDrawn)
+            ++counts.drawn;
+        else if (anyCulled)
+            ++counts.culled;
+        else
+            ++counts.dropped;
+    }
+}
+
+}  // namespace stone

@@ -1,0 +1,184 @@
+// The draw function. It reads like the pipeline in DESIGN.md:
+//   clear -> vertex stage -> primitive setup + binning -> rasterization + pixel stage + output
+//   merge (per tile, in parallel) -> star field.
+// Triangles are set up in fixed-size chunks whose results are kept in chunk order, and each tile
+// draws its triangles in that order, so the image is the same for any thread count.
+#include "stone/render.h"
+
+#include <chrono>
+#include <cmath>
+#include <glm/matrix.hpp>
+
+#include "pipeline.h"
+#include "stone/color.h"
+#include "stone/error.h"
+#include "thread_pool.h"
+
+namespace stone {
+
+namespace {
+
+constexpr std::size_t kVertexChunk = 8192;
+constexpr std::size_t kTriangleChunk = 8192;
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+int chunk_count(std::size_t n, std::size_t chunk) {
+    return int((n + chunk - 1) / chunk);
+}
+
+FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) {
+    FrameUniforms u;
+    const float aspect = float(settings.width) / float(settings.height);
+    u.clipFromWorld = clip_from_view(scene.camera, aspect) * view_from_world(scene.camera);
+    u.worldFromObject = scene.worldFromObject;
+    u.worldNormalFromObject = glm::transpose(glm::inverse(glm::mat3(scene.worldFromObject)));
+    u.cameraPosition = scene.camera.eye;
+    u.lights = resolve_lights(scene.lights, settings.timeSeconds);
+    u.shading = scene.shading;
+    u.settings = settings;
+    u.nearPlane = scene.camera.nearPlane;
+    u.farPlane = scene.camera.farPlane;
+    const bool pbr = scene.shading == ShadingModel::Pbr;
+    for (const Material& original : scene.mesh->materials) {
+        const Material m = apply_override(original, scene.materialOverride);
+        u.materials.push_back({pbr ? srgb_to_linear(m.baseColor) : m.baseColor,
+                               settings.textures ? m.texture.get() : nullptr, m.specularIntensity,
+                               m.specularPower, m.metallic, m.roughness});
+    }
+    return u;
+}
+
+void clear(Framebuffer& fb, glm::vec3 background) {
+    std::fill(fb.color.begin(), fb.color.end(), background);
+    std::fill(fb.depth.begin(), fb.depth.end(), 1.0f);
+    std::fill(fb.normal.begin(), fb.normal.end(), glm::vec3(0.0f));
+    std::fill(fb.overdraw.begin(), fb.overdraw.end(), std::uint16_t(0));
+    std::fill(fb.lighting.begin(), fb.lighting.end(), glm::vec3(0.0f));
+    std::fill(fb.uv.begin(), fb.uv.end(), glm::vec2(0.0f));
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+    std::unique_ptr<ThreadPool> pool;
+    int poolThreads = -1;  // settings.threads the pool was made for
+    std::vector<ClipVertex> vertices;
+    std::vector<std::uint32_t> vertexMaterial;
+    std::vector<std::uint32_t> triangleMaterial;
+    std::vector<std::vector<RasterTriangle>> chunkTriangles;
+    std::vector<SetupCounts> chunkCounts;
+    // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
+    std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
+    std::vector<std::uint64_t> tileShaded;
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+Renderer::~Renderer() = default;
+
+RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings, Framebuffer& fb) {
+    const Clock::time_point frameStart = Clock::now();
+    if (settings.width < 1 || settings.height < 1 || settings.width > kMaxFramebufferSide ||
+        settings.height > kMaxFramebufferSide)
+        throw Error("image size must be between 1x1 and " + std::to_string(kMaxFramebufferSide) +
+                    "x" + std::to_string(kMaxFramebufferSide) + " (got " +
+                    std::to_string(settings.width) + "x" + std::to_string(settings.height) + ")");
+    if (!scene.mesh) throw Error("scene has no mesh");
+    const Mesh& mesh = *scene.mesh;
+    Impl& s = *impl_;
+    if (!s.pool || s.poolThreads != settings.threads) {
+        s.pool = std::make_unique<ThreadPool>(settings.threads);
+        s.poolThreads = settings.threads;
+    }
+    ThreadPool& pool = *s.pool;
+    const FrameUniforms u = make_uniforms(scene, settings);
+
+    RenderStats stats;
+    stats.trianglesIn = mesh.triangle_count();
+
+    // ---- Clear
+    fb.resize(settings.width, settings.height, settings.debugBuffers);
+    fb.linearColor = scene.shading == ShadingModel::Pbr;
+    fb.nearPlane = scene.camera.nearPlane;
+    fb.farPlane = scene.camera.farPlane;
+    clear(fb, fb.linearColor ? srgb_to_linear(scene.background) : scene.background);
+
+    // ---- Vertex stage
+    Clock::time_point t = Clock::now();
+    s.vertexMaterial.assign(mesh.positions.size(), 0);
+    s.triangleMaterial.assign(mesh.triangle_count(), 0);
+    for (const MaterialGroup& g : mesh.groups)
+        for (std::uint32_t i = g.firstTriangle; i < g.firstTriangle + g.triangleCount; ++i) {
+            s.triangleMaterial[i] = g.material;
+            for (int k = 0; k < 3; ++k) s.vertexMaterial[mesh.indices[3 * i + k]] = g.material;
+        }
+    s.vertices.resize(mesh.positions.size());
+    pool.parallel_for(chunk_count(mesh.positions.size(), kVertexChunk), [&](int c) {
+        const std::size_t first = std::size_t(c) * kVertexChunk;
+        const std::size_t last = std::min(first + kVertexChunk, mesh.positions.size());
+        run_vertex_stage(mesh, u, s.vertexMaterial, first, last, s.vertices.data() + first);
+    });
+    stats.times.vertexMs = ms_since(t);
+
+    // ---- Primitive setup and binning
+    t = Clock::now();
+    const int tilesX = (settings.width + kTileSize - 1) / kTileSize;
+    const int tilesY = (settings.height + kTileSize - 1) / kTileSize;
+    const int tileCount = tilesX * tilesY;
+    const int chunks = chunk_count(mesh.triangle_count(), kTriangleChunk);
+    s.chunkTriangles.resize(chunks);
+    s.chunkCounts.assign(chunks, SetupCounts{});
+    s.bins.resize(chunks);
+    pool.parallel_for(chunks, [&](int c) {
+        const std::size_t first = std::size_t(c) * kTriangleChunk;
+        const std::size_t last = std::min(first + kTriangleChunk, mesh.triangle_count());
+        std::vector<RasterTriangle>& tris = s.chunkTriangles[c];
+        tris.clear();
+        run_primitive_setup(mesh, u, s.vertices, s.triangleMaterial, first, last, tris,
+                            s.chunkCounts[c]);
+        std::vector<std::vector<const RasterTriangle*>>& bins = s.bins[c];
+        bins.resize(tileCount);
+        for (auto& bin : bins) bin.clear();
+        for (const RasterTriangle& r : tris)
+            for (int ty = r.minY / kTileSize; ty <= r.maxY / kTileSize; ++ty)
+                for (int tx = r.minX / kTileSize; tx <= r.maxX / kTileSize; ++tx)
+                    bins[std::size_t(ty) * tilesX + tx].push_back(&r);
+    });
+    for (const SetupCounts& c : s.chunkCounts) {
+        stats.trianglesCulled += c.culled;
+        stats.trianglesClipped += c.clipped;
+        stats.trianglesDropped += c.dropped;
+        stats.trianglesDrawn += c.drawn;
+    }
+    stats.times.setupMs = ms_since(t);
+
+    // ---- Rasterization, pixel stage, output merge
+    t = Clock::now();
+    s.tileShaded.assign(tileCount, 0);
+    pool.parallel_for(tileCount, [&](int tile) {
+        const int x0 = (tile % tilesX) * kTileSize;
+        const int y0 = (tile / tilesX) * kTileSize;
+        const int x1 = std::min(x0 + kTileSize, settings.width);
+        const int y1 = std::min(y0 + kTileSize, settings.height);
+        for (int c = 0; c < chunks; ++c) {
+            const auto& bin = s.bins[c][tile];
+            s.tileShaded[tile] += rasterize_tile(u, bin.data(), bin.size(), x0, y0, x1, y1, fb);
+        }
+    });
+    for (std::uint64_t n : s.tileShaded) stats.pixelsShaded += n;
+    stats.times.rasterMs = ms_since(t);
+
+    // ---- Star field
+    t = Clock::now();
+    draw_star_field(scene.stars, u, fb);
+    stats.times.starsMs = ms_since(t);
+
+    stats.times.totalMs = ms_since(frameStart);
+    return stats;
+}
+
+}  // namespace stone

@@ -1,0 +1,58 @@
+// Star field: points at fixed pseudo-random directions on a sphere far from the origin. They are
+// projected with the scene's camera but placed at the far end of the depth range, so the depth
+// test keeps them behind every surface.
+#include <cmath>
+
+#include "pipeline.h"
+#include "stone/color.h"
+
+namespace stone {
+
+namespace {
+
+// PCG32 (O'Neill, "PCG: A Family of Simple Fast Space-Efficient Statistically Good Algorithms for
+// Random Number Generation", 2014): deterministic across platforms, unlike std::uniform_*.
+struct Pcg32 {
+    std::uint64_t state;
+    explicit Pcg32(std::uint64_t seed)
+        : state(seed * 6364136223846793005ULL + 1442695040888963407ULL) {}
+    std::uint32_t next() {
+        const std::uint64_t old = state;
+        state = old * 6364136223846793005ULL + 1442695040888963407ULL;
+        const std::uint32_t xorshifted = std::uint32_t(((old >> 18u) ^ old) >> 27u);
+        const std::uint32_t rot = std::uint32_t(old >> 59u);
+        return (xorshifted >> rot) | (xorshifted << ((32u - rot) & 31u));
+    }
+    float uniform() { return float(next() >> 8) * (1.0f / 16777216.0f); }
+};
+
+}  // namespace
+
+void draw_star_field(const StarField& stars, const FrameUniforms& u, Framebuffer& fb) {
+    if (!stars.enabled || stars.count <= 0) return;
+    Pcg32 rng(stars.seed);
+    const float w = float(fb.width);
+    const float h = float(fb.height);
+    for (int s = 0; s < stars.count; ++s) {
+        // Uniform on the sphere: z uniform in [-1, 1], azimuth uniform (Archimedes).
+        const float z = 2.0f * rng.uniform() - 1.0f;
+        const float phi = 6.2831853f * rng.uniform();
+        const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
+        const float brightness = 0.25f + 0.75f * rng.uniform() * rng.uniform();
+        const float tint = rng.uniform();
+        const glm::vec3 world = glm::vec3(r * std::cos(phi), z, r * std::sin(phi)) * stars.distance;
+        const glm::vec4 clip = u.clipFromWorld * glm::vec4(world, 1.0f);
+        if (!(clip.w > u.nearPlane)) continue;
+        const float sx = (clip.x / clip.w * 0.5f + 0.5f) * w;
+        const float sy = (0.5f - clip.y / clip.w * 0.5f) * h;
+        if (!(sx >= 0.0f && sx < w && sy >= 0.0f && sy < h)) continue;
+        const std::size_t i = std::size_t(sy) * fb.width + std::size_t(sx);
+        if (fb.depth[i] < 1.0f) continue;  // a surface is in front
+        // Slightly blue or warm white, as display values.
+        glm::vec3 c = glm::vec3(0.85f + 0.15f * tint, 0.9f, 1.0f - 0.15f * tint) * brightness;
+        if (fb.linearColor) c = srgb_to_linear(c);
+        fb.color[i] = c;
+    }
+}
+
+}  // namespace stone

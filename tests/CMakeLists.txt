@@ -1,0 +1,32 @@
+# Tests mirror renderer/src; the stage tests reach the renderer's internal headers on purpose.
+find_package(GTest REQUIRED)
+
+add_executable(renderer_tests
+  math_test.cpp
+  color_test.cpp
+  texture_test.cpp
+  mesh_obj_test.cpp
+  mesh_openmesh_test.cpp
+  mesh_normals_test.cpp
+  scene_io_test.cpp
+  shading_test.cpp
+  primitive_setup_test.cpp
+  rasterizer_test.cpp
+  render_test.cpp
+)
+target_include_directories(renderer_tests PRIVATE ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(renderer_tests PRIVATE
+  STONE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  STONE_ASSETS="${CMAKE_SOURCE_DIR}/assets")
+target_link_libraries(renderer_tests PRIVATE renderer stone_warnings GTest::gtest_main)
+gtest_discover_tests(renderer_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(cli_tests cli_test.cpp)
+target_compile_definitions(cli_tests PRIVATE
+  STONE_CLI="$<TARGET_FILE:stonelab-cli>"
+  STONE_GEN="$<TARGET_FILE:stone-circle-gen>"
+  STONE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  STONE_ASSETS="${CMAKE_SOURCE_DIR}/assets")
+target_link_libraries(cli_tests PRIVATE renderer stone_warnings GTest::gtest_main)
+add_dependencies(cli_tests stonelab-cli stone-circle-gen)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

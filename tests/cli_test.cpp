@@ -1,0 +1,110 @@
+// stonelab-cli and stone-circle-gen end to end, as a user runs them.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "stone/image_io.h"
+#include "temp_dir.h"
+
+namespace {
+
+struct CliResult {
+    int status;
+    std::string out;
+    std::string err;
+};
+
+CliResult run(const std::string& args) {
+    stone::test::TempDir dir;
+    const std::string cmd =
+        std::string(STONE_CLI) + " " + args + " >" + dir.file("out") + " 2>" + dir.file("err");
+    const int raw = std::system(cmd.c_str());
+    auto slurp = [](const std::string& p) {
+        std::ifstream in(p);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    };
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir.file("out")), slurp(dir.file("err"))};
+}
+
+TEST(Cli, RendersTheBuiltinSceneToAPngOfTheRightSize) {
+    stone::test::TempDir dir;
+    const CliResult r = run("render --size 320x200 --out " + dir.file("a.png"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("triangles in"), std::string::npos);
+    const stone::Texture t = stone::load_texture(dir.file("a.png"));
+    EXPECT_EQ(t.width, 320);
+    EXPECT_EQ(t.height, 200);
+    // Not a blank image: the stones are brighter than the sky.
+    float brightest = 0.0f;
+    for (const glm::vec3& c : t.texels) brightest = std::max(brightest, c.x + c.y + c.z);
+    EXPECT_GT(brightest, 1.0f);
+}
+
+TEST(Cli, EveryViewAndShadingModelRenders) {
+    stone::test::TempDir dir;
+    for (const char* view : {"color", "normals", "depth", "overdraw", "lighting", "uv"}) {
+        const CliResult r =
+            run(std::string("render --size 64x48 --view ") + view + " --out " + dir.file("v.png"));
+        EXPECT_EQ(r.status, 0) << view << ": " << r.err;
+    }
+    for (const char* model : {"flat", "gouraud", "phong", "pbr"}) {
+        const CliResult r = run(std::string("render --size 64x48 --shading ") + model + " --out " +
+                                dir.file("m.png"));
+        EXPECT_EQ(r.status, 0) << model << ": " << r.err;
+    }
+}
+
+TEST(Cli, FailsCleanlyOnBadArguments) {
+    stone::test::TempDir dir;
+    const std::string out = " --out " + dir.file("x.png");
+    for (const std::string& args : std::vector<std::string>{
+             std::string("render"), "render --size 0x10" + out, "render --size axb" + out,
+             "render --shading toon" + out, "render --view sideways" + out, "render --fov" + out,
+             "render --eye 1,2" + out, "render --fov nan" + out, "render --near -1" + out,
+             "render --mesh /nonexistent.obj" + out, "render --scene /nonexistent.json" + out,
+             "render --bogus" + out, "frobnicate", "info", "info /nonexistent.obj",
+             std::string("render --out /nonexistent-dir/x.png")}) {
+        const CliResult r = run(args);
+        EXPECT_NE(r.status, 0) << args;
+        EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << " -> " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << " -> " << r.err;
+    }
+}
+
+TEST(Cli, InfoDescribesAMesh) {
+    const CliResult r = run(std::string("info --json ") + STONE_ASSETS + "/stone_circle.obj");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_GT(j["triangles"].get<int>(), 500);
+    EXPECT_GT(j["vertices"].get<int>(), 500);
+    EXPECT_EQ(j["materials"].size(), 2u);
+    EXPECT_TRUE(j["textures"][0]["found"].get<bool>());
+    EXPECT_TRUE(j["warnings"].empty());
+    EXPECT_TRUE(j["normals_from_file"].get<bool>());
+    EXPECT_NEAR(j["bounds"]["max"][1].get<double>(), 0.92, 0.05);
+}
+
+TEST(StoneCircleGenerator, CommittedAssetsAreItsOutput) {
+    stone::test::TempDir dir;
+    const std::string cmd = std::string(STONE_GEN) + " " + dir.path() + " >/dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    for (const char* name :
+         {"stone_circle.obj", "stone_circle.mtl", "stone_circle.json", "stone.png"}) {
+        auto bytes = [](const std::string& p) {
+            std::ifstream in(p, std::ios::binary);
+            return std::string(std::istreambuf_iterator<char>(in), {});
+        };
+        EXPECT_EQ(bytes(dir.file(name)), bytes(std::string(STONE_ASSETS) + "/" + name))
+            << name << " differs: rerun build/bin/stone-circle-gen assets";
+    }
+}
+
+}  // namespace

@@ -1,0 +1,77 @@
+// PLY, OFF and STL through OpenMesh, with our checks around it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "stone/error.h"
+#include "stone/mesh_io.h"
+#include "temp_dir.h"
+
+namespace stone {
+namespace {
+
+const char* kCubeOff =
+    "OFF\n8 6 0\n"
+    "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+    "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 2 3 7 6\n4 1 2 6 5\n4 0 4 7 3\n";
+
+TEST(OpenMeshFormats, OffCubeWithHardEdges) {
+    test::TempDir dir;
+    const LoadedMesh m = load_mesh(dir.write("cube.off", kCubeOff));
+    EXPECT_EQ(m.mesh.triangle_count(), 12u);
+    // 90-degree edges are beyond the crease angle: 4 vertices per face, each with the face normal.
+    EXPECT_EQ(m.mesh.positions.size(), 24u);
+    for (std::size_t t = 0; t < 12; ++t) {
+        const glm::vec3 n0 = m.mesh.normals[m.mesh.indices[3 * t]];
+        for (int k = 1; k < 3; ++k) EXPECT_EQ(m.mesh.normals[m.mesh.indices[3 * t + k]], n0);
+        EXPECT_NEAR(std::fabs(n0.x) + std::fabs(n0.y) + std::fabs(n0.z), 1.0f, 1e-5f);
+    }
+    EXPECT_FALSE(m.mesh.normalsFromFile);
+}
+
+TEST(OpenMeshFormats, AsciiPly) {
+    test::TempDir dir;
+    const LoadedMesh m = load_mesh(dir.write(
+        "tri.ply",
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n"));
+    EXPECT_EQ(m.mesh.triangle_count(), 2u);
+    EXPECT_TRUE(m.warnings.empty());
+}
+
+TEST(OpenMeshFormats, BinaryAndAsciiStl) {
+    test::TempDir dir;
+    std::string bin(80, ' ');
+    const std::uint32_t count = 1;
+    bin.append(reinterpret_cast<const char*>(&count), 4);
+    const float tri[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};
+    bin.append(reinterpret_cast<const char*>(tri), sizeof tri);
+    bin.append(2, '\0');
+    EXPECT_EQ(load_mesh(dir.write("one.stl", bin)).mesh.triangle_count(), 1u);
+    EXPECT_EQ(load_mesh(dir.write("a.stl",
+                                  "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                                  "vertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid a\n"))
+                  .mesh.triangle_count(),
+              1u);
+}
+
+TEST(OpenMeshFormats, RefusesLiesAndTruncation) {
+    test::TempDir dir;
+    // A header that claims far more than the file holds: refused before any allocation.
+    EXPECT_THROW(load_mesh(dir.write("huge.off", "OFF\n2000000000 2000000000 0\n0 0 0\n")), Error);
+    // Binary STL claiming 1000 triangles with data for 1.
+    std::string bin(80, ' ');
+    const std::uint32_t count = 1000;
+    bin.append(reinterpret_cast<const char*>(&count), 4);
+    bin.append(50, '\0');
+    EXPECT_THROW(load_mesh(dir.write("short.stl", bin)), Error);
+    // Fewer vertices than declared.
+    EXPECT_THROW(load_mesh(dir.write("cut.off", "OFF\n8 1 0\n0 0 0\n1 0 0\n1 1 0\n")), Error);
+    EXPECT_THROW(load_mesh(dir.write("garbage.ply", std::string(300, '\x7f'))), Error);
+    EXPECT_THROW(load_mesh(dir.write("noheader.ply", "ply\nformat ascii 1.0\n")), Error);
+}
+
+}  // namespace
+}  // namespace stone

@@ -1,0 +1,103 @@
+// Clipping: near plane always, guard band for x/y; nothing behind the eye survives.
+#include <gtest/gtest.h>
+
+#include "stage_harness.h"
+
+namespace stone {
+namespace {
+
+using test::run_stages;
+
+constexpr int kW = 64, kH = 64;
+constexpr float kNear = 0.01f;  // run_stages' near plane
+
+// Every triangle that reaches the rasterizer has positive 1/w from vertices at w >= near and
+// snapped coordinates inside the guard band.
+void expect_well_formed(const test::StageResult& r) {
+    for (const RasterTriangle& t : r.triangles)
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_GT(t.invW[k], 0.0f);
+            EXPECT_LE(t.invW[k], 1.0f / kNear * 1.0001f);
+            EXPECT_LE(std::abs(t.x[k]), (kW + kGuardBandPixels) * kSubpixelOne);
+            EXPECT_LE(std::abs(t.y[k]), (kH + kGuardBandPixels) * kSubpixelOne);
+            EXPECT_GE(t.z[k], 0.0f);
+            EXPECT_LE(t.z[k], 1.0f);
+        }
+}
+
+TEST(PrimitiveSetup, AllVerticesBehindTheEyeIsDropped) {
+    const auto r = run_stages(
+        {{-0.5f, -0.5f, 0.0f, -1.0f}, {0.5f, -0.5f, 0.0f, -1.0f}, {0.0f, 0.5f, 0.0f, -2.0f}}, kW,
+        kH);
+    EXPECT_TRUE(r.triangles.empty());
+    EXPECT_EQ(r.counts.dropped, 1u);
+    for (std::uint16_t c : r.fb.overdraw) ASSERT_EQ(c, 0);
+}
+
+TEST(PrimitiveSetup, OneVertexBehindIsClippedToAQuad) {
+    // Two vertices in front (w = 1), one behind (w = -1): the near plane cuts off a corner and
+    // leaves a quad, drawn as two triangles.
+    const auto r = run_stages(
+        {{-0.5f, -0.5f, 0.0f, 1.0f}, {0.5f, -0.5f, 0.0f, 1.0f}, {0.0f, 1.0f, 0.0f, -1.0f}}, kW, kH);
+    EXPECT_EQ(r.counts.clipped, 1u);
+    EXPECT_EQ(r.counts.drawn, 1u);
+    EXPECT_EQ(r.triangles.size(), 2u);
+    expect_well_formed(r);
+}
+
+TEST(PrimitiveSetup, TwoVerticesBehindIsClippedToATriangle) {
+    const auto r = run_stages(
+        {{-0.5f, -0.5f, 0.0f, 1.0f}, {0.5f, -0.5f, 0.0f, -1.0f}, {0.0f, 0.5f, 0.0f, -1.0f}}, kW,
+        kH);
+    EXPECT_EQ(r.counts.clipped, 1u);
+    EXPECT_EQ(r.triangles.size(), 1u);
+    expect_well_formed(r);
+}
+
+TEST(PrimitiveSetup, ThreeInFrontIsNotClipped) {
+    const auto r = run_stages(
+        {{-0.5f, -0.5f, 0.0f, 1.0f}, {0.5f, -0.5f, 0.0f, 1.0f}, {0.0f, 0.5f, 0.0f, 1.0f}}, kW, kH);
+    EXPECT_EQ(r.counts.clipped, 0u);
+    EXPECT_EQ(r.triangles.size(), 1u);
+}
+
+TEST(PrimitiveSetup, HugeTrianglesAreClippedToTheGuardBand) {
+    // Vertices at 1e5 to 1e12 NDC units: far beyond what 16.8 fixed point can hold. (Clipping
+    // runs in double precision; beyond ~1e15 the clipped positions lose all precision.)
+    for (float extent : {1e5f, 1e7f, 1e12f}) {
+        const auto r = run_stages({{-extent, -extent, 0.0f, 1.0f},
+                                   {extent, -extent, 0.0f, 1.0f},
+                                   {0.0f, extent, 0.0f, 1.0f}},
+                                  kW, kH);
+        EXPECT_EQ(r.counts.clipped, 1u) << extent;
+        EXPECT_FALSE(r.triangles.empty()) << extent;
+        expect_well_formed(r);
+        // The triangle contains the whole viewport: every pixel covered exactly once.
+        for (std::uint16_t c : r.fb.overdraw) ASSERT_EQ(c, 1) << extent;
+    }
+}
+
+TEST(PrimitiveSetup, NonFiniteTrianglesAreDropped) {
+    const auto r = run_stages({{NAN, 0.0f, 0.0f, 1.0f},
+                               {0.5f, -0.5f, 0.0f, 1.0f},
+                               {0.0f, 0.5f, 0.0f, 1.0f},
+                               {INFINITY, 0.0f, 0.0f, 1.0f},
+                               {0.5f, -0.5f, 0.0f, 1.0f},
+                               {0.0f, 0.5f, 0.0f, 1.0f}},
+                              kW, kH);
+    EXPECT_TRUE(r.triangles.empty());
+    EXPECT_EQ(r.counts.dropped, 2u);
+}
+
+TEST(PrimitiveSetup, BackFacesAreCulledOnlyWhenAsked) {
+    // Clockwise in NDC = back-facing.
+    const std::vector<glm::vec4> cw = {
+        {-0.5f, -0.5f, 0.0f, 1.0f}, {0.0f, 0.5f, 0.0f, 1.0f}, {0.5f, -0.5f, 0.0f, 1.0f}};
+    EXPECT_EQ(run_stages(cw, kW, kH, true).counts.culled, 1u);
+    EXPECT_EQ(run_stages(cw, kW, kH, false).counts.drawn, 1u);
+    const std::vector<glm::vec4> ccw = {cw[0], cw[2], cw[1]};
+    EXPECT_EQ(run_stages(ccw, kW, kH, true).counts.drawn, 1u);
+}
+
+}  // namespace
+}  // namespace stone

@@ -1,0 +1,167 @@
+// Whole-pipeline tests through the public Renderer.
+#include "stone/render.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/ext/matrix_clip_space.hpp>
+#include <glm/ext/matrix_transform.hpp>
+#include <random>
+
+#include "stone/error.h"
+#include "stone/resolve.h"
+#include "stone/scene_io.h"
+
+namespace stone {
+namespace {
+
+// A ground quad y = 0, x in [-2, 2], z in [-1, -30], uv = (x, z).
+std::shared_ptr<Mesh> ground_quad() {
+    auto m = std::make_shared<Mesh>();
+    m->positions = {{-2, 0, -1}, {2, 0, -1}, {2, 0, -30}, {-2, 0, -30}};
+    m->normals.assign(4, {0, 1, 0});
+    for (const glm::vec3& p : m->positions) m->uvs.push_back({p.x, p.z});
+    m->indices = {0, 1, 2, 0, 2, 3};
+    m->materials.push_back(Material{});
+    m->groups.push_back({0, 2, 0});
+    return m;
+}
+
+// Largest |uv - exact| over covered pixels, exact from a double-precision ray cast through each
+// pixel centre onto the plane.
+double max_uv_error(bool perspectiveCorrect) {
+    Scene scene;
+    scene.mesh = ground_quad();
+    scene.camera.eye = {0.0f, 1.0f, 0.0f};
+    scene.camera.target = {0.0f, 0.0f, -6.0f};
+    scene.camera.fovYDegrees = 60.0f;
+    scene.camera.nearPlane = 0.1f;
+    scene.camera.farPlane = 100.0f;
+    scene.stars.enabled = false;
+    RenderSettings settings{.width = 160,
+                            .height = 120,
+                            .perspectiveCorrect = perspectiveCorrect,
+                            .debugBuffers = kBufferUv};
+    Renderer renderer;
+    Framebuffer fb;
+    renderer.render(scene, settings, fb);
+
+    const glm::dmat4 view =
+        glm::lookAt(glm::dvec3(0, 1, 0), glm::dvec3(0, 0, -6), glm::dvec3(0, 1, 0));
+    const glm::dmat4 proj = glm::perspective(glm::radians(60.0), 160.0 / 120.0, 0.1, 100.0);
+    const glm::dmat4 inv = glm::inverse(proj * view);
+    double worst = 0.0;
+    int pixels = 0;
+    for (int y = 0; y < fb.height; ++y)
+        for (int x = 0; x < fb.width; ++x) {
+            const std::size_t i = std::size_t(y) * fb.width + x;
+            if (fb.depth[i] >= 1.0f) continue;
+            const double nx = (x + 0.5) / fb.width * 2.0 - 1.0,
+                         ny = 1.0 - (y + 0.5) / fb.height * 2.0;
+            glm::dvec4 a = inv * glm::dvec4(nx, ny, -1.0, 1.0),
+                       b = inv * glm::dvec4(nx, ny, 1.0, 1.0);
+            const glm::dvec3 p0 = glm::dvec3(a) / a.w, p1 = glm::dvec3(b) / b.w;
+            const double t = p0.y / (p0.y - p1.y);
+            const glm::dvec3 hit = p0 + (p1 - p0) * t;
+            // Only where the exact hit lies well inside the quad (edge pixels can round either
+            // way).
+            if (std::fabs(hit.x) > 1.9 || hit.z > -1.1 || hit.z < -29.0) continue;
+            worst = std::fmax(worst, std::fabs(fb.uv[i].x - hit.x));
+            worst = std::fmax(worst, std::fabs(fb.uv[i].y - hit.z));
+            ++pixels;
+        }
+    EXPECT_GT(pixels, 4000);
+    return worst;
+}
+
+TEST(Render, PerspectiveCorrectInterpolationMatchesDoublePrecision) {
+    const double correct = max_uv_error(true);
+    const double affine = max_uv_error(false);
+    // uv spans ~30 units; float interpolation keeps well under a thousandth of a unit per unit.
+    EXPECT_LT(correct, 0.02);
+    EXPECT_GT(affine, 1.0);  // affine interpolation is visibly wrong on this plane
+}
+
+Scene builtin() {
+    LoadedScene s = load_scene(builtin_scene_path());
+    return s.scene;
+}
+
+TEST(Render, SameImageForAnyThreadCount) {
+    const Scene scene = builtin();
+    std::vector<std::uint8_t> reference;
+    for (int threads : {1, 2, 7}) {
+        Renderer renderer;
+        Framebuffer fb;
+        RenderSettings settings{
+            .width = 320, .height = 180, .threads = threads, .debugBuffers = kBufferAll};
+        renderer.render(scene, settings, fb);
+        std::vector<std::uint8_t> bytes;
+        for (View v :
+             {View::Color, View::Normals, View::Depth, View::Overdraw, View::Lighting, View::Uv}) {
+            const Image8 image = resolve(fb, v);
+            bytes.insert(bytes.end(), image.rgba.begin(), image.rgba.end());
+        }
+        if (reference.empty())
+            reference = bytes;
+        else
+            EXPECT_EQ(bytes, reference) << threads << " threads";
+    }
+}
+
+TEST(Render, StarsStayBehindTheScene) {
+    Scene scene = builtin();
+    RenderSettings settings{.width = 320, .height = 180, .debugBuffers = kBufferNormals};
+    Renderer renderer;
+    Framebuffer withStars, without;
+    renderer.render(scene, settings, withStars);
+    scene.stars.enabled = false;
+    renderer.render(scene, settings, without);
+    int starPixels = 0;
+    for (std::size_t i = 0; i < withStars.color.size(); ++i) {
+        if (withStars.color[i] == without.color[i]) continue;
+        ++starPixels;
+        EXPECT_GE(without.depth[i], 1.0f) << "a star drew over geometry at " << i;
+    }
+    EXPECT_GT(starPixels, 100);
+}
+
+TEST(Render, CullingCanBeSwitchedOff) {
+    const Scene scene = builtin();
+    Renderer renderer;
+    Framebuffer fb;
+    RenderSettings on{.width = 320, .height = 180};
+    RenderSettings off = on;
+    off.backfaceCulling = false;
+    const RenderStats a = renderer.render(scene, on, fb);
+    const RenderStats b = renderer.render(scene, off, fb);
+    EXPECT_GT(a.trianglesCulled, 0u);
+    EXPECT_EQ(b.trianglesCulled, 0u);
+    EXPECT_GT(b.trianglesDrawn, a.trianglesDrawn);
+}
+
+TEST(Render, RejectsAbsurdSettings) {
+    const Scene scene = builtin();
+    Renderer renderer;
+    Framebuffer fb;
+    EXPECT_THROW(renderer.render(scene, RenderSettings{.width = 0, .height = 10}, fb), Error);
+    EXPECT_THROW(renderer.render(scene, RenderSettings{.width = 100000, .height = 10}, fb), Error);
+    Scene bad = scene;
+    bad.camera.nearPlane = 0.0f;
+    EXPECT_THROW(renderer.render(bad, RenderSettings{.width = 64, .height = 64}, fb), Error);
+    bad = scene;
+    bad.camera.fovYDegrees = NAN;
+    EXPECT_THROW(renderer.render(bad, RenderSettings{.width = 64, .height = 64}, fb), Error);
+}
+
+TEST(Resolve, OverdrawPaletteIsTheDocumentedOne) {
+    EXPECT_EQ(overdraw_color(0), 0xFF000000u);
+    EXPECT_EQ(overdraw_color(1), 0xFF0000FFu);
+    EXPECT_EQ(overdraw_color(2), 0xFF00FF00u);
+    EXPECT_EQ(overdraw_color(3), 0xFFFFFF00u);
+    EXPECT_EQ(overdraw_color(4), 0xFFFF0000u);
+    EXPECT_EQ(overdraw_color(900), 0xFFFF0000u);
+}
+
+}  // namespace
+}  // namespace stone

@@ -1,0 +1,130 @@
+// Scene files: the documented keys, errors that name the key, warnings for unknown keys.
+#include "stone/scene_io.h"
+
+#include <gtest/gtest.h>
+
+#include "stone/color.h"
+#include "stone/error.h"
+#include "temp_dir.h"
+
+namespace stone {
+namespace {
+
+class SceneFiles : public ::testing::Test {
+  protected:
+    void SetUp() override { dir_.write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"); }
+    LoadedScene parse(const std::string& json) { return parse_scene(json, dir_.path(), "s.json"); }
+    std::string error_of(const std::string& json) {
+        try {
+            parse(json);
+        } catch (const Error& e) {
+            return e.what();
+        }
+        return "";
+    }
+    test::TempDir dir_;
+};
+
+TEST_F(SceneFiles, ReadsEveryDocumentedSection) {
+    const LoadedScene s = parse(R"({
+      "mesh": "tri.obj", "shading": "gouraud", "background": "#102030",
+      "camera": {"eye": [1, 2, 3], "target": [0, 0, 0], "fov": 60, "near": 0.5, "far": 20},
+      "ambient": {"color": [1, 0.5, 0], "strength": 0.3},
+      "lights": {
+        "directional": [{"direction": [-0.577, -0.577, 0.577], "color": "0xFFC0C0F0"}],
+        "point": [{"position": [-1, 0.5, 1], "color": "0xFFFFFF00", "radius": 2, "falloff": "linear",
+                   "pulse": {"enabled": true, "min_radius": 1, "max_radius": 3, "period": 2}}],
+        "spot": [{"position": [0, 2, 0], "direction": [0, -1, 0], "inner_angle": 10, "outer_angle": 25,
+                  "range": 4, "enabled": false}]
+      },
+      "material": {"specular_power": 100, "roughness": 0.2},
+      "stars": {"count": 10, "seed": 9}
+    })");
+    const Scene& sc = s.scene;
+    EXPECT_TRUE(s.warnings.empty());
+    EXPECT_EQ(sc.shading, ShadingModel::Gouraud);
+    EXPECT_EQ(pack_color(sc.background), 0xFF102030u);
+    EXPECT_EQ(sc.camera.eye, glm::vec3(1, 2, 3));
+    EXPECT_EQ(sc.camera.fovYDegrees, 60.0f);
+    EXPECT_EQ(sc.lights.ambient.strength, 0.3f);
+    ASSERT_EQ(sc.lights.directional.size(), 1u);
+    EXPECT_EQ(pack_color(sc.lights.directional[0].color), 0xFFC0C0F0u);
+    ASSERT_EQ(sc.lights.point.size(), 1u);
+    EXPECT_EQ(pack_color(sc.lights.point[0].color), 0xFFFFFF00u);
+    EXPECT_EQ(sc.lights.point[0].falloff, Falloff::Linear);
+    EXPECT_TRUE(sc.lights.point[0].pulse.enabled);
+    EXPECT_EQ(sc.lights.point[0].pulse.maxRadius, 3.0f);
+    ASSERT_EQ(sc.lights.spot.size(), 1u);
+    EXPECT_FALSE(sc.lights.spot[0].enabled);
+    EXPECT_EQ(sc.lights.spot[0].outerAngleDegrees, 25.0f);
+    EXPECT_EQ(*sc.materialOverride.specularPower, 100.0f);
+    EXPECT_FALSE(sc.materialOverride.metallic.has_value());
+    EXPECT_EQ(sc.stars.count, 10);
+    EXPECT_EQ(sc.mesh->triangle_count(), 1u);
+}
+
+TEST_F(SceneFiles, ErrorsNameTheKeyAndTheProblem) {
+    EXPECT_NE(error_of(R"({"mesh": "tri.obj", "lights": {"point": [{"radius": "big"}]}})")
+                  .find("lights.point[0].radius must be a number"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"mesh": "tri.obj", "camera": {"fov": 500}})")
+                  .find("camera.fov must be between"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"mesh": "tri.obj", "shading": "toon"})").find("shading must be"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"mesh": "tri.obj", "background": [2, 0, 0]})").find("background"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"shading": "phong"})").find("mesh is required"), std::string::npos);
+    EXPECT_NE(error_of(R"({"mesh": "none.obj"})").find("none.obj"), std::string::npos);
+    EXPECT_NE(error_of("{\n  \"mesh\": \"tri.obj\",\n  oops\n}").find("line 3"), std::string::npos);
+    EXPECT_NE(error_of(R"([1, 2])").find("must be an object"), std::string::npos);
+    EXPECT_NE(
+        error_of(R"({"mesh": "tri.obj", "camera": {"near": 5, "far": 1}})").find("camera.far"),
+        std::string::npos);
+}
+
+TEST_F(SceneFiles, UnknownKeysWarn) {
+    const LoadedScene s = parse(R"({"mesh": "tri.obj", "colour": 1, "camera": {"zoom": 2}})");
+    ASSERT_EQ(s.warnings.size(), 2u);
+    const std::string all = s.warnings[0] + "\n" + s.warnings[1];
+    EXPECT_NE(all.find("'colour'"), std::string::npos);
+    EXPECT_NE(all.find("'camera.zoom'"), std::string::npos);
+}
+
+TEST_F(SceneFiles, SaveThenLoadRoundTrips) {
+    LoadedScene a = parse(R"({"mesh": "tri.obj", "shading": "pbr",
+      "lights": {"spot": [{"position": [1, 2, 3], "inner_angle": 5, "outer_angle": 15}]},
+      "material": {"metallic": 0.7}})");
+    const std::string path = dir_.file("saved.json");
+    save_scene(path, a.scene);
+    const LoadedScene b = load_scene(path);
+    EXPECT_TRUE(b.warnings.empty());
+    EXPECT_EQ(serialize_scene(b.scene), serialize_scene(a.scene));
+    EXPECT_EQ(b.scene.shading, ShadingModel::Pbr);
+    EXPECT_EQ(b.scene.lights.spot[0].position, glm::vec3(1, 2, 3));
+    EXPECT_EQ(*b.scene.materialOverride.metallic, 0.7f);
+}
+
+TEST(BuiltinScene, HasTheOriginalLabsLights) {
+    const LoadedScene s = load_scene(builtin_scene_path());
+    EXPECT_TRUE(s.warnings.empty());
+    const Scene& sc = s.scene;
+    ASSERT_EQ(sc.lights.directional.size(), 1u);
+    EXPECT_EQ(sc.lights.directional[0].direction, glm::vec3(-0.577f, -0.577f, 0.577f));
+    EXPECT_EQ(pack_color(sc.lights.directional[0].color), 0xFFC0C0F0u);
+    ASSERT_EQ(sc.lights.point.size(), 1u);
+    EXPECT_EQ(sc.lights.point[0].position, glm::vec3(-1.0f, 0.5f, 1.0f));
+    EXPECT_EQ(pack_color(sc.lights.point[0].color), 0xFFFFFF00u);
+    EXPECT_TRUE(sc.lights.point[0].pulse.enabled);
+    EXPECT_EQ(sc.stars.count, 3000);
+    const Bounds b = compute_bounds(*sc.mesh);
+    EXPECT_NEAR(b.min.x, -1.9f, 0.05f);
+    EXPECT_NEAR(b.max.z, 1.9f, 0.05f);
+    EXPECT_NEAR(b.min.y, 0.0f, 0.02f);
+    EXPECT_GT(sc.mesh->triangle_count(), 500u);
+    EXPECT_EQ(sc.mesh->materials.size(), 2u);
+    for (const Material& m : sc.mesh->materials) EXPECT_FALSE(m.textureMissing);
+}
+
+}  // namespace
+}  // namespace stone

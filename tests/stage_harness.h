@@ -1,0 +1,73 @@
+// Drives the pipeline stages directly with clip coordinates = object coordinates (identity
+// transforms), so a test can place vertices on exact pixel positions: pixel (px, py) of a WxH
+// target is at x = 2 px / W - 1, y = 1 - 2 py / H.
+#pragma once
+
+#include <vector>
+
+#include "pipeline.h"
+#include "stone/mesh.h"
+
+namespace stone::test {
+
+inline Mesh mesh_from_triangles(const std::vector<glm::vec4>& clipCorners) {
+    Mesh m;
+    for (const glm::vec4& c : clipCorners) {
+        m.positions.push_back(glm::vec3(c));
+        m.normals.push_back({0, 0, 1});
+        m.uvs.push_back({0, 0});
+        m.indices.push_back(std::uint32_t(m.indices.size()));
+    }
+    m.materials.push_back(Material{});
+    m.groups.push_back({0, std::uint32_t(m.triangle_count()), 0});
+    return m;
+}
+
+// NDC position of a pixel-space point (x right, y down).
+inline glm::vec4 at_pixel(double x, double y, int w, int h, float clipW = 1.0f) {
+    return glm::vec4(float(2.0 * x / w - 1.0) * clipW, float(1.0 - 2.0 * y / h) * clipW, 0.0f,
+                     clipW);
+}
+
+struct StageResult {
+    std::vector<RasterTriangle> triangles;
+    SetupCounts counts;
+    Framebuffer fb;  // overdraw = how many triangles covered each pixel
+};
+
+// Vertices are given directly in clip space: (x, y, z, w) per corner, three per triangle.
+inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, int h,
+                              bool cull = false) {
+    Mesh mesh = mesh_from_triangles(clipCorners);
+    FrameUniforms u;
+    u.clipFromWorld = glm::mat4(1.0f);
+    u.worldFromObject = glm::mat4(1.0f);
+    u.worldNormalFromObject = glm::mat3(1.0f);
+    u.cameraPosition = glm::vec3(0, 0, 5);
+    u.materials.push_back({glm::vec3(1.0f), nullptr, 0.0f, 1.0f, 0.0f, 0.5f});
+    u.shading = ShadingModel::Gouraud;
+    u.settings.width = w;
+    u.settings.height = h;
+    u.settings.backfaceCulling = cull;
+    u.nearPlane = 0.01f;
+    u.farPlane = 100.0f;
+
+    std::vector<ClipVertex> vertices(mesh.positions.size());
+    std::vector<std::uint32_t> material(mesh.positions.size(), 0);
+    run_vertex_stage(mesh, u, material, 0, mesh.positions.size(), vertices.data());
+    // w is not a position component: the vertex stage computed clip = (x, y, z, 1); restore w.
+    for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i].clip = clipCorners[i];
+
+    StageResult r;
+    std::vector<std::uint32_t> triMaterial(mesh.triangle_count(), 0);
+    run_primitive_setup(mesh, u, vertices, triMaterial, 0, mesh.triangle_count(), r.triangles,
+                        r.counts);
+    r.fb.resize(w, h, kBufferOverdraw | kBufferUv);
+    std::fill(r.fb.depth.begin(), r.fb.depth.end(), 1.0f);
+    std::vector<const RasterTriangle*> list;
+    for (const RasterTriangle& t : r.triangles) list.push_back(&t);
+    rasterize_tile(u, list.data(), list.size(), 0, 0, w, h, r.fb);
+    return r;
+}
+
+}  // namespace stone::test
