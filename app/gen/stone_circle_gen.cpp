@@ -246,7 +246,8 @@ stone::Image8 stone_texture(int size) {
             const float blotch = fbm(u, v, 3, 4, 23);
             // Cracks: thin valleys where a ridged noise is near zero.
             const float ridge = std::fabs(fbm(u, v, 4, 5, 37) - 0.5f);
-            const float crack = ridge < 0.018f ? 1.0f - ridge / 0.018f : 0.0f;
+            const float crackMask = fbm(u, v, 2, 3, 43) > 0.5f ? 1.0f : 0.0f;
+            const float crack = ridge < 0.01f ? (1.0f - ridge / 0.01f) * crackMask : 0.0f;
             const float lichen = std::fmax(0.0f, fbm(u, v, 6, 4, 51) - 0.62f) * 4.0f;
             glm::vec3 c = glm::vec3(0.62f, 0.59f, 0.53f) * (0.65f + 0.55f * grain);
             c *= 0.8f + 0.35f * blotch;
@@ -329,8 +330,8 @@ const char* kScene = R"({
   "shading": "phong",
   "background": [0.01, 0.01, 0.03],
   "camera": {
-    "eye": [2.3, 1.45, -2.75],
-    "target": [0.0, 0.3, 0.0],
+    "eye": [3.2, 1.5, 1.2],
+    "target": [0.0, 0.25, 0.0],
     "up": [0.0, 1.0, 0.0],
     "fov": 45,
     "near": 0.05,
