@@ -219,5 +219,34 @@ TEST(MeshFiles, RefusesMissingEmptyDirectoryAndUnknownFormats) {
     EXPECT_THROW(load_mesh(dir.file("folder.obj")), Error);
 }
 
+// A load on another thread reports progress and stops when asked.
+std::string many_triangles(int count) {
+    std::string text;
+    for (int i = 0; i < count; ++i) {
+        const std::string x = std::to_string(i);
+        text += "v " + x + " 0 0\nv " + x + " 1 0\nv " + x + " 0 1\nf -3 -2 -1\n";
+    }
+    return text;
+}
+
+TEST(ObjProgress, ReachesTheEndOfTheFile) {
+    LoadProgress progress;
+    const LoadedMesh m = parse_obj(many_triangles(5000), "", "big.obj", &progress);
+    EXPECT_EQ(m.mesh.indices.size(), 15000u);
+    EXPECT_GT(progress.fraction.load(), 0.9f);
+    EXPECT_LE(progress.fraction.load(), 1.0f);
+}
+
+TEST(ObjProgress, CancelStopsTheLoadWithAMessage) {
+    LoadProgress progress;
+    progress.cancel = true;
+    try {
+        parse_obj(many_triangles(5000), "", "big.obj", &progress);
+        FAIL() << "a cancelled load returned a mesh";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("big.obj: loading cancelled"), std::string::npos);
+    }
+}
+
 }  // namespace
 }  // namespace stone

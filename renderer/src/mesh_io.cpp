@@ -55,7 +55,7 @@ std::string extension_of(const std::string& path) {
 
 }  // namespace
 
-LoadedMesh load_mesh(const std::string& path) {
+LoadedMesh load_mesh(const std::string& path, LoadProgress* progress) {
     const std::string ext = extension_of(path);
     if (ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
         throw Error(path + ": unsupported mesh format '" + ext +
@@ -65,7 +65,8 @@ LoadedMesh load_mesh(const std::string& path) {
     if (data.empty()) throw Error(path + ": file is empty");
     if (ext == "obj") {
         const std::size_t slash = path.find_last_of('/');
-        return parse_obj(data, slash == std::string::npos ? "" : path.substr(0, slash), path);
+        return parse_obj(data, slash == std::string::npos ? "" : path.substr(0, slash), path,
+                         progress);
     }
     return load_with_openmesh(path, data);
 }

@@ -33,7 +33,8 @@ namespace {
 // ---- 1. Text -----------------------------------------------------------------------------------
 
 // Splits into logical lines: LF, CRLF and lone CR all end a line; a trailing backslash joins the
-// next physical line. `line` is the 1-based physical line where the logical line starts.
+// next physical line. f(line, lineNumber, byteOffset): lineNumber is the 1-based physical line
+// where the logical line starts, byteOffset where it ends.
 template <typename F>
 void for_each_line(const std::string& text, F&& f) {
     std::string logical;
@@ -55,13 +56,13 @@ void for_each_line(const std::string& text, F&& f) {
             logical.push_back(' ');
         } else {
             logical.append(piece);
-            f(std::string_view(logical), logicalStart);
+            f(std::string_view(logical), logicalStart, end);
             logical.clear();
         }
         if (end >= n) break;
         start = end + ((text[end] == '\r' && end + 1 < n && text[end + 1] == '\n') ? 2 : 1);
     }
-    if (!logical.empty()) f(std::string_view(logical), logicalStart);
+    if (!logical.empty()) f(std::string_view(logical), logicalStart, n);
 }
 
 std::string_view next_token(std::string_view& s) {
@@ -197,7 +198,7 @@ void parse_mtl(const std::string& text, const std::string& mtlDir, const std::st
                MtlContext& ctx) {
     Material* current = nullptr;
     int unknown = 0;
-    for_each_line(text, [&](std::string_view line, int lineNumber) {
+    for_each_line(text, [&](std::string_view line, int lineNumber, std::size_t) {
         std::string_view rest = line;
         const std::string_view key = next_token(rest);
         if (key.empty() || key[0] == '#') return;
@@ -296,7 +297,8 @@ struct Tally {
 
 // ---- 4. parse_obj ------------------------------------------------------------------------------
 
-LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const std::string& name) {
+LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const std::string& name,
+                     LoadProgress* progress) {
     check_text_encoding(text, name);
     std::string_view body(text);
     if (body.substr(0, 3) == "\xEF\xBB\xBF") body.remove_prefix(3);  // UTF-8 BOM
@@ -327,7 +329,11 @@ LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const 
     std::size_t unknownStatements = 0;
     std::vector<std::string> missingMtl;
 
-    for_each_line(content, [&](std::string_view line, int lineNumber) {
+    for_each_line(content, [&](std::string_view line, int lineNumber, std::size_t offset) {
+        if (progress && (lineNumber & 0xFFF) == 0) {
+            progress->fraction = float(double(offset) / double(content.size()));
+            if (progress->cancel) throw Error(name + ": loading cancelled");
+        }
         std::string_view rest = line;
         const std::string_view key = next_token(rest);
         if (key.empty() || key[0] == '#') return;
@@ -459,6 +465,7 @@ LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const 
             ++unknownStatements;
         }
     });
+    if (progress) progress->fraction = 1.0f;
 
     auto warn = [&](const Tally& t, const std::string& what) {
         if (t.count)

@@ -261,7 +261,7 @@ json vec(glm::vec3 v) {
 }  // namespace
 
 LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
-                        const std::string& file) {
+                        const std::string& file, LoadProgress* progress) {
     json root;
     try {
         root = json::parse(text);
@@ -344,7 +344,7 @@ LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
     const std::string meshFile = scene.meshPath[0] == '/' || baseDir.empty()
                                      ? scene.meshPath
                                      : baseDir + "/" + scene.meshPath;
-    LoadedMesh mesh = load_mesh(meshFile);
+    LoadedMesh mesh = load_mesh(meshFile, progress);
     result.warnings.insert(result.warnings.end(), mesh.warnings.begin(), mesh.warnings.end());
     const Bounds bounds = compute_bounds(mesh.mesh);
     scene.mesh = std::make_shared<const Mesh>(std::move(mesh.mesh));
@@ -355,7 +355,7 @@ LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
     return result;
 }
 
-LoadedScene load_scene(const std::string& path) {
+LoadedScene load_scene(const std::string& path, LoadProgress* progress) {
     struct stat st {};
     if (stat(path.c_str(), &st) != 0) throw Error(path + ": scene file not found");
     if (S_ISDIR(st.st_mode)) throw Error(path + ": is a directory, not a scene file");
@@ -367,7 +367,8 @@ LoadedScene load_scene(const std::string& path) {
     std::stringstream buffer;
     buffer << in.rdbuf();
     const std::size_t slash = path.find_last_of('/');
-    return parse_scene(buffer.str(), slash == std::string::npos ? "" : path.substr(0, slash), path);
+    return parse_scene(buffer.str(), slash == std::string::npos ? "" : path.substr(0, slash), path,
+                       progress);
 }
 
 std::string serialize_scene(const Scene& scene) {

@@ -3,6 +3,7 @@
 // skipped or repaired comes back as warnings with counts.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -24,12 +25,19 @@ constexpr std::size_t kMaxMeshTriangles = 20'000'000;
 // separate normals (hard edges stay hard).
 constexpr float kDefaultCreaseDegrees = 60.0f;
 
+// Progress of a load running on another thread: the loader updates `fraction` (0..1) and polls
+// `cancel`, throwing stone::Error("... loading cancelled") when it is set.
+struct LoadProgress {
+    std::atomic<float> fraction{0.0f};
+    std::atomic<bool> cancel{false};
+};
+
 // Throws stone::Error naming the file and the problem when nothing usable can be read.
-LoadedMesh load_mesh(const std::string& path);
+LoadedMesh load_mesh(const std::string& path, LoadProgress* progress = nullptr);
 
 // The OBJ parser on text already in memory; `baseDir` resolves mtllib and map_Kd paths.
 LoadedMesh parse_obj(const std::string& text, const std::string& baseDir,
-                     const std::string& nameForMessages);
+                     const std::string& nameForMessages, LoadProgress* progress = nullptr);
 
 // Fills normals from the triangles: area- and angle-weighted smooth normals, split where faces
 // meet at more than creaseDegrees. Vertices are duplicated where needed; indices stay valid.

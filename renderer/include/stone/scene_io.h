@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "stone/mesh_io.h"
 #include "stone/scene.h"
 
 namespace stone {
@@ -15,10 +16,10 @@ struct LoadedScene {
 
 // Reads the scene and the mesh it names (relative to the scene file). A wrong type or value
 // throws stone::Error naming the key path (e.g. "lights.point[0].radius") and the problem.
-LoadedScene load_scene(const std::string& path);
+LoadedScene load_scene(const std::string& path, LoadProgress* progress = nullptr);
 // Same, from JSON text; `baseDir` resolves the mesh path.
 LoadedScene parse_scene(const std::string& jsonText, const std::string& baseDir,
-                        const std::string& nameForMessages);
+                        const std::string& nameForMessages, LoadProgress* progress = nullptr);
 
 // Writes the scene; the mesh path is stored as given in scene.meshPath.
 std::string serialize_scene(const Scene& scene);
