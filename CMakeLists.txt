@@ -10,7 +10,7 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(STONE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
-option(STONE_BUILD_LAB "Build the GLFW + ImGui lab window" OFF)
+option(STONE_BUILD_LAB "Build the GLFW + ImGui lab window" ON)
 
 # ---- Interface targets: warnings and sanitizers ------------------------------------------------
 add_library(stone_warnings INTERFACE)
@@ -73,8 +73,22 @@ target_link_libraries(stone-circle-gen PRIVATE renderer stone_warnings)
 
 if(STONE_BUILD_LAB)
   add_subdirectory(third_party)
-  add_executable(stonelab app/lab/main.cpp)
-  target_link_libraries(stonelab PRIVATE renderer stone_warnings imgui_glfw_gl3)
+  # The window-free parts (camera, render thread, async loading) are a library the tests use.
+  add_library(lab_core STATIC
+    app/lab/orbit_camera.cpp
+    app/lab/render_worker.cpp
+    app/lab/async_load.cpp)
+  target_include_directories(lab_core PUBLIC app/lab)
+  target_link_libraries(lab_core PUBLIC renderer PRIVATE stone_warnings)
+
+  add_executable(stonelab
+    app/lab/main.cpp
+    app/lab/lab.cpp
+    app/lab/panel.cpp
+    app/lab/file_dialog.cpp
+    app/lab/view_texture.cpp)
+  target_link_libraries(stonelab PRIVATE lab_core stone_warnings imgui_glfw_gl3
+                                         nlohmann_json::nlohmann_json)
 endif()
 
 # ---- Tests -------------------------------------------------------------------------------------

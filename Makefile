@@ -8,14 +8,13 @@ deps:
 	sh scripts/install-deps.sh
 
 configure: deps
-	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DSTONE_BUILD_LAB=ON
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 run: build
-	./$(BUILD_DIR)/bin/stonelab-cli render --out $(BUILD_DIR)/stone_circle.png
-	@echo "rendered the built-in scene: $(BUILD_DIR)/stone_circle.png"
+	./$(BUILD_DIR)/bin/stonelab
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)

@@ -30,3 +30,13 @@ target_compile_definitions(cli_tests PRIVATE
 target_link_libraries(cli_tests PRIVATE renderer stone_warnings GTest::gtest_main)
 add_dependencies(cli_tests stonelab-cli stone-circle-gen)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+if(STONE_BUILD_LAB)
+  # The lab under its own Xvfb (each test process starts one), driven by xdotool.
+  add_executable(lab_gui_tests lab_gui_test.cpp)
+  target_compile_definitions(lab_gui_tests PRIVATE STONE_LAB="$<TARGET_FILE:stonelab>")
+  target_link_libraries(lab_gui_tests PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json
+                                              GTest::gtest_main)
+  add_dependencies(lab_gui_tests stonelab)
+  gtest_discover_tests(lab_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui TIMEOUT 180 RESOURCE_LOCK xvfb)
+endif()

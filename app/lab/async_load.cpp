@@ -1,0 +1,77 @@
+#include "async_load.h"
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+
+namespace lab {
+
+struct AsyncLoad::Shared {
+    stone::LoadProgress progress;
+    std::atomic<bool> done{false};
+    LoadOutcome outcome;
+};
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    return ext;
+}
+
+}  // namespace
+
+bool is_openable(const std::string& path) {
+    const std::string ext = lower_extension(path);
+    return ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl" || ext == ".json";
+}
+
+AsyncLoad::~AsyncLoad() {
+    if (thread_.joinable()) {
+        shared_->progress.cancel = true;
+        thread_.join();
+    }
+}
+
+bool AsyncLoad::start(const std::string& path) {
+    if (thread_.joinable()) return false;
+    shared_ = std::make_shared<Shared>();
+    path_ = path;
+    thread_ = std::thread([shared = shared_, path] {
+        LoadOutcome& out = shared->outcome;
+        out.path = path;
+        out.isScene = lower_extension(path) == ".json";
+        try {
+            if (out.isScene)
+                out.scene = stone::load_scene(path, &shared->progress);
+            else
+                out.mesh = stone::load_mesh(path, &shared->progress);
+        } catch (const std::exception& e) {
+            out.error = e.what();
+            out.scene.reset();
+            out.mesh.reset();
+        }
+        shared->done = true;
+    });
+    return true;
+}
+
+float AsyncLoad::progress() const {
+    return shared_ ? shared_->progress.fraction.load() : 0.0f;
+}
+
+void AsyncLoad::cancel() {
+    if (shared_) shared_->progress.cancel = true;
+}
+
+std::optional<LoadOutcome> AsyncLoad::poll() {
+    if (!thread_.joinable() || !shared_->done) return std::nullopt;
+    thread_.join();
+    LoadOutcome out = std::move(shared_->outcome);
+    shared_.reset();
+    return out;
+}
+
+}  // namespace lab

@@ -1,0 +1,579 @@
+// The lab's frame: sections
+//   1. construction, recent files
+//   2. frame(): hotkeys -> panel -> views -> submit -> GL draw -> screenshot
+//   3. views: main viewport (single or 2x2), thumbnails, gizmos, wireframe, camera input
+//   4. files: async open, adopting a loaded scene or mesh
+//   5. screenshots
+#include "lab.h"
+
+#include <GL/gl.h>
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
+#include <nlohmann/json.hpp>
+
+#include "stone/error.h"
+#include "stone/image_io.h"
+#include "stone/math.h"
+#include "stone/scene_io.h"
+#include "stone/shading.h"
+
+namespace lab {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kHistory = 120;
+constexpr std::size_t kWireframeMaxTriangles = 60000;
+constexpr std::size_t kRecentMax = 8;
+
+std::string recent_file() {
+    const char* config = std::getenv("XDG_CONFIG_HOME");
+    const char* home = std::getenv("HOME");
+    if (config && *config) return std::string(config) + "/stonelab/recent";
+    if (home && *home) return std::string(home) + "/.config/stonelab/recent";
+    return "";
+}
+
+void push_history(std::deque<float>& history, float value) {
+    history.push_back(value);
+    while (history.size() > kHistory) history.pop_front();
+}
+
+// The largest rect of the image's aspect that fits `area`, centred.
+Rect fit(const Rect& area, int width, int height) {
+    if (width <= 0 || height <= 0) return area;
+    const float scale = std::min(area.w / float(width), area.h / float(height));
+    const float w = float(width) * scale, h = float(height) * scale;
+    return {area.x + (area.w - w) * 0.5f, area.y + (area.h - h) * 0.5f, w, h};
+}
+
+}  // namespace
+
+// ---- 1. Construction ---------------------------------------------------------------------------
+
+Lab::Lab(GLFWwindow* window, stone::Scene scene, std::string screenshotPath, bool paused)
+    : window_(window), animate_(!paused), screenshotPath_(std::move(screenshotPath)) {
+    for (auto& t : textures_) t = std::make_unique<ViewTexture>();
+    adopt_scene(std::move(scene));
+    if (const std::string file = recent_file(); !file.empty()) {
+        std::ifstream in(file);
+        for (std::string line; std::getline(in, line) && recent_.size() < kRecentMax;)
+            if (!line.empty()) recent_.push_back(line);
+    }
+}
+
+Lab::~Lab() = default;
+
+void Lab::add_recent(const std::string& path) {
+    recent_.erase(std::remove(recent_.begin(), recent_.end(), path), recent_.end());
+    recent_.insert(recent_.begin(), path);
+    if (recent_.size() > kRecentMax) recent_.resize(kRecentMax);
+    const std::string file = recent_file();
+    if (file.empty()) return;
+    std::error_code ec;
+    fs::create_directories(fs::path(file).parent_path(), ec);
+    std::ofstream out(file);
+    for (const std::string& p : recent_) out << p << "\n";
+}
+
+bool Lab::animated() const {
+    if (!animate_) return false;
+    for (const stone::PointLight& p : scene_.lights.point)
+        if (p.enabled && p.pulse.enabled) return true;
+    return false;
+}
+
+bool Lab::settled() const {
+    return shown_.version == version_ && !worker_.busy() && !load_.running();
+}
+
+std::uint32_t Lab::visible_views() const {
+    std::uint32_t mask = 0;
+    if (layout_ == Layout::Single) mask |= 1u << mainView_;
+    if (layout_ == Layout::Grid)
+        for (int v : gridViews_) mask |= 1u << v;
+    if (showThumbnails_) mask |= (1u << kViewCount) - 1;
+    if (dialogPurpose_ == DialogPurpose::SavePng && dialog_.visible()) mask |= 1u << savePngView_;
+    return mask;
+}
+
+// ---- 2. The frame ------------------------------------------------------------------------------
+
+void Lab::frame(float dtSeconds) {
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    layoutRects_.clear();
+
+    bool changed = false;
+    if (animated()) {
+        time_ += dtSeconds;
+        changed = true;
+    }
+    handle_hotkeys(changed);
+    changed |= draw_panel();
+    draw_views(changed);
+    if (std::optional<std::string> chosen = dialog_.draw()) {
+        try {
+            switch (dialogPurpose_) {
+                case DialogPurpose::OpenFile:
+                    open_path(*chosen);
+                    break;
+                case DialogPurpose::SaveScene: {
+                    stone::Scene copy = scene_;
+                    std::error_code ec;
+                    const fs::path rel =
+                        fs::relative(scene_.meshPath, fs::path(*chosen).parent_path(), ec);
+                    if (!ec && !rel.empty()) copy.meshPath = rel.string();
+                    stone::save_scene(*chosen, copy);
+                    status_ = "saved scene " + *chosen;
+                    statusIsError_ = false;
+                    dialog_.close();
+                    break;
+                }
+                case DialogPurpose::SavePng:
+                    if (shown_.views[savePngView_].width == 0)
+                        throw stone::Error("the view has not been drawn yet; try again");
+                    stone::write_png(*chosen, shown_.views[savePngView_]);
+                    status_ = "saved " + std::string(stone::to_string(stone::View(savePngView_))) +
+                              " view to " + *chosen;
+                    statusIsError_ = false;
+                    dialog_.close();
+                    break;
+            }
+        } catch (const std::exception& e) {
+            dialog_.set_error(e.what());
+        }
+    }
+    poll_load();
+    submit_if_changed(changed);
+
+    ImGui::Render();
+    int fbWidth = 0, fbHeight = 0;
+    glfwGetFramebufferSize(window_, &fbWidth, &fbHeight);
+    glViewport(0, 0, fbWidth, fbHeight);
+    glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (screenshotRequested_ && settled()) write_screenshot();
+    push_history(uiMs_, dtSeconds * 1000.0f);
+}
+
+void Lab::handle_hotkeys(bool& changed) {
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    const bool ctrl = io.KeyCtrl;
+    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) {
+        dialogPurpose_ = DialogPurpose::OpenFile;
+        dialog_.open(FileDialog::Mode::Open, "Open mesh or scene",
+                     fs::path(scene_.meshPath).parent_path().string(),
+                     {".obj", ".ply", ".off", ".stl", ".json"});
+    } else if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
+        dialogPurpose_ = DialogPurpose::SaveScene;
+        dialog_.open(FileDialog::Mode::Save, "Save scene", "", {".json"}, "scene.json");
+    } else if (dialog_.visible()) {
+        return;  // the dialog has the keyboard
+    } else if (ImGui::IsKeyPressed(GLFW_KEY_G, false)) {
+        scene_.shading = stone::ShadingModel((int(scene_.shading) + 1) % 4);
+        changed = true;
+    } else if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) {
+        frame_mesh();
+        changed = true;
+    } else if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) {
+        if (screenshotPath_.empty()) screenshotPath_ = "stonelab-screenshot.png";
+        request_screenshot();
+    }
+}
+
+void Lab::submit_if_changed(bool changed) {
+    if (pendingWidth_ != settings_.width || pendingHeight_ != settings_.height) {
+        settings_.width = pendingWidth_;
+        settings_.height = pendingHeight_;
+        changed = true;
+    }
+    const std::uint32_t views = visible_views();
+    if (views & ~submittedViews_) changed = true;  // a view that was not resolved became visible
+    submittedViews_ = views;
+    if (changed || version_ == 0) {
+        ++version_;
+        RenderJob job;
+        job.scene = scene_;
+        job.scene.camera = camera_from_orbit(scene_.camera, orbit_);
+        job.settings = settings_;
+        job.settings.timeSeconds = time_;
+        job.views = views;
+        job.version = version_;
+        worker_.submit(std::move(job));
+    }
+}
+
+void Lab::take_finished_frame() {
+    RenderedFrame frame;
+    if (!worker_.take(frame)) return;
+    if (frame.error.empty()) {
+        for (int v = 0; v < kViewCount; ++v)
+            if (frame.views[v].width > 0) textures_[v]->upload(frame.views[v]);
+        push_history(frameMs_, float(frame.stats.times.totalMs));
+    }
+    shown_ = std::move(frame);
+}
+
+// ---- 3. Views ----------------------------------------------------------------------------------
+
+void Lab::remember(const std::string& name) {
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    layoutRects_[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
+}
+
+void Lab::draw_view_image(int view, const Rect& area, Rect& shown) {
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    const ViewTexture& t = *textures_[view];
+    shown = fit(area, t.width(), t.height());
+    if (t.empty()) {
+        draw->AddText(ImVec2(area.x + 8, area.y + 8), IM_COL32(200, 200, 200, 255), "rendering...");
+        return;
+    }
+    draw->AddImage(ImTextureID(std::uintptr_t(t.id())), ImVec2(shown.x, shown.y),
+                   ImVec2(shown.x + shown.w, shown.y + shown.h));
+}
+
+void Lab::draw_views(bool& changed) {
+    take_finished_frame();
+    const ImGuiIO& io = ImGui::GetIO();
+    const float panelWidth = std::min(380.0f, io.DisplaySize.x * 0.4f);
+    const Rect all{panelWidth, 0.0f, std::max(1.0f, io.DisplaySize.x - panelWidth),
+                   std::max(1.0f, io.DisplaySize.y)};
+    ImGui::SetNextWindowPos(ImVec2(all.x, all.y));
+    ImGui::SetNextWindowSize(ImVec2(all.w, all.h));
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+    ImGui::Begin("##views", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+                     ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoSavedSettings |
+                     ImGuiWindowFlags_NoScrollWithMouse);
+    ImGui::PopStyleVar();
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+
+    // Thumbnails: every view of the same frame along the bottom; a click enlarges one.
+    const float pad = 6.0f;
+    const float thumbW = (all.w - pad * (kViewCount + 1)) / kViewCount;
+    const float aspect =
+        shown_.height > 0 ? float(shown_.width) / float(shown_.height) : 16.0f / 9.0f;
+    const float thumbH = showThumbnails_ ? std::clamp(thumbW / aspect, 20.0f, all.h * 0.3f) : 0.0f;
+    const float labelH = showThumbnails_ ? ImGui::GetTextLineHeightWithSpacing() : 0.0f;
+    const Rect viewport{all.x, all.y, all.w, std::max(1.0f, all.h - thumbH - labelH - pad * 2)};
+
+    // The render size follows the viewport (or one 2x2 cell) times the render scale.
+    const Rect cell = layout_ == Layout::Single
+                          ? viewport
+                          : Rect{viewport.x, viewport.y, viewport.w * 0.5f, viewport.h * 0.5f};
+    pendingWidth_ = std::clamp(int(std::lround(cell.w * renderScale_)), 1, 8192);
+    pendingHeight_ = std::clamp(int(std::lround(cell.h * renderScale_)), 1, 8192);
+
+    ImGui::SetCursorScreenPos(ImVec2(viewport.x, viewport.y));
+    ImGui::InvisibleButton("##viewport", ImVec2(viewport.w, viewport.h),
+                           ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                               ImGuiButtonFlags_MouseButtonMiddle);
+    remember("viewport");
+    changed |= viewport_input(viewport);
+
+    if (layout_ == Layout::Single) {
+        Rect shown;
+        draw_view_image(mainView_, viewport, shown);
+        layoutRects_["viewport_image"] = shown;
+        draw_overlays(shown);
+    } else {
+        for (int i = 0; i < 4; ++i) {
+            const Rect c{viewport.x + (i % 2) * cell.w, viewport.y + (i / 2) * cell.h, cell.w,
+                         cell.h};
+            Rect shown;
+            draw_view_image(gridViews_[i], c, shown);
+            layoutRects_["grid_" + std::to_string(i)] = shown;
+            draw->AddText(ImVec2(c.x + 6, c.y + 4), IM_COL32(255, 255, 255, 230),
+                          stone::to_string(stone::View(gridViews_[i])));
+            if (gridViews_[i] == 0) draw_overlays(shown);
+        }
+    }
+
+    if (showThumbnails_) {
+        for (int v = 0; v < kViewCount; ++v) {
+            const Rect slot{all.x + pad + v * (thumbW + pad), viewport.y + viewport.h + pad, thumbW,
+                            thumbH};
+            ImGui::SetCursorScreenPos(ImVec2(slot.x, slot.y));
+            ImGui::PushID(v);
+            if (ImGui::InvisibleButton("##thumb", ImVec2(slot.w, slot.h + labelH))) {
+                mainView_ = v;
+                layout_ = Layout::Single;
+            }
+            if (ImGui::IsItemHovered())
+                ImGui::SetTooltip("Click to enlarge into the main viewport");
+            ImGui::PopID();
+            Rect shown;
+            draw_view_image(v, slot, shown);
+            layoutRects_[std::string("thumb_") + stone::to_string(stone::View(v))] = shown;
+            const bool active = layout_ == Layout::Single && mainView_ == v;
+            draw->AddRect(ImVec2(slot.x - 1, slot.y - 1),
+                          ImVec2(slot.x + slot.w + 1, slot.y + slot.h + 1),
+                          active ? IM_COL32(255, 200, 60, 255) : IM_COL32(90, 90, 90, 255));
+            draw->AddText(ImVec2(slot.x, slot.y + slot.h + 2), IM_COL32(220, 220, 220, 255),
+                          stone::to_string(stone::View(v)));
+        }
+    }
+    ImGui::End();
+}
+
+bool Lab::viewport_input(const Rect& area) {
+    const ImGuiIO& io = ImGui::GetIO();
+    bool moved = false;
+    if (ImGui::IsItemActive()) {
+        const ImVec2 d = io.MouseDelta;
+        if (d.x != 0.0f || d.y != 0.0f) {
+            if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+                orbit_rotate(orbit_, d.x, d.y);
+                moved = true;
+            } else if (ImGui::IsMouseDown(ImGuiMouseButton_Right) ||
+                       ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
+                const float h = layout_ == Layout::Single ? area.h : area.h * 0.5f;
+                orbit_pan(orbit_, scene_.camera.fovYDegrees, d.x, d.y, h);
+                moved = true;
+            }
+        }
+    }
+    if (ImGui::IsItemHovered() && io.MouseWheel != 0.0f) {
+        orbit_zoom(orbit_, io.MouseWheel);
+        moved = true;
+    }
+    return moved;
+}
+
+void Lab::draw_overlays(const Rect& shown) {
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    draw->PushClipRect(ImVec2(shown.x, shown.y), ImVec2(shown.x + shown.w, shown.y + shown.h),
+                       true);
+    char line[256];
+    std::snprintf(line, sizeof line, "%s  %.1f ms  %llu tris drawn  %dx%d",
+                  stone::to_string(scene_.shading), shown_.stats.times.totalMs,
+                  (unsigned long long)shown_.stats.trianglesDrawn, shown_.width, shown_.height);
+    draw->AddText(ImVec2(shown.x + 6, shown.y + 4), IM_COL32(255, 255, 255, 220), line);
+    if (!shown_.error.empty())
+        draw->AddText(ImVec2(shown.x + 6, shown.y + 22), IM_COL32(255, 110, 90, 255),
+                      shown_.error.c_str());
+
+    if ((showGizmos_ || wireframe_) && shown_.width > 0 && shown_.error.empty()) {
+        glm::mat4 clipFromWorld;
+        try {
+            clipFromWorld =
+                stone::clip_from_view(shown_.camera, float(shown_.width) / float(shown_.height)) *
+                stone::view_from_world(shown_.camera);
+        } catch (const std::exception&) {
+            draw->PopClipRect();
+            return;
+        }
+        auto project = [&](glm::vec3 world, ImVec2& out, float* w = nullptr) {
+            const glm::vec4 c = clipFromWorld * glm::vec4(world, 1.0f);
+            if (!(c.w > shown_.camera.nearPlane)) return false;
+            out = ImVec2(shown.x + (c.x / c.w * 0.5f + 0.5f) * shown.w,
+                         shown.y + (0.5f - c.y / c.w * 0.5f) * shown.h);
+            if (w) *w = c.w;
+            return true;
+        };
+        const float focal = stone::clip_from_view(shown_.camera, 1.0f)[1][1] * shown.h * 0.5f;
+
+        if (wireframe_ && scene_.mesh && scene_.mesh->triangle_count() <= kWireframeMaxTriangles) {
+            const stone::Mesh& m = *scene_.mesh;
+            std::vector<ImVec2> screen(m.positions.size());
+            std::vector<char> ok(m.positions.size());
+            for (std::size_t i = 0; i < m.positions.size(); ++i)
+                ok[i] = project(glm::vec3(scene_.worldFromObject * glm::vec4(m.positions[i], 1.0f)),
+                                screen[i]);
+            for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+                const std::uint32_t a = m.indices[t], b = m.indices[t + 1], c = m.indices[t + 2];
+                if (!ok[a] || !ok[b] || !ok[c]) continue;
+                const float area = (screen[b].x - screen[a].x) * (screen[c].y - screen[a].y) -
+                                   (screen[c].x - screen[a].x) * (screen[b].y - screen[a].y);
+                if (settings_.backfaceCulling && area >= 0.0f)
+                    continue;  // y down: front is negative
+                draw->AddTriangle(screen[a], screen[b], screen[c], IM_COL32(120, 255, 160, 110));
+            }
+        }
+        if (showGizmos_) {
+            const ImU32 yellow = IM_COL32(255, 230, 80, 255);
+            for (const stone::PointLight& p : scene_.lights.point) {
+                ImVec2 s;
+                float w = 1.0f;
+                if (!p.enabled || !project(p.position, s, &w)) continue;
+                draw->AddCircleFilled(s, 5.0f, yellow);
+                const float r = stone::point_radius_at(p, time_) * focal / w;
+                if (r > 2.0f && r < 1e5f) draw->AddCircle(s, r, IM_COL32(255, 230, 80, 150), 64);
+            }
+            for (const stone::SpotLight& sp : scene_.lights.spot) {
+                ImVec2 a, b;
+                if (!sp.enabled || !project(sp.position, a)) continue;
+                draw->AddCircleFilled(a, 5.0f, IM_COL32(120, 200, 255, 255));
+                const glm::vec3 dir = stone::safe_normalize(sp.direction, {0, -1, 0});
+                if (project(sp.position + dir * std::min(sp.range, orbit_.distance * 0.5f), b))
+                    draw->AddLine(a, b, IM_COL32(120, 200, 255, 255), 2.0f);
+            }
+            for (const stone::DirectionalLight& d : scene_.lights.directional) {
+                ImVec2 a, b;
+                if (!d.enabled) continue;
+                const glm::vec3 dir = stone::safe_normalize(d.direction, {0, -1, 0});
+                const glm::vec3 end = orbit_.target;
+                if (!project(end - dir * orbit_.distance * 0.35f, a) || !project(end, b)) continue;
+                draw->AddLine(a, b, IM_COL32(255, 255, 255, 230), 2.0f);
+                draw->AddCircleFilled(b, 4.0f, IM_COL32(255, 255, 255, 230));
+                draw->AddCircle(a, 7.0f, IM_COL32(255, 255, 255, 230));
+            }
+        }
+    }
+    draw->PopClipRect();
+}
+
+// ---- 4. Files ----------------------------------------------------------------------------------
+
+void Lab::open_path(const std::string& path) {
+    if (load_.running()) {
+        status_ = "still loading " + load_.path() + "; cancel it first";
+        statusIsError_ = true;
+        return;
+    }
+    if (!is_openable(path)) {
+        const std::string message = path + ": not a mesh (.obj .ply .off .stl) or scene (.json)";
+        status_ = message;
+        statusIsError_ = true;
+        if (dialog_.visible()) dialog_.set_error(message);
+        return;
+    }
+    load_.start(path);
+    dialog_.set_busy(true);
+    status_ = "loading " + path;
+    statusIsError_ = false;
+}
+
+void Lab::poll_load() {
+    std::optional<LoadOutcome> out = load_.poll();
+    if (!out) return;
+    dialog_.set_busy(false);
+    if (!out->error.empty()) {
+        status_ = out->error;  // the current scene stays
+        statusIsError_ = true;
+        std::fprintf(stderr, "error: %s\n", out->error.c_str());
+        if (dialog_.visible()) dialog_.set_error(out->error);
+        return;
+    }
+    std::error_code ec;
+    const std::string absolute = fs::absolute(out->path, ec).string();
+    if (out->isScene) {
+        warnings_ = out->scene->warnings;
+        stone::Scene scene = std::move(out->scene->scene);
+        if (!scene.meshPath.empty() && scene.meshPath[0] != '/')
+            scene.meshPath =
+                (fs::path(absolute).parent_path() / scene.meshPath).lexically_normal().string();
+        adopt_scene(std::move(scene));
+    } else {
+        warnings_ = out->mesh->warnings;
+        scene_.mesh = std::make_shared<const stone::Mesh>(std::move(out->mesh->mesh));
+        scene_.meshPath = absolute;
+        scene_.worldFromObject = glm::mat4(1.0f);
+        scene_.materialOverride = {};
+        frame_mesh();
+    }
+    for (const std::string& w : warnings_) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    status_ = "loaded " + out->path + " (" + std::to_string(scene_.mesh->triangle_count()) +
+              " triangles" +
+              (warnings_.empty() ? "" : ", " + std::to_string(warnings_.size()) + " warnings") +
+              ")";
+    statusIsError_ = false;
+    add_recent(absolute);
+    if (dialogPurpose_ == DialogPurpose::OpenFile) dialog_.close();
+    ++version_;  // force a new frame even if nothing else changed
+    submit_if_changed(true);
+}
+
+void Lab::adopt_scene(stone::Scene scene) {
+    scene_ = std::move(scene);
+    orbit_ = orbit_from_camera(scene_.camera);
+    homeCamera_ = scene_.camera;
+}
+
+void Lab::frame_mesh() {
+    if (!scene_.mesh) return;
+    const float aspect =
+        settings_.height > 0 ? float(settings_.width) / float(settings_.height) : 16.0f / 9.0f;
+    stone::Bounds b = stone::compute_bounds(*scene_.mesh);
+    const glm::vec3 lo = glm::vec3(scene_.worldFromObject * glm::vec4(b.min, 1.0f));
+    const glm::vec3 hi = glm::vec3(scene_.worldFromObject * glm::vec4(b.max, 1.0f));
+    b.min = glm::min(lo, hi);
+    b.max = glm::max(lo, hi);
+    stone::Camera framed = stone::frame_bounds(b, scene_.camera.fovYDegrees, aspect);
+    scene_.camera.nearPlane = framed.nearPlane;
+    scene_.camera.farPlane = framed.farPlane;
+    scene_.camera.eye = framed.eye;
+    scene_.camera.target = framed.target;
+    orbit_ = orbit_from_camera(scene_.camera);
+    homeCamera_ = scene_.camera;
+}
+
+// ---- 5. Screenshots ----------------------------------------------------------------------------
+
+void Lab::write_screenshot() {
+    screenshotRequested_ = false;
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    stone::Image8 image;
+    image.width = w;
+    image.height = h;
+    image.rgba.resize(std::size_t(w) * h * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadBuffer(GL_BACK);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+    const std::size_t row = std::size_t(w) * 4;
+    std::vector<std::uint8_t> tmp(row);
+    for (int y = 0; y < h / 2; ++y) {  // GL's row 0 is the bottom
+        std::uint8_t* a = image.rgba.data() + y * row;
+        std::uint8_t* b = image.rgba.data() + (h - 1 - y) * row;
+        std::copy(a, a + row, tmp.data());
+        std::copy(b, b + row, a);
+        std::copy(tmp.data(), tmp.data() + row, b);
+    }
+    for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
+
+    nlohmann::json state;
+    for (const auto& [name, r] : layoutRects_) state["rects"][name] = {r.x, r.y, r.w, r.h};
+    state["mesh"] = scene_.meshPath;
+    state["triangles"] = scene_.mesh ? scene_.mesh->triangle_count() : 0;
+    state["shading"] = stone::to_string(scene_.shading);
+    state["status"] = status_;
+    state["status_is_error"] = statusIsError_;
+    state["frame_version"] = shown_.version;
+    state["frame_ms"] = shown_.stats.times.totalMs;
+    state["render_size"] = {shown_.width, shown_.height};
+    try {
+        const std::string tmpPng = screenshotPath_ + ".tmp.png";
+        stone::write_png(tmpPng, image);
+        {
+            std::ofstream out(screenshotPath_ + ".json.tmp");
+            out << state.dump(2) << "\n";
+        }
+        fs::rename(screenshotPath_ + ".json.tmp", screenshotPath_ + ".json");
+        fs::rename(tmpPng, screenshotPath_);  // last: its appearance means both are complete
+        ++screenshotsWritten_;
+        status_ = "screenshot " + screenshotPath_;
+        statusIsError_ = false;
+    } catch (const std::exception& e) {
+        status_ = std::string("screenshot failed: ") + e.what();
+        statusIsError_ = true;
+    }
+}
+
+}  // namespace lab

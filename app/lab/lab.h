@@ -1,0 +1,126 @@
+// The lab window's state and its per-frame work: the panel that edits the scene, the viewport
+// that shows the rasterizer's output and the debug views, camera input, files and screenshots.
+// The rasterizer runs on RenderWorker's thread; a UI frame never waits for it.
+#pragma once
+
+#include <array>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "async_load.h"
+#include "file_dialog.h"
+#include "orbit_camera.h"
+#include "render_worker.h"
+#include "stone/scene.h"
+#include "view_texture.h"
+
+struct GLFWwindow;
+struct ImVec2;
+
+namespace lab {
+
+enum class Layout { Single, Grid };
+
+struct Rect {
+    float x = 0, y = 0, w = 0, h = 0;
+};
+
+class Lab {
+  public:
+    Lab(GLFWwindow* window, stone::Scene scene, std::string screenshotPath, bool paused);
+    ~Lab();
+
+    // One UI frame: input, panel, submit, upload, draw. The caller swaps buffers.
+    void frame(float dtSeconds);
+    // Opens a mesh (.obj .ply .off .stl) or scene (.json) off the UI thread.
+    void open_path(const std::string& path);
+    // The next frame that shows the current settings writes the window to the screenshot path
+    // (atomically: a temporary file renamed into place) plus a .json of layout and state.
+    void request_screenshot() { screenshotRequested_ = true; }
+    bool screenshot_written() const { return screenshotsWritten_ > 0; }
+    // True when the shown frame was rendered from the current settings and nothing is loading.
+    bool settled() const;
+    void freeze_time() { animate_ = false; }
+
+  private:
+    // panel.cpp
+    bool draw_panel();
+    bool panel_file();
+    bool panel_lights();
+    bool panel_material();
+    bool panel_pipeline();
+    bool panel_camera();
+    bool panel_views();
+    void panel_stats();
+
+    // lab.cpp
+    void handle_hotkeys(bool& changed);
+    void draw_views(bool& changed);
+    void draw_view_image(int view, const Rect& area, Rect& shown);
+    void draw_overlays(const Rect& shown);
+    bool viewport_input(const Rect& area);
+    void submit_if_changed(bool changed);
+    void take_finished_frame();
+    void poll_load();
+    void adopt_scene(stone::Scene scene);
+    void frame_mesh();
+    void write_screenshot();
+    void remember(const std::string& name);
+    void add_recent(const std::string& path);
+    std::uint32_t visible_views() const;
+    bool animated() const;
+
+    GLFWwindow* window_;
+    RenderWorker worker_;
+    AsyncLoad load_;
+    FileDialog dialog_;
+    enum class DialogPurpose {
+        OpenFile,
+        SaveScene,
+        SavePng
+    } dialogPurpose_ = DialogPurpose::OpenFile;
+
+    // What is drawn and how.
+    stone::Scene scene_;
+    stone::RenderSettings settings_;
+    Orbit orbit_;
+    stone::Camera homeCamera_;
+    float renderScale_ = 1.0f;
+    bool animate_ = true;
+    float time_ = 0.0f;
+
+    // What is shown.
+    Layout layout_ = Layout::Single;
+    int mainView_ = 0;
+    std::array<int, 4> gridViews_{0, 1, 2, 4};
+    bool showThumbnails_ = true;
+    bool showGizmos_ = true;
+    bool wireframe_ = false;
+    int savePngView_ = 0;
+
+    // Frames.
+    std::uint64_t version_ = 0;
+    std::uint32_t submittedViews_ = 0;
+    RenderedFrame shown_;
+    std::array<std::unique_ptr<ViewTexture>, kViewCount> textures_;
+    std::deque<float> frameMs_;
+    std::deque<float> uiMs_;
+    int pendingWidth_ = 0;
+    int pendingHeight_ = 0;
+
+    // Files and messages.
+    std::string status_;
+    bool statusIsError_ = false;
+    std::vector<std::string> warnings_;
+    std::vector<std::string> recent_;
+    std::string screenshotPath_;
+    bool screenshotRequested_ = false;
+    int screenshotsWritten_ = 0;
+    std::map<std::string, Rect> layoutRects_;
+};
+
+}  // namespace lab

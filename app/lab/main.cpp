@@ -1,0 +1,199 @@
+// stonelab: the lab window. GLFW + OpenGL 3.3 core + Dear ImGui around the CPU rasterizer.
+//   stonelab [MESH] [--scene FILE] [--size WxH] [--frames N --screenshot FILE.png] [--paused]
+// Bad arguments or an unreadable starting file exit 1 with one "error: ..." line.
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "lab.h"
+#include "stone/error.h"
+#include "stone/scene_io.h"
+
+namespace {
+
+using stone::Error;
+
+const char* kUsage =
+    "usage: stonelab [MESH] [options]\n"
+    "  MESH                  open this mesh (.obj .ply .off .stl) in the built-in scene's lights\n"
+    "  --scene FILE          open a scene JSON instead of the built-in Stone Circle\n"
+    "  --size WxH            window size (default 1600x900)\n"
+    "  --paused              start with animation (the point-light pulse) stopped\n"
+    "  --screenshot FILE     where F12 (and --frames) writes a PNG of the window, plus FILE.json\n"
+    "                        with the layout and state\n"
+    "  --frames N            run N frames, wait for the current frame, write --screenshot, exit\n";
+
+struct Options {
+    std::string meshPath;
+    std::string scenePath;
+    std::string screenshotPath;
+    int width = 1600;
+    int height = 900;
+    int frames = 0;
+    bool paused = false;
+};
+
+int parse_int(const std::string& flag, const std::string& text, int lo, int hi) {
+    int v = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (ec != std::errc() || ptr != end || v < lo || v > hi)
+        throw Error(flag + " expects an integer from " + std::to_string(lo) + " to " +
+                    std::to_string(hi) + " (got '" + text + "')");
+    return v;
+}
+
+Options parse_options(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) throw Error(a + " needs a value");
+            return argv[++i];
+        };
+        if (a == "--scene")
+            o.scenePath = value();
+        else if (a == "--screenshot")
+            o.screenshotPath = value();
+        else if (a == "--frames")
+            o.frames = parse_int(a, value(), 1, 1000000);
+        else if (a == "--paused")
+            o.paused = true;
+        else if (a == "--size") {
+            const std::string s = value();
+            const std::size_t x = s.find('x');
+            if (x == std::string::npos) throw Error("--size expects WxH (got '" + s + "')");
+            o.width = parse_int(a, s.substr(0, x), 1, 16384);
+            o.height = parse_int(a, s.substr(x + 1), 1, 16384);
+        } else if (!a.empty() && a[0] == '-')
+            throw Error("unknown option '" + a + "' (try --help)");
+        else if (o.meshPath.empty())
+            o.meshPath = a;
+        else
+            throw Error("one mesh at a time (got '" + o.meshPath + "' and '" + a + "')");
+    }
+    if (o.frames > 0 && o.screenshotPath.empty())
+        throw Error("--frames needs --screenshot FILE.png");
+    return o;
+}
+
+// The starting scene: the scene file (or the built-in one) with the mesh replaced if one is given.
+stone::Scene starting_scene(const Options& o, float aspect) {
+    namespace fs = std::filesystem;
+    const std::string scenePath = o.scenePath.empty() ? stone::builtin_scene_path() : o.scenePath;
+    stone::LoadedScene loaded = stone::load_scene(scenePath);
+    for (const std::string& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    stone::Scene scene = std::move(loaded.scene);
+    if (!scene.meshPath.empty() && scene.meshPath[0] != '/')
+        scene.meshPath =
+            (fs::absolute(scenePath).parent_path() / scene.meshPath).lexically_normal().string();
+    if (!o.meshPath.empty()) {
+        stone::LoadedMesh mesh = stone::load_mesh(o.meshPath);
+        for (const std::string& w : mesh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        const stone::Camera framed =
+            stone::frame_bounds(stone::compute_bounds(mesh.mesh), scene.camera.fovYDegrees, aspect);
+        scene.camera = framed;
+        scene.mesh = std::make_shared<const stone::Mesh>(std::move(mesh.mesh));
+        scene.meshPath = fs::absolute(o.meshPath).string();
+    }
+    return scene;
+}
+
+void on_glfw_error(int code, const char* message) {
+    std::fprintf(stderr, "glfw error %d: %s\n", code, message);
+}
+
+void on_drop(GLFWwindow* window, int count, const char** paths) {
+    auto* lab = static_cast<lab::Lab*>(glfwGetWindowUserPointer(window));
+    if (lab && count > 0) lab->open_path(paths[0]);
+}
+
+int run(const Options& options) {
+    // Load first: a bad starting file is reported before any window opens.
+    stone::Scene scene = starting_scene(options, float(options.width) / float(options.height));
+
+    glfwSetErrorCallback(on_glfw_error);
+    if (!glfwInit())
+        throw Error("cannot initialise GLFW (is there a display? DISPLAY is unset or unreachable)");
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    GLFWwindow* window =
+        glfwCreateWindow(options.width, options.height, "stonelab", nullptr, nullptr);
+    if (!window) {
+        glfwTerminate();
+        throw Error("cannot open an OpenGL 3.3 core window");
+    }
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(1);
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // the layout is computed each frame; nothing to save
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+
+    int status = 0;
+    {
+        lab::Lab lab(window, std::move(scene), options.screenshotPath, options.paused);
+        glfwSetWindowUserPointer(window, &lab);
+        glfwSetDropCallback(window, on_drop);
+        int frame = 0;
+        double waitedFrom = 0.0;
+        double last = glfwGetTime();
+        while (!glfwWindowShouldClose(window)) {
+            glfwPollEvents();
+            const double now = glfwGetTime();
+            lab.frame(float(now - last));
+            last = now;
+            glfwSwapBuffers(window);
+            ++frame;
+            if (options.frames > 0 && frame == options.frames) {
+                lab.freeze_time();
+                lab.request_screenshot();
+                waitedFrom = now;
+            }
+            if (options.frames > 0 && frame >= options.frames) {
+                if (lab.screenshot_written()) break;
+                if (now - waitedFrom > 120.0) {
+                    std::fprintf(stderr,
+                                 "error: no finished frame within 120 s; no screenshot written\n");
+                    status = 1;
+                    break;
+                }
+            }
+        }
+        glfwSetWindowUserPointer(window, nullptr);
+    }
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc > 1 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) {
+        std::fputs(kUsage, stdout);
+        return 0;
+    }
+    try {
+        return run(parse_options(argc, argv));
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return 1;
+    }
+}

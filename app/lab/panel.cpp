@@ -1,0 +1,448 @@
+// The lab's settings panel: every renderer setting, each with a tooltip that says what it does
+// and what it costs. Each section returns true when it changed something that needs a new frame.
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+#include <thread>
+
+#include "lab.h"
+#include "stone/math.h"
+#include "stone/scene_io.h"
+
+namespace lab {
+namespace {
+
+void tip(const char* text) {
+    if (ImGui::IsItemHovered()) {
+        ImGui::BeginTooltip();
+        ImGui::PushTextWrapPos(ImGui::GetFontSize() * 28.0f);
+        ImGui::TextUnformatted(text);
+        ImGui::PopTextWrapPos();
+        ImGui::EndTooltip();
+    }
+}
+
+// Direction as azimuth (around +y) and elevation; the vector stays unit length.
+bool direction_widget(const char* label, glm::vec3& direction) {
+    const glm::vec3 d = stone::safe_normalize(direction, {0.0f, -1.0f, 0.0f});
+    float azimuth = glm::degrees(std::atan2(d.x, d.z));
+    float elevation = glm::degrees(std::asin(std::clamp(d.y, -1.0f, 1.0f)));
+    ImGui::PushID(label);
+    bool changed = ImGui::SliderFloat("azimuth", &azimuth, -180.0f, 180.0f, "%.0f deg");
+    tip("Direction the light travels, around the vertical axis.");
+    changed |= ImGui::SliderFloat("elevation", &elevation, -90.0f, 90.0f, "%.0f deg");
+    tip("Direction the light travels, up (+) or down (-). -90 shines straight down.");
+    if (changed) {
+        const float az = glm::radians(azimuth), el = glm::radians(elevation);
+        direction = {std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az)};
+    }
+    glm::vec3 raw = d;
+    if (ImGui::DragFloat3("vector", &raw.x, 0.01f, -1.0f, 1.0f, "%.3f")) {
+        direction = stone::safe_normalize(raw, d);  // a zero vector keeps the old direction
+        changed = true;
+    }
+    tip("The direction vector itself; it is normalised after every edit.");
+    ImGui::PopID();
+    return changed;
+}
+
+bool falloff_combo(stone::Falloff& falloff) {
+    int f = int(falloff);
+    const bool changed = ImGui::Combo("falloff", &f, "linear\0quadratic\0inverse square\0");
+    tip("linear: 1 - d/r (the original lab). quadratic: its square, a softer edge. inverse "
+        "square: physical 1/d^2 windowed to 0 at r; intensity is the value at distance 1.");
+    if (changed) falloff = stone::Falloff(f);
+    return changed;
+}
+
+}  // namespace
+
+bool Lab::draw_panel() {
+    const ImGuiIO& io = ImGui::GetIO();
+    const float width = std::min(380.0f, io.DisplaySize.x * 0.4f);
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(width, io.DisplaySize.y));
+    ImGui::Begin("Raster Surface Stone", nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                     ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus);
+    ImGui::PushItemWidth(-110.0f);
+    bool changed = panel_file();
+
+    int model = int(scene_.shading);
+    if (ImGui::Combo("shading (G)", &model, "flat\0Gouraud\0Phong\0physically based\0")) {
+        scene_.shading = stone::ShadingModel(model);
+        changed = true;
+    }
+    remember("shading");
+    tip("flat: one face normal per triangle, cheapest. Gouraud: light per vertex, interpolated; "
+        "cheap, but highlights smear or vanish inside big triangles. Phong: normal and position "
+        "interpolated, light per pixel. Physically based: Cook-Torrance GGX in linear light, the "
+        "most arithmetic per pixel. G cycles through them.");
+
+    if (ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen))
+        changed |= panel_lights();
+    if (ImGui::CollapsingHeader("Material", ImGuiTreeNodeFlags_DefaultOpen))
+        changed |= panel_material();
+    if (ImGui::CollapsingHeader("Pipeline")) changed |= panel_pipeline();
+    if (ImGui::CollapsingHeader("Camera")) changed |= panel_camera();
+    if (ImGui::CollapsingHeader("Views", ImGuiTreeNodeFlags_DefaultOpen)) changed |= panel_views();
+    if (ImGui::CollapsingHeader("Stats", ImGuiTreeNodeFlags_DefaultOpen)) panel_stats();
+    ImGui::PopItemWidth();
+    ImGui::End();
+    return changed;
+}
+
+bool Lab::panel_file() {
+    const std::string folder = std::filesystem::path(scene_.meshPath).parent_path().string();
+    if (ImGui::Button("Open...")) {
+        dialogPurpose_ = DialogPurpose::OpenFile;
+        dialog_.open(FileDialog::Mode::Open, "Open mesh or scene", folder,
+                     {".obj", ".ply", ".off", ".stl", ".json"});
+    }
+    tip("Open a mesh (.obj .ply .off .stl) or a scene (.json). Ctrl+O. Dropping a file on the "
+        "window opens it too.");
+    ImGui::SameLine();
+    if (ImGui::Button("Save scene...")) {
+        dialogPurpose_ = DialogPurpose::SaveScene;
+        dialog_.open(FileDialog::Mode::Save, "Save scene", "", {".json"}, "scene.json");
+    }
+    tip("Save lights, camera, material overrides and settings as scene JSON "
+        "(docs/scene-format.md). "
+        "Ctrl+S.");
+    ImGui::SameLine();
+    if (ImGui::Button("Save PNG...")) {
+        dialogPurpose_ = DialogPurpose::SavePng;
+        savePngView_ = layout_ == Layout::Single ? mainView_ : 0;
+        dialog_.open(FileDialog::Mode::Save, "Save PNG of a view", "", {".png"},
+                     std::string(stone::to_string(stone::View(savePngView_))) + ".png");
+    }
+    tip("Save the rasterizer's output (or the view chosen in the dialog) at render resolution. "
+        "F12 writes a screenshot of the whole window.");
+    if (dialog_.visible() && dialogPurpose_ == DialogPurpose::SavePng) {
+        ImGui::Combo("view to save", &savePngView_,
+                     "color\0normals\0depth\0overdraw\0lighting\0uv\0");
+    }
+    if (ImGui::BeginCombo("recent", "recent files")) {
+        for (const std::string& path : recent_)
+            if (ImGui::Selectable(path.c_str())) open_path(path);
+        if (ImGui::Selectable("built-in Stone Circle")) {
+            try {
+                open_path(stone::builtin_scene_path());
+            } catch (const std::exception& e) {
+                status_ = e.what();
+                statusIsError_ = true;
+            }
+        }
+        ImGui::EndCombo();
+    }
+    if (load_.running()) {
+        ImGui::ProgressBar(load_.progress(), ImVec2(-70.0f, 0.0f));
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel")) load_.cancel();
+    }
+    ImGui::TextDisabled("%s  (%zu triangles)",
+                        std::filesystem::path(scene_.meshPath).filename().c_str(),
+                        scene_.mesh ? scene_.mesh->triangle_count() : 0);
+    if (!status_.empty()) {
+        ImGui::PushTextWrapPos(0.0f);
+        if (statusIsError_)
+            ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.35f, 1.0f), "%s", status_.c_str());
+        else
+            ImGui::TextUnformatted(status_.c_str());
+        ImGui::PopTextWrapPos();
+        remember("status");
+        if (!warnings_.empty() && ImGui::IsItemHovered()) {
+            ImGui::BeginTooltip();
+            for (const std::string& w : warnings_) ImGui::TextUnformatted(w.c_str());
+            ImGui::EndTooltip();
+        }
+    }
+    return false;
+}
+
+bool Lab::panel_lights() {
+    bool changed = false;
+    stone::LightSet& lights = scene_.lights;
+    int remove = -1;
+    for (std::size_t i = 0; i < lights.directional.size(); ++i) {
+        stone::DirectionalLight& l = lights.directional[i];
+        ImGui::PushID(int(i));
+        ImGui::Separator();
+        changed |= ImGui::Checkbox("##on", &l.enabled);
+        tip("Enable this light. Each enabled light adds its cost to every shaded pixel (or "
+            "vertex).");
+        ImGui::SameLine();
+        ImGui::Text("Directional %zu", i);
+        ImGui::SameLine(ImGui::GetContentRegionAvail().x - 40.0f);
+        if (ImGui::SmallButton("remove")) remove = int(i);
+        changed |= direction_widget("direction", l.direction);
+        changed |= ImGui::ColorEdit3("colour", &l.color.x, ImGuiColorEditFlags_Float);
+        changed |= ImGui::SliderFloat("intensity", &l.intensity, 0.0f, 4.0f);
+        if (i == 0) remember("directional0_intensity");
+        tip("Scales the light's colour.");
+        ImGui::PopID();
+    }
+    if (remove >= 0) {
+        lights.directional.erase(lights.directional.begin() + remove);
+        changed = true;
+    }
+    remove = -1;
+    for (std::size_t i = 0; i < lights.point.size(); ++i) {
+        stone::PointLight& l = lights.point[i];
+        ImGui::PushID(1000 + int(i));
+        ImGui::Separator();
+        changed |= ImGui::Checkbox("##on", &l.enabled);
+        ImGui::SameLine();
+        ImGui::Text("Point %zu", i);
+        ImGui::SameLine(ImGui::GetContentRegionAvail().x - 40.0f);
+        if (ImGui::SmallButton("remove")) remove = int(i);
+        changed |= ImGui::DragFloat3("position", &l.position.x, 0.02f);
+        changed |= ImGui::ColorEdit3("colour", &l.color.x, ImGuiColorEditFlags_Float);
+        changed |= ImGui::SliderFloat("intensity", &l.intensity, 0.0f, 4.0f);
+        changed |= ImGui::SliderFloat("radius", &l.radius, 0.0f, 20.0f);
+        tip("Distance where the light reaches zero; 0 lights nothing.");
+        changed |= falloff_combo(l.falloff);
+        changed |= ImGui::Checkbox("pulse", &l.pulse.enabled);
+        tip("The original lab's expanding/shrinking light: the radius moves between min and max "
+            "with the period. Needs a new frame every display refresh while on.");
+        if (l.pulse.enabled) {
+            changed |= ImGui::SliderFloat("min radius", &l.pulse.minRadius, 0.0f, 20.0f);
+            changed |= ImGui::SliderFloat("max radius", &l.pulse.maxRadius, 0.0f, 20.0f);
+            changed |= ImGui::SliderFloat("period s", &l.pulse.periodSeconds, 0.1f, 30.0f);
+        }
+        ImGui::PopID();
+    }
+    if (remove >= 0) {
+        lights.point.erase(lights.point.begin() + remove);
+        changed = true;
+    }
+    remove = -1;
+    for (std::size_t i = 0; i < lights.spot.size(); ++i) {
+        stone::SpotLight& l = lights.spot[i];
+        ImGui::PushID(2000 + int(i));
+        ImGui::Separator();
+        changed |= ImGui::Checkbox("##on", &l.enabled);
+        ImGui::SameLine();
+        ImGui::Text("Spot %zu", i);
+        ImGui::SameLine(ImGui::GetContentRegionAvail().x - 40.0f);
+        if (ImGui::SmallButton("remove")) remove = int(i);
+        changed |= ImGui::DragFloat3("position", &l.position.x, 0.02f);
+        changed |= direction_widget("direction", l.direction);
+        changed |= ImGui::ColorEdit3("colour", &l.color.x, ImGuiColorEditFlags_Float);
+        changed |= ImGui::SliderFloat("intensity", &l.intensity, 0.0f, 4.0f);
+        changed |= ImGui::SliderFloat("inner deg", &l.innerAngleDegrees, 0.0f, 90.0f);
+        tip("Full strength inside this angle from the axis.");
+        changed |= ImGui::SliderFloat("outer deg", &l.outerAngleDegrees, 0.0f, 90.0f);
+        tip("Zero outside this angle; soft edge between inner and outer, a hard cut when equal.");
+        changed |= ImGui::SliderFloat("range", &l.range, 0.0f, 30.0f);
+        changed |= falloff_combo(l.falloff);
+        ImGui::PopID();
+    }
+    if (remove >= 0) {
+        lights.spot.erase(lights.spot.begin() + remove);
+        changed = true;
+    }
+    ImGui::Separator();
+    if (ImGui::Button("+ directional")) {
+        lights.directional.push_back({});
+        changed = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("+ point")) {
+        stone::PointLight p;
+        p.position = orbit_.target + glm::vec3(0.0f, 0.5f, 0.0f);
+        lights.point.push_back(p);
+        changed = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("+ spot")) {
+        stone::SpotLight s;
+        s.position = orbit_.target + glm::vec3(0.0f, 2.0f, 0.0f);
+        lights.spot.push_back(s);
+        changed = true;
+    }
+    changed |= ImGui::ColorEdit3("ambient", &lights.ambient.color.x, ImGuiColorEditFlags_Float);
+    changed |= ImGui::SliderFloat("ambient strength", &lights.ambient.strength, 0.0f, 1.0f);
+    tip("Added to the light ratio as the original lab does: ratio = saturate(ratio + ambient). "
+        "Free: one add per pixel.");
+    changed |= ImGui::Checkbox("animate", &animate_);
+    tip("Advance time for pulsing lights. Off freezes the pulse (and stops re-rendering every "
+        "display refresh).");
+    return changed;
+}
+
+bool Lab::panel_material() {
+    bool changed = false;
+    stone::MaterialOverride& o = scene_.materialOverride;
+    const stone::Material base = scene_.mesh && !scene_.mesh->materials.empty()
+                                     ? scene_.mesh->materials[0]
+                                     : stone::Material{};
+    float power = o.specularPower.value_or(base.specularPower);
+    if (ImGui::SliderFloat("specular power", &power, 0.0f, 4096.0f, "%.1f",
+                           ImGuiSliderFlags_Logarithmic)) {
+        o.specularPower = power;
+        changed = true;
+    }
+    tip("Blinn-Phong exponent: higher = smaller, sharper highlight. Same cost at any value.");
+    float intensity = o.specularIntensity.value_or(base.specularIntensity);
+    if (ImGui::SliderFloat("specular", &intensity, 0.0f, 2.0f)) {
+        o.specularIntensity = intensity;
+        changed = true;
+    }
+    tip("Blinn-Phong specular intensity. 0 skips nothing: the highlight is still evaluated.");
+    float metallic = o.metallic.value_or(base.metallic);
+    if (ImGui::SliderFloat("metallic", &metallic, 0.0f, 1.0f)) {
+        o.metallic = metallic;
+        changed = true;
+    }
+    tip("Physically based model only: 0 = dielectric (F0 = 0.04), 1 = metal (F0 = base colour, no "
+        "diffuse).");
+    float roughness = o.roughness.value_or(base.roughness);
+    if (ImGui::SliderFloat("roughness", &roughness, 0.0f, 1.0f)) {
+        o.roughness = roughness;
+        changed = true;
+    }
+    tip("Physically based model only: GGX roughness (alpha = roughness^2). 0 is a mirror, kept "
+        "finite by a floor on alpha.");
+    bool overrideColor = o.baseColor.has_value();
+    if (ImGui::Checkbox("##basecolor", &overrideColor)) {
+        o.baseColor = overrideColor ? std::optional<glm::vec3>(base.baseColor) : std::nullopt;
+        changed = true;
+    }
+    tip("Replace every material's base colour (Kd).");
+    ImGui::SameLine();
+    glm::vec3 color = o.baseColor.value_or(base.baseColor);
+    if (ImGui::ColorEdit3("base colour", &color.x, ImGuiColorEditFlags_Float)) {
+        o.baseColor = color;
+        changed = true;
+    }
+    if (ImGui::Button("use the mesh's materials")) {
+        o = {};
+        changed = true;
+    }
+    changed |= ImGui::Checkbox("texture", &settings_.textures);
+    tip("Sample map_Kd textures. Off: base colour only (one fetch fewer per pixel).");
+    int filter = int(settings_.filter);
+    if (ImGui::Combo("filter", &filter, "nearest\0bilinear\0")) {
+        settings_.filter = stone::TextureFilter(filter);
+        changed = true;
+    }
+    tip("nearest: one texel, blocky up close. bilinear: four texels blended, about 4x the "
+        "texture reads.");
+    int wrap = int(settings_.wrap);
+    if (ImGui::Combo("wrap", &wrap, "repeat\0clamp\0")) {
+        settings_.wrap = stone::TextureWrap(wrap);
+        changed = true;
+    }
+    changed |= ImGui::Checkbox("perspective-correct", &settings_.perspectiveCorrect);
+    tip("Off: affine interpolation (textures swim and bend on big, slanted triangles); saves one "
+        "divide per pixel.");
+    return changed;
+}
+
+bool Lab::panel_pipeline() {
+    bool changed = false;
+    changed |= ImGui::Checkbox("back-face culling", &settings_.backfaceCulling);
+    tip("Skip triangles facing away (by winding after snapping). Off roughly doubles the "
+        "triangles rasterized on closed meshes.");
+    changed |= ImGui::Checkbox("star field", &scene_.stars.enabled);
+    tip("Depth-tested points behind the scene; cost grows with the count.");
+    changed |= ImGui::SliderInt("stars", &scene_.stars.count, 0, 20000);
+    ImGui::Checkbox("wireframe overlay", &wireframe_);
+    tip("Draws the edges of front-facing triangles over the output (UI only, not depth tested; "
+        "off above 60k triangles).");
+    const int hardware = int(std::max(1u, std::thread::hardware_concurrency()));
+    changed |= ImGui::SliderInt("threads", &settings_.threads, 0, hardware * 2);
+    tip("Rasterizer worker threads; 0 = one per hardware thread. The image is the same for any "
+        "count.");
+    changed |= ImGui::SliderFloat("render scale", &renderScale_, 0.25f, 2.0f, "%.2fx");
+    tip("Render resolution relative to the viewport. Cost grows with the square of it.");
+    changed |= ImGui::ColorEdit3("background", &scene_.background.x, ImGuiColorEditFlags_Float);
+    return changed;
+}
+
+bool Lab::panel_camera() {
+    bool changed = false;
+    ImGui::TextDisabled("left-drag orbit, wheel zoom, right/middle-drag pan, F frames the mesh");
+    changed |= ImGui::SliderFloat("fov", &scene_.camera.fovYDegrees, 5.0f, 150.0f, "%.0f deg");
+    tip("Vertical field of view.");
+    const float farPlane = scene_.camera.farPlane;
+    changed |=
+        ImGui::SliderFloat("near", &scene_.camera.nearPlane, 1e-4f,
+                           std::max(2e-4f, farPlane * 0.5f), "%.4f", ImGuiSliderFlags_Logarithmic);
+    tip("Near clip plane: geometry closer is clipped away. A very small near plane costs depth "
+        "precision.");
+    changed |= ImGui::SliderFloat("far", &scene_.camera.farPlane, scene_.camera.nearPlane * 2.0f,
+                                  1e5f, "%.1f", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::Button("frame mesh (F)")) {
+        frame_mesh();
+        changed = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("reset")) {
+        scene_.camera = homeCamera_;
+        orbit_ = orbit_from_camera(homeCamera_);
+        changed = true;
+    }
+    tip("Back to the camera the scene was opened with.");
+    return changed;
+}
+
+bool Lab::panel_views() {
+    bool changed = false;
+    int layout = int(layout_);
+    changed |= ImGui::RadioButton("single", &layout, 0);
+    ImGui::SameLine();
+    changed |= ImGui::RadioButton("2x2", &layout, 1);
+    layout_ = Layout(layout);
+    const char* views = "color\0normals\0depth\0overdraw\0lighting\0uv\0";
+    if (layout_ == Layout::Single) {
+        changed |= ImGui::Combo("main view", &mainView_, views);
+    } else {
+        for (int i = 0; i < 4; ++i) {
+            ImGui::PushID(i);
+            changed |= ImGui::Combo("cell", &gridViews_[i], views);
+            ImGui::PopID();
+        }
+    }
+    tip("normals: world normal * 0.5 + 0.5. depth: linearised, auto-ranged (near = white). "
+        "overdraw: fragments per pixel before the depth test (blue 1, green 2, yellow 3, red 4+). "
+        "lighting: light arriving, without texture. uv: texture coordinates.");
+    changed |= ImGui::Checkbox("debug thumbnails", &showThumbnails_);
+    tip("Every view of the same frame along the bottom; click one to enlarge it. Each visible view "
+        "costs its debug buffer in the pixel stage and a resolve pass.");
+    ImGui::Checkbox("light gizmos", &showGizmos_);
+    tip("Point and spot positions, the current point radius, directional and spot directions.");
+    return changed;
+}
+
+void Lab::panel_stats() {
+    const stone::RenderStats& s = shown_.stats;
+    std::vector<float> history(frameMs_.begin(), frameMs_.end());
+    char label[64];
+    std::snprintf(label, sizeof label, "%.2f ms", history.empty() ? 0.0f : history.back());
+    ImGui::PlotLines("frame time", history.data(), int(history.size()), 0, label, 0.0f, FLT_MAX,
+                     ImVec2(0, 50));
+    tip("Rasterizer time per frame (last 120 frames), on its own thread.");
+    ImGui::Text("vertex %.2f  setup %.2f  raster %.2f", s.times.vertexMs, s.times.setupMs,
+                s.times.rasterMs);
+    ImGui::Text("stars %.2f  resolve %.2f  total %.2f ms", s.times.starsMs, shown_.resolveMs,
+                s.times.totalMs);
+    ImGui::Text("triangles in %llu  culled %llu", (unsigned long long)s.trianglesIn,
+                (unsigned long long)s.trianglesCulled);
+    ImGui::Text("clipped %llu  dropped %llu  drawn %llu", (unsigned long long)s.trianglesClipped,
+                (unsigned long long)s.trianglesDropped, (unsigned long long)s.trianglesDrawn);
+    ImGui::Text("pixels shaded %llu  (%dx%d)", (unsigned long long)s.pixelsShaded, shown_.width,
+                shown_.height);
+    const float ui = uiMs_.empty() ? 0.0f : uiMs_.back();
+    ImGui::Text("UI frame %.1f ms%s", ui, worker_.busy() ? "  (rasterizer busy)" : "");
+    tip("The window keeps its own pace; while the rasterizer works it shows the last finished "
+        "frame.");
+}
+
+}  // namespace lab

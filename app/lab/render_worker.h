@@ -1,0 +1,64 @@
+// The lab's rasterizer thread. The UI submits the latest scene + settings (a newer job replaces a
+// pending one) and picks up the last finished frame; it never waits for a render.
+#pragma once
+
+#include <array>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "stone/render.h"
+#include "stone/resolve.h"
+
+namespace lab {
+
+constexpr int kViewCount = 6;  // stone::View values, in enum order
+
+struct RenderJob {
+    stone::Scene scene;
+    stone::RenderSettings settings;
+    std::uint32_t views = 0;  // bit (1 << int(View)) for every view to resolve
+    std::uint64_t version = 0;
+};
+
+struct RenderedFrame {
+    std::uint64_t version = 0;  // of the job that made it; 0 = no frame yet
+    stone::RenderStats stats;
+    std::array<stone::Image8, kViewCount> views;  // empty where not asked for
+    double resolveMs = 0.0;
+    stone::Camera camera;  // as drawn, for gizmos and the wireframe overlay
+    int width = 0;
+    int height = 0;
+    std::string error;  // set when the frame could not be drawn (e.g. an invalid camera)
+};
+
+class RenderWorker {
+  public:
+    RenderWorker();
+    ~RenderWorker();
+    RenderWorker(const RenderWorker&) = delete;
+    RenderWorker& operator=(const RenderWorker&) = delete;
+
+    void submit(RenderJob job);
+    // Moves the newest finished frame into `out` if there is one the caller has not taken yet.
+    bool take(RenderedFrame& out);
+    // True while a job is pending or being drawn.
+    bool busy() const;
+
+  private:
+    void run();
+
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;
+    RenderJob pending_;
+    bool hasPending_ = false;
+    bool drawing_ = false;
+    RenderedFrame finished_;
+    bool hasFinished_ = false;
+    bool stop_ = false;
+    std::thread thread_;
+};
+
+}  // namespace lab

@@ -1,0 +1,328 @@
+// The lab window end to end, as a person uses it: under its own Xvfb, driven by xdotool, checked
+// on screenshots the lab writes (a PNG of the window plus a .json of its layout and state).
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <glm/common.hpp>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include "stone/image_io.h"
+#include "temp_dir.h"
+
+extern char** environ;
+
+namespace {
+
+using namespace std::chrono_literals;
+
+pid_t spawn(const std::vector<std::string>& args) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    if (posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+    return pid;
+}
+
+int wait_for(pid_t pid) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// One Xvfb per test process, on the first display number from 90 up without a lock file,
+// ready once a client can connect. CTest runs these tests under one RESOURCE_LOCK, so two of them
+// never race for the same number.
+class Xvfb {
+  public:
+    Xvfb() {
+        for (int number = 90; number < 190 && display_.empty(); ++number) {
+            const std::string digits = std::to_string(number);
+            if (std::filesystem::exists("/tmp/.X" + digits + "-lock")) continue;
+            const std::string display = std::string(":").append(digits);
+            posix_spawn_file_actions_t actions;
+            posix_spawn_file_actions_init(&actions);
+            posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+            posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+            std::vector<std::string> args{"Xvfb",         display,     "-screen", "0",
+                                          "1600x1000x24", "-nolisten", "tcp"};
+            std::vector<char*> argv;
+            for (std::string& a : args) argv.push_back(a.data());
+            argv.push_back(nullptr);
+            if (posix_spawnp(&pid_, "Xvfb", &actions, nullptr, argv.data(), environ) != 0)
+                pid_ = -1;
+            posix_spawn_file_actions_destroy(&actions);
+            if (pid_ <= 0) return;
+            const std::string probe =
+                "DISPLAY=" + display + " xdotool getdisplaygeometry >/dev/null 2>&1";
+            for (int i = 0; i < 100; ++i) {
+                if (waitpid(pid_, nullptr, WNOHANG) == pid_) {  // it died: try the next number
+                    pid_ = -1;
+                    break;
+                }
+                if (std::system(probe.c_str()) == 0) {
+                    display_ = display;
+                    break;
+                }
+                std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            }
+        }
+    }
+    ~Xvfb() {
+        if (pid_ > 0) {
+            kill(pid_, SIGTERM);
+            wait_for(pid_);
+        }
+    }
+    const std::string& display() const { return display_; }
+
+  private:
+    pid_t pid_ = -1;
+    std::string display_;
+};
+
+struct Shot {
+    stone::Texture image;
+    nlohmann::json state;
+
+    std::vector<float> rect(const std::string& name) const {
+        return state.at("rects").at(name).get<std::vector<float>>();
+    }
+    glm::vec3 at(int x, int y) const { return image.texels[std::size_t(y) * image.width + x]; }
+};
+
+Shot read_shot(const std::string& png) {
+    Shot s;
+    s.image = stone::load_texture(png);
+    std::ifstream in(png + ".json");
+    s.state = nlohmann::json::parse(in);
+    return s;
+}
+
+// Pixels of a named rect (shrunk by 2 px against rounding), for comparisons.
+std::vector<glm::vec3> region(const Shot& s, const std::string& name) {
+    const std::vector<float> r = s.rect(name);
+    std::vector<glm::vec3> out;
+    for (int y = int(r[1]) + 2; y < int(r[1] + r[3]) - 2; ++y)
+        for (int x = int(r[0]) + 2; x < int(r[0] + r[2]) - 2; ++x) out.push_back(s.at(x, y));
+    return out;
+}
+
+float mean_abs_difference(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+    if (a.size() != b.size() || a.empty()) return 1.0f;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const glm::vec3 d = glm::abs(a[i] - b[i]);
+        sum += (d.x + d.y + d.z) / 3.0;
+    }
+    return float(sum / double(a.size()));
+}
+
+std::size_t distinct_colors(const std::vector<glm::vec3>& pixels) {
+    std::set<std::uint32_t> seen;
+    for (const glm::vec3& p : pixels)
+        seen.insert(std::uint32_t(p.x * 255.0f + 0.5f) << 16 |
+                    std::uint32_t(p.y * 255.0f + 0.5f) << 8 | std::uint32_t(p.z * 255.0f + 0.5f));
+    return seen.size();
+}
+
+class LabGui : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        ASSERT_FALSE(xvfb_.display().empty()) << "Xvfb did not start";
+        setenv("DISPLAY", xvfb_.display().c_str(), 1);
+        setenv("XDG_CONFIG_HOME", dir_.path().c_str(), 1);  // recent files stay in the temp folder
+    }
+
+    Xvfb xvfb_;
+    stone::test::TempDir dir_;
+};
+
+TEST_F(LabGui, StartsOnTheBuiltinSceneShowingTheOutputAndTheDebugViews) {
+    const std::string png = dir_.file("start.png");
+    const pid_t lab =
+        spawn({STONE_LAB, "--size", "1280x800", "--paused", "--frames", "3", "--screenshot", png});
+    ASSERT_GT(lab, 0);
+    ASSERT_EQ(wait_for(lab), 0);
+    const Shot s = read_shot(png);
+    EXPECT_EQ(s.image.width, 1280);
+    EXPECT_EQ(s.image.height, 800);
+    EXPECT_EQ(s.state["triangles"], 1132);
+    EXPECT_EQ(s.state["shading"], "phong");
+
+    // The output: a lit, textured scene, not a flat fill.
+    const std::vector<glm::vec3> output = region(s, "viewport_image");
+    EXPECT_GT(distinct_colors(output), 2000u);
+    std::size_t lit = 0;
+    for (const glm::vec3& p : output) lit += (p.x + p.y + p.z) > 0.3f;
+    EXPECT_GT(double(lit) / double(output.size()), 0.3);
+
+    // Each debug view shows its own picture of the same frame.
+    const char* views[] = {"color", "normals", "depth", "overdraw", "lighting", "uv"};
+    std::vector<std::vector<glm::vec3>> thumbs;
+    for (const char* v : views) {
+        thumbs.push_back(region(s, std::string("thumb_") + v));
+        // The overdraw palette has five colours; every other view is continuous.
+        EXPECT_GE(distinct_colors(thumbs.back()), std::string(v) == "overdraw" ? 4u : 50u) << v;
+    }
+    for (std::size_t a = 0; a < thumbs.size(); ++a)
+        for (std::size_t b = a + 1; b < thumbs.size(); ++b)
+            EXPECT_GT(mean_abs_difference(thumbs[a], thumbs[b]), 0.02f)
+                << views[a] << " vs " << views[b];
+    // Overdraw uses its fixed palette: pure blue where one fragment landed.
+    std::size_t blue = 0;
+    for (const glm::vec3& p : thumbs[3]) blue += p.x < 0.01f && p.y < 0.01f && p.z > 0.99f;
+    EXPECT_GT(blue, 100u);
+    // Normals of the ground (facing +y) come out as (0.5, 1, 0.5): green dominates.
+    std::size_t up = 0;
+    for (const glm::vec3& p : thumbs[1]) up += p.y > 0.95f && std::abs(p.x - 0.5f) < 0.1f;
+    EXPECT_GT(up, 100u);
+}
+
+TEST_F(LabGui, RefusesBadArgumentsAndABadStartingFileWithOneErrorLine) {
+    const std::string bad = dir_.write("bad.obj", std::string("\x00\x01garbage\xff", 11));
+    const std::string err = dir_.file("err");
+    for (const std::string& args : {std::string("--size 0x0"), std::string("--frames 2"),
+                                    "'" + bad + "'", std::string("--bogus")}) {
+        const std::string cmd = std::string(STONE_LAB) + " " + args + " 2>" + err;
+        const int raw = std::system(cmd.c_str());
+        EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 1) << args;
+        std::ifstream in(err);
+        std::string line;
+        std::getline(in, line);
+        EXPECT_EQ(line.rfind("error: ", 0), 0u) << args << ": " << line;
+    }
+}
+
+// A running lab driven by xdotool: F12 writes a screenshot once the shown frame is current.
+class RunningLab {
+  public:
+    RunningLab(const stone::test::TempDir& dir) : png_(dir.file("live.png")) {
+        pid_ = spawn({STONE_LAB, "--size", "1280x800", "--paused", "--screenshot", png_});
+        window_ =
+            output("timeout 30 xdotool search --sync --onlyvisible --name '^stonelab$' | head -1");
+        xdo("windowfocus " + window_);
+    }
+    ~RunningLab() {
+        if (pid_ > 0) {
+            kill(pid_, SIGTERM);
+            wait_for(pid_);
+        }
+    }
+    bool ok() const { return pid_ > 0 && !window_.empty(); }
+
+    static std::string output(const std::string& cmd) {
+        std::string out;
+        if (FILE* p = popen(cmd.c_str(), "r")) {
+            char buffer[256];
+            while (fgets(buffer, sizeof buffer, p)) out += buffer;
+            pclose(p);
+        }
+        while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+        return out;
+    }
+    // Dear ImGui 1.86 reads key state once per frame, so each key is held for 150 ms.
+    void key(const std::string& keys) {
+        std::string mods, last = keys;
+        if (const std::size_t plus = keys.rfind('+'); plus != std::string::npos) {
+            mods = keys.substr(0, plus);
+            last = keys.substr(plus + 1);
+        }
+        std::string cmd = mods.empty() ? "" : "keydown " + mods + " ";
+        cmd += "keydown " + last + " sleep 0.15 keyup " + last;
+        if (!mods.empty()) cmd += " keyup " + mods;
+        xdo(cmd + " sleep 0.15");
+    }
+    void type(const std::string& text) { xdo("type --delay 30 '" + text + "'"); }
+    void xdo(const std::string& args) { std::system(("xdotool " + args).c_str()); }
+
+    Shot shot() {
+        std::filesystem::remove(png_);
+        key("F12");
+        for (int i = 0; i < 300 && !std::filesystem::exists(png_); ++i)
+            std::this_thread::sleep_for(100ms);
+        return read_shot(png_);
+    }
+
+  private:
+    std::string png_;
+    pid_t pid_ = -1;
+    std::string window_;
+};
+
+TEST_F(LabGui, KeyboardMouseAndFileDialogChangeWhatIsDrawn) {
+    RunningLab lab(dir_);
+    ASSERT_TRUE(lab.ok());
+    const Shot start = lab.shot();
+    ASSERT_EQ(start.state["shading"], "phong");
+
+    // G cycles the shading model: Phong -> physically based, and the picture changes.
+    lab.key("g");
+    const Shot pbr = lab.shot();
+    EXPECT_EQ(pbr.state["shading"], "pbr");
+    EXPECT_GT(mean_abs_difference(region(start, "viewport_image"), region(pbr, "viewport_image")),
+              0.005f);
+
+    // Dragging the first directional light's intensity slider changes the output.
+    const std::vector<float> slider = pbr.rect("directional0_intensity");
+    const int y = int(slider[1] + slider[3] / 2);
+    lab.xdo("mousemove " + std::to_string(int(slider[0] + slider[2] * 0.25f)) + " " +
+            std::to_string(y) + " mousedown 1 sleep 0.1 mousemove " +
+            std::to_string(int(slider[0] + slider[2] * 0.9f)) + " " + std::to_string(y) +
+            " sleep 0.2 mouseup 1 sleep 0.1");
+    const Shot brighter = lab.shot();
+    EXPECT_GT(
+        mean_abs_difference(region(pbr, "viewport_image"), region(brighter, "viewport_image")),
+        0.005f);
+
+    // Ctrl+O, a typed path and Enter load another mesh.
+    const std::string cube =
+        dir_.write("cube.obj",
+                   "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\n"
+                   "v -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+                   "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 3 4 8 7\nf 2 3 7 6\nf 1 5 8 4\n");
+    lab.key("ctrl+o");
+    lab.key("ctrl+a");
+    lab.type(cube);
+    lab.key("Return");
+    const Shot loaded = lab.shot();
+    EXPECT_EQ(loaded.state["mesh"], cube);
+    EXPECT_EQ(loaded.state["triangles"], 12);
+    EXPECT_FALSE(loaded.state["status_is_error"].get<bool>());
+    EXPECT_GT(
+        mean_abs_difference(region(brighter, "viewport_image"), region(loaded, "viewport_image")),
+        0.01f);
+
+    // A corrupt file shows the loader's message and the cube is still drawn.
+    const std::string bad =
+        dir_.write("corrupt.obj", std::string("\x00\x01\x02garbage\xff\xfe", 13));
+    lab.key("ctrl+o");
+    lab.key("ctrl+a");
+    lab.type(bad);
+    lab.key("Return");
+    lab.key("Escape");
+    lab.key("Escape");
+    const Shot refused = lab.shot();
+    EXPECT_EQ(refused.state["mesh"], cube);
+    EXPECT_TRUE(refused.state["status_is_error"].get<bool>());
+    EXPECT_NE(refused.state["status"].get<std::string>().find("corrupt.obj"), std::string::npos)
+        << refused.state["status"];
+    EXPECT_LT(
+        mean_abs_difference(region(loaded, "viewport_image"), region(refused, "viewport_image")),
+        0.002f);
+}
+
+}  // namespace
