@@ -60,6 +60,8 @@ add_library(renderer STATIC
 )
 target_include_directories(renderer PUBLIC renderer/include PRIVATE renderer/src)
 target_compile_definitions(renderer PRIVATE STONE_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
+# sqrt and friends inline instead of calling libm to set errno, which nothing reads.
+target_compile_options(renderer PRIVATE -fno-math-errno)
 target_link_libraries(renderer
   PUBLIC glm::glm Threads::Threads stone_sanitizers
   PRIVATE stone_warnings OpenMeshCore nlohmann_json::nlohmann_json PkgConfig::STB)

@@ -2,6 +2,7 @@
 //   render  draw a scene (or a mesh) to a PNG, any view
 //   info    describe a mesh file: counts, attributes, materials, textures, bounds, warnings
 // Every failure prints one "error: ..." line on stderr and exits non-zero.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "stone/error.h"
@@ -28,6 +30,7 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  render --out FILE.png [scene options] [--view VIEW]\n"
+    "  bench [scene options] [--frames N] [--warmup N] [--view VIEW] [--json]\n"
     "  info MESH [--json]\n"
     "\n"
     "scene options:\n"
@@ -234,6 +237,89 @@ int command_render(Args& args) {
     return 0;
 }
 
+// ---- bench -------------------------------------------------------------------------------------
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int command_bench(Args& args) {
+    SceneOptions options;
+    int frames = 30;
+    int warmup = 3;
+    bool asJson = false;
+    stone::View view = stone::View::Color;
+    while (!args.done()) {
+        const std::string flag = args.next();
+        if (options.parse(flag, args)) continue;
+        if (flag == "--frames")
+            frames = parse_int(flag, args.value(flag), 1, 100000);
+        else if (flag == "--warmup")
+            warmup = parse_int(flag, args.value(flag), 0, 100000);
+        else if (flag == "--json")
+            asJson = true;
+        else if (flag == "--view") {
+            const std::string name = args.value(flag);
+            const auto v = stone::parse_view(name);
+            if (!v) throw Error("--view must be color, normals, depth, overdraw, lighting or uv");
+            view = *v;
+        } else
+            throw Error("bench: unknown option '" + flag + "'");
+    }
+    const stone::Scene scene = options.build();
+    stone::RenderSettings settings = options.settings;
+    settings.debugBuffers = stone::buffer_for_view(view);
+    stone::Renderer renderer;
+    stone::Framebuffer fb;
+    stone::RenderStats stats;
+    for (int i = 0; i < warmup; ++i) renderer.render(scene, settings, fb);
+    std::vector<double> total, vertex, setup, raster, stars;
+    for (int i = 0; i < frames; ++i) {
+        stats = renderer.render(scene, settings, fb);
+        total.push_back(stats.times.totalMs);
+        vertex.push_back(stats.times.vertexMs);
+        setup.push_back(stats.times.setupMs);
+        raster.push_back(stats.times.rasterMs);
+        stars.push_back(stats.times.starsMs);
+    }
+    const int threads = settings.threads > 0
+                            ? settings.threads
+                            : int(std::max(1u, std::thread::hardware_concurrency()));
+    const double minMs = *std::min_element(total.begin(), total.end());
+    const double maxMs = *std::max_element(total.begin(), total.end());
+    if (asJson) {
+        const nlohmann::json j = {{"median_ms", median(total)},
+                                  {"min_ms", minMs},
+                                  {"max_ms", maxMs},
+                                  {"frames", frames},
+                                  {"warmup", warmup},
+                                  {"threads", threads},
+                                  {"triangles", stats.trianglesIn},
+                                  {"triangles_drawn", stats.trianglesDrawn},
+                                  {"pixels_shaded", stats.pixelsShaded},
+                                  {"shading", stone::to_string(scene.shading)},
+                                  {"size", {settings.width, settings.height}},
+                                  {"stages_median_ms",
+                                   {{"vertex", median(vertex)},
+                                    {"setup", median(setup)},
+                                    {"raster", median(raster)},
+                                    {"stars", median(stars)}}}};
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    std::printf("%s %dx%d, %llu triangles (%llu drawn), %d threads, %d frames (+%d warm-up)\n",
+                stone::to_string(scene.shading), settings.width, settings.height,
+                (unsigned long long)stats.trianglesIn, (unsigned long long)stats.trianglesDrawn,
+                threads, frames, warmup);
+    std::printf("median %.3f ms  min %.3f  max %.3f\n", median(total), minMs, maxMs);
+    std::printf("stages (median ms): vertex %.3f  setup %.3f  raster %.3f  stars %.3f\n",
+                median(vertex), median(setup), median(raster), median(stars));
+    return 0;
+}
+
 // ---- info --------------------------------------------------------------------------------------
 
 int command_info(Args& args) {
@@ -309,6 +395,7 @@ int main(int argc, char** argv) {
         Args args(argc, argv, 2);
         if (command == "render") return command_render(args);
         if (command == "info") return command_info(args);
+        if (command == "bench") return command_bench(args);
         throw Error("unknown command '" + command + "' (try --help)");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());

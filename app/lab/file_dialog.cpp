@@ -70,6 +70,7 @@ std::optional<std::string> FileDialog::draw() {
         ImVec2(std::min(640.0f, io.DisplaySize.x), std::min(460.0f, io.DisplaySize.y)),
         ImGuiCond_Appearing);
     ImGui::SetNextWindowFocus();
+    ImGui::SetNextWindowBgAlpha(1.0f);
     if (!ImGui::Begin((title_ + "###file_dialog").c_str(), &visible_,
                       ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings)) {
         ImGui::End();

@@ -172,6 +172,10 @@ void Lab::frame(float dtSeconds) {
 
 void Lab::handle_hotkeys(bool& changed) {
     const ImGuiIO& io = ImGui::GetIO();
+    if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) {  // not a text key: works in the dialog too
+        if (screenshotPath_.empty()) screenshotPath_ = "stonelab-screenshot.png";
+        request_screenshot();
+    }
     if (io.WantTextInput) return;
     const bool ctrl = io.KeyCtrl;
     if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) {
@@ -190,9 +194,6 @@ void Lab::handle_hotkeys(bool& changed) {
     } else if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) {
         frame_mesh();
         changed = true;
-    } else if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) {
-        if (screenshotPath_.empty()) screenshotPath_ = "stonelab-screenshot.png";
-        request_screenshot();
     }
 }
 
