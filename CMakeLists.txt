@@ -34,7 +34,6 @@ find_package(Threads REQUIRED)
 # ---- The renderer library: sources in pipeline order -------------------------------------------
 add_library(renderer STATIC
   # maths and resources
-  renderer/src/math.cpp
   renderer/src/color.cpp
   renderer/src/mesh.cpp
   renderer/src/polygon.cpp
@@ -54,14 +53,16 @@ add_library(renderer STATIC
   renderer/src/vertex_stage.cpp
   renderer/src/primitive_setup.cpp
   renderer/src/rasterizer.cpp
+  renderer/src/pixel_stage.cpp
   renderer/src/star_field.cpp
   renderer/src/render.cpp
   renderer/src/resolve.cpp
 )
 target_include_directories(renderer PUBLIC renderer/include PRIVATE renderer/src)
 target_compile_definitions(renderer PRIVATE STONE_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
-# sqrt and friends inline instead of calling libm to set errno, which nothing reads.
-target_compile_options(renderer PRIVATE -fno-math-errno)
+# sqrt inlines instead of calling libm to set errno, and comparisons may be evaluated on every lane
+# (no floating-point traps): both let the per-lane loops vectorise. Nothing reads errno or traps.
+target_compile_options(renderer PRIVATE -fno-math-errno -fno-trapping-math)
 target_link_libraries(renderer
   PUBLIC glm::glm Threads::Threads stone_sanitizers
   PRIVATE stone_warnings OpenMeshCore nlohmann_json::nlohmann_json PkgConfig::STB)

@@ -44,7 +44,10 @@ TEST(Cli, RendersTheBuiltinSceneToAPngOfTheRightSize) {
     EXPECT_EQ(t.height, 200);
     // Not a blank image: the stones are brighter than the sky.
     float brightest = 0.0f;
-    for (const glm::vec3& c : t.texels) brightest = std::max(brightest, c.x + c.y + c.z);
+    for (std::size_t i = 0; i < t.texels.size(); ++i) {
+        const glm::vec3 c = stone::texel(t, i);
+        brightest = std::max(brightest, c.x + c.y + c.z);
+    }
     EXPECT_GT(brightest, 1.0f);
 }
 

@@ -101,7 +101,9 @@ struct Shot {
     std::vector<float> rect(const std::string& name) const {
         return state.at("rects").at(name).get<std::vector<float>>();
     }
-    glm::vec3 at(int x, int y) const { return image.texels[std::size_t(y) * image.width + x]; }
+    glm::vec3 at(int x, int y) const {
+        return stone::texel(image, std::size_t(y) * image.width + x);
+    }
 };
 
 Shot read_shot(const std::string& png) {

@@ -195,7 +195,7 @@ TEST(ObjReader, MtlMaterialsTexturesAndResolution) {
     const Material& moss = m.mesh.materials[m.mesh.groups[1].material];
     EXPECT_TRUE(moss.textureMissing);
     ASSERT_TRUE(moss.texture);  // the checker
-    EXPECT_EQ(moss.texture->texels[0], glm::vec3(1, 0, 1));
+    EXPECT_EQ(texel(*moss.texture, 0), glm::vec3(1, 0, 1));
     EXPECT_EQ(m.texturesMissing.size(), 1u);
     EXPECT_TRUE(has_warning(m, "missing.png"));
     EXPECT_TRUE(has_warning(m, "usemtl of a material no MTL defines"));

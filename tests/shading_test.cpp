@@ -9,6 +9,7 @@
 #include <glm/trigonometric.hpp>
 #include <set>
 
+#include "shading_packet.h"
 #include "stone/math.h"
 #include "stone/render.h"
 #include "stone/resolve.h"
@@ -320,6 +321,85 @@ TEST(ShadingModels, FlatShowsOneColourPerFaceUnderADirectionalLight) {
     };
     EXPECT_LE(distinct(ShadingModel::Flat), 41u);   // 40 faces + background
     EXPECT_GT(distinct(ShadingModel::Phong), 90u);  // smooth normals: gradients within faces
+}
+
+}  // namespace
+}  // namespace stone
+
+namespace stone {
+namespace {
+
+// pow01 replaces std::pow in the specular terms so they vectorise; it must stay as accurate as
+// the float input allows.
+TEST(Pow01, MatchesDoublePrecisionPowAcrossTheShadingRange) {
+    EXPECT_EQ(pow01(0.0f, 5.0f), 0.0f);
+    EXPECT_EQ(pow01(1.0f, 1e6f), 1.0f);
+    EXPECT_EQ(pow01(1.0f, 1e30f), 1.0f);
+    EXPECT_EQ(pow01(0.5f, 1e6f), 0.0f);
+    EXPECT_EQ(pow01(-3.0f, 2.0f), 0.0f);  // clamped into [0, 1]
+    EXPECT_EQ(pow01(7.0f, 2.0f), 1.0f);
+    double worst = 0.0;
+    for (float x : {1e-38f, 1e-20f, 1e-6f, 0.01f, 0.1f, 0.3f, 0.5f, 0.7071f, 0.9f, 0.99f, 0.999f,
+                    0.99999f, 0.9999999f})
+        for (float y : {0.01f, 0.5f, 1.0f, 2.0f, 8.0f, 32.0f, 128.0f, 1000.0f, 1e5f, 1e6f}) {
+            const double exact = std::pow(double(x), double(y));
+            const double t = std::abs(double(y) * std::log2(double(x)));
+            if (exact < 1e-30) {
+                EXPECT_LT(pow01(x, y), 1e-29f) << x << "^" << y;
+                continue;
+            }
+            const double relative = std::abs(double(pow01(x, y)) - exact) / exact;
+            worst = std::max(worst, relative / (1.0 + t));
+            EXPECT_LT(relative, 1e-6 * (1.0 + t)) << x << "^" << y;
+        }
+    RecordProperty("worst_relative_error_per_unit_exponent", std::to_string(worst));
+}
+
+// Every lane of a packet gives what a one-lane evaluation of the same point gives.
+TEST(ShadingPackets, EachLaneMatchesTheScalarModel) {
+    LightSet set;
+    set.directional.push_back({true, {-0.577f, -0.577f, 0.577f}, {0.75f, 0.75f, 0.94f}, 1.0f});
+    set.point.push_back({true, {-1.0f, 0.5f, 1.0f}, {1, 1, 0}, 1.0f, 1.6f, Falloff::Quadratic, {}});
+    set.spot.push_back(
+        {true, {0, 2, 0}, {0, -1, 0}, {1, 1, 1}, 1.0f, 20.0f, 30.0f, 5.0f, Falloff::InverseSquare});
+    const FrameLights lights = resolve_lights(set, 0.0f);
+    const glm::vec3 camera(3.2f, 1.5f, 1.2f);
+    SurfacePacket p;
+    for (int i = 0; i < kLanes; ++i) {
+        const glm::vec3 n = safe_normalize({std::sin(float(i)), 1.0f, std::cos(float(i) * 0.7f)});
+        p.position.x[i] = -1.0f + 0.3f * i;
+        p.position.y[i] = 0.1f * i;
+        p.position.z[i] = 0.5f - 0.2f * i;
+        p.normal.x[i] = n.x;
+        p.normal.y[i] = n.y;
+        p.normal.z[i] = n.z;
+        p.baseColor.x[i] = 0.2f + 0.1f * i;
+        p.baseColor.y[i] = 0.5f;
+        p.baseColor.z[i] = 0.9f - 0.1f * i;
+    }
+    p.specularIntensity = 0.7f;
+    p.specularPower = 24.0f;
+    p.metallic = 0.3f;
+    p.roughness = 0.4f;
+    Vec3Packet diffuse, specular, color, irradiance;
+    shade_blinn_phong_packet(lights, p, camera, diffuse, specular);
+    shade_pbr_packet(lights, p, camera, color, irradiance);
+    for (int i = 0; i < kLanes; ++i) {
+        const SurfaceSample s{{p.position.x[i], p.position.y[i], p.position.z[i]},
+                              {p.normal.x[i], p.normal.y[i], p.normal.z[i]},
+                              {p.baseColor.x[i], p.baseColor.y[i], p.baseColor.z[i]},
+                              p.specularIntensity,
+                              p.specularPower,
+                              p.metallic,
+                              p.roughness};
+        const LightSample bp = shade_blinn_phong(lights, s, camera);
+        glm::vec3 arriving;
+        const glm::vec3 pbr = shade_pbr(lights, s, camera, &arriving);
+        EXPECT_EQ(bp.diffuse, glm::vec3(diffuse.x[i], diffuse.y[i], diffuse.z[i])) << i;
+        EXPECT_EQ(bp.specular, glm::vec3(specular.x[i], specular.y[i], specular.z[i])) << i;
+        EXPECT_EQ(pbr, glm::vec3(color.x[i], color.y[i], color.z[i])) << i;
+        EXPECT_EQ(arriving, glm::vec3(irradiance.x[i], irradiance.y[i], irradiance.z[i])) << i;
+    }
 }
 
 }  // namespace

@@ -25,11 +25,15 @@ Texture load_texture(const std::string& path) {
     std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load(path.c_str(), &w, &h, &channels, 3),
                                                    stbi_image_free);
     if (!data) throw Error(path + ": cannot decode image (" + stbi_failure_reason() + ")");
-    std::vector<glm::vec3> texels(std::size_t(w) * h);
-    for (std::size_t i = 0; i < texels.size(); ++i)
-        texels[i] =
-            glm::vec3(data.get()[3 * i], data.get()[3 * i + 1], data.get()[3 * i + 2]) / 255.0f;
-    return make_texture(w, h, std::move(texels));
+    Texture t;
+    t.width = w;
+    t.height = h;
+    t.texels.resize(std::size_t(w) * h);
+    const stbi_uc* rgb = data.get();
+    for (std::size_t i = 0; i < t.texels.size(); ++i)
+        t.texels[i] = std::uint32_t(rgb[3 * i]) | std::uint32_t(rgb[3 * i + 1]) << 8 |
+                      std::uint32_t(rgb[3 * i + 2]) << 16;
+    return t;
 }
 
 void write_png(const std::string& path, const Image8& image) {

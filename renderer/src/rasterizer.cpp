@@ -1,6 +1,7 @@
 // Rasterization and output merge, one screen tile at a time: integer edge functions on the 16.8
 // snapped vertices with the top-left rule, perspective-correct barycentrics, early depth test,
 // the pixel stage, then colour, depth and debug-buffer writes.
+#include <algorithm>
 #include <cmath>
 
 #include "pipeline.h"
@@ -32,7 +33,6 @@ std::int64_t edge_at(std::int32_t ax, std::int32_t ay, std::int32_t bx, std::int
     return (std::int64_t(bx) - ax) * (py - ay) - (std::int64_t(by) - ay) * (px - ax);
 }
 
-template <ShadingModel M>
 std::uint64_t rasterize_triangle(const FrameUniforms& u, const RasterTriangle& t, int x0, int y0,
                                  int x1, int y1, Framebuffer& fb) {
     const Edge e0 = make_edge(t.x[1], t.y[1], t.x[2], t.y[2]);
@@ -40,69 +40,80 @@ std::uint64_t rasterize_triangle(const FrameUniforms& u, const RasterTriangle& t
     const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
     const std::int64_t px = std::int64_t(x0) * kSubpixelOne + kSubpixelOne / 2;
     const std::int64_t py = std::int64_t(y0) * kSubpixelOne + kSubpixelOne / 2;
-    std::int64_t row0 = edge_at(t.x[1], t.y[1], t.x[2], t.y[2], px, py);
-    std::int64_t row1 = edge_at(t.x[2], t.y[2], t.x[0], t.y[0], px, py);
-    std::int64_t row2 = edge_at(t.x[0], t.y[0], t.x[1], t.y[1], px, py);
+    const std::int64_t row0 = edge_at(t.x[1], t.y[1], t.x[2], t.y[2], px, py);
+    const std::int64_t row1 = edge_at(t.x[2], t.y[2], t.x[0], t.y[0], px, py);
+    const std::int64_t row2 = edge_at(t.x[0], t.y[0], t.x[1], t.y[1], px, py);
 
     const float invArea = float(1.0 / double(t.area2));
-    const FrameMaterial& material = u.materials[t.material];
     const std::uint32_t buffers = fb.buffers;
     const int width = fb.width;
     std::uint64_t shaded = 0;
+    FragmentBatch batch;
 
-    for (int y = y0; y <= y1; ++y) {
-        std::int64_t w0 = row0, w1 = row1, w2 = row2;
-        for (int x = x0; x <= x1; ++x) {
-            if (((w0 + e0.bias) | (w1 + e1.bias) | (w2 + e2.bias)) >= 0) {
-                const std::size_t i = std::size_t(y) * width + x;
-                if (buffers & kBufferOverdraw) ++fb.overdraw[i];
-                const float l0 = float(w0) * invArea;
-                const float l1 = float(w1) * invArea;
-                const float l2 = float(w2) * invArea;
-                const float z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
-                if (z < fb.depth[i]) {
-                    fb.depth[i] = z;
-                    // Perspective-correct: interpolate a/w and 1/w linearly on screen, divide.
-                    const float invW = l0 * t.invW[0] + l1 * t.invW[1] + l2 * t.invW[2];
-                    const float w = 1.0f / invW;
-                    const float p0 = l0 * w, p1 = l1 * w, p2 = l2 * w;
-                    float a[kAttrCount];
-                    for (int k = 0; k < kAttrCount; ++k)
-                        a[k] = p0 * t.attrOverW[0][k] + p1 * t.attrOverW[1][k] +
-                               p2 * t.attrOverW[2][k];
-                    const FragmentOut f = shade_fragment<M>(u, material, a);
-                    fb.color[i] = f.color;
-                    if (buffers & kBufferNormals) fb.normal[i] = f.normal;
-                    if (buffers & kBufferLighting) fb.lighting[i] = f.lighting;
-                    if (buffers & kBufferUv) fb.uv[i] = {a[kAttrUv], a[kAttrUv + 1]};
-                    ++shaded;
+    // Pixels of [bx0, bx1] x [by0, by1]; r0..r2 are the edge values at (bx0, by0).
+    auto scan = [&](int bx0, int by0, int bx1, int by1, std::int64_t r0, std::int64_t r1,
+                    std::int64_t r2) {
+        for (int y = by0; y <= by1; ++y) {
+            std::int64_t w0 = r0, w1 = r1, w2 = r2;
+            for (int x = bx0; x <= bx1; ++x) {
+                if (((w0 + e0.bias) | (w1 + e1.bias) | (w2 + e2.bias)) >= 0) {
+                    const std::size_t i = std::size_t(y) * width + x;
+                    if (buffers & kBufferOverdraw) ++fb.overdraw[i];
+                    const float l0 = float(w0) * invArea;
+                    const float l1 = float(w1) * invArea;
+                    const float l2 = float(w2) * invArea;
+                    const float z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
+                    if (z < fb.depth[i]) {
+                        fb.depth[i] = z;
+                        // Perspective-correct: interpolate a/w and 1/w linearly, divide.
+                        const float invW = l0 * t.invW[0] + l1 * t.invW[1] + l2 * t.invW[2];
+                        const float w = 1.0f / invW;
+                        const int k = batch.count++;
+                        batch.pixel[k] = std::uint32_t(i);
+                        batch.b0[k] = l0 * w;
+                        batch.b1[k] = l1 * w;
+                        batch.b2[k] = l2 * w;
+                        if (batch.count == kLanes) {
+                            shade_batch(u, t, batch, fb);
+                            batch.count = 0;
+                        }
+                        ++shaded;
+                    }
                 }
+                w0 += e0.stepX;
+                w1 += e1.stepX;
+                w2 += e2.stepX;
             }
-            w0 += e0.stepX;
-            w1 += e1.stepX;
-            w2 += e2.stepX;
+            r0 += e0.stepY;
+            r1 += e1.stepY;
+            r2 += e2.stepY;
         }
-        row0 += e0.stepY;
-        row1 += e1.stepY;
-        row2 += e2.stepY;
-    }
-    return shaded;
-}
+    };
 
-template <ShadingModel M>
-std::uint64_t rasterize_all(const FrameUniforms& u, const RasterTriangle* const* triangles,
-                            std::size_t count, int tileX0, int tileY0, int tileX1, int tileY1,
-                            Framebuffer& fb) {
-    std::uint64_t shaded = 0;
-    for (std::size_t i = 0; i < count; ++i) {
-        const RasterTriangle& t = *triangles[i];
-        const int x0 = std::max(t.minX, tileX0);
-        const int y0 = std::max(t.minY, tileY0);
-        const int x1 = std::min(t.maxX, tileX1 - 1);
-        const int y1 = std::min(t.maxY, tileY1 - 1);
-        if (x0 > x1 || y0 > y1) continue;
-        shaded += rasterize_triangle<M>(u, t, x0, y0, x1, y1, fb);
+    // Hierarchical rejection: an 8x8 block is skipped when one edge is negative at all four of
+    // its corner pixels (edge functions are linear, so then it is negative on the whole block).
+    auto outside = [](std::int64_t e00, const Edge& e, int w, int h) {
+        const std::int64_t e10 = e00 + e.stepX * w, e01 = e00 + e.stepY * h;
+        const std::int64_t e11 = e10 + e.stepY * h;
+        return std::max(std::max(e00, e10), std::max(e01, e11)) + e.bias < 0;
+    };
+    constexpr int kBlock = 8;
+    for (int by = y0; by <= y1; by += kBlock) {
+        const int by1 = std::min(by + kBlock - 1, y1);
+        const std::int64_t dy = by - y0;
+        for (int bx = x0; bx <= x1; bx += kBlock) {
+            const int bx1 = std::min(bx + kBlock - 1, x1);
+            const std::int64_t dx = bx - x0;
+            const std::int64_t r0 = row0 + dx * e0.stepX + dy * e0.stepY;
+            const std::int64_t r1 = row1 + dx * e1.stepX + dy * e1.stepY;
+            const std::int64_t r2 = row2 + dx * e2.stepX + dy * e2.stepY;
+            if (outside(r0, e0, bx1 - bx, by1 - by) || outside(r1, e1, bx1 - bx, by1 - by) ||
+                outside(r2, e2, bx1 - bx, by1 - by))
+                continue;
+            scan(bx, by, bx1, by1, r0, r1, r2);
+        }
     }
+    if (batch.count > 0) shade_batch(u, t, batch, fb);
     return shaded;
 }
 
@@ -111,21 +122,17 @@ std::uint64_t rasterize_all(const FrameUniforms& u, const RasterTriangle* const*
 std::uint64_t rasterize_tile(const FrameUniforms& u, const RasterTriangle* const* triangles,
                              std::size_t count, int tileX0, int tileY0, int tileX1, int tileY1,
                              Framebuffer& fb) {
-    switch (u.shading) {
-        case ShadingModel::Flat:
-            return rasterize_all<ShadingModel::Flat>(u, triangles, count, tileX0, tileY0, tileX1,
-                                                     tileY1, fb);
-        case ShadingModel::Gouraud:
-            return rasterize_all<ShadingModel::Gouraud>(u, triangles, count, tileX0, tileY0, tileX1,
-                                                        tileY1, fb);
-        case ShadingModel::Phong:
-            return rasterize_all<ShadingModel::Phong>(u, triangles, count, tileX0, tileY0, tileX1,
-                                                      tileY1, fb);
-        case ShadingModel::Pbr:
-            return rasterize_all<ShadingModel::Pbr>(u, triangles, count, tileX0, tileY0, tileX1,
-                                                    tileY1, fb);
+    std::uint64_t shaded = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+        const RasterTriangle& t = *triangles[i];
+        const int x0 = std::max(t.minX, tileX0);
+        const int y0 = std::max(t.minY, tileY0);
+        const int x1 = std::min(t.maxX, tileX1 - 1);
+        const int y1 = std::min(t.maxY, tileY1 - 1);
+        if (x0 > x1 || y0 > y1) continue;
+        shaded += rasterize_triangle(u, t, x0, y0, x1, y1, fb);
     }
-    return 0;
+    return shaded;
 }
 
 }  // namespace stone

@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "shading_packet.h"
 #include "stone/math.h"
 
 namespace stone {
@@ -60,20 +61,33 @@ float lambert_ratio(glm::vec3 lightTravel, glm::vec3 normal) {
     return saturate(glm::dot(-lightTravel, normal));
 }
 
+namespace {
+
+// The falloff curves of distance_attenuation for x = saturate(d / r), r valid.
+template <Falloff F>
+float falloff_curve(float x, float distance) {
+    if constexpr (F == Falloff::Linear) return 1.0f - x;
+    if constexpr (F == Falloff::Quadratic) return (1.0f - x) * (1.0f - x);
+    if constexpr (F == Falloff::InverseSquare) {
+        const float x2 = x * x;
+        const float window = saturate(1.0f - x2 * x2);
+        const float d = distance > 0.01f ? distance : 0.01f;
+        return window * window / (d * d);
+    }
+}
+
+}  // namespace
+
 float distance_attenuation(float distance, float radius, Falloff falloff) {
     if (!positive_finite(radius)) return 0.0f;
     const float x = saturate(distance / radius);
     switch (falloff) {
         case Falloff::Linear:
-            return 1.0f - x;
+            return falloff_curve<Falloff::Linear>(x, distance);
         case Falloff::Quadratic:
-            return (1.0f - x) * (1.0f - x);
-        case Falloff::InverseSquare: {
-            const float x2 = x * x;
-            const float window = saturate(1.0f - x2 * x2);
-            const float d = std::fmax(distance, 0.01f);
-            return window * window / (d * d);
-        }
+            return falloff_curve<Falloff::Quadratic>(x, distance);
+        case Falloff::InverseSquare:
+            return falloff_curve<Falloff::InverseSquare>(x, distance);
     }
     return 0.0f;
 }
@@ -91,13 +105,13 @@ float blinn_phong_specular(glm::vec3 normal, glm::vec3 lightTravel, glm::vec3 to
     const glm::vec3 h = safe_normalize(-lightTravel + toViewer, normal);
     const float nh = saturate(glm::dot(normal, h));
     if (!(power > 0.0f)) return 1.0f;
-    return std::pow(nh, std::fmin(power, 1e30f));
+    return pow01(nh, std::fmin(power, 1e30f));
 }
 
 // ---- Physically based terms ------------------------------------------------------------------
 
 float D_GGX(float NoH, float alpha) {
-    const float a = std::fmax(alpha, 0.002f);
+    const float a = alpha > 0.002f ? alpha : 0.002f;
     const float a2 = a * a;
     const float nh = saturate(NoH);
     const float f = (nh * a2 - nh) * nh + 1.0f;  // (NoH^2 (a^2 - 1) + 1), >= a^2 > 0
@@ -105,8 +119,8 @@ float D_GGX(float NoH, float alpha) {
 }
 
 float V_SmithGGXCorrelated(float NoV, float NoL, float alpha) {
-    const float nv = std::fmax(saturate(NoV), 1e-4f);
-    const float nl = std::fmax(saturate(NoL), 1e-4f);
+    const float nv = saturate(NoV) > 1e-4f ? saturate(NoV) : 1e-4f;
+    const float nl = saturate(NoL) > 1e-4f ? saturate(NoL) : 1e-4f;
     const float a2 = alpha * alpha;
     const float ggxV = nl * std::sqrt(nv * nv * (1.0f - a2) + a2);
     const float ggxL = nv * std::sqrt(nl * nl * (1.0f - a2) + a2);
@@ -123,91 +137,251 @@ float Fd_Lambert() {
     return 1.0f / kPi;
 }
 
-// ---- Shading models --------------------------------------------------------------------------
+// ---- Shading models, over packets ------------------------------------------------------------
+//
+// Every loop runs over all kLanes lanes with selects instead of branches, so it vectorises; the
+// conditions that skip a light in the formulas (behind the surface, attenuated to zero, outside
+// the cone) become a zero weight. Light-wide choices (falloff, specular on/off) are hoisted out.
 
 namespace {
 
-// Direction the light travels at `position`, and the radiance arriving (attenuated, before N.L).
-struct Incident {
-    glm::vec3 travel;
+// The light one source delivers to every lane: direction of travel and a weight (attenuation
+// times cone; 0 = no light) that scales its radiance.
+struct IncidentPacket {
+    Vec3Packet travel;
+    float weight[kLanes];
     glm::vec3 radiance;
 };
 
+template <Falloff F>
+void attenuate_lanes(const float* distance, float radius, float* weight) {
+    if (!positive_finite(radius)) {
+        for (int i = 0; i < kLanes; ++i) weight[i] = 0.0f;
+        return;
+    }
+    for (int i = 0; i < kLanes; ++i)
+        weight[i] = falloff_curve<F>(saturate(distance[i] / radius), distance[i]);
+}
+
+// Distance attenuation per lane; the falloff is one per light, so the switch sits outside.
+void attenuate(const float* distance, float radius, Falloff falloff, float* weight) {
+    switch (falloff) {
+        case Falloff::Linear:
+            return attenuate_lanes<Falloff::Linear>(distance, radius, weight);
+        case Falloff::Quadratic:
+            return attenuate_lanes<Falloff::Quadratic>(distance, radius, weight);
+        case Falloff::InverseSquare:
+            return attenuate_lanes<Falloff::InverseSquare>(distance, radius, weight);
+    }
+}
+
+// Calls f(IncidentPacket) for every light, in the order directional, point, spot.
 template <typename F>
-void for_each_light(const FrameLights& lights, glm::vec3 position, F&& f) {
-    for (const FrameDirectional& l : lights.directional) f(Incident{l.direction, l.radiance});
+void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position, F&& f) {
+    IncidentPacket in;
+    for (const FrameDirectional& l : lights.directional) {
+        in.travel = broadcast(l.direction);
+        for (int i = 0; i < kLanes; ++i) in.weight[i] = 1.0f;
+        in.radiance = l.radiance;
+        f(in);
+    }
+    // A surface point exactly at the light has no incident direction: treat it as lit head-on
+    // (straight down, the up-facing default normal's opposite).
+    const Vec3Packet down = broadcast({0.0f, -1.0f, 0.0f});
+    Vec3Packet d;
+    float distance[kLanes];
     for (const FramePoint& l : lights.point) {
-        const glm::vec3 d = position - l.position;
-        const float distance = glm::length(d);
-        const float attenuation = distance_attenuation(distance, l.radius, l.falloff);
-        if (attenuation <= 0.0f) continue;
-        // A surface point exactly at the light has no incident direction: treat it as lit head-on
-        // (the fallback makes -travel equal the normal's usual up-facing default).
-        f(Incident{safe_normalize(d, glm::vec3(0.0f, -1.0f, 0.0f)), l.radiance * attenuation});
+        for (int i = 0; i < kLanes; ++i) {
+            d.x[i] = position.x[i] - l.position.x;
+            d.y[i] = position.y[i] - l.position.y;
+            d.z[i] = position.z[i] - l.position.z;
+            distance[i] = std::sqrt(d.x[i] * d.x[i] + d.y[i] * d.y[i] + d.z[i] * d.z[i]);
+        }
+        attenuate(distance, l.radius, l.falloff, in.weight);
+        normalize_lanes(d, down, in.travel);
+        in.radiance = l.radiance;
+        f(in);
     }
     for (const FrameSpot& l : lights.spot) {
-        const glm::vec3 d = position - l.position;
-        const float distance = glm::length(d);
-        const float attenuation = distance_attenuation(distance, l.range, l.falloff);
-        if (attenuation <= 0.0f) continue;
-        const glm::vec3 travel = safe_normalize(d, l.direction);
-        const float cone = spot_cone(travel, l.direction, l.cosInner, l.cosOuter);
-        if (cone <= 0.0f) continue;
-        f(Incident{travel, l.radiance * (attenuation * cone)});
+        for (int i = 0; i < kLanes; ++i) {
+            d.x[i] = position.x[i] - l.position.x;
+            d.y[i] = position.y[i] - l.position.y;
+            d.z[i] = position.z[i] - l.position.z;
+            distance[i] = std::sqrt(d.x[i] * d.x[i] + d.y[i] * d.y[i] + d.z[i] * d.z[i]);
+        }
+        attenuate(distance, l.range, l.falloff, in.weight);
+        normalize_lanes(d, broadcast(l.direction), in.travel);
+        for (int i = 0; i < kLanes; ++i)
+            in.weight[i] *= spot_cone({in.travel.x[i], in.travel.y[i], in.travel.z[i]}, l.direction,
+                                      l.cosInner, l.cosOuter);
+        in.radiance = l.radiance;
+        f(in);
     }
+}
+
+}  // namespace
+
+STONE_PACKET_CLONES
+void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
+                              glm::vec3 cameraPosition, Vec3Packet& diffuse, Vec3Packet& specular) {
+    const Vec3Packet& n = s.normal;
+    Vec3Packet toCamera, v;
+    for (int i = 0; i < kLanes; ++i) {
+        toCamera.x[i] = cameraPosition.x - s.position.x[i];
+        toCamera.y[i] = cameraPosition.y - s.position.y[i];
+        toCamera.z[i] = cameraPosition.z - s.position.z[i];
+    }
+    normalize_lanes(toCamera, n, v);
+    diffuse = broadcast(lights.ambient);
+    specular = Vec3Packet{};
+    const bool withSpecular = s.specularIntensity > 0.0f;
+    const bool powered = s.specularPower > 0.0f;  // power <= 0: pow(x, 0) = 1
+    const float power = std::fmin(s.specularPower, 1e30f);
+    for_each_light_packet(lights, s.position, [&](const IncidentPacket& in) {
+        float ratio[kLanes];
+        for (int i = 0; i < kLanes; ++i) {
+            const float r = saturate(
+                -(in.travel.x[i] * n.x[i] + in.travel.y[i] * n.y[i] + in.travel.z[i] * n.z[i]));
+            ratio[i] = (r > 0.0f) & (in.weight[i] > 0.0f) ? r : 0.0f;
+            const float w = ratio[i] > 0.0f ? in.weight[i] * ratio[i] : 0.0f;
+            diffuse.x[i] += in.radiance.x * w;
+            diffuse.y[i] += in.radiance.y * w;
+            diffuse.z[i] += in.radiance.z * w;
+        }
+        if (!withSpecular) return;
+        Vec3Packet h, hn;
+        for (int i = 0; i < kLanes; ++i) {
+            h.x[i] = v.x[i] - in.travel.x[i];
+            h.y[i] = v.y[i] - in.travel.y[i];
+            h.z[i] = v.z[i] - in.travel.z[i];
+        }
+        normalize_lanes(h, n, hn);
+        float highlight[kLanes];
+        if (powered)
+            for (int i = 0; i < kLanes; ++i)
+                highlight[i] =
+                    pow01(saturate(n.x[i] * hn.x[i] + n.y[i] * hn.y[i] + n.z[i] * hn.z[i]), power);
+        else
+            for (int i = 0; i < kLanes; ++i) highlight[i] = 1.0f;
+        for (int i = 0; i < kLanes; ++i) {
+            const float w =
+                ratio[i] > 0.0f ? in.weight[i] * (s.specularIntensity * highlight[i]) : 0.0f;
+            specular.x[i] += in.radiance.x * w;
+            specular.y[i] += in.radiance.y * w;
+            specular.z[i] += in.radiance.z * w;
+        }
+    });
+    for (int i = 0; i < kLanes; ++i) {
+        diffuse.x[i] = saturate(diffuse.x[i]);
+        diffuse.y[i] = saturate(diffuse.y[i]);
+        diffuse.z[i] = saturate(diffuse.z[i]);
+    }
+}
+
+STONE_PACKET_CLONES
+void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::vec3 cameraPosition,
+                      Vec3Packet& color, Vec3Packet& irradiance) {
+    const Vec3Packet& n = s.normal;
+    // Camera on the surface: no view direction; looking along the normal is the limit that keeps
+    // the BRDF finite.
+    Vec3Packet toCamera, v;
+    for (int i = 0; i < kLanes; ++i) {
+        toCamera.x[i] = cameraPosition.x - s.position.x[i];
+        toCamera.y[i] = cameraPosition.y - s.position.y[i];
+        toCamera.z[i] = cameraPosition.z - s.position.z[i];
+    }
+    normalize_lanes(toCamera, n, v);
+    const float metallic = saturate(s.metallic);
+    const float roughness = saturate(s.roughness);
+    const float alpha = roughness * roughness;
+    Vec3Packet diffuseColor, f0;
+    float NoV[kLanes];
+    for (int i = 0; i < kLanes; ++i) {
+        const glm::vec3 base{s.baseColor.x[i], s.baseColor.y[i], s.baseColor.z[i]};
+        const glm::vec3 dc = base * (1.0f - metallic);
+        const glm::vec3 f = glm::vec3(0.04f) * (1.0f - metallic) + base * metallic;
+        diffuseColor.x[i] = dc.x;
+        diffuseColor.y[i] = dc.y;
+        diffuseColor.z[i] = dc.z;
+        f0.x[i] = f.x;
+        f0.y[i] = f.y;
+        f0.z[i] = f.z;
+        NoV[i] = n.x[i] * v.x[i] + n.y[i] * v.y[i] + n.z[i] * v.z[i];
+        color.x[i] = lights.ambient.x * (dc.x + f.x);
+        color.y[i] = lights.ambient.y * (dc.y + f.y);
+        color.z[i] = lights.ambient.z * (dc.z + f.z);
+    }
+    irradiance = broadcast(lights.ambient);
+    for_each_light_packet(lights, s.position, [&](const IncidentPacket& in) {
+        Vec3Packet h, hn;
+        for (int i = 0; i < kLanes; ++i) {
+            h.x[i] = v.x[i] - in.travel.x[i];
+            h.y[i] = v.y[i] - in.travel.y[i];
+            h.z[i] = v.z[i] - in.travel.z[i];
+        }
+        normalize_lanes(h, n, hn);
+        for (int i = 0; i < kLanes; ++i) {
+            const float NoL = saturate(
+                -(n.x[i] * in.travel.x[i] + n.y[i] * in.travel.y[i] + n.z[i] * in.travel.z[i]));
+            const float NoH = saturate(n.x[i] * hn.x[i] + n.y[i] * hn.y[i] + n.z[i] * hn.z[i]);
+            const float VoH = saturate(v.x[i] * hn.x[i] + v.y[i] * hn.y[i] + v.z[i] * hn.z[i]);
+            const float specular = D_GGX(NoH, alpha) * V_SmithGGXCorrelated(NoV[i], NoL, alpha);
+            const glm::vec3 fr = specular * F_Schlick({f0.x[i], f0.y[i], f0.z[i]}, VoH);
+            const bool lit = (NoL > 0.0f) & (in.weight[i] > 0.0f);
+            // Radiance is scaled by pi so intensity 1 on a white Lambert surface reflects 1.
+            const float scale = lit ? kPi * NoL * in.weight[i] : 0.0f;
+            color.x[i] += (diffuseColor.x[i] * Fd_Lambert() + fr.x) * scale * in.radiance.x;
+            color.y[i] += (diffuseColor.y[i] * Fd_Lambert() + fr.y) * scale * in.radiance.y;
+            color.z[i] += (diffuseColor.z[i] * Fd_Lambert() + fr.z) * scale * in.radiance.z;
+            const float arriving = lit ? NoL * in.weight[i] : 0.0f;
+            irradiance.x[i] += in.radiance.x * arriving;
+            irradiance.y[i] += in.radiance.y * arriving;
+            irradiance.z[i] += in.radiance.z * arriving;
+        }
+    });
+}
+
+// ---- Shading models, one surface point: a one-lane packet ----------------------------------
+
+namespace {
+
+SurfacePacket one_lane(const SurfaceSample& s) {
+    SurfacePacket p{};  // the unused lanes hold zeros
+    p.position.x[0] = s.position.x;
+    p.position.y[0] = s.position.y;
+    p.position.z[0] = s.position.z;
+    p.normal.x[0] = s.normal.x;
+    p.normal.y[0] = s.normal.y;
+    p.normal.z[0] = s.normal.z;
+    p.baseColor.x[0] = s.baseColor.x;
+    p.baseColor.y[0] = s.baseColor.y;
+    p.baseColor.z[0] = s.baseColor.z;
+    p.specularIntensity = s.specularIntensity;
+    p.specularPower = s.specularPower;
+    p.metallic = s.metallic;
+    p.roughness = s.roughness;
+    return p;
+}
+
+glm::vec3 lane0(const Vec3Packet& p) {
+    return {p.x[0], p.y[0], p.z[0]};
 }
 
 }  // namespace
 
 LightSample shade_blinn_phong(const FrameLights& lights, const SurfaceSample& s,
                               glm::vec3 cameraPosition) {
-    const glm::vec3 toViewer = safe_normalize(cameraPosition - s.position, s.normal);
-    glm::vec3 diffuse = lights.ambient;
-    glm::vec3 specular(0.0f);
-    for_each_light(lights, s.position, [&](const Incident& in) {
-        const float ratio = lambert_ratio(in.travel, s.normal);
-        if (ratio <= 0.0f) return;
-        diffuse += in.radiance * ratio;
-        if (s.specularIntensity > 0.0f)
-            specular += in.radiance *
-                        (s.specularIntensity *
-                         blinn_phong_specular(s.normal, in.travel, toViewer, s.specularPower));
-    });
-    return {saturate(diffuse), specular};
+    Vec3Packet diffuse, specular;
+    shade_blinn_phong_packet(lights, one_lane(s), cameraPosition, diffuse, specular);
+    return {lane0(diffuse), lane0(specular)};
 }
 
 glm::vec3 shade_pbr(const FrameLights& lights, const SurfaceSample& s, glm::vec3 cameraPosition,
                     glm::vec3* irradiance) {
-    const glm::vec3 n = s.normal;
-    // Camera on the surface: no view direction; looking along the normal is the limit that keeps
-    // the BRDF finite.
-    const glm::vec3 v = safe_normalize(cameraPosition - s.position, n);
-    const float metallic = saturate(s.metallic);
-    const float roughness = saturate(s.roughness);
-    const float alpha = roughness * roughness;
-    const glm::vec3 base = s.baseColor;
-    const glm::vec3 diffuseColor = base * (1.0f - metallic);
-    const glm::vec3 f0 = glm::vec3(0.04f) * (1.0f - metallic) + base * metallic;
-    const float NoV = glm::dot(n, v);
-
-    glm::vec3 result = lights.ambient * (diffuseColor + f0);
-    glm::vec3 arriving = lights.ambient;
-    for_each_light(lights, s.position, [&](const Incident& in) {
-        const glm::vec3 l = -in.travel;
-        const float NoL = saturate(glm::dot(n, l));
-        if (NoL <= 0.0f) return;
-        const glm::vec3 h = safe_normalize(l + v, n);
-        const float NoH = saturate(glm::dot(n, h));
-        const float VoH = saturate(glm::dot(v, h));
-        const glm::vec3 fr =
-            D_GGX(NoH, alpha) * V_SmithGGXCorrelated(NoV, NoL, alpha) * F_Schlick(f0, VoH);
-        const glm::vec3 fd = diffuseColor * Fd_Lambert();
-        // Radiance is scaled by pi so intensity 1 on a white Lambert surface reflects 1.
-        result += (fd + fr) * (kPi * NoL) * in.radiance;
-        arriving += in.radiance * NoL;
-    });
-    if (irradiance) *irradiance = arriving;
-    return result;
+    Vec3Packet color, arriving;
+    shade_pbr_packet(lights, one_lane(s), cameraPosition, color, arriving);
+    if (irradiance) *irradiance = lane0(arriving);
+    return lane0(color);
 }
 
 }  // namespace stone

@@ -2,7 +2,9 @@
 // everywhere. Vector types come from GLM.
 #pragma once
 
+#include <cmath>
 #include <glm/vec3.hpp>
+#include <limits>
 
 namespace stone {
 
@@ -11,12 +13,23 @@ inline float saturate(float x) {
     return x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
 }
 
-glm::vec3 saturate(glm::vec3 v);
+inline glm::vec3 saturate(glm::vec3 v) {
+    return {saturate(v.x), saturate(v.y), saturate(v.z)};
+}
 
 // Unit vector along v. A zero-length or non-finite v has no direction; it yields `fallback`
-// (itself assumed unit length), so shading code never divides by zero.
-glm::vec3 safe_normalize(glm::vec3 v, glm::vec3 fallback = glm::vec3(0.0f, 0.0f, 1.0f));
+// (itself assumed unit length), so shading code never divides by zero. Inline: the pixel stage
+// calls it several times per pixel.
+inline glm::vec3 safe_normalize(glm::vec3 v, glm::vec3 fallback = glm::vec3(0.0f, 0.0f, 1.0f)) {
+    const float lengthSquared = v.x * v.x + v.y * v.y + v.z * v.z;
+    // Below ~1e-30 the square underflows towards denormals and 1/sqrt loses all precision.
+    if (!(lengthSquared > 1e-30f) || !(lengthSquared <= std::numeric_limits<float>::max()))
+        return fallback;
+    return v * (1.0f / std::sqrt(lengthSquared));
+}
 
-bool is_finite(glm::vec3 v);
+inline bool is_finite(glm::vec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 }  // namespace stone

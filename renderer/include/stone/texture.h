@@ -1,6 +1,7 @@
 // Textures and their sampling: nearest or bilinear, repeat or clamp.
 #pragma once
 
+#include <cstdint>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <vector>
@@ -10,21 +11,26 @@ namespace stone {
 enum class TextureFilter { Nearest, Bilinear };
 enum class TextureWrap { Repeat, Clamp };
 
+// 8 bits per channel as in the file (sRGB-encoded for colour images), 4 bytes per texel: a third
+// of the memory of float texels, so sampling stays in cache. Values decode through 256-entry
+// tables, to the display value (byte / 255) or to linear light (sRGB-decoded) for the PBR path.
 struct Texture {
     int width = 0;
     int height = 0;
-    std::vector<glm::vec3> texels;        // as stored in the file (sRGB-encoded for colour images)
-    std::vector<glm::vec3> linearTexels;  // the same, sRGB-decoded, for the gamma-correct pipeline
+    std::vector<std::uint32_t> texels;  // 0x00BBGGRR, row 0 = top of the image
 };
 
-// Builds a texture from encoded texels (row 0 = top of the image), filling linearTexels too.
-Texture make_texture(int width, int height, std::vector<glm::vec3> encodedTexels);
+// Builds a texture from encoded values in [0, 1] (row 0 = top), rounded to 8 bits.
+Texture make_texture(int width, int height, const std::vector<glm::vec3>& encodedTexels);
+
+// Texel `index` (y * width + x) as a display value, or sRGB-decoded when `linear`.
+glm::vec3 texel(const Texture& texture, std::size_t index, bool linear = false);
 
 // The visible fallback for a missing texture: magenta/black checker of `cells` x `cells`.
 Texture make_checker_texture(int size = 64, int cells = 8);
 
 // uv (0,0) is the bottom-left of the image (OBJ convention). Texel centres sit at (i + 0.5) / size.
-// `linear` picks linearTexels. Non-finite uv samples texel (0, 0).
+// `linear` decodes sRGB to linear light. Non-finite uv samples texel (0, 0).
 glm::vec3 sample(const Texture& texture, glm::vec2 uv, TextureFilter filter, TextureWrap wrap,
                  bool linear = false);
 
