@@ -36,6 +36,7 @@ add_library(renderer STATIC
   # maths and resources
   renderer/src/color.cpp
   renderer/src/mesh.cpp
+  renderer/src/mesh_shapes.cpp
   renderer/src/polygon.cpp
   renderer/src/mesh_normals.cpp
   renderer/src/mesh_obj.cpp
@@ -68,7 +69,7 @@ target_link_libraries(renderer
   PRIVATE stone_warnings OpenMeshCore nlohmann_json::nlohmann_json PkgConfig::STB)
 
 # ---- Front ends --------------------------------------------------------------------------------
-add_executable(stonelab-cli app/cli/main.cpp)
+add_executable(stonelab-cli app/cli/main.cpp app/cli/bench_suite.cpp)
 target_link_libraries(stonelab-cli PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json)
 
 add_executable(stone-circle-gen app/gen/stone_circle_gen.cpp)

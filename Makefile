@@ -2,7 +2,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build run test format clean
+.PHONY: deps configure build run test bench format clean
 
 deps:
 	sh scripts/install-deps.sh
@@ -18,6 +18,10 @@ run: build
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+# The benchmark report (not part of `make test`): build/bench/report.md and report.json.
+bench: build
+	./$(BUILD_DIR)/bin/stonelab-cli bench-suite --out $(BUILD_DIR)/bench
 
 format:
 	find app renderer tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i

@@ -5,6 +5,7 @@ add_executable(renderer_tests
   math_test.cpp
   color_test.cpp
   texture_test.cpp
+  mesh_shapes_test.cpp
   mesh_obj_test.cpp
   mesh_openmesh_test.cpp
   mesh_normals_test.cpp

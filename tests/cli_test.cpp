@@ -111,3 +111,27 @@ TEST(StoneCircleGenerator, CommittedAssetsAreItsOutput) {
 }
 
 }  // namespace
+
+TEST(Cli, BenchPrintsTheDocumentedJson) {
+    const CliResult r = run("bench --size 160x90 --frames 3 --warmup 1 --threads 2 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    for (const char* key : {"median_ms", "min_ms", "max_ms", "frames", "threads", "triangles",
+                            "size", "stages_median_ms", "peak_rss_mb"})
+        EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["frames"], 3);
+    EXPECT_EQ(j["threads"], 2);
+    EXPECT_EQ(j["triangles"], 1132);
+    EXPECT_EQ(j["size"], nlohmann::json::array({160, 90}));
+    EXPECT_LE(j["min_ms"].get<double>(), j["median_ms"].get<double>());
+    EXPECT_LE(j["median_ms"].get<double>(), j["max_ms"].get<double>());
+    EXPECT_GT(j["stages_median_ms"]["raster"].get<double>(), 0.0);
+}
+
+TEST(Cli, BenchSphereHasTheAskedTriangleCount) {
+    const CliResult r = run("bench --sphere 20000 --size 160x90 --frames 1 --warmup 0 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto triangles = nlohmann::json::parse(r.out)["triangles"].get<double>();
+    EXPECT_NEAR(triangles, 20000.0, 1000.0);
+    EXPECT_EQ(run("bench --sphere 3").status, 1);
+}

@@ -2,11 +2,14 @@
 //   render  draw a scene (or a mesh) to a PNG, any view
 //   info    describe a mesh file: counts, attributes, materials, textures, bounds, warnings
 // Every failure prints one "error: ..." line on stderr and exits non-zero.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -14,9 +17,11 @@
 #include <thread>
 #include <vector>
 
+#include "bench_suite.h"
 #include "stone/error.h"
 #include "stone/image_io.h"
 #include "stone/mesh_io.h"
+#include "stone/mesh_shapes.h"
 #include "stone/render.h"
 #include "stone/resolve.h"
 #include "stone/scene_io.h"
@@ -31,12 +36,15 @@ const char* kUsage =
     "commands:\n"
     "  render --out FILE.png [scene options] [--view VIEW]\n"
     "  bench [scene options] [--frames N] [--warmup N] [--view VIEW] [--json]\n"
+    "  bench-suite --out DIR [--quick]   the benchmark report (Markdown + JSON)\n"
     "  info MESH [--json]\n"
     "\n"
     "scene options:\n"
     "  --scene FILE          scene JSON (default: the built-in Stone Circle)\n"
     "  --mesh FILE           replace the scene's mesh (.obj .ply .off .stl); frames it unless\n"
     "                        --eye is given\n"
+    "  --sphere N            replace the mesh with a UV sphere of about N triangles covering\n"
+    "                        ~31% of the frame (the benchmark sphere)\n"
     "  --size WxH            image size (default 1280x720)\n"
     "  --shading MODEL       flat | gouraud | phong | pbr\n"
     "  --eye X,Y,Z --target X,Y,Z --fov DEG --near N --far F\n"
@@ -111,6 +119,7 @@ void parse_size(const std::string& text, int& w, int& h) {
 struct SceneOptions {
     std::string scenePath;
     std::string meshPath;
+    std::size_t sphereTriangles = 0;
     std::optional<stone::ShadingModel> shading;
     std::optional<glm::vec3> eye, target;
     std::optional<float> fov, nearPlane, farPlane;
@@ -123,6 +132,8 @@ struct SceneOptions {
             scenePath = args.value(flag);
         else if (flag == "--mesh")
             meshPath = args.value(flag);
+        else if (flag == "--sphere")
+            sphereTriangles = std::size_t(parse_int(flag, args.value(flag), 8, 20'000'000));
         else if (flag == "--size")
             parse_size(args.value(flag), settings.width, settings.height);
         else if (flag == "--shading") {
@@ -189,6 +200,16 @@ struct SceneOptions {
             scene.mesh = std::make_shared<const stone::Mesh>(std::move(mesh.mesh));
             scene.meshPath = meshPath;
         }
+        if (sphereTriangles > 0) {
+            // The benchmark sphere: radius 1, seen from 3.05 units so it covers ~31% of a 16:9
+            // frame at the scene's 45 degree field of view.
+            scene.mesh =
+                std::make_shared<const stone::Mesh>(stone::make_uv_sphere(sphereTriangles));
+            scene.meshPath = "sphere";
+            scene.camera.eye = {0.0f, 0.0f, 3.05f};
+            scene.camera.target = {0.0f, 0.0f, 0.0f};
+            scene.camera.fovYDegrees = 45.0f;
+        }
         if (shading) scene.shading = *shading;
         if (eye) scene.camera.eye = *eye;
         if (target) scene.camera.target = *target;
@@ -244,6 +265,12 @@ double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     const std::size_t n = v.size();
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double peak_rss_mb() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return double(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
 }
 
 int command_bench(Args& args) {
@@ -302,6 +329,7 @@ int command_bench(Args& args) {
                                   {"pixels_shaded", stats.pixelsShaded},
                                   {"shading", stone::to_string(scene.shading)},
                                   {"size", {settings.width, settings.height}},
+                                  {"peak_rss_mb", peak_rss_mb()},
                                   {"stages_median_ms",
                                    {{"vertex", median(vertex)},
                                     {"setup", median(setup)},
@@ -317,6 +345,7 @@ int command_bench(Args& args) {
     std::printf("median %.3f ms  min %.3f  max %.3f\n", median(total), minMs, maxMs);
     std::printf("stages (median ms): vertex %.3f  setup %.3f  raster %.3f  stars %.3f\n",
                 median(vertex), median(setup), median(raster), median(stars));
+    std::printf("peak RSS %.0f MB\n", peak_rss_mb());
     return 0;
 }
 
@@ -396,6 +425,9 @@ int main(int argc, char** argv) {
         if (command == "render") return command_render(args);
         if (command == "info") return command_info(args);
         if (command == "bench") return command_bench(args);
+        if (command == "bench-suite")
+            return run_bench_suite(std::filesystem::read_symlink("/proc/self/exe").string(),
+                                   std::vector<std::string>(argv + 2, argv + argc));
         throw Error("unknown command '" + command + "' (try --help)");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());

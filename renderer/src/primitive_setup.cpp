@@ -201,9 +201,25 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
             }
             if (!backFacing) std::swap(idx[1], idx[2]);
 
-            RasterTriangle r;
-            r.area2 = backFacing ? area2 : -area2;
+            // Bounds first: most triangles of a dense mesh cover no pixel centre at all, and
+            // those are dropped before their attributes are copied.
             std::int32_t minX = INT32_MAX, minY = INT32_MAX, maxX = INT32_MIN, maxY = INT32_MIN;
+            for (int k = 0; k < 3; ++k) {
+                minX = std::min(minX, s[idx[k]].x);
+                minY = std::min(minY, s[idx[k]].y);
+                maxX = std::max(maxX, s[idx[k]].x);
+                maxY = std::max(maxY, s[idx[k]].y);
+            }
+            RasterTriangle& r = out.emplace_back();
+            r.minX = std::max(first_pixel(minX), 0);
+            r.minY = std::max(first_pixel(minY), 0);
+            r.maxX = std::min(last_pixel(maxX), width - 1);
+            r.maxY = std::min(last_pixel(maxY), height - 1);
+            if (r.minX > r.maxX || r.minY > r.maxY) {  // covers no pixel centre
+                out.pop_back();
+                continue;
+            }
+            r.area2 = backFacing ? area2 : -area2;
             for (int k = 0; k < 3; ++k) {
                 const ScreenVertex& sv = s[idx[k]];
                 r.x[k] = sv.x;
@@ -212,18 +228,8 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                 r.invW[k] = perspective ? sv.invW : 1.0f;
                 for (int a = 0; a < kAttrCount; ++a)
                     r.attrOverW[k][a] = poly[idx[k]].attr[a] * r.invW[k];
-                minX = std::min(minX, sv.x);
-                minY = std::min(minY, sv.y);
-                maxX = std::max(maxX, sv.x);
-                maxY = std::max(maxY, sv.y);
             }
-            r.minX = std::max(first_pixel(minX), 0);
-            r.minY = std::max(first_pixel(minY), 0);
-            r.maxX = std::min(last_pixel(maxX), width - 1);
-            r.maxY = std::min(last_pixel(maxY), height - 1);
-            if (r.minX > r.maxX || r.minY > r.maxY) continue;  // covers no pixel centre
             r.material = material;
-            out.push_back(r);
             anyDrawn = true;
         }
         if (anyDrawn)

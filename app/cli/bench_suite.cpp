@@ -1,0 +1,184 @@
+#include "bench_suite.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "stone/error.h"
+
+namespace {
+
+using nlohmann::json;
+using stone::Error;
+
+struct Case {
+    std::string group;
+    std::string name;
+    std::string args;
+    bool heavy = false;  // fewer frames
+};
+
+json run_case(const std::string& self, const Case& c, bool quick) {
+    const int frames = quick ? 3 : (c.heavy ? 8 : 30);
+    const int warmup = quick ? 1 : (c.heavy ? 1 : 3);
+    const std::string cmd = "'" + self + "' bench --json --frames " + std::to_string(frames) +
+                            " --warmup " + std::to_string(warmup) + " " + c.args;
+    std::fprintf(stderr, "bench: %-10s %s\n", c.group.c_str(), c.name.c_str());
+    FILE* pipe = popen(cmd.c_str(), "r");
+    if (!pipe) throw Error("cannot run " + cmd);
+    std::string out;
+    char buffer[4096];
+    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+    if (pclose(pipe) != 0) throw Error("benchmark case '" + c.name + "' failed: " + cmd);
+    json j = json::parse(out);
+    j["group"] = c.group;
+    j["name"] = c.name;
+    j["args"] = c.args;
+    return j;
+}
+
+std::string fmt(double v, int decimals = 2) {
+    char s[64];
+    std::snprintf(s, sizeof s, "%.*f", decimals, v);
+    return s;
+}
+
+}  // namespace
+
+int run_bench_suite(const std::string& self, const std::vector<std::string>& args) {
+    std::string outDir;
+    bool quick = false;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (args[i] == "--out" && i + 1 < args.size())
+            outDir = args[++i];
+        else if (args[i] == "--quick")
+            quick = true;
+        else
+            throw Error("bench-suite: unknown option '" + args[i] +
+                        "' (options: --out DIR, --quick)");
+    }
+    if (outDir.empty()) throw Error("bench-suite: --out DIR is required");
+    std::filesystem::create_directories(outDir);
+
+    const char* models[] = {"flat", "gouraud", "phong", "pbr"};
+    const char* sizes[] = {"640x360", "1280x720", "1920x1080", "3840x2160"};
+    std::vector<Case> cases;
+    for (const char* size : sizes)
+        for (const char* model : models)
+            cases.push_back({"builtin", std::string(size) + " " + model,
+                             std::string("--size ") + size + " --shading " + model,
+                             std::string(size) == "3840x2160"});
+    cases.push_back({"sphere", "100k sphere 1280x720 phong", "--sphere 100000 --size 1280x720"});
+    cases.push_back(
+        {"sphere", "1M sphere 1920x1080 phong", "--sphere 1000000 --size 1920x1080", true});
+    for (std::size_t n : {1000, 4000, 16000, 64000, 256000, 1000000, 4000000})
+        cases.push_back({"triangles", std::to_string(n),
+                         "--sphere " + std::to_string(n) + " --size 1280x720", n >= 1000000});
+    for (const char* size : {"320x180", "640x360", "1280x720", "2560x1440"})
+        cases.push_back({"pixels", size, std::string("--size ") + size});
+    cases.push_back({"threads", "1", "--size 1280x720 --threads 1"});
+    cases.push_back({"threads", "2", "--size 1280x720 --threads 2"});
+
+    json results = json::array();
+    for (const Case& c : cases) results.push_back(run_case(self, c, quick));
+    auto find = [&](const std::string& group, const std::string& name) -> const json& {
+        for (const json& r : results)
+            if (r["group"] == group && r["name"] == name) return r;
+        throw Error("bench-suite: missing case " + group + "/" + name);
+    };
+
+    std::ostringstream md;
+    md << "# Benchmark report\n\nEvery figure is the median of "
+       << (quick ? "3 frames" : "30 frames (8 for the heavy cases: 4K, 1M and 4M triangles)")
+       << " after warm-up, in ms per frame, on this machine ("
+       << find("threads", "2")["threads"].get<int>() << " threads unless stated).\n\n";
+    md << "## Built-in Stone Circle\n\n| size | flat | gouraud | phong | pbr | peak RSS MB "
+          "|\n|---|---|---|---|---|---|\n";
+    for (const char* size : sizes) {
+        md << "| " << size;
+        double rss = 0.0;
+        for (const char* model : models) {
+            const json& r = find("builtin", std::string(size) + " " + model);
+            md << " | " << fmt(r["median_ms"].get<double>());
+            rss = std::max(rss, r["peak_rss_mb"].get<double>());
+        }
+        md << " | " << fmt(rss, 0) << " |\n";
+    }
+    md << "\n## Meshes\n\n| case | triangles | median | min | max | vertex | setup | raster | peak "
+          "RSS MB |\n"
+          "|---|---|---|---|---|---|---|---|---|\n";
+    for (const json& r : results) {
+        if (r["group"] != "sphere") continue;
+        const json& st = r["stages_median_ms"];
+        md << "| " << r["name"].get<std::string>() << " | " << r["triangles"].get<std::size_t>()
+           << " | " << fmt(r["median_ms"]) << " | " << fmt(r["min_ms"]) << " | " << fmt(r["max_ms"])
+           << " | " << fmt(st["vertex"]) << " | " << fmt(st["setup"]) << " | " << fmt(st["raster"])
+           << " | " << fmt(r["peak_rss_mb"], 0) << " |\n";
+    }
+    md << "\n## Cost against triangle count (sphere, 1280x720, Phong)\n\n"
+          "| triangles | median ms | ms per million triangles | vertex | setup | raster | peak RSS "
+          "MB |\n"
+          "|---|---|---|---|---|---|---|\n";
+    for (const json& r : results) {
+        if (r["group"] != "triangles") continue;
+        const double tris = double(r["triangles"].get<std::size_t>());
+        const json& st = r["stages_median_ms"];
+        md << "| " << r["triangles"].get<std::size_t>() << " | " << fmt(r["median_ms"]) << " | "
+           << fmt(r["median_ms"].get<double>() / (tris / 1e6)) << " | " << fmt(st["vertex"])
+           << " | " << fmt(st["setup"]) << " | " << fmt(st["raster"]) << " | "
+           << fmt(r["peak_rss_mb"], 0) << " |\n";
+    }
+    md << "\n## Cost against pixel count (built-in scene, Phong)\n\n"
+          "| size | pixels | pixels shaded | median ms | ns per pixel |\n|---|---|---|---|---|\n";
+    for (const json& r : results) {
+        if (r["group"] != "pixels") continue;
+        const double pixels = double(r["size"][0].get<int>()) * r["size"][1].get<int>();
+        md << "| " << r["name"].get<std::string>() << " | " << std::size_t(pixels) << " | "
+           << r["pixels_shaded"].get<std::size_t>() << " | " << fmt(r["median_ms"]) << " | "
+           << fmt(r["median_ms"].get<double>() * 1e6 / pixels) << " |\n";
+    }
+    const double one = find("threads", "1")["median_ms"], two = find("threads", "2")["median_ms"];
+    md << "\n## Threads (built-in scene, 1280x720, Phong)\n\n| threads | median ms |\n|---|---|\n| "
+          "1 | "
+       << fmt(one) << " |\n| 2 | " << fmt(two) << " |\n\nSpeed-up: " << fmt(one / two) << "x\n";
+
+    struct Target {
+        std::string what;
+        double measured;
+        double limit;
+        bool atLeast;  // measured must be >= limit (else <=)
+        std::string unit;
+    };
+    const std::vector<Target> targets = {
+        {"built-in 1280x720 Phong, 2 threads", two, 4.0, false, "ms"},
+        {"100k sphere 1280x720 Phong", find("sphere", "100k sphere 1280x720 phong")["median_ms"],
+         5.0, false, "ms"},
+        {"1M triangles 1920x1080", find("sphere", "1M sphere 1920x1080 phong")["median_ms"], 40.0,
+         false, "ms"},
+        {"1M triangles peak RSS", find("sphere", "1M sphere 1920x1080 phong")["peak_rss_mb"], 400.0,
+         false, "MB"},
+        {"2 threads vs 1 speed-up", one / two, 1.8, true, "x"},
+    };
+    md << "\n## Targets\n\n| target | limit | measured | met |\n|---|---|---|---|\n";
+    json targetJson = json::array();
+    for (const Target& t : targets) {
+        const bool met = t.atLeast ? t.measured >= t.limit : t.measured <= t.limit;
+        md << "| " << t.what << " | " << (t.atLeast ? ">= " : "<= ") << fmt(t.limit, 1) << " "
+           << t.unit << " | " << fmt(t.measured) << " " << t.unit << " | "
+           << (met ? "yes" : "**no**") << " |\n";
+        targetJson.push_back({{"target", t.what},
+                              {"limit", t.limit},
+                              {"measured", t.measured},
+                              {"unit", t.unit},
+                              {"met", met}});
+    }
+
+    const std::string mdPath = outDir + "/report.md", jsonPath = outDir + "/report.json";
+    std::ofstream(mdPath) << md.str();
+    std::ofstream(jsonPath) << json{{"cases", results}, {"targets", targetJson}}.dump(2) << "\n";
+    std::fputs(md.str().c_str(), stdout);
+    std::printf("\nwrote %s and %s\n", mdPath.c_str(), jsonPath.c_str());
+    return 0;
+}
