@@ -9,7 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-option(STONE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+set(STONE_SANITIZE "" CACHE STRING
+    "Sanitizer build: address (ASan + UBSan) or thread (TSan); empty for none")
+option(STONE_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; implies ASan + UBSan)" OFF)
 option(STONE_BUILD_LAB "Build the GLFW + ImGui lab window" ON)
 
 # ---- Interface targets: warnings and sanitizers ------------------------------------------------
@@ -17,10 +19,22 @@ add_library(stone_warnings INTERFACE)
 target_compile_options(stone_warnings INTERFACE -Wall -Wextra)
 
 add_library(stone_sanitizers INTERFACE)
-if(STONE_SANITIZE)
+if(STONE_FUZZ)
+  # Coverage instrumentation for everything the fuzz targets link; they add -fsanitize=fuzzer.
+  target_compile_options(stone_sanitizers INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(stone_sanitizers INTERFACE -fsanitize=address,undefined)
+elseif(NOT STONE_SANITIZE)
+  # no sanitizer (empty or OFF)
+elseif(STONE_SANITIZE STREQUAL "address")
   target_compile_options(stone_sanitizers INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                     -fno-sanitize-recover=undefined)
   target_link_options(stone_sanitizers INTERFACE -fsanitize=address,undefined)
+elseif(STONE_SANITIZE STREQUAL "thread")
+  target_compile_options(stone_sanitizers INTERFACE -fsanitize=thread)
+  target_link_options(stone_sanitizers INTERFACE -fsanitize=thread)
+else()
+  message(FATAL_ERROR "STONE_SANITIZE must be address, thread or empty (got '${STONE_SANITIZE}')")
 endif()
 
 # ---- External packages (Debian 12) -------------------------------------------------------------
@@ -40,6 +54,8 @@ add_library(renderer STATIC
   renderer/src/polygon.cpp
   renderer/src/mesh_normals.cpp
   renderer/src/mesh_obj.cpp
+  renderer/src/mesh_polygons.cpp
+  renderer/src/mesh_off.cpp
   renderer/src/mesh_openmesh.cpp
   renderer/src/mesh_io.cpp
   renderer/src/texture.cpp
@@ -97,4 +113,8 @@ endif()
 
 # ---- Tests -------------------------------------------------------------------------------------
 enable_testing()
-add_subdirectory(tests)
+if(STONE_FUZZ)
+  add_subdirectory(tests/fuzz)
+else()
+  add_subdirectory(tests)
+endif()

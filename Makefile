@@ -2,7 +2,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build run test bench format clean
+.PHONY: deps configure build run test test-sanitize test-fuzz fuzz bench format clean
 
 deps:
 	sh scripts/install-deps.sh
@@ -16,8 +16,35 @@ build: configure
 run: build
 	./$(BUILD_DIR)/bin/stonelab
 
+# The whole suite: the Release build's tests (the lab's under Xvfb included), then the same
+# renderer and CLI tests under ASan + UBSan, the threaded rendering tests under ThreadSanitizer,
+# and every fuzz target for a few seconds over its corpus.
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+	$(MAKE) test-sanitize test-fuzz
+
+test-sanitize: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTONE_SANITIZE=address -DSTONE_BUILD_LAB=OFF
+	cmake --build build-asan -j $(JOBS) --target renderer_tests cli_tests
+	ctest --test-dir build-asan --output-on-failure -j $(JOBS)
+	cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTONE_SANITIZE=thread -DSTONE_BUILD_LAB=OFF
+	cmake --build build-tsan -j $(JOBS) --target renderer_tests
+	ctest --test-dir build-tsan --output-on-failure -j $(JOBS) -R '^(Render|Resolve)\.'
+
+FUZZ_SECONDS ?= 60
+FUZZ_CONFIGURE = CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTONE_FUZZ=ON -DSTONE_BUILD_LAB=OFF
+FUZZ_TARGETS = fuzz_obj fuzz_openmesh fuzz_texture fuzz_scene fuzz_pipeline
+
+test-fuzz: deps
+	$(FUZZ_CONFIGURE) -DFUZZ_SECONDS=3
+	cmake --build build-fuzz -j $(JOBS) --target $(FUZZ_TARGETS)
+	ctest --test-dir build-fuzz --output-on-failure -j $(JOBS)
+
+# Each fuzz target for FUZZ_SECONDS (default 60); crashes land in build-fuzz/tests/fuzz/crashes/.
+fuzz: deps
+	$(FUZZ_CONFIGURE) -DFUZZ_SECONDS=$(FUZZ_SECONDS)
+	cmake --build build-fuzz -j $(JOBS) --target $(FUZZ_TARGETS)
+	ctest --test-dir build-fuzz --output-on-failure -j $(JOBS)
 
 # The benchmark report (not part of `make test`): build/bench/report.md and report.json.
 bench: build
@@ -27,4 +54,4 @@ format:
 	find app renderer tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) build-asan build-tsan build-fuzz

@@ -195,7 +195,7 @@ TEST_F(LabGui, StartsOnTheBuiltinSceneShowingTheOutputAndTheDebugViews) {
 }
 
 TEST_F(LabGui, RefusesBadArgumentsAndABadStartingFileWithOneErrorLine) {
-    const std::string bad = dir_.write("bad.obj", std::string("\x00\x01garbage\xff", 11));
+    const std::string bad = dir_.write("bad.obj", std::string("\x00\x01garbage\xff", 10));
     const std::string err = dir_.file("err");
     for (const std::string& args : {std::string("--size 0x0"), std::string("--frames 2"),
                                     "'" + bad + "'", std::string("--bogus")}) {
@@ -310,7 +310,7 @@ TEST_F(LabGui, KeyboardMouseAndFileDialogChangeWhatIsDrawn) {
 
     // A corrupt file shows the loader's message and the cube is still drawn.
     const std::string bad =
-        dir_.write("corrupt.obj", std::string("\x00\x01\x02garbage\xff\xfe", 13));
+        dir_.write("corrupt.obj", std::string("\x00\x01\x02garbage\xff\xfe", 12));
     lab.key("ctrl+o");
     lab.key("ctrl+a");
     lab.type(bad);

@@ -154,7 +154,7 @@ TEST(ObjReader, HardEdgedNormalsStayHard) {
 TEST(ObjReader, RefusesWhatIsNotAnObj) {
     EXPECT_THROW(obj(""), Error);
     EXPECT_THROW(obj("hello world\n"), Error);
-    EXPECT_THROW(obj(std::string("v 0 0 0\0\x01\x02garbage", 20)), Error);
+    EXPECT_THROW(obj(std::string("v 0 0 0\0\x01\x02garbage", 17)), Error);
     // UTF-16LE "v 0 0 0".
     EXPECT_THROW(obj(std::string("\xFF\xFEv\0 \0"
                                  "0\0",

@@ -73,5 +73,42 @@ TEST(OpenMeshFormats, RefusesLiesAndTruncation) {
     EXPECT_THROW(load_mesh(dir.write("noheader.ply", "ply\nformat ascii 1.0\n")), Error);
 }
 
+// Found by fuzzing: OpenMesh's OFF reader never returned on these; ours refuses or skips with a
+// count, and the rest of a file with a few bad face lines loads.
+TEST(OffReader, RefusesMalformedHeadersAndVerticesSkipsBadFaces) {
+    test::TempDir dir;
+    EXPECT_THROW(load_mesh(dir.write("a.off", "OFF\n3 4 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0-3 0 1 2\n")),
+                 Error);
+    EXPECT_THROW(load_mesh(dir.write("b.off", "OFF 1 2 4\n0 0 0\n")), Error);
+    EXPECT_THROW(load_mesh(dir.write("c.off", "OFF$4\n2 0 0\n")), Error);
+    EXPECT_THROW(load_mesh(dir.write("d.off", "OFF\n2 1\n0 0 0\n1 0 0\n3 0 1 0\n")), Error);
+    const LoadedMesh m = load_mesh(dir.write("e.off",
+                                             "OFF # comment\n# a cube face and junk\n4 4 0\n"
+                                             "0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
+                                             "4 0 1 2 3 255 0 0\n3 0 1 9\n2 0 1\nx y z\n"));
+    EXPECT_EQ(m.mesh.triangle_count(), 2u);
+    ASSERT_FALSE(m.warnings.empty());
+    EXPECT_NE(m.warnings[0].find("3 of 4 face lines skipped"), std::string::npos) << m.warnings[0];
+}
+
+// Found by fuzzing: OpenMesh's PLY reader never returns on a property of an unknown type; the
+// header check refuses it first, naming the line.
+TEST(OpenMeshFormats, RefusesUnknownPlyPropertyTypesInsteadOfHanging) {
+    test::TempDir dir;
+    const std::string ply =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1\nproperty list uchar bogus vertex_indices\n"
+        "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    try {
+        load_mesh(dir.write("bad.ply", ply));
+        FAIL() << "loaded a PLY with an unknown property type";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("line 8"), std::string::npos) << e.what();
+    }
+    std::string fixed = ply;
+    fixed.replace(fixed.find("bogus"), 5, "int");
+    EXPECT_EQ(load_mesh(dir.write("good.ply", fixed)).mesh.triangle_count(), 1u);
+}
+
 }  // namespace
 }  // namespace stone

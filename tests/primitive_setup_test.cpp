@@ -99,5 +99,16 @@ TEST(PrimitiveSetup, BackFacesAreCulledOnlyWhenAsked) {
     EXPECT_EQ(run_stages(ccw, kW, kH, true).counts.drawn, 1u);
 }
 
+// Found by fuzzing: clip-space vertices 1e22 and 1e26 away beside one at w = 3, cut by the far
+// plane. Interpolating from the far vertex lost the intersection to rounding (w cancelled to 0,
+// 1/w = inf, NaN colours); every vertex must still land in front of the near plane.
+TEST(PrimitiveSetup, FarPlaneCutNextToAHugeVertexKeepsWPositive) {
+    const auto r = run_stages({{2.20433e12f, -7.99842e7f, 6.97785e22f, 6.97087e22f},
+                               {8.07567e-36f, 219.907f, 2.90285f, 2.9999f},
+                               {1.33366e-19f, -1.52511e38f, 1.43653e26f, 1.43509e26f}},
+                              kW, kH);
+    expect_well_formed(r);
+}
+
 }  // namespace
 }  // namespace stone

@@ -78,6 +78,9 @@ TEST_F(SceneFiles, ErrorsNameTheKeyAndTheProblem) {
     EXPECT_NE(error_of(R"({"mesh": "none.obj"})").find("none.obj"), std::string::npos);
     EXPECT_NE(error_of("{\n  \"mesh\": \"tri.obj\",\n  oops\n}").find("line 3"), std::string::npos);
     EXPECT_NE(error_of(R"([1, 2])").find("must be an object"), std::string::npos);
+    // Found by fuzzing: a number beyond double's range is nlohmann's out_of_range, not a parse
+    // error; it must still become a stone::Error naming the file.
+    EXPECT_NE(error_of(R"({"mesh": 5E8888})").find("s.json: invalid JSON"), std::string::npos);
     EXPECT_NE(
         error_of(R"({"mesh": "tri.obj", "camera": {"near": 5, "far": 1}})").find("camera.far"),
         std::string::npos);

@@ -68,6 +68,7 @@ LoadedMesh load_mesh(const std::string& path, LoadProgress* progress) {
         return parse_obj(data, slash == std::string::npos ? "" : path.substr(0, slash), path,
                          progress);
     }
+    if (ext == "off") return parse_off(data, path);
     return load_with_openmesh(path, data);
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <glm/vec3.hpp>
 #include <string>
 #include <vector>
@@ -23,8 +24,18 @@ void check_text_encoding(const std::string& text, const std::string& name);
 // left (self-intersecting or degenerate) is finished as a fan.
 std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<glm::vec3>& polygon);
 
-// PLY, OFF and STL through OpenMesh's readers; `data` is the file's bytes (already read, used to
-// check the header's counts against what the reader returned).
+// PLY and STL through OpenMesh's readers; `data` is the file's bytes (already read, used to
+// check the header against the format and its counts against what the reader returned).
 LoadedMesh load_with_openmesh(const std::string& path, const std::string& data);
+
+// OFF, our own reader (mesh_off.cpp).
+LoadedMesh parse_off(const std::string& data, const std::string& path);
+
+// Polygons (index lists into `positions`) -> result.mesh: drops faces on non-finite vertices or
+// with out-of-range indices, triangulates, drops zero-area triangles (each counted in
+// result.warnings), computes normals. Throws stone::Error when nothing is drawable.
+void build_mesh_from_polygons(const std::vector<glm::vec3>& positions,
+                              const std::vector<std::vector<std::uint32_t>>& faces,
+                              const std::string& path, LoadedMesh& result);
 
 }  // namespace stone

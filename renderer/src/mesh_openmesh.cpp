@@ -1,14 +1,18 @@
-// PLY, OFF and STL through OpenMesh's readers (the only file that sees OpenMesh's IO). OpenMesh
-// can return success on a partial read and can throw out of read_mesh, so: exceptions are caught,
-// the header's declared counts are checked against the file size before reading and against the
-// result after, and non-finite vertices are dropped with the faces that use them.
+// PLY and STL through OpenMesh's readers (the only file that sees OpenMesh's IO). OpenMesh can
+// return success on a partial read, throw out of read_mesh, and hang or crash on headers it does
+// not expect, so: the header is checked against the format's grammar and its declared counts
+// against the file size before reading, exceptions are caught, and the result is checked against
+// the declared counts after. (OFF has its own reader, mesh_off.cpp: OpenMesh's hangs on
+// malformed bodies.)
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <cmath>
 #include <cstring>
+#include <regex>
 #include <sstream>
+#include <vector>
 
 #include "mesh_loading.h"
 #include "stone/error.h"
@@ -25,6 +29,56 @@ struct DeclaredCounts {
     bool known = false;
 };
 
+bool ply_scalar_type(const std::string& t) {
+    static const char* kTypes[] = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                   "float", "double", "int8",    "uint8",  "int16", "uint16",
+                                   "int32", "uint32", "float32", "float64"};
+    for (const char* k : kTypes)
+        if (t == k) return true;
+    return false;
+}
+
+// OpenMesh's PLY reader hangs or crashes on headers it does not expect (unknown property types,
+// a non-numeric count, a property before any element: all found by fuzzing), so the header must
+// follow the PLY grammar exactly before it sees the file:
+//   ply / format ascii|binary_little_endian|binary_big_endian 1.0 / comment ... / obj_info ... /
+//   element NAME COUNT / property TYPE NAME / property list TYPE TYPE NAME / end_header
+void check_ply_header_line(const std::string& line, int number, bool& inElement,
+                           const std::string& path) {
+    const auto fail = [&](const std::string& why) {
+        throw Error(path + ": PLY header line " + std::to_string(number) + ": " + why);
+    };
+    for (unsigned char c : line)
+        if ((c < 0x20 && c != '\r' && c != '\t') || c >= 0x7F) fail("holds binary data");
+    std::istringstream in(line);
+    std::vector<std::string> w;
+    for (std::string word; in >> word;) w.push_back(word);
+    if (number == 1) {
+        if (w.size() != 1 || w[0] != "ply") fail("the file must start with 'ply'");
+        return;
+    }
+    if (w.empty()) fail("empty line");
+    const std::string& k = w[0];
+    if (k == "comment" || k == "obj_info") return;
+    if (k == "format") {
+        if (w.size() != 3 || w[2] != "1.0" ||
+            (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian"))
+            fail("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+    } else if (k == "element") {
+        if (w.size() != 3 || w[2].find_first_not_of("0123456789") != std::string::npos)
+            fail("expected 'element NAME COUNT'");
+        inElement = true;
+    } else if (k == "property") {
+        if (!inElement) fail("a property before any element");
+        const bool ok = w.size() >= 2 && w[1] == "list"
+                            ? w.size() == 5 && ply_scalar_type(w[2]) && ply_scalar_type(w[3])
+                            : w.size() == 3 && ply_scalar_type(w[1]);
+        if (!ok) fail("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
+    } else if (k != "end_header" || w.size() != 1) {
+        fail("unknown keyword '" + k + "'");
+    }
+}
+
 // Reads the element counts a PLY or OFF header declares, or a binary STL's triangle count.
 DeclaredCounts declared_counts(const std::string& ext, const std::string& data,
                                const std::string& path) {
@@ -33,7 +87,10 @@ DeclaredCounts declared_counts(const std::string& ext, const std::string& data,
         std::istringstream in(data.substr(0, std::min<std::size_t>(data.size(), 65536)));
         std::string line;
         bool sawEnd = false;
+        int number = 0;
+        bool inElement = false;
         while (std::getline(in, line)) {
+            check_ply_header_line(line, ++number, inElement, path);
             std::istringstream words(line);
             std::string a, b;
             long long n = -1;
@@ -46,19 +103,6 @@ DeclaredCounts declared_counts(const std::string& ext, const std::string& data,
             }
         }
         if (!sawEnd) throw Error(path + ": PLY header has no end_header line");
-        d.known = true;
-    } else if (ext == "off") {
-        std::istringstream in(data.substr(0, std::min<std::size_t>(data.size(), 65536)));
-        std::string word;
-        in >> word;  // OFF, COFF, NOFF, ...
-        if (word.find("OFF") == std::string::npos)
-            throw Error(path + ": OFF file does not start with OFF");
-        long long nv = -1, nf = -1;
-        in >> nv >> nf;
-        if (!in || nv < 0 || nf < 0)
-            throw Error(path + ": OFF header has no vertex and face counts");
-        d.vertices = std::size_t(nv);
-        d.faces = std::size_t(nf);
         d.known = true;
     } else if (ext == "stl" && data.size() >= 84 && data.compare(0, 5, "solid") != 0) {
         std::uint32_t n = 0;
@@ -109,64 +153,18 @@ LoadedMesh load_with_openmesh(const std::string& path, const std::string& data) 
                                   " of " + std::to_string(declared.faces) +
                                   " declared faces could not be read (malformed or non-manifold)");
 
-    Mesh& mesh = result.mesh;
     std::vector<glm::vec3> positions(om.n_vertices());
-    std::vector<bool> finite(om.n_vertices());
-    std::size_t nonFinite = 0;
     for (const auto vh : om.vertices()) {
         const auto p = om.point(vh);
         positions[vh.idx()] = glm::vec3(p[0], p[1], p[2]);
-        finite[vh.idx()] = std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
-        nonFinite += !finite[vh.idx()];
     }
-    std::size_t skipped = 0, degenerate = 0;
-    std::vector<std::uint32_t> vertexOf(om.n_vertices(), UINT32_MAX);
+    std::vector<std::vector<std::uint32_t>> faces;
+    faces.reserve(om.n_faces());
     for (const auto fh : om.faces()) {
-        std::vector<int> ids;
-        bool usable = true;
-        for (const auto vh : om.fv_range(fh)) {
-            ids.push_back(vh.idx());
-            usable = usable && finite[vh.idx()];
-        }
-        if (!usable || ids.size() < 3) {
-            ++skipped;
-            continue;
-        }
-        std::vector<glm::vec3> polygon;
-        for (int id : ids) polygon.push_back(positions[id]);
-        for (const auto& tri : triangulate_polygon(polygon)) {
-            const glm::vec3 e1 = polygon[tri[1]] - polygon[tri[0]];
-            const glm::vec3 e2 = polygon[tri[2]] - polygon[tri[0]];
-            const glm::vec3 n(e1.y * e2.z - e1.z * e2.y, e1.z * e2.x - e1.x * e2.z,
-                              e1.x * e2.y - e1.y * e2.x);
-            if (!(n.x * n.x + n.y * n.y + n.z * n.z > 0.0f)) {
-                ++degenerate;
-                continue;
-            }
-            for (int k = 0; k < 3; ++k) {
-                const int id = ids[tri[k]];
-                if (vertexOf[id] == UINT32_MAX) {
-                    vertexOf[id] = std::uint32_t(mesh.positions.size());
-                    mesh.positions.push_back(positions[id]);
-                }
-                mesh.indices.push_back(vertexOf[id]);
-            }
-        }
+        std::vector<std::uint32_t>& ids = faces.emplace_back();
+        for (const auto vh : om.fv_range(fh)) ids.push_back(std::uint32_t(vh.idx()));
     }
-    if (nonFinite)
-        result.warnings.push_back(path + ": " + std::to_string(nonFinite) +
-                                  " vertices with non-finite coordinates dropped, with " +
-                                  std::to_string(skipped) + " faces using them");
-    if (degenerate)
-        result.warnings.push_back(path + ": " + std::to_string(degenerate) +
-                                  " degenerate triangles dropped (zero area)");
-    if (mesh.indices.empty()) throw Error(path + ": no drawable faces");
-    mesh.uvs.assign(mesh.positions.size(), glm::vec2(0.0f));
-    mesh.normals.assign(mesh.positions.size(), glm::vec3(0.0f));
-    mesh.materials.push_back(Material{});
-    mesh.groups.push_back({0, std::uint32_t(mesh.triangle_count()), 0});
-    compute_normals(mesh);
-    validate_mesh(mesh);
+    build_mesh_from_polygons(positions, faces, path, result);
     return result;
 }
 

@@ -83,7 +83,14 @@ int clip_polygon(const ClipPlanes& planes, unsigned planesToClip, PolyVertex* po
             const double db = planes.distance(p, b.clip);
             if (da >= 0.0) out[outCount++] = a;
             if ((da >= 0.0) != (db >= 0.0)) {
-                PolyVertex v = lerp(a, b, da / (da - db));
+                // Interpolate from the inside vertex: from a vertex at 1e22 the step to a nearby
+                // intersection is lost to rounding (t rounds to 1 and w cancels to 0), found by
+                // fuzzing; from the inside vertex the step is small and exact enough.
+                const bool aInside = da >= 0.0;
+                const PolyVertex& inside = aInside ? a : b;
+                const PolyVertex& outside = aInside ? b : a;
+                const double dIn = aInside ? da : db, dOut = aInside ? db : da;
+                PolyVertex v = lerp(inside, outside, dIn / (dIn - dOut));
                 // Land exactly on the near plane so rounding never leaves w below it.
                 if (p == 0) v.clip.w = std::fmax(v.clip.w, planes.nearPlane);
                 out[outCount++] = v;
@@ -181,6 +188,14 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         if (orCode != 0) {
             ++counts.clipped;
             count = clip_polygon(planes, orCode, poly, count);
+        }
+        // The guarantee the rasterizer relies on: every vertex in front of the near plane.
+        bool behind = false;
+        for (int i = 0; i < count; ++i)
+            behind |= !(poly[i].clip.w >= planes.nearPlane * (1.0 - 1e-9));
+        if (behind) {
+            ++counts.dropped;
+            continue;
         }
         ScreenVertex s[kMaxClipVertices];
         for (int i = 0; i < count; ++i) s[i] = to_screen(poly[i].clip, width, height);

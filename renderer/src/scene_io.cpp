@@ -271,6 +271,13 @@ LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
         throw Error(file + ": invalid JSON at " +
                     line_and_column(text, e.byte == 0 ? 0 : e.byte - 1) +
                     (colon == std::string::npos ? "" : " (" + what.substr(colon + 2) + ")"));
+    } catch (const json::exception& e) {
+        // Found by fuzzing: a number too large for a double ("5E8888") is out_of_range, not a
+        // parse_error.
+        std::string what = e.what();
+        const std::size_t bracket = what.find("] ");
+        throw Error(file + ": invalid JSON (" +
+                    (bracket == std::string::npos ? what : what.substr(bracket + 2)) + ")");
     }
     LoadedScene result;
     Scene& scene = result.scene;

@@ -16,8 +16,9 @@ constexpr int kLanes = 8;
 // Functions whose loops run over packets are built twice, for AVX2 and for baseline x86-64; the
 // dynamic loader picks one for the running CPU (GCC's target_clones, an ifunc). flatten inlines
 // every helper into each clone, so the helpers are built for the same target.
+// Not under the sanitizers: their runtimes start after ifunc resolvers run.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(__SANITIZE_ADDRESS__)
+    !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define STONE_PACKET_CLONES __attribute__((target_clones("avx2", "default"), flatten))
 #else
 #define STONE_PACKET_CLONES
