@@ -6,7 +6,7 @@ set -eu
 PACKAGES="build-essential cmake pkg-config \
 libglm-dev libopenmesh-dev libstb-dev nlohmann-json3-dev \
 libimgui-dev libglfw3-dev libgl-dev libgl1-mesa-dri \
-libgtest-dev libbenchmark-dev \
+libgtest-dev libbenchmark-dev assimp-testmodels \
 clang libclang-rt-14-dev \
 xvfb xdotool"
 

@@ -335,7 +335,7 @@ int command_bench(Args& args) {
                                     {"setup", median(setup)},
                                     {"raster", median(raster)},
                                     {"stars", median(stars)}}}};
-        std::cout << j.dump(2) << "\n";
+        std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         return 0;
     }
     std::printf("%s %dx%d, %llu triangles (%llu drawn), %d threads, %d frames (+%d warm-up)\n",
@@ -392,7 +392,7 @@ int command_info(Args& args) {
             {"bounds",
              {{"min", {b.min.x, b.min.y, b.min.z}}, {"max", {b.max.x, b.max.y, b.max.z}}}},
             {"warnings", loaded.warnings}};
-        std::cout << j.dump(2) << "\n";
+        std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         return 0;
     }
     std::printf("file       %s\nvertices   %zu\ntriangles  %zu\n", path.c_str(),

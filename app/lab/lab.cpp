@@ -564,7 +564,7 @@ void Lab::write_screenshot() {
         stone::write_png(tmpPng, image);
         {
             std::ofstream out(screenshotPath_ + ".json.tmp");
-            out << state.dump(2) << "\n";
+            out << state.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         }
         fs::rename(screenshotPath_ + ".json.tmp", screenshotPath_ + ".json");
         fs::rename(tmpPng, screenshotPath_);  // last: its appearance means both are complete

@@ -40,9 +40,10 @@ bool ply_scalar_type(const std::string& t) {
 
 // OpenMesh's PLY reader hangs or crashes on headers it does not expect (unknown property types,
 // a non-numeric count, a property before any element: all found by fuzzing), so the header must
-// follow the PLY grammar exactly before it sees the file:
+// follow the PLY grammar before it sees the file:
 //   ply / format ascii|binary_little_endian|binary_big_endian 1.0 / comment ... / obj_info ... /
 //   element NAME COUNT / property TYPE NAME / property list TYPE TYPE NAME / end_header
+// (other lines are taken as free-text comments).
 void check_ply_header_line(const std::string& line, int number, bool& inElement,
                            const std::string& path) {
     const auto fail = [&](const std::string& why) {
@@ -74,9 +75,11 @@ void check_ply_header_line(const std::string& line, int number, bool& inElement,
                             ? w.size() == 5 && ply_scalar_type(w[2]) && ply_scalar_type(w[3])
                             : w.size() == 3 && ply_scalar_type(w[1]);
         if (!ok) fail("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
-    } else if (k != "end_header" || w.size() != 1) {
-        fail("unknown keyword '" + k + "'");
+    } else if (k == "end_header") {
+        if (w.size() != 1) fail("expected 'end_header' alone");
     }
+    // Any other line is free text: some exporters (Blender 2.4) write one without "comment",
+    // and OpenMesh skips it.
 }
 
 // Reads the element counts a PLY or OFF header declares, or a binary STL's triangle count.
