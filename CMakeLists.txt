@@ -85,7 +85,7 @@ target_link_libraries(renderer
   PRIVATE stone_warnings OpenMeshCore nlohmann_json::nlohmann_json PkgConfig::STB)
 
 # ---- Front ends --------------------------------------------------------------------------------
-add_executable(stonelab-cli app/cli/main.cpp app/cli/bench_suite.cpp)
+add_executable(stonelab-cli app/cli/main.cpp app/cli/bench_suite.cpp app/cli/soak.cpp)
 target_link_libraries(stonelab-cli PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json)
 
 add_executable(stone-circle-gen app/gen/stone_circle_gen.cpp)

@@ -110,5 +110,28 @@ TEST(PrimitiveSetup, FarPlaneCutNextToAHugeVertexKeepsWPositive) {
     expect_well_formed(r);
 }
 
+// Found by fuzzing: edges between points at 1e30 cut by the guard band land 1e14 off the plane
+// even in double, and the snapped coordinates overflowed int32 (undefined behaviour: the
+// UBSan build of this test aborts without the fix; the release build then culls or drops the
+// garbage triangle silently). The fuzzer's triangle and camera, exact floats: clipped vertices
+// must stay in the band.
+TEST(PrimitiveSetup, GuardBandCutsBetweenHugeVerticesStayInTheBand) {
+    Camera camera;
+    camera.eye = {0.0f, 0.0f, 3.0f};
+    camera.target = {0.0f, 0.0f, 0.0f};
+    const glm::mat4 clipFromWorld = clip_from_view(camera, 48.0f / 32.0f) * view_from_world(camera);
+    const std::vector<glm::vec4> world = {{-0x1.9e84bcp-92f, -0x1.93e466p+99f, 0.5f, 1.0f},
+                                          {100000.0f, 3.0f, -0x1.93e594p+99f, 1.0f},
+                                          {0.0f, 0x1.93e594p+99f, -1.0f, 1.0f}};
+    for (bool cull : {true, false}) {
+        const auto r = run_stages(world, 48, 32, cull, &clipFromWorld, camera.nearPlane);
+        for (const RasterTriangle& t : r.triangles)
+            for (int k = 0; k < 3; ++k) {
+                EXPECT_LE(std::abs(t.x[k]), (48 + kGuardBandPixels) * kSubpixelOne);
+                EXPECT_LE(std::abs(t.y[k]), (32 + kGuardBandPixels) * kSubpixelOne);
+            }
+    }
+}
+
 }  // namespace
 }  // namespace stone

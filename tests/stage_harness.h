@@ -35,12 +35,14 @@ struct StageResult {
     Framebuffer fb;  // overdraw = how many triangles covered each pixel
 };
 
-// Vertices are given directly in clip space: (x, y, z, w) per corner, three per triangle.
+// Vertices are given directly in clip space: (x, y, z, w) per corner, three per triangle; or,
+// with a clipFromWorld matrix, in world space (w ignored) with that camera and near plane.
 inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, int h,
-                              bool cull = false) {
+                              bool cull = false, const glm::mat4* clipFromWorld = nullptr,
+                              float nearPlane = 0.01f) {
     Mesh mesh = mesh_from_triangles(clipCorners);
     FrameUniforms u;
-    u.clipFromWorld = glm::mat4(1.0f);
+    u.clipFromWorld = clipFromWorld ? *clipFromWorld : glm::mat4(1.0f);
     u.worldFromObject = glm::mat4(1.0f);
     u.worldNormalFromObject = glm::mat3(1.0f);
     u.cameraPosition = glm::vec3(0, 0, 5);
@@ -49,14 +51,15 @@ inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, 
     u.settings.width = w;
     u.settings.height = h;
     u.settings.backfaceCulling = cull;
-    u.nearPlane = 0.01f;
+    u.nearPlane = nearPlane;
     u.farPlane = 100.0f;
 
     std::vector<ClipVertex> vertices(mesh.positions.size());
     std::vector<std::uint32_t> material(mesh.positions.size(), 0);
     run_vertex_stage(mesh, u, material, 0, mesh.positions.size(), vertices.data());
     // w is not a position component: the vertex stage computed clip = (x, y, z, 1); restore w.
-    for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i].clip = clipCorners[i];
+    if (!clipFromWorld)
+        for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i].clip = clipCorners[i];
 
     StageResult r;
     std::vector<std::uint32_t> triMaterial(mesh.triangle_count(), 0);

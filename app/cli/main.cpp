@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench_suite.h"
+#include "soak.h"
 #include "stone/error.h"
 #include "stone/image_io.h"
 #include "stone/mesh_io.h"
@@ -37,6 +38,7 @@ const char* kUsage =
     "  render --out FILE.png [scene options] [--view VIEW]\n"
     "  bench [scene options] [--frames N] [--warmup N] [--view VIEW] [--json]\n"
     "  bench-suite --out DIR [--quick]   the benchmark report (Markdown + JSON)\n"
+    "  soak [--frames N] [--size WxH] [--seed S]   random parameters, extremes included\n"
     "  info MESH [--json]\n"
     "\n"
     "scene options:\n"
@@ -425,6 +427,7 @@ int main(int argc, char** argv) {
         if (command == "render") return command_render(args);
         if (command == "info") return command_info(args);
         if (command == "bench") return command_bench(args);
+        if (command == "soak") return run_soak(std::vector<std::string>(argv + 2, argv + argc));
         if (command == "bench-suite")
             return run_bench_suite(std::filesystem::read_symlink("/proc/self/exe").string(),
                                    std::vector<std::string>(argv + 2, argv + argc));

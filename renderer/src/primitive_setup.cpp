@@ -1,6 +1,7 @@
 // Primitive setup: drops non-finite triangles, clips in homogeneous space (near and far planes
 // always, x/y against the guard band only when needed), divides by w, maps to the viewport, snaps
 // to 16.8 fixed point, culls back faces by their snapped winding and drops degenerate results.
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 
@@ -189,10 +190,18 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
             ++counts.clipped;
             count = clip_polygon(planes, orCode, poly, count);
         }
-        // The guarantee the rasterizer relies on: every vertex in front of the near plane.
+        // The guarantees the rasterizer relies on: every vertex in front of the near plane, and
+        // inside the guard band, so snapped coordinates fit their integers. Intersections of
+        // edges between points at 1e30 carry rounding errors of 1e14 even in double (found by
+        // fuzzing); they belong on the plane they were cut at, so they are put there.
         bool behind = false;
-        for (int i = 0; i < count; ++i)
-            behind |= !(poly[i].clip.w >= planes.nearPlane * (1.0 - 1e-9));
+        for (int i = 0; i < count; ++i) {
+            glm::dvec4& c = poly[i].clip;
+            behind |= !(c.w >= planes.nearPlane * (1.0 - 1e-9));
+            c.x = std::clamp(c.x, -planes.gx * c.w, planes.gx * c.w);
+            c.y = std::clamp(c.y, -planes.gy * c.w, planes.gy * c.w);
+            c.z = std::clamp(c.z, -c.w, c.w);
+        }
         if (behind) {
             ++counts.dropped;
             continue;

@@ -429,7 +429,8 @@ std::string serialize_scene(const Scene& scene) {
                      {"count", scene.stars.count},
                      {"seed", scene.stars.seed},
                      {"distance", scene.stars.distance}};
-    return root.dump(2, ' ', false, json::error_handler_t::replace) + "\n";  // paths may not be UTF-8
+    return root.dump(2, ' ', false, json::error_handler_t::replace) +
+           "\n";  // paths may not be UTF-8
 }
 
 void save_scene(const std::string& path, const Scene& scene) {
