@@ -42,3 +42,8 @@ if(STONE_BUILD_LAB)
   add_dependencies(lab_gui_tests stonelab)
   gtest_discover_tests(lab_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui TIMEOUT 180 RESOURCE_LOCK xvfb)
 endif()
+
+# 10,000 frames with every parameter random, extremes included: no NaN, memory flat after warm-up.
+add_test(NAME Soak.TenThousandRandomFrames
+         COMMAND stonelab-cli soak --frames 10000 --size 160x120 --seed 1)
+set_tests_properties(Soak.TenThousandRandomFrames PROPERTIES LABELS soak TIMEOUT 600)

@@ -135,3 +135,26 @@ TEST(Cli, BenchSphereHasTheAskedTriangleCount) {
     EXPECT_NEAR(triangles, 20000.0, 1000.0);
     EXPECT_EQ(run("bench --sphere 3").status, 1);
 }
+
+// Determinism: the same scene gives the same bytes run after run, whatever the thread count.
+TEST(Cli, SameBytesRunAfterRunAndForAnyThreadCount) {
+    stone::test::TempDir dir;
+    auto slurp = [](const std::string& p) {
+        std::ifstream in(p, std::ios::binary);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    };
+    std::string first;
+    for (const char* threads : {"1", "2", "2", "5"}) {
+        const std::string out = dir.file(std::string("t") + threads + ".png");
+        ASSERT_EQ(run(std::string("render --size 320x180 --shading pbr --time 1.3 --threads ") +
+                      threads + " --out " + out)
+                      .status,
+                  0);
+        const std::string bytes = slurp(out);
+        ASSERT_GT(bytes.size(), 1000u);
+        if (first.empty()) first = bytes;
+        EXPECT_EQ(bytes, first) << threads << " threads";
+    }
+}

@@ -151,6 +151,11 @@ int run_soak(const std::vector<std::string>& args) {
         stone::Scene scene;
         stone::RenderSettings settings;
         randomize(dice, base, scene, settings, maxWidth, maxHeight);
+        if (f == 0) {  // the largest frame first, so buffers reach their final capacity early
+            settings.width = maxWidth;
+            settings.height = maxHeight;
+            settings.debugBuffers = stone::kBufferAll;
+        }
         try {
             renderer.render(scene, settings, fb);
         } catch (const Error&) {
