@@ -44,6 +44,10 @@ if(STONE_BUILD_LAB)
 endif()
 
 # 10,000 frames with every parameter random, extremes included: no NaN, memory flat after warm-up.
+# (AddressSanitizer's quarantine holds freed memory, so its build skips the memory check.)
+if(STONE_SANITIZE STREQUAL "address")
+  set(SOAK_MEMORY_CHECK --no-memory-check)
+endif()
 add_test(NAME Soak.TenThousandRandomFrames
-         COMMAND stonelab-cli soak --frames 10000 --size 160x120 --seed 1)
+         COMMAND stonelab-cli soak --frames 10000 --size 160x120 --seed 1 ${SOAK_MEMORY_CHECK})
 set_tests_properties(Soak.TenThousandRandomFrames PROPERTIES LABELS soak TIMEOUT 600)

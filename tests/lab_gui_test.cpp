@@ -225,6 +225,10 @@ class RunningLab {
         }
     }
     bool ok() const { return pid_ > 0 && !window_.empty(); }
+    bool alive() const {
+        return pid_ > 0 && kill(pid_, 0) == 0 && waitpid(pid_, nullptr, WNOHANG) == 0;
+    }
+    const std::string& window() const { return window_; }
 
     static std::string output(const std::string& cmd) {
         std::string out;
@@ -325,6 +329,23 @@ TEST_F(LabGui, KeyboardMouseAndFileDialogChangeWhatIsDrawn) {
     EXPECT_LT(
         mean_abs_difference(region(loaded, "viewport_image"), region(refused, "viewport_image")),
         0.002f);
+}
+
+// Resizing to 1x1 and to 8K neither crashes the lab nor stops it drawing.
+TEST_F(LabGui, SurvivesResizingTo1x1AndTo8K) {
+    RunningLab lab(dir_);
+    ASSERT_TRUE(lab.ok());
+    lab.xdo("windowsize " + lab.window() + " 1 1 sleep 1");
+    const Shot tiny = lab.shot();
+    EXPECT_LE(tiny.image.width, 2);
+    ASSERT_TRUE(lab.alive());
+    lab.xdo("windowsize " + lab.window() + " 7680 4320 sleep 3");
+    ASSERT_TRUE(lab.alive());
+    lab.xdo("windowsize " + lab.window() + " 1280 800 sleep 1");
+    const Shot back = lab.shot();
+    EXPECT_EQ(back.image.width, 1280);
+    EXPECT_GT(distinct_colors(region(back, "viewport_image")), 2000u);
+    EXPECT_TRUE(lab.alive());
 }
 
 }  // namespace

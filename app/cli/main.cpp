@@ -38,7 +38,7 @@ const char* kUsage =
     "  render --out FILE.png [scene options] [--view VIEW]\n"
     "  bench [scene options] [--frames N] [--warmup N] [--view VIEW] [--json]\n"
     "  bench-suite --out DIR [--quick]   the benchmark report (Markdown + JSON)\n"
-    "  soak [--frames N] [--size WxH] [--seed S]   random parameters, extremes included\n"
+    "  soak [--frames N] [--size WxH] [--seed S] [--no-memory-check]   random parameters\n"
     "  info MESH [--json]\n"
     "\n"
     "scene options:\n"

@@ -125,10 +125,13 @@ bool all_finite(const std::vector<T>& v) {
 int run_soak(const std::vector<std::string>& args) {
     int frames = 10000, maxWidth = 160, maxHeight = 120;
     unsigned seed = 1;
+    bool checkMemory = true;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
         const bool hasValue = i + 1 < args.size();
-        if (a == "--frames" && hasValue)
+        if (a == "--no-memory-check")
+            checkMemory = false;  // under AddressSanitizer, whose quarantine keeps freed memory
+        else if (a == "--frames" && hasValue)
             frames = std::max(1, std::atoi(args[++i].c_str()));
         else if (a == "--seed" && hasValue)
             seed = unsigned(std::strtoul(args[++i].c_str(), nullptr, 10));
@@ -137,8 +140,9 @@ int run_soak(const std::vector<std::string>& args) {
                  maxWidth > 0 && maxHeight > 0 && maxWidth <= 4096 && maxHeight <= 4096)
             continue;
         else
-            throw Error("soak: unknown or malformed option '" + a +
-                        "' (options: --frames N, --size WxH (largest frame), --seed S)");
+            throw Error(
+                "soak: unknown or malformed option '" + a +
+                "' (options: --frames N, --size WxH (largest frame), --seed S, --no-memory-check)");
     }
     const stone::Scene base = stone::load_scene(stone::builtin_scene_path()).scene;
     stone::Renderer renderer;
@@ -182,7 +186,7 @@ int run_soak(const std::vector<std::string>& args) {
                 refused, seed, maxWidth, maxHeight);
     std::printf("resident memory after warm-up %.1f MB, peak after %.1f MB (%+.1f%%)\n", warmRss,
                 peakAfterWarmup, growth * 100.0);
-    if (growth > 0.05)
+    if (checkMemory && growth > 0.05)
         throw Error("soak: resident memory grew " + std::to_string(growth * 100.0) +
                     "% after warm-up (limit 5%)");
     return 0;

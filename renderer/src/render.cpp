@@ -1,6 +1,6 @@
 // The draw function. It reads like the pipeline in DESIGN.md:
-//   clear -> vertex stage -> primitive setup + binning -> rasterization + pixel stage + output
-//   merge (per tile, in parallel) -> star field.
+//   vertex stage -> primitive setup + binning -> per tile, in parallel: clear, rasterization,
+//   pixel stage, output merge -> star field.
 // Triangles are set up in fixed-size chunks whose results are kept in chunk order, and each tile
 // draws its triangles in that order, so the image is the same for any thread count.
 #include "stone/render.h"
@@ -53,13 +53,21 @@ FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) 
     return u;
 }
 
-void clear(Framebuffer& fb, glm::vec3 background) {
-    std::fill(fb.color.begin(), fb.color.end(), background);
-    std::fill(fb.depth.begin(), fb.depth.end(), 1.0f);
-    std::fill(fb.normal.begin(), fb.normal.end(), glm::vec3(0.0f));
-    std::fill(fb.overdraw.begin(), fb.overdraw.end(), std::uint16_t(0));
-    std::fill(fb.lighting.begin(), fb.lighting.end(), glm::vec3(0.0f));
-    std::fill(fb.uv.begin(), fb.uv.end(), glm::vec2(0.0f));
+// Clears one tile's rows of every allocated buffer; run by the tile's own job, so the clear is
+// parallel and the tile is in cache when it is drawn.
+void clear_tile(Framebuffer& fb, glm::vec3 background, int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y) {
+        const std::size_t a = std::size_t(y) * fb.width + x0, b = std::size_t(y) * fb.width + x1;
+        std::fill(fb.color.begin() + a, fb.color.begin() + b, background);
+        std::fill(fb.depth.begin() + a, fb.depth.begin() + b, 1.0f);
+        if (!fb.normal.empty())
+            std::fill(fb.normal.begin() + a, fb.normal.begin() + b, glm::vec3(0.0f));
+        if (!fb.overdraw.empty())
+            std::fill(fb.overdraw.begin() + a, fb.overdraw.begin() + b, std::uint16_t(0));
+        if (!fb.lighting.empty())
+            std::fill(fb.lighting.begin() + a, fb.lighting.begin() + b, glm::vec3(0.0f));
+        if (!fb.uv.empty()) std::fill(fb.uv.begin() + a, fb.uv.begin() + b, glm::vec2(0.0f));
+    }
 }
 
 }  // namespace
@@ -100,12 +108,13 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     RenderStats stats;
     stats.trianglesIn = mesh.triangle_count();
 
-    // ---- Clear
+    // ---- Framebuffer (each tile clears its own part when it is drawn)
     fb.resize(settings.width, settings.height, settings.debugBuffers);
     fb.linearColor = scene.shading == ShadingModel::Pbr;
     fb.nearPlane = scene.camera.nearPlane;
     fb.farPlane = scene.camera.farPlane;
-    clear(fb, fb.linearColor ? srgb_to_linear(scene.background) : scene.background);
+    const glm::vec3 background =
+        fb.linearColor ? srgb_to_linear(scene.background) : scene.background;
 
     // ---- Vertex stage
     Clock::time_point t = Clock::now();
@@ -164,6 +173,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
         const int y0 = (tile / tilesX) * kTileSize;
         const int x1 = std::min(x0 + kTileSize, settings.width);
         const int y1 = std::min(y0 + kTileSize, settings.height);
+        clear_tile(fb, background, x0, y0, x1, y1);
         for (int c = 0; c < chunks; ++c) {
             const auto& bin = s.bins[c][tile];
             s.tileShaded[tile] += rasterize_tile(u, bin.data(), bin.size(), x0, y0, x1, y1, fb);
