@@ -163,5 +163,29 @@ TEST(Resolve, OverdrawPaletteIsTheDocumentedOne) {
     EXPECT_EQ(overdraw_color(900), 0xFFFF0000u);
 }
 
+// A thumbnail is the full image sampled at pixel centres: 4x smaller, every 4th pixel (offset 2).
+TEST(Resolve, ThumbnailsSampleTheFullImage) {
+    Framebuffer fb;
+    fb.resize(16, 8, kBufferNormals);
+    for (std::size_t i = 0; i < fb.color.size(); ++i) {
+        fb.color[i] = glm::vec3(float(i % 16) / 15.0f, float(i / 16) / 7.0f, 0.5f);
+        fb.depth[i] = 0.5f;
+        fb.normal[i] = glm::vec3(0.0f, 1.0f, 0.0f);
+    }
+    for (View view : {View::Color, View::Normals}) {
+        const Image8 full = resolve(fb, view);
+        const Image8 small = resolve(fb, view, 4, 2);
+        ASSERT_EQ(small.width, 4);
+        ASSERT_EQ(small.height, 2);
+        for (int y = 0; y < 2; ++y)
+            for (int x = 0; x < 4; ++x)
+                for (int c = 0; c < 4; ++c)
+                    EXPECT_EQ(small.rgba[(y * 4 + x) * 4 + c],
+                              full.rgba[((4 * y + 2) * 16 + 4 * x + 2) * 4 + c]);
+    }
+    // Asking for more than the frame gives the frame.
+    EXPECT_EQ(resolve(fb, View::Color, 64, 64).width, 16);
+}
+
 }  // namespace
 }  // namespace stone

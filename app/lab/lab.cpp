@@ -65,6 +65,7 @@ Rect fit(const Rect& area, int width, int height) {
 Lab::Lab(GLFWwindow* window, stone::Scene scene, std::string screenshotPath, bool paused)
     : window_(window), animate_(!paused), screenshotPath_(std::move(screenshotPath)) {
     for (auto& t : textures_) t = std::make_unique<ViewTexture>();
+    for (auto& t : thumbnailTextures_) t = std::make_unique<ViewTexture>();
     adopt_scene(std::move(scene));
     if (const std::string file = recent_file(); !file.empty()) {
         std::ifstream in(file);
@@ -98,12 +99,13 @@ bool Lab::settled() const {
     return shown_.version == version_ && !worker_.busy() && !load_.running();
 }
 
-std::uint32_t Lab::visible_views() const {
+// Views shown in the main viewport (or saved): resolved at render size. Thumbnails are resolved
+// at their own size, so a frame pays full resolution only for what is enlarged.
+std::uint32_t Lab::full_size_views() const {
     std::uint32_t mask = 0;
     if (layout_ == Layout::Single) mask |= 1u << mainView_;
     if (layout_ == Layout::Grid)
         for (int v : gridViews_) mask |= 1u << v;
-    if (showThumbnails_) mask |= (1u << kViewCount) - 1;
     if (dialogPurpose_ == DialogPurpose::SavePng && dialog_.visible()) mask |= 1u << savePngView_;
     return mask;
 }
@@ -203,9 +205,12 @@ void Lab::submit_if_changed(bool changed) {
         settings_.height = pendingHeight_;
         changed = true;
     }
-    const std::uint32_t views = visible_views();
-    if (views & ~submittedViews_) changed = true;  // a view that was not resolved became visible
+    const std::uint32_t views = full_size_views();
+    const std::uint32_t thumbnails = showThumbnails_ ? (1u << kViewCount) - 1 : 0;
+    // A view that was not resolved became visible: draw again.
+    if ((views & ~submittedViews_) || (thumbnails & ~submittedThumbnails_)) changed = true;
     submittedViews_ = views;
+    submittedThumbnails_ = thumbnails;
     if (changed || version_ == 0) {
         ++version_;
         RenderJob job;
@@ -214,6 +219,9 @@ void Lab::submit_if_changed(bool changed) {
         job.settings = settings_;
         job.settings.timeSeconds = time_;
         job.views = views;
+        job.thumbnails = thumbnails;
+        job.thumbnailWidth = thumbnailWidth_;
+        job.thumbnailHeight = thumbnailHeight_;
         job.version = version_;
         worker_.submit(std::move(job));
     }
@@ -223,8 +231,10 @@ void Lab::take_finished_frame() {
     RenderedFrame frame;
     if (!worker_.take(frame)) return;
     if (frame.error.empty()) {
-        for (int v = 0; v < kViewCount; ++v)
+        for (int v = 0; v < kViewCount; ++v) {
             if (frame.views[v].width > 0) textures_[v]->upload(frame.views[v]);
+            if (frame.thumbnails[v].width > 0) thumbnailTextures_[v]->upload(frame.thumbnails[v]);
+        }
         push_history(frameMs_, float(frame.stats.times.totalMs));
     }
     shown_ = std::move(frame);
@@ -237,9 +247,8 @@ void Lab::remember(const std::string& name) {
     layoutRects_[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
 }
 
-void Lab::draw_view_image(int view, const Rect& area, Rect& shown) {
+void Lab::draw_view_image(const ViewTexture& t, const Rect& area, Rect& shown) {
     ImDrawList* draw = ImGui::GetWindowDrawList();
-    const ViewTexture& t = *textures_[view];
     shown = fit(area, t.width(), t.height());
     if (t.empty()) {
         draw->AddText(ImVec2(area.x + 8, area.y + 8), IM_COL32(200, 200, 200, 255), "rendering...");
@@ -273,6 +282,8 @@ void Lab::draw_views(bool& changed) {
     const float thumbH = showThumbnails_ ? std::clamp(thumbW / aspect, 20.0f, all.h * 0.3f) : 0.0f;
     const float labelH = showThumbnails_ ? ImGui::GetTextLineHeightWithSpacing() : 0.0f;
     const Rect viewport{all.x, all.y, all.w, std::max(1.0f, all.h - thumbH - labelH - pad * 2)};
+    thumbnailWidth_ = std::max(1, int(thumbW));
+    thumbnailHeight_ = std::max(1, int(thumbH));
 
     // The render size follows the viewport (or one 2x2 cell) times the render scale.
     const Rect cell = layout_ == Layout::Single
@@ -290,7 +301,7 @@ void Lab::draw_views(bool& changed) {
 
     if (layout_ == Layout::Single) {
         Rect shown;
-        draw_view_image(mainView_, viewport, shown);
+        draw_view_image(*textures_[mainView_], viewport, shown);
         layoutRects_["viewport_image"] = shown;
         draw_overlays(shown);
     } else {
@@ -298,7 +309,7 @@ void Lab::draw_views(bool& changed) {
             const Rect c{viewport.x + (i % 2) * cell.w, viewport.y + (i / 2) * cell.h, cell.w,
                          cell.h};
             Rect shown;
-            draw_view_image(gridViews_[i], c, shown);
+            draw_view_image(*textures_[gridViews_[i]], c, shown);
             layoutRects_["grid_" + std::to_string(i)] = shown;
             draw->AddText(ImVec2(c.x + 6, c.y + 4), IM_COL32(255, 255, 255, 230),
                           stone::to_string(stone::View(gridViews_[i])));
@@ -320,7 +331,7 @@ void Lab::draw_views(bool& changed) {
                 ImGui::SetTooltip("Click to enlarge into the main viewport");
             ImGui::PopID();
             Rect shown;
-            draw_view_image(v, slot, shown);
+            draw_view_image(*thumbnailTextures_[v], slot, shown);
             layoutRects_[std::string("thumb_") + stone::to_string(stone::View(v))] = shown;
             const bool active = layout_ == Layout::Single && mainView_ == v;
             draw->AddRect(ImVec2(slot.x - 1, slot.y - 1),

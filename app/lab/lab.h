@@ -60,7 +60,7 @@ class Lab {
     // lab.cpp
     void handle_hotkeys(bool& changed);
     void draw_views(bool& changed);
-    void draw_view_image(int view, const Rect& area, Rect& shown);
+    void draw_view_image(const ViewTexture& texture, const Rect& area, Rect& shown);
     void draw_overlays(const Rect& shown);
     bool viewport_input(const Rect& area);
     void submit_if_changed(bool changed);
@@ -71,7 +71,7 @@ class Lab {
     void write_screenshot();
     void remember(const std::string& name);
     void add_recent(const std::string& path);
-    std::uint32_t visible_views() const;
+    std::uint32_t full_size_views() const;
     bool animated() const;
 
     GLFWwindow* window_;
@@ -105,12 +105,16 @@ class Lab {
     // Frames.
     std::uint64_t version_ = 0;
     std::uint32_t submittedViews_ = 0;
+    std::uint32_t submittedThumbnails_ = 0;
     RenderedFrame shown_;
     std::array<std::unique_ptr<ViewTexture>, kViewCount> textures_;
+    std::array<std::unique_ptr<ViewTexture>, kViewCount> thumbnailTextures_;
     std::deque<float> frameMs_;
     std::deque<float> uiMs_;
     int pendingWidth_ = 0;
     int pendingHeight_ = 0;
+    int thumbnailWidth_ = 0;
+    int thumbnailHeight_ = 0;
 
     // Files and messages.
     std::string status_;

@@ -59,13 +59,17 @@ void RenderWorker::run() {
         frame.height = job.settings.height;
         try {
             for (int v = 0; v < kViewCount; ++v)
-                if (job.views & (1u << v))
+                if ((job.views | job.thumbnails) & (1u << v))
                     job.settings.debugBuffers |= stone::buffer_for_view(stone::View(v));
             frame.stats = renderer.render(job.scene, job.settings, framebuffer);
             const auto start = std::chrono::steady_clock::now();
-            for (int v = 0; v < kViewCount; ++v)
+            for (int v = 0; v < kViewCount; ++v) {
                 if (job.views & (1u << v))
                     frame.views[v] = stone::resolve(framebuffer, stone::View(v));
+                if (job.thumbnails & (1u << v))
+                    frame.thumbnails[v] = stone::resolve(framebuffer, stone::View(v),
+                                                         job.thumbnailWidth, job.thumbnailHeight);
+            }
             frame.resolveMs =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                     .count();

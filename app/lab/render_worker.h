@@ -19,14 +19,18 @@ constexpr int kViewCount = 6;  // stone::View values, in enum order
 struct RenderJob {
     stone::Scene scene;
     stone::RenderSettings settings;
-    std::uint32_t views = 0;  // bit (1 << int(View)) for every view to resolve
+    std::uint32_t views = 0;       // bit (1 << int(View)) for every view to resolve at full size
+    std::uint32_t thumbnails = 0;  // the same, for views resolved at thumbnail size
+    int thumbnailWidth = 0;
+    int thumbnailHeight = 0;
     std::uint64_t version = 0;
 };
 
 struct RenderedFrame {
     std::uint64_t version = 0;  // of the job that made it; 0 = no frame yet
     stone::RenderStats stats;
-    std::array<stone::Image8, kViewCount> views;  // empty where not asked for
+    std::array<stone::Image8, kViewCount> views;       // empty where not asked for
+    std::array<stone::Image8, kViewCount> thumbnails;  // the same, at thumbnail size
     double resolveMs = 0.0;
     stone::Camera camera;  // as drawn, for gizmos and the wireframe overlay
     int width = 0;

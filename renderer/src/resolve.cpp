@@ -2,6 +2,7 @@
 #include "stone/resolve.h"
 
 #include <cmath>
+#include <vector>
 
 #include "stone/color.h"
 #include "stone/math.h"
@@ -75,55 +76,69 @@ std::uint32_t overdraw_color(std::uint16_t count) {
     return kPalette[count < 4 ? count : 4];
 }
 
-Image8 resolve(const Framebuffer& fb, View view) {
+Image8 resolve(const Framebuffer& fb, View view, int width, int height) {
     Image8 image;
-    image.width = fb.width;
-    image.height = fb.height;
-    const std::size_t n = std::size_t(fb.width) * fb.height;
+    image.width = width > 0 && width < fb.width ? width : fb.width;
+    image.height = height > 0 && height < fb.height ? height : fb.height;
+    const std::size_t n = std::size_t(image.width) * image.height;
     image.rgba.assign(4 * n, 0);
-    for (std::size_t i = 0; i < n; ++i) image.rgba[4 * i + 3] = 255;
+    for (std::size_t k = 0; k < n; ++k) image.rgba[4 * k + 3] = 255;
     const std::uint32_t needed = buffer_for_view(view);
     if (needed != 0 && !(fb.buffers & needed)) return image;
 
+    // The framebuffer pixel behind each output pixel (nearest, pixel centres).
+    std::vector<std::size_t> source(n);
+    for (int y = 0; y < image.height; ++y) {
+        const std::size_t row =
+            std::size_t((2 * y + 1) * fb.height / (2 * image.height)) * fb.width;
+        for (int x = 0; x < image.width; ++x)
+            source[std::size_t(y) * image.width + x] =
+                row + std::size_t((2 * x + 1) * fb.width / (2 * image.width));
+    }
+
     switch (view) {
         case View::Color:
-            for (std::size_t i = 0; i < n; ++i)
-                put(image, i, fb.linearColor ? linear_to_srgb(fb.color[i]) : fb.color[i]);
+            for (std::size_t k = 0; k < n; ++k) {
+                const glm::vec3 c = fb.color[source[k]];
+                put(image, k, fb.linearColor ? linear_to_srgb(c) : c);
+            }
             break;
         case View::Normals:
-            for (std::size_t i = 0; i < n; ++i)
-                if (fb.depth[i] < 1.0f) put(image, i, fb.normal[i] * 0.5f + 0.5f);
+            for (std::size_t k = 0; k < n; ++k)
+                if (fb.depth[source[k]] < 1.0f) put(image, k, fb.normal[source[k]] * 0.5f + 0.5f);
             break;
         case View::Depth: {
             float lo = INFINITY, hi = -INFINITY;
-            for (std::size_t i = 0; i < n; ++i)
-                if (fb.depth[i] < 1.0f) {
-                    const float d = linear_depth(fb.depth[i], fb.nearPlane, fb.farPlane);
+            for (std::size_t k = 0; k < n; ++k)
+                if (const float z = fb.depth[source[k]]; z < 1.0f) {
+                    const float d = linear_depth(z, fb.nearPlane, fb.farPlane);
                     lo = std::fmin(lo, d);
                     hi = std::fmax(hi, d);
                 }
             const float range = hi > lo ? hi - lo : 1.0f;
-            for (std::size_t i = 0; i < n; ++i)
-                if (fb.depth[i] < 1.0f) {
-                    const float d = linear_depth(fb.depth[i], fb.nearPlane, fb.farPlane);
+            for (std::size_t k = 0; k < n; ++k)
+                if (const float z = fb.depth[source[k]]; z < 1.0f) {
+                    const float d = linear_depth(z, fb.nearPlane, fb.farPlane);
                     // Near is white, far is dark grey; the background stays black.
-                    put(image, i, glm::vec3(1.0f - 0.85f * (d - lo) / range));
+                    put(image, k, glm::vec3(1.0f - 0.85f * (d - lo) / range));
                 }
             break;
         }
         case View::Overdraw:
-            for (std::size_t i = 0; i < n; ++i)
-                put(image, i, unpack_color(overdraw_color(fb.overdraw[i])));
+            for (std::size_t k = 0; k < n; ++k)
+                put(image, k, unpack_color(overdraw_color(fb.overdraw[source[k]])));
             break;
         case View::Lighting:
-            for (std::size_t i = 0; i < n; ++i)
-                put(image, i, fb.linearColor ? linear_to_srgb(fb.lighting[i]) : fb.lighting[i]);
+            for (std::size_t k = 0; k < n; ++k) {
+                const glm::vec3 l = fb.lighting[source[k]];
+                put(image, k, fb.linearColor ? linear_to_srgb(l) : l);
+            }
             break;
         case View::Uv:
-            for (std::size_t i = 0; i < n; ++i)
-                if (fb.depth[i] < 1.0f) {
-                    const glm::vec2 uv = fb.uv[i];
-                    put(image, i, {uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), 0.0f});
+            for (std::size_t k = 0; k < n; ++k)
+                if (fb.depth[source[k]] < 1.0f) {
+                    const glm::vec2 uv = fb.uv[source[k]];
+                    put(image, k, {uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), 0.0f});
                 }
             break;
     }

@@ -30,6 +30,8 @@ struct Image8 {
 // Colour: sRGB-encoded if the buffer is linear. Normals: n * 0.5 + 0.5. Depth: linearised with the
 // frame's near/far and auto-ranged over the drawn pixels (near = white). Lighting: saturated.
 // UV: (u, v, 0) wrapped to [0, 1). A view whose buffer was not written is black.
-Image8 resolve(const Framebuffer& framebuffer, View view);
+// width/height > 0 (and smaller than the frame) resolve a nearest-sampled smaller image, e.g. a
+// thumbnail; depth is then auto-ranged over the sampled pixels.
+Image8 resolve(const Framebuffer& framebuffer, View view, int width = 0, int height = 0);
 
 }  // namespace stone
