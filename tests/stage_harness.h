@@ -30,6 +30,8 @@ inline glm::vec4 at_pixel(double x, double y, int w, int h, float clipW = 1.0f) 
 }
 
 struct StageResult {
+    std::vector<ClipVertex> vertices;  // the triangles point into these two
+    ClippedAttributes clipped;
     std::vector<RasterTriangle> triangles;
     SetupCounts counts;
     Framebuffer fb;  // overdraw = how many triangles covered each pixel
@@ -54,17 +56,18 @@ inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, 
     u.nearPlane = nearPlane;
     u.farPlane = 100.0f;
 
-    std::vector<ClipVertex> vertices(mesh.positions.size());
+    StageResult r;
+    std::vector<ClipVertex>& vertices = r.vertices;
+    vertices.resize(mesh.positions.size());
     std::vector<std::uint32_t> material(mesh.positions.size(), 0);
     run_vertex_stage(mesh, u, material, 0, mesh.positions.size(), vertices.data());
     // w is not a position component: the vertex stage computed clip = (x, y, z, 1); restore w.
     if (!clipFromWorld)
         for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i].clip = clipCorners[i];
 
-    StageResult r;
     std::vector<std::uint32_t> triMaterial(mesh.triangle_count(), 0);
     run_primitive_setup(mesh, u, vertices, triMaterial, 0, mesh.triangle_count(), r.triangles,
-                        r.counts);
+                        r.clipped, r.counts);
     r.fb.resize(w, h, kBufferOverdraw | kBufferUv);
     std::fill(r.fb.depth.begin(), r.fb.depth.end(), 1.0f);
     std::vector<const RasterTriangle*> list;

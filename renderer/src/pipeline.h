@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -71,7 +72,9 @@ struct FrameUniforms {
 };
 
 // A triangle ready to rasterize: snapped, counter-clockwise on screen (positive area in the edge
-// function convention), attributes pre-divided by w for perspective-correct interpolation.
+// function convention). Its corners' attributes are not copied: they point into the vertex
+// stage's output, or into the setup chunk's ClippedAttributes for corners made by clipping (and
+// for flat shading's per-face light), which keeps the triangle small for dense meshes.
 struct RasterTriangle {
     std::int32_t x[3];
     std::int32_t y[3];
@@ -79,9 +82,13 @@ struct RasterTriangle {
     std::int32_t minX, minY, maxX, maxY;  // pixel bounds (inclusive), inside the viewport
     float z[3];                           // window depth in [0, 1]
     float invW[3];                        // 1 / w (1 for affine interpolation)
-    std::array<float, kAttrCount> attrOverW[3];
+    const float* attr[3];                 // kAttrCount values per corner
     std::uint32_t material;
 };
+
+// Attributes of corners that do not exist in the vertex stage's output. A deque: pointers to its
+// elements stay valid as it grows.
+using ClippedAttributes = std::deque<std::array<float, kAttrCount>>;
 
 struct SetupCounts {
     std::uint64_t culled = 0;
@@ -97,11 +104,13 @@ void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
                       const std::vector<std::uint32_t>& vertexMaterial, std::size_t first,
                       std::size_t last, ClipVertex* out);
 
-// Triangles [first, last): cull, clip, snap; appends to `out`.
+// Triangles [first, last): cull, clip, snap; appends to `out` (and to `clipped` for corners that
+// are not among `vertices`, which must outlive `out`).
 void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                          const std::vector<ClipVertex>& vertices,
                          const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
-                         std::size_t last, std::vector<RasterTriangle>& out, SetupCounts& counts);
+                         std::size_t last, std::vector<RasterTriangle>& out,
+                         ClippedAttributes& clipped, SetupCounts& counts);
 
 // Rasterizes and shades `triangles` (in order) inside one tile; returns pixels shaded.
 std::uint64_t rasterize_tile(const FrameUniforms& u, const RasterTriangle* const* triangles,

@@ -11,8 +11,8 @@ void shade_batch(const FrameUniforms& u, const RasterTriangle& t, const Fragment
     float a[kAttrCount][kLanes];
     for (int k = 0; k < kAttrCount; ++k)
         for (int i = 0; i < kLanes; ++i)
-            a[k][i] = batch.b0[i] * t.attrOverW[0][k] + batch.b1[i] * t.attrOverW[1][k] +
-                      batch.b2[i] * t.attrOverW[2][k];
+            a[k][i] = batch.b0[i] * t.attr[0][k] + batch.b1[i] * t.attr[1][k] +
+                      batch.b2[i] * t.attr[2][k];
 
     // Material: base colour, times the texture where there is one.
     const FrameMaterial& m = u.materials[t.material];

@@ -13,7 +13,8 @@ namespace stone {
 struct FragmentBatch {
     int count = 0;
     std::uint32_t pixel[kLanes] = {};
-    float b0[kLanes] = {}, b1[kLanes] = {}, b2[kLanes] = {};  // perspective-correct barycentrics
+    // Weights of the three corners' attributes: perspective-correct barycentrics.
+    float b0[kLanes] = {}, b1[kLanes] = {}, b2[kLanes] = {};
 };
 
 // Shades the batch's fragments of triangle t and writes colour and the debug buffers.

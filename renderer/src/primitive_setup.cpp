@@ -152,7 +152,8 @@ void apply_flat_shading(const FrameUniforms& u, const FrameMaterial& m, PolyVert
 void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                          const std::vector<ClipVertex>& vertices,
                          const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
-                         std::size_t last, std::vector<RasterTriangle>& out, SetupCounts& counts) {
+                         std::size_t last, std::vector<RasterTriangle>& out,
+                         ClippedAttributes& clipped, SetupCounts& counts) {
     const int width = u.settings.width;
     const int height = u.settings.height;
     const ClipPlanes planes{u.nearPlane,
@@ -208,6 +209,13 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         }
         ScreenVertex s[kMaxClipVertices];
         for (int i = 0; i < count; ++i) s[i] = to_screen(poly[i].clip, width, height);
+        // Where each polygon corner's attributes live: the vertex stage's output when the corner
+        // is an original, unmodified vertex; else a copy kept with the chunk.
+        const float* cornerAttr[kMaxClipVertices];
+        const bool originalCorners = orCode == 0 && u.shading != ShadingModel::Flat;
+        for (int i = 0; i < count; ++i)
+            cornerAttr[i] = originalCorners ? vertices[mesh.indices[3 * t + i]].attr.data()
+                                            : clipped.emplace_back(poly[i].attr).data();
 
         bool anyDrawn = false;
         bool anyCulled = false;
@@ -250,8 +258,7 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                 r.y[k] = sv.y;
                 r.z[k] = sv.z;
                 r.invW[k] = perspective ? sv.invW : 1.0f;
-                for (int a = 0; a < kAttrCount; ++a)
-                    r.attrOverW[k][a] = poly[idx[k]].attr[a] * r.invW[k];
+                r.attr[k] = cornerAttr[idx[k]];
             }
             r.material = material;
             anyDrawn = true;

@@ -66,13 +66,14 @@ std::uint64_t rasterize_triangle(const FrameUniforms& u, const RasterTriangle& t
                     if (z < fb.depth[i]) {
                         fb.depth[i] = z;
                         // Perspective-correct: interpolate a/w and 1/w linearly, divide.
-                        const float invW = l0 * t.invW[0] + l1 * t.invW[1] + l2 * t.invW[2];
-                        const float w = 1.0f / invW;
+                        // a = sum(l_k a_k / w_k) / sum(l_k / w_k): corner weights l_k / w_k / sum.
+                        const float q0 = l0 * t.invW[0], q1 = l1 * t.invW[1], q2 = l2 * t.invW[2];
+                        const float w = 1.0f / (q0 + q1 + q2);
                         const int k = batch.count++;
                         batch.pixel[k] = std::uint32_t(i);
-                        batch.b0[k] = l0 * w;
-                        batch.b1[k] = l1 * w;
-                        batch.b2[k] = l2 * w;
+                        batch.b0[k] = q0 * w;
+                        batch.b1[k] = q1 * w;
+                        batch.b2[k] = q2 * w;
                         if (batch.count == kLanes) {
                             shade_batch(u, t, batch, fb);
                             batch.count = 0;

@@ -79,6 +79,7 @@ struct Renderer::Impl {
     std::vector<std::uint32_t> vertexMaterial;
     std::vector<std::uint32_t> triangleMaterial;
     std::vector<std::vector<RasterTriangle>> chunkTriangles;
+    std::vector<ClippedAttributes> chunkClipped;
     std::vector<SetupCounts> chunkCounts;
     // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
     std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
@@ -140,6 +141,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     const int tileCount = tilesX * tilesY;
     const int chunks = chunk_count(mesh.triangle_count(), kTriangleChunk);
     s.chunkTriangles.resize(chunks);
+    s.chunkClipped.resize(chunks);
     s.chunkCounts.assign(chunks, SetupCounts{});
     s.bins.resize(chunks);
     pool.parallel_for(chunks, [&](int c) {
@@ -147,8 +149,9 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
         const std::size_t last = std::min(first + kTriangleChunk, mesh.triangle_count());
         std::vector<RasterTriangle>& tris = s.chunkTriangles[c];
         tris.clear();
+        s.chunkClipped[c].clear();
         run_primitive_setup(mesh, u, s.vertices, s.triangleMaterial, first, last, tris,
-                            s.chunkCounts[c]);
+                            s.chunkClipped[c], s.chunkCounts[c]);
         std::vector<std::vector<const RasterTriangle*>>& bins = s.bins[c];
         bins.resize(tileCount);
         for (auto& bin : bins) bin.clear();
