@@ -3,12 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <glm/ext/matrix_clip_space.hpp>
 #include <glm/ext/matrix_transform.hpp>
 #include <random>
 
 #include "stone/error.h"
+#include "stone/math.h"
 #include "stone/resolve.h"
 #include "stone/scene_io.h"
 
@@ -106,6 +109,59 @@ TEST(Render, SameImageForAnyThreadCount) {
             reference = bytes;
         else
             EXPECT_EQ(bytes, reference) << threads << " threads";
+    }
+}
+
+// Random overlapping triangles, more than one setup chunk (8192) of them: every float of every
+// buffer is the same for 1, 2 and 7 threads (tiles draw their triangles in submission order).
+TEST(Render, RandomTrianglesBitIdenticalForAnyThreadCount) {
+    Mesh mesh;
+    std::uint32_t state = 12345;
+    auto next = [&] {
+        state = state * 1664525u + 1013904223u;
+        return float(state >> 8) / 16777216.0f;
+    };
+    for (int t = 0; t < 20000; ++t) {
+        const glm::vec3 centre(next() * 4 - 2, next() * 3 - 1.5f, next() * 4 - 2);
+        for (int k = 0; k < 3; ++k) {
+            mesh.positions.push_back(centre +
+                                     glm::vec3(next() - 0.5f, next() - 0.5f, next() - 0.5f));
+            mesh.normals.push_back(safe_normalize({next() - 0.5f, next() - 0.5f, next() - 0.5f}));
+            mesh.uvs.push_back({next(), next()});
+            mesh.indices.push_back(std::uint32_t(mesh.indices.size()));
+        }
+    }
+    mesh.materials.push_back(Material{});
+    mesh.groups.push_back({0, std::uint32_t(mesh.triangle_count()), 0});
+    Scene scene = builtin();
+    scene.mesh = std::make_shared<const Mesh>(std::move(mesh));
+    scene.camera.eye = {0.0f, 0.5f, 5.0f};
+    scene.camera.target = {0.0f, 0.0f, 0.0f};
+    for (ShadingModel model : {ShadingModel::Gouraud, ShadingModel::Pbr}) {
+        scene.shading = model;
+        Framebuffer reference;
+        for (int threads : {1, 2, 7}) {
+            Renderer renderer;
+            Framebuffer fb;
+            const RenderSettings settings{.width = 300,
+                                          .height = 200,
+                                          .backfaceCulling = false,
+                                          .threads = threads,
+                                          .debugBuffers = kBufferAll};
+            renderer.render(scene, settings, fb);
+            if (threads == 1) {
+                reference = fb;
+                continue;
+            }
+            EXPECT_EQ(0, std::memcmp(fb.color.data(), reference.color.data(),
+                                     fb.color.size() * sizeof(glm::vec3)))
+                << threads << " threads";
+            EXPECT_EQ(fb.depth, reference.depth) << threads << " threads";
+            EXPECT_EQ(fb.overdraw, reference.overdraw) << threads << " threads";
+            EXPECT_EQ(0, std::memcmp(fb.normal.data(), reference.normal.data(),
+                                     fb.normal.size() * sizeof(glm::vec3)))
+                << threads << " threads";
+        }
     }
 }
 
