@@ -5,6 +5,7 @@
 // The layout follows Stonehenge loosely: an outer ring of 30 uprights with a lintel ring (some
 // stones missing), an inner horseshoe of five trilithons opening to the north-east, an altar
 // stone, fallen stones, all on a ground disc about 3 units across, centred on the origin, y up.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <glm/geometric.hpp>
@@ -45,7 +46,7 @@ struct Builder {
     std::vector<glm::vec2> vt;
     std::vector<glm::vec3> vn;
     struct Face {
-        int v[4], t[4], n;
+        int v[4], t[4], n[4];
         int count;
     };
     std::vector<Face> stoneFaces, groundFaces;
@@ -65,7 +66,9 @@ struct Builder {
 };
 
 // A weathered block: a box tapered towards the top, its corners jittered, placed by `world`.
-// Each face gets its own normal (hard edges) and UVs in world units so the texture keeps its scale.
+// Weathering rounds the edges: a face's corner normal leans 40% towards the two other faces that
+// meet there, so normals vary across every face (and flat, Gouraud and Phong shading differ, as
+// they do on real stone) while the edges still read. UVs in world units keep the texture's scale.
 void add_block(Builder& b, const glm::mat4& world, glm::vec3 size, float taper,
                std::uint32_t seed) {
     glm::vec3 corner[8];
@@ -86,18 +89,27 @@ void add_block(Builder& b, const glm::mat4& world, glm::vec3 size, float taper,
     int ids[8];
     for (int i = 0; i < 8; ++i) ids[i] = b.vertex(corner[i]);
     const glm::vec2 offset(rand01(seed, 40), rand01(seed, 41));
-    for (const auto& f : kFaces) {
-        const glm::vec3 p0 = corner[f[0]], p1 = corner[f[1]], p2 = corner[f[2]], p3 = corner[f[3]];
-        const glm::vec3 n = glm::cross(p1 - p0, p3 - p0) + glm::cross(p3 - p2, p1 - p2);
-        const glm::vec3 e1 = glm::normalize(p1 - p0);
-        const glm::vec3 e2 = glm::normalize(glm::cross(glm::normalize(n), e1));
+    glm::vec3 faceNormal[6];
+    for (int f = 0; f < 6; ++f) {
+        const glm::vec3 p0 = corner[kFaces[f][0]], p1 = corner[kFaces[f][1]],
+                        p2 = corner[kFaces[f][2]], p3 = corner[kFaces[f][3]];
+        faceNormal[f] = glm::normalize(glm::cross(p1 - p0, p3 - p0) + glm::cross(p3 - p2, p1 - p2));
+    }
+    for (int f = 0; f < 6; ++f) {
+        const int* c = kFaces[f];
+        const glm::vec3 p0 = corner[c[0]];
+        const glm::vec3 e1 = glm::normalize(corner[c[1]] - p0);
+        const glm::vec3 e2 = glm::normalize(glm::cross(faceNormal[f], e1));
         Builder::Face face{};
         face.count = 4;
-        face.n = b.normal(n);
         for (int k = 0; k < 4; ++k) {
-            const glm::vec3 d = corner[f[k]] - p0;
-            face.v[k] = ids[f[k]];
+            glm::vec3 others(0.0f);  // the two other faces sharing this corner
+            for (int g = 0; g < 6; ++g)
+                if (g != f && std::count(kFaces[g], kFaces[g] + 4, c[k])) others += faceNormal[g];
+            const glm::vec3 d = corner[c[k]] - p0;
+            face.v[k] = ids[c[k]];
             face.t[k] = b.uv(offset + glm::vec2(glm::dot(d, e1), glm::dot(d, e2)) * 1.6f);
+            face.n[k] = b.normal(faceNormal[f] + 0.4f * 0.5f * others);
         }
         b.stoneFaces.push_back(face);
     }
@@ -193,14 +205,14 @@ void build_circle(Builder& b) {
         // Counter-clockwise seen from above (+y): centre, next, current.
         b.groundFaces.push_back({{centerId, ringIds[kSegments + n], ringIds[kSegments + s], 0},
                                  {centerUv, ringUv[kSegments + n], ringUv[kSegments + s], 0},
-                                 up,
+                                 {up, up, up, up},
                                  3});
         for (int r = 1; r < kRings; ++r) {
             const int a0 = r * kSegments + s, a1 = r * kSegments + n;
             const int b0 = (r + 1) * kSegments + s, b1 = (r + 1) * kSegments + n;
             b.groundFaces.push_back({{ringIds[a0], ringIds[a1], ringIds[b1], ringIds[b0]},
                                      {ringUv[a0], ringUv[a1], ringUv[b1], ringUv[b0]},
-                                     up,
+                                     {up, up, up, up},
                                      4});
         }
     }
@@ -294,7 +306,7 @@ std::string obj_text(const Builder& b) {
         for (const Builder::Face& f : list) {
             s += "f";
             for (int k = 0; k < f.count; ++k) {
-                std::snprintf(line, sizeof line, " %d/%d/%d", f.v[k], f.t[k], f.n);
+                std::snprintf(line, sizeof line, " %d/%d/%d", f.v[k], f.t[k], f.n[k]);
                 s += line;
             }
             s += "\n";
