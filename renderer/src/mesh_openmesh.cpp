@@ -58,6 +58,8 @@ void check_ply_header_line(const std::string& line, int number, bool& inElement,
         if (w.size() != 1 || w[0] != "ply") fail("the file must start with 'ply'");
         return;
     }
+    // OpenMesh loops forever without a format line (fuzzing): it must come second.
+    if (number == 2 && (w.empty() || w[0] != "format")) fail("expected the format line second");
     if (w.empty()) fail("empty line");
     const std::string& k = w[0];
     if (k == "comment" || k == "obj_info") return;
@@ -100,7 +102,8 @@ DeclaredCounts declared_counts(const std::string& ext, const std::string& data,
             words >> a >> b >> n;
             if (a == "element" && b == "vertex") d.vertices = std::size_t(std::max(n, 0LL));
             if (a == "element" && b == "face") d.faces = std::size_t(std::max(n, 0LL));
-            if (a.rfind("end_header", 0) == 0) {
+            // Exactly "end_header": OpenMesh reads on forever past "end_headerXYZ" (fuzzing).
+            if (a == "end_header" && b.empty()) {
                 sawEnd = true;
                 break;
             }
