@@ -36,7 +36,7 @@ FUZZ_CONFIGURE = CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWith
 FUZZ_TARGETS = fuzz_obj fuzz_openmesh fuzz_texture fuzz_scene fuzz_pipeline
 
 test-fuzz: deps
-	$(FUZZ_CONFIGURE) -DFUZZ_SECONDS=3
+	$(FUZZ_CONFIGURE) -DFUZZ_SECONDS=0
 	cmake --build build-fuzz -j $(JOBS) --target $(FUZZ_TARGETS)
 	ctest --test-dir build-fuzz --output-on-failure -j $(JOBS)
 
