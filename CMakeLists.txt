@@ -74,6 +74,7 @@ add_library(renderer STATIC
   renderer/src/star_field.cpp
   renderer/src/render.cpp
   renderer/src/resolve.cpp
+  renderer/src/image_metrics.cpp
 )
 target_include_directories(renderer PUBLIC renderer/include PRIVATE renderer/src)
 target_compile_definitions(renderer PRIVATE STONE_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")

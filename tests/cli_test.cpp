@@ -158,3 +158,23 @@ TEST(Cli, SameBytesRunAfterRunAndForAnyThreadCount) {
         EXPECT_EQ(bytes, first) << threads << " threads";
     }
 }
+
+TEST(Cli, CompareScoresTwoRendersAndRefusesMismatchedSizes) {
+    stone::test::TempDir dir;
+    ASSERT_EQ(run("render --size 160x90 --out " + dir.file("a.png")).status, 0);
+    ASSERT_EQ(run("render --size 160x90 --filter nearest --out " + dir.file("b.png")).status, 0);
+    ASSERT_EQ(run("render --size 90x90 --out " + dir.file("c.png")).status, 0);
+    const CliResult same = run("compare --json " + dir.file("a.png") + " " + dir.file("a.png"));
+    ASSERT_EQ(same.status, 0) << same.err;
+    EXPECT_TRUE(nlohmann::json::parse(same.out)["psnr_db"].is_null());
+    const CliResult differ = run("compare --json --heatmap " + dir.file("h.png") + " " +
+                                 dir.file("a.png") + " " + dir.file("b.png"));
+    ASSERT_EQ(differ.status, 0) << differ.err;
+    const nlohmann::json j = nlohmann::json::parse(differ.out);
+    EXPECT_GT(j["max_abs_error"].get<double>(), 0.0);
+    EXPECT_GT(j["psnr_db"].get<double>(), 20.0);
+    EXPECT_EQ(stone::load_texture(dir.file("h.png")).width, 160);
+    const CliResult mismatch = run("compare " + dir.file("a.png") + " " + dir.file("c.png"));
+    EXPECT_EQ(mismatch.status, 1);
+    EXPECT_NE(mismatch.err.find("error: images differ in size"), std::string::npos);
+}

@@ -21,6 +21,7 @@
 #include "soak.h"
 #include "stone/error.h"
 #include "stone/image_io.h"
+#include "stone/image_metrics.h"
 #include "stone/mesh_io.h"
 #include "stone/mesh_shapes.h"
 #include "stone/render.h"
@@ -39,6 +40,7 @@ const char* kUsage =
     "  bench [scene options] [--frames N] [--warmup N] [--view VIEW] [--json]\n"
     "  bench-suite --out DIR [--quick]   the benchmark report (Markdown + JSON)\n"
     "  soak [--frames N] [--size WxH] [--seed S] [--no-memory-check]   random parameters\n"
+    "  compare A.png B.png [--json] [--heatmap OUT.png]   PSNR, max and mean abs error\n"
     "  info MESH [--json]\n"
     "\n"
     "scene options:\n"
@@ -351,6 +353,51 @@ int command_bench(Args& args) {
     return 0;
 }
 
+// ---- compare -----------------------------------------------------------------------------------
+
+stone::Image8 read_image(const std::string& path) {
+    const stone::Texture t = stone::load_texture(path);
+    stone::Image8 image{t.width, t.height, std::vector<std::uint8_t>(t.texels.size() * 4)};
+    for (std::size_t i = 0; i < t.texels.size(); ++i) {
+        image.rgba[4 * i + 0] = std::uint8_t(t.texels[i]);
+        image.rgba[4 * i + 1] = std::uint8_t(t.texels[i] >> 8);
+        image.rgba[4 * i + 2] = std::uint8_t(t.texels[i] >> 16);
+        image.rgba[4 * i + 3] = 255;
+    }
+    return image;
+}
+
+int command_compare(Args& args) {
+    std::vector<std::string> paths;
+    std::string heatmap;
+    bool asJson = false;
+    while (!args.done()) {
+        const std::string a = args.next();
+        if (a == "--json")
+            asJson = true;
+        else if (a == "--heatmap")
+            heatmap = args.value(a);
+        else if (!a.empty() && a[0] == '-')
+            throw Error("compare: unknown option '" + a + "'");
+        else
+            paths.push_back(a);
+    }
+    if (paths.size() != 2) throw Error("compare: give two images (A.png B.png)");
+    const stone::Image8 a = read_image(paths[0]), b = read_image(paths[1]);
+    const stone::ImageError e = stone::compare_images(a, b);
+    if (!heatmap.empty()) stone::write_png(heatmap, stone::error_heatmap(a, b));
+    if (asJson) {
+        nlohmann::json j = {{"max_abs_error", e.maxAbsError}, {"mean_abs_error", e.meanAbsError}};
+        j["psnr_db"] = std::isinf(e.psnrDb) ? nlohmann::json(nullptr) : nlohmann::json(e.psnrDb);
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    std::printf("PSNR %s dB  max abs error %.6f  mean abs error %.6f\n",
+                std::isinf(e.psnrDb) ? "inf" : std::to_string(e.psnrDb).c_str(), e.maxAbsError,
+                e.meanAbsError);
+    return 0;
+}
+
 // ---- info --------------------------------------------------------------------------------------
 
 int command_info(Args& args) {
@@ -427,6 +474,7 @@ int main(int argc, char** argv) {
         if (command == "render") return command_render(args);
         if (command == "info") return command_info(args);
         if (command == "bench") return command_bench(args);
+        if (command == "compare") return command_compare(args);
         if (command == "soak") return run_soak(std::vector<std::string>(argv + 2, argv + argc));
         if (command == "bench-suite")
             return run_bench_suite(std::filesystem::read_symlink("/proc/self/exe").string(),

@@ -1,0 +1,22 @@
+// Error metrics between two images of the same size (issue 7's ladder scores rungs with these):
+// PSNR, maximum and mean absolute error over the RGB channels, in [0, 1] units (alpha ignored).
+#pragma once
+
+#include "stone/resolve.h"
+
+namespace stone {
+
+struct ImageError {
+    double psnrDb = 0.0;        // 10 log10(1 / MSE); +infinity for identical images
+    double maxAbsError = 0.0;   // largest channel difference
+    double meanAbsError = 0.0;  // mean channel difference
+};
+
+// Throws stone::Error when the sizes differ or an image is empty.
+ImageError compare_images(const Image8& a, const Image8& b);
+
+// Per-pixel error heatmap: the largest channel difference, black (0) through red to yellow and
+// white (the full range), so small errors stay visible.
+Image8 error_heatmap(const Image8& a, const Image8& b);
+
+}  // namespace stone

@@ -1,0 +1,70 @@
+#include "stone/image_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
+
+#include "stone/error.h"
+
+namespace stone {
+
+namespace {
+
+void check_same_size(const Image8& a, const Image8& b) {
+    if (a.width <= 0 || a.height <= 0 || b.width <= 0 || b.height <= 0)
+        throw Error("cannot compare an empty image");
+    if (a.width != b.width || a.height != b.height)
+        throw Error("images differ in size (" + std::to_string(a.width) + "x" +
+                    std::to_string(a.height) + " and " + std::to_string(b.width) + "x" +
+                    std::to_string(b.height) + ")");
+}
+
+}  // namespace
+
+ImageError compare_images(const Image8& a, const Image8& b) {
+    check_same_size(a, b);
+    const std::size_t pixels = std::size_t(a.width) * a.height;
+    double sumSquared = 0.0, sum = 0.0;
+    int worst = 0;
+    for (std::size_t p = 0; p < pixels; ++p)
+        for (int c = 0; c < 3; ++c) {
+            const int d = std::abs(int(a.rgba[4 * p + c]) - int(b.rgba[4 * p + c]));
+            worst = std::max(worst, d);
+            sum += d;
+            sumSquared += double(d) * d;
+        }
+    const double samples = 3.0 * double(pixels);
+    ImageError e;
+    e.maxAbsError = worst / 255.0;
+    e.meanAbsError = sum / samples / 255.0;
+    const double mse = sumSquared / samples / (255.0 * 255.0);
+    e.psnrDb = mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : std::numeric_limits<double>::infinity();
+    return e;
+}
+
+Image8 error_heatmap(const Image8& a, const Image8& b) {
+    check_same_size(a, b);
+    Image8 out;
+    out.width = a.width;
+    out.height = a.height;
+    out.rgba.resize(a.rgba.size());
+    for (std::size_t p = 0; p < std::size_t(a.width) * a.height; ++p) {
+        int d = 0;
+        for (int c = 0; c < 3; ++c)
+            d = std::max(d, std::abs(int(a.rgba[4 * p + c]) - int(b.rgba[4 * p + c])));
+        // sqrt spreads small errors over more of the ramp: 1/255 is already a dark red.
+        const double t = std::sqrt(d / 255.0);
+        const auto ramp = [&](double lo) {
+            return std::uint8_t(std::lround(255.0 * std::clamp((t - lo) * 3.0, 0.0, 1.0)));
+        };
+        out.rgba[4 * p + 0] = ramp(0.0);
+        out.rgba[4 * p + 1] = ramp(1.0 / 3.0);
+        out.rgba[4 * p + 2] = ramp(2.0 / 3.0);
+        out.rgba[4 * p + 3] = 255;
+    }
+    return out;
+}
+
+}  // namespace stone
