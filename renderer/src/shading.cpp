@@ -175,6 +175,40 @@ void attenuate(const float* distance, float radius, Falloff falloff, float* weig
     }
 }
 
+// d = position - origin per lane, and its length.
+void offsets_from(const Vec3Packet& position, glm::vec3 origin, Vec3Packet& d, float* distance) {
+    for (int i = 0; i < kLanes; ++i) {
+        d.x[i] = position.x[i] - origin.x;
+        d.y[i] = position.y[i] - origin.y;
+        d.z[i] = position.z[i] - origin.z;
+        distance[i] = std::sqrt(d.x[i] * d.x[i] + d.y[i] * d.y[i] + d.z[i] * d.z[i]);
+    }
+}
+
+// Unit vectors from each lane's position to the camera; the normal where the camera sits on the
+// surface (no view direction: looking along the normal is the limit that keeps BRDFs finite).
+void to_viewer(const SurfacePacket& s, glm::vec3 cameraPosition, Vec3Packet& v) {
+    Vec3Packet toCamera;
+    for (int i = 0; i < kLanes; ++i) {
+        toCamera.x[i] = cameraPosition.x - s.position.x[i];
+        toCamera.y[i] = cameraPosition.y - s.position.y[i];
+        toCamera.z[i] = cameraPosition.z - s.position.z[i];
+    }
+    normalize_lanes(toCamera, s.normal, v);
+}
+
+// Half vectors normalize(-travel + v); the normal where they vanish (light straight at the viewer).
+void half_vectors(const Vec3Packet& v, const Vec3Packet& travel, const Vec3Packet& n,
+                  Vec3Packet& hn) {
+    Vec3Packet h;
+    for (int i = 0; i < kLanes; ++i) {
+        h.x[i] = v.x[i] - travel.x[i];
+        h.y[i] = v.y[i] - travel.y[i];
+        h.z[i] = v.z[i] - travel.z[i];
+    }
+    normalize_lanes(h, n, hn);
+}
+
 // Calls f(IncidentPacket) for every light, in the order directional, point, spot.
 template <typename F>
 void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position, F&& f) {
@@ -191,24 +225,14 @@ void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position
     Vec3Packet d;
     float distance[kLanes];
     for (const FramePoint& l : lights.point) {
-        for (int i = 0; i < kLanes; ++i) {
-            d.x[i] = position.x[i] - l.position.x;
-            d.y[i] = position.y[i] - l.position.y;
-            d.z[i] = position.z[i] - l.position.z;
-            distance[i] = std::sqrt(d.x[i] * d.x[i] + d.y[i] * d.y[i] + d.z[i] * d.z[i]);
-        }
+        offsets_from(position, l.position, d, distance);
         attenuate(distance, l.radius, l.falloff, in.weight);
         normalize_lanes(d, down, in.travel);
         in.radiance = l.radiance;
         f(in);
     }
     for (const FrameSpot& l : lights.spot) {
-        for (int i = 0; i < kLanes; ++i) {
-            d.x[i] = position.x[i] - l.position.x;
-            d.y[i] = position.y[i] - l.position.y;
-            d.z[i] = position.z[i] - l.position.z;
-            distance[i] = std::sqrt(d.x[i] * d.x[i] + d.y[i] * d.y[i] + d.z[i] * d.z[i]);
-        }
+        offsets_from(position, l.position, d, distance);
         attenuate(distance, l.range, l.falloff, in.weight);
         normalize_lanes(d, broadcast(l.direction), in.travel);
         for (int i = 0; i < kLanes; ++i)
@@ -225,13 +249,8 @@ STONE_PACKET_CLONES
 void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
                               glm::vec3 cameraPosition, Vec3Packet& diffuse, Vec3Packet& specular) {
     const Vec3Packet& n = s.normal;
-    Vec3Packet toCamera, v;
-    for (int i = 0; i < kLanes; ++i) {
-        toCamera.x[i] = cameraPosition.x - s.position.x[i];
-        toCamera.y[i] = cameraPosition.y - s.position.y[i];
-        toCamera.z[i] = cameraPosition.z - s.position.z[i];
-    }
-    normalize_lanes(toCamera, n, v);
+    Vec3Packet v;
+    to_viewer(s, cameraPosition, v);
     diffuse = broadcast(lights.ambient);
     specular = Vec3Packet{};
     const bool withSpecular = s.specularIntensity > 0.0f;
@@ -249,13 +268,8 @@ void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
             diffuse.z[i] += in.radiance.z * w;
         }
         if (!withSpecular) return;
-        Vec3Packet h, hn;
-        for (int i = 0; i < kLanes; ++i) {
-            h.x[i] = v.x[i] - in.travel.x[i];
-            h.y[i] = v.y[i] - in.travel.y[i];
-            h.z[i] = v.z[i] - in.travel.z[i];
-        }
-        normalize_lanes(h, n, hn);
+        Vec3Packet hn;
+        half_vectors(v, in.travel, n, hn);
         float highlight[kLanes];
         if (powered)
             for (int i = 0; i < kLanes; ++i)
@@ -282,15 +296,8 @@ STONE_PACKET_CLONES
 void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::vec3 cameraPosition,
                       Vec3Packet& color, Vec3Packet& irradiance) {
     const Vec3Packet& n = s.normal;
-    // Camera on the surface: no view direction; looking along the normal is the limit that keeps
-    // the BRDF finite.
-    Vec3Packet toCamera, v;
-    for (int i = 0; i < kLanes; ++i) {
-        toCamera.x[i] = cameraPosition.x - s.position.x[i];
-        toCamera.y[i] = cameraPosition.y - s.position.y[i];
-        toCamera.z[i] = cameraPosition.z - s.position.z[i];
-    }
-    normalize_lanes(toCamera, n, v);
+    Vec3Packet v;
+    to_viewer(s, cameraPosition, v);
     const float metallic = saturate(s.metallic);
     const float roughness = saturate(s.roughness);
     const float alpha = roughness * roughness;
@@ -313,13 +320,8 @@ void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::ve
     }
     irradiance = broadcast(lights.ambient);
     for_each_light_packet(lights, s.position, [&](const IncidentPacket& in) {
-        Vec3Packet h, hn;
-        for (int i = 0; i < kLanes; ++i) {
-            h.x[i] = v.x[i] - in.travel.x[i];
-            h.y[i] = v.y[i] - in.travel.y[i];
-            h.z[i] = v.z[i] - in.travel.z[i];
-        }
-        normalize_lanes(h, n, hn);
+        Vec3Packet hn;
+        half_vectors(v, in.travel, n, hn);
         for (int i = 0; i < kLanes; ++i) {
             const float NoL = saturate(
                 -(n.x[i] * in.travel.x[i] + n.y[i] * in.travel.y[i] + n.z[i] * in.travel.z[i]));
