@@ -41,6 +41,14 @@ void check_text_encoding(const std::string& text, const std::string& name) {
     }
 }
 
+void check_declared_counts(std::size_t vertices, std::size_t faces, std::size_t fileBytes,
+                           const std::string& path) {
+    if (vertices > fileBytes / 2 || faces > fileBytes / 2 + 1 || faces > kMaxMeshTriangles)
+        throw Error(path + ": header declares " + std::to_string(vertices) + " vertices and " +
+                    std::to_string(faces) + " faces, more than a " + std::to_string(fileBytes) +
+                    "-byte file can hold");
+}
+
 namespace {
 
 std::string extension_of(const std::string& path) {

@@ -19,6 +19,12 @@ bool read_text_file(const std::string& path, std::string& out);
 // between ASCII characters) or other binary data.
 void check_text_encoding(const std::string& text, const std::string& name);
 
+// Every vertex and face takes at least a few bytes, whatever the encoding: throws stone::Error
+// for header counts the file cannot hold (or above kMaxMeshTriangles faces), before any reader
+// allocates for them.
+void check_declared_counts(std::size_t vertices, std::size_t faces, std::size_t fileBytes,
+                           const std::string& path);
+
 // Triangulates a simple polygon (corners in order) by ear clipping in the plane of its Newell
 // normal; returns corner-index triples. Convex and concave polygons alike; a polygon with no ear
 // left (self-intersecting or degenerate) is finished as a fan.

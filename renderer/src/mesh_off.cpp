@@ -73,12 +73,7 @@ LoadedMesh parse_off(const std::string& data, const std::string& path) {
         !next_number(line, ne) || nv < 0 || nf < 0 || ne < 0)
         throw Error(path + ": line " + std::to_string(lines.number()) +
                     ": expected the counts 'VERTICES FACES EDGES'");
-    // Every vertex and face takes at least a few bytes: refuse counts the file cannot hold
-    // before allocating for them.
-    if (std::size_t(nv) > data.size() / 2 || std::size_t(nf) > data.size() / 2 + 1)
-        throw Error(path + ": header declares " + std::to_string(nv) + " vertices and " +
-                    std::to_string(nf) + " faces, more than a " + std::to_string(data.size()) +
-                    "-byte file can hold");
+    check_declared_counts(std::size_t(nv), std::size_t(nf), data.size(), path);
 
     std::vector<glm::vec3> positions(static_cast<std::size_t>(nv));
     for (glm::vec3& p : positions) {

@@ -10,7 +10,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -84,7 +83,7 @@ void check_ply_header_line(const std::string& line, int number, bool& inElement,
     // and OpenMesh skips it.
 }
 
-// Reads the element counts a PLY or OFF header declares, or a binary STL's triangle count.
+// Reads the element counts a PLY header declares, or a binary STL's triangle count.
 DeclaredCounts declared_counts(const std::string& ext, const std::string& data,
                                const std::string& path) {
     DeclaredCounts d;
@@ -119,13 +118,7 @@ DeclaredCounts declared_counts(const std::string& ext, const std::string& data,
             throw Error(path + ": binary STL declares " + std::to_string(n) +
                         " triangles but holds only " + std::to_string((data.size() - 84) / 50));
     }
-    // Every vertex and face takes at least a few bytes, whatever the encoding: refuse counts the
-    // file cannot hold before any reader allocates for them.
-    if (d.known && (d.vertices > data.size() / 2 || d.faces > data.size() / 2 + 1 ||
-                    d.faces > kMaxMeshTriangles))
-        throw Error(path + ": header declares " + std::to_string(d.vertices) + " vertices and " +
-                    std::to_string(d.faces) + " faces, more than a " + std::to_string(data.size()) +
-                    "-byte file can hold");
+    if (d.known) check_declared_counts(d.vertices, d.faces, data.size(), path);
     return d;
 }
 
