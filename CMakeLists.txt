@@ -87,6 +87,7 @@ target_link_libraries(renderer
 
 # ---- Front ends --------------------------------------------------------------------------------
 add_executable(stonelab-cli app/cli/main.cpp app/cli/bench_suite.cpp app/cli/soak.cpp)
+target_include_directories(stonelab-cli PRIVATE app/common)
 target_link_libraries(stonelab-cli PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json)
 
 add_executable(stone-circle-gen app/gen/stone_circle_gen.cpp)
@@ -108,6 +109,7 @@ if(STONE_BUILD_LAB)
     app/lab/panel.cpp
     app/lab/file_dialog.cpp
     app/lab/view_texture.cpp)
+  target_include_directories(stonelab PRIVATE app/common)
   target_link_libraries(stonelab PRIVATE lab_core stone_warnings imgui_glfw_gl3
                                          nlohmann_json::nlohmann_json)
 endif()

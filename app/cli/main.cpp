@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "arguments.h"
 #include "bench_suite.h"
 #include "soak.h"
 #include "stone/error.h"
@@ -30,6 +31,8 @@
 
 namespace {
 
+using app::parse_int;
+using app::parse_size;
 using stone::Error;
 
 const char* kUsage =
@@ -88,16 +91,6 @@ float parse_number(const std::string& flag, const std::string& text) {
     return v;
 }
 
-int parse_int(const std::string& flag, const std::string& text, int lo, int hi) {
-    int v = 0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-    if (ec != std::errc() || ptr != end || v < lo || v > hi)
-        throw Error(flag + " expects an integer from " + std::to_string(lo) + " to " +
-                    std::to_string(hi) + " (got '" + text + "')");
-    return v;
-}
-
 glm::vec3 parse_vec3(const std::string& flag, const std::string& text) {
     glm::vec3 v(0.0f);
     std::size_t start = 0;
@@ -110,13 +103,6 @@ glm::vec3 parse_vec3(const std::string& flag, const std::string& text) {
         start = comma + 1;
     }
     return v;
-}
-
-void parse_size(const std::string& text, int& w, int& h) {
-    const std::size_t x = text.find('x');
-    if (x == std::string::npos) throw Error("--size expects WxH (got '" + text + "')");
-    w = parse_int("--size", text.substr(0, x), 1, 16384);
-    h = parse_int("--size", text.substr(x + 1), 1, 16384);
 }
 
 // Options every scene-drawing command takes.
@@ -139,7 +125,7 @@ struct SceneOptions {
         else if (flag == "--sphere")
             sphereTriangles = std::size_t(parse_int(flag, args.value(flag), 8, 20'000'000));
         else if (flag == "--size")
-            parse_size(args.value(flag), settings.width, settings.height);
+            parse_size(flag, args.value(flag), settings.width, settings.height);
         else if (flag == "--shading") {
             const std::string name = args.value(flag);
             shading = stone::parse_shading_model(name);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "arguments.h"
 #include "stone/error.h"
 #include "stone/render.h"
 #include "stone/scene_io.h"
@@ -132,13 +133,11 @@ int run_soak(const std::vector<std::string>& args) {
         if (a == "--no-memory-check")
             checkMemory = false;  // under AddressSanitizer, whose quarantine keeps freed memory
         else if (a == "--frames" && hasValue)
-            frames = std::max(1, std::atoi(args[++i].c_str()));
+            frames = app::parse_int(a, args[++i], 1, 100'000'000);
         else if (a == "--seed" && hasValue)
-            seed = unsigned(std::strtoul(args[++i].c_str(), nullptr, 10));
-        else if (a == "--size" && hasValue &&
-                 std::sscanf(args[++i].c_str(), "%dx%d", &maxWidth, &maxHeight) == 2 &&
-                 maxWidth > 0 && maxHeight > 0 && maxWidth <= 4096 && maxHeight <= 4096)
-            continue;
+            seed = unsigned(app::parse_int(a, args[++i], 0, 2'000'000'000));
+        else if (a == "--size" && hasValue)
+            app::parse_size(a, args[++i], maxWidth, maxHeight, 4096);
         else
             throw Error(
                 "soak: unknown or malformed option '" + a +

@@ -23,6 +23,14 @@ std::string lower_extension(const std::string& path) {
 
 }  // namespace
 
+void make_mesh_path_absolute(stone::Scene& scene, const std::string& scenePath) {
+    if (scene.meshPath.empty() || scene.meshPath[0] == '/') return;
+    std::error_code ec;
+    scene.meshPath = (std::filesystem::absolute(scenePath, ec).parent_path() / scene.meshPath)
+                         .lexically_normal()
+                         .string();
+}
+
 bool is_openable(const std::string& path) {
     const std::string ext = lower_extension(path);
     return ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl" || ext == ".json";
@@ -44,9 +52,10 @@ bool AsyncLoad::start(const std::string& path) {
         out.path = path;
         out.isScene = lower_extension(path) == ".json";
         try {
-            if (out.isScene)
+            if (out.isScene) {
                 out.scene = stone::load_scene(path, &shared->progress);
-            else
+                make_mesh_path_absolute(out.scene->scene, path);
+            } else
                 out.mesh = stone::load_mesh(path, &shared->progress);
         } catch (const std::exception& e) {
             out.error = e.what();

@@ -19,6 +19,10 @@ struct LoadOutcome {
     std::string error;  // non-empty when nothing was loaded
 };
 
+// A scene's mesh path is relative to the scene file; the lab keeps it absolute (it saves scenes
+// elsewhere and makes it relative to the saved file then).
+void make_mesh_path_absolute(stone::Scene& scene, const std::string& scenePath);
+
 // True for the extensions the lab opens: .obj .ply .off .stl (meshes) and .json (scenes).
 bool is_openable(const std::string& path);
 

@@ -181,13 +181,9 @@ void Lab::handle_hotkeys(bool& changed) {
     if (io.WantTextInput) return;
     const bool ctrl = io.KeyCtrl;
     if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) {
-        dialogPurpose_ = DialogPurpose::OpenFile;
-        dialog_.open(FileDialog::Mode::Open, "Open mesh or scene",
-                     fs::path(scene_.meshPath).parent_path().string(),
-                     {".obj", ".ply", ".off", ".stl", ".json"});
+        open_file_dialog();
     } else if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
-        dialogPurpose_ = DialogPurpose::SaveScene;
-        dialog_.open(FileDialog::Mode::Save, "Save scene", "", {".json"}, "scene.json");
+        save_scene_dialog();
     } else if (dialog_.visible()) {
         return;  // the dialog has the keyboard
     } else if (ImGui::IsKeyPressed(GLFW_KEY_G, false)) {
@@ -453,6 +449,18 @@ void Lab::draw_overlays(const Rect& shown) {
 
 // ---- 4. Files ----------------------------------------------------------------------------------
 
+void Lab::open_file_dialog() {
+    dialogPurpose_ = DialogPurpose::OpenFile;
+    dialog_.open(FileDialog::Mode::Open, "Open mesh or scene",
+                 fs::path(scene_.meshPath).parent_path().string(),
+                 {".obj", ".ply", ".off", ".stl", ".json"});
+}
+
+void Lab::save_scene_dialog() {
+    dialogPurpose_ = DialogPurpose::SaveScene;
+    dialog_.open(FileDialog::Mode::Save, "Save scene", "", {".json"}, "scene.json");
+}
+
 void Lab::open_path(const std::string& path) {
     if (load_.running()) {
         status_ = "still loading " + load_.path() + "; cancel it first";
@@ -487,11 +495,7 @@ void Lab::poll_load() {
     const std::string absolute = fs::absolute(out->path, ec).string();
     if (out->isScene) {
         warnings_ = out->scene->warnings;
-        stone::Scene scene = std::move(out->scene->scene);
-        if (!scene.meshPath.empty() && scene.meshPath[0] != '/')
-            scene.meshPath =
-                (fs::path(absolute).parent_path() / scene.meshPath).lexically_normal().string();
-        adopt_scene(std::move(scene));
+        adopt_scene(std::move(out->scene->scene));  // mesh path already absolute
     } else {
         warnings_ = out->mesh->warnings;
         scene_.mesh = std::make_shared<const stone::Mesh>(std::move(out->mesh->mesh));

@@ -66,6 +66,8 @@ class Lab {
     void submit_if_changed(bool changed);
     void take_finished_frame();
     void poll_load();
+    void open_file_dialog();
+    void save_scene_dialog();
     void adopt_scene(stone::Scene scene);
     void frame_mesh();
     void write_screenshot();

@@ -6,13 +6,13 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <string>
 
+#include "arguments.h"
 #include "lab.h"
 #include "stone/error.h"
 #include "stone/scene_io.h"
@@ -41,16 +41,6 @@ struct Options {
     bool paused = false;
 };
 
-int parse_int(const std::string& flag, const std::string& text, int lo, int hi) {
-    int v = 0;
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-    if (ec != std::errc() || ptr != end || v < lo || v > hi)
-        throw Error(flag + " expects an integer from " + std::to_string(lo) + " to " +
-                    std::to_string(hi) + " (got '" + text + "')");
-    return v;
-}
-
 Options parse_options(int argc, char** argv) {
     Options o;
     for (int i = 1; i < argc; ++i) {
@@ -64,16 +54,12 @@ Options parse_options(int argc, char** argv) {
         else if (a == "--screenshot")
             o.screenshotPath = value();
         else if (a == "--frames")
-            o.frames = parse_int(a, value(), 1, 1000000);
+            o.frames = app::parse_int(a, value(), 1, 1000000);
         else if (a == "--paused")
             o.paused = true;
-        else if (a == "--size") {
-            const std::string s = value();
-            const std::size_t x = s.find('x');
-            if (x == std::string::npos) throw Error("--size expects WxH (got '" + s + "')");
-            o.width = parse_int(a, s.substr(0, x), 1, 16384);
-            o.height = parse_int(a, s.substr(x + 1), 1, 16384);
-        } else if (!a.empty() && a[0] == '-')
+        else if (a == "--size")
+            app::parse_size(a, value(), o.width, o.height);
+        else if (!a.empty() && a[0] == '-')
             throw Error("unknown option '" + a + "' (try --help)");
         else if (o.meshPath.empty())
             o.meshPath = a;
@@ -92,9 +78,7 @@ stone::Scene starting_scene(const Options& o, float aspect) {
     stone::LoadedScene loaded = stone::load_scene(scenePath);
     for (const std::string& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     stone::Scene scene = std::move(loaded.scene);
-    if (!scene.meshPath.empty() && scene.meshPath[0] != '/')
-        scene.meshPath =
-            (fs::absolute(scenePath).parent_path() / scene.meshPath).lexically_normal().string();
+    lab::make_mesh_path_absolute(scene, scenePath);
     if (!o.meshPath.empty()) {
         stone::LoadedMesh mesh = stone::load_mesh(o.meshPath);
         for (const std::string& w : mesh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());

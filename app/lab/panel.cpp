@@ -98,19 +98,11 @@ bool Lab::draw_panel() {
 }
 
 bool Lab::panel_file() {
-    const std::string folder = std::filesystem::path(scene_.meshPath).parent_path().string();
-    if (ImGui::Button("Open...")) {
-        dialogPurpose_ = DialogPurpose::OpenFile;
-        dialog_.open(FileDialog::Mode::Open, "Open mesh or scene", folder,
-                     {".obj", ".ply", ".off", ".stl", ".json"});
-    }
+    if (ImGui::Button("Open...")) open_file_dialog();
     tip("Open a mesh (.obj .ply .off .stl) or a scene (.json). Ctrl+O. Dropping a file on the "
         "window opens it too.");
     ImGui::SameLine();
-    if (ImGui::Button("Save scene...")) {
-        dialogPurpose_ = DialogPurpose::SaveScene;
-        dialog_.open(FileDialog::Mode::Save, "Save scene", "", {".json"}, "scene.json");
-    }
+    if (ImGui::Button("Save scene...")) save_scene_dialog();
     tip("Save lights, camera, material overrides and settings as scene JSON "
         "(docs/scene-format.md). "
         "Ctrl+S.");
