@@ -211,6 +211,14 @@ struct SceneOptions {
     }
 };
 
+stone::View parse_view_option(const std::string& name) {
+    const auto v = stone::parse_view(name);
+    if (!v)
+        throw Error("--view must be color, normals, depth, overdraw, lighting or uv (got '" + name +
+                    "')");
+    return *v;
+}
+
 // ---- render ------------------------------------------------------------------------------------
 
 int command_render(Args& args) {
@@ -222,15 +230,9 @@ int command_render(Args& args) {
         if (options.parse(flag, args)) continue;
         if (flag == "--out")
             out = args.value(flag);
-        else if (flag == "--view") {
-            const std::string name = args.value(flag);
-            const auto v = stone::parse_view(name);
-            if (!v)
-                throw Error(
-                    "--view must be color, normals, depth, overdraw, lighting or uv (got '" + name +
-                    "')");
-            view = *v;
-        } else
+        else if (flag == "--view")
+            view = parse_view_option(args.value(flag));
+        else
             throw Error("render: unknown option '" + flag + "'");
     }
     if (out.empty()) throw Error("render: --out FILE.png is required");
@@ -278,12 +280,9 @@ int command_bench(Args& args) {
             warmup = parse_int(flag, args.value(flag), 0, 100000);
         else if (flag == "--json")
             asJson = true;
-        else if (flag == "--view") {
-            const std::string name = args.value(flag);
-            const auto v = stone::parse_view(name);
-            if (!v) throw Error("--view must be color, normals, depth, overdraw, lighting or uv");
-            view = *v;
-        } else
+        else if (flag == "--view")
+            view = parse_view_option(args.value(flag));
+        else
             throw Error("bench: unknown option '" + flag + "'");
     }
     const stone::Scene scene = options.build();
