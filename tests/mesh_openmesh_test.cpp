@@ -110,5 +110,28 @@ TEST(OpenMeshFormats, RefusesUnknownPlyPropertyTypesInsteadOfHanging) {
     EXPECT_EQ(load_mesh(dir.write("good.ply", fixed)).mesh.triangle_count(), 1u);
 }
 
+// Found by fuzzing in CI: OpenMesh reads the PLY header word by word, so "property" inside a
+// free-text line before any element crashed it. A free-text line may not hold a keyword; one
+// without keywords (as Blender 2.4 writes) still loads.
+TEST(OpenMeshFormats, RefusesKeywordsInsideFreeTextPlyHeaderLines) {
+    test::TempDir dir;
+    const std::string body = "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    const std::string elements =
+        "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\n";
+    try {
+        load_mesh(dir.write("bad.ply",
+                            "ply\nformat ascii 1.0\nelemdnt property list uchar int "
+                            "vertex_indices\n" +
+                                elements + body));
+        FAIL() << "loaded a PLY whose free-text line holds 'property'";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("line 3: 'property'"), std::string::npos) << e.what();
+    }
+    const LoadedMesh m = load_mesh(
+        dir.write("ok.ply", "ply\nformat ascii 1.0\nexported by some tool\n" + elements + body));
+    EXPECT_EQ(m.mesh.triangle_count(), 1u);
+}
+
 }  // namespace
 }  // namespace stone

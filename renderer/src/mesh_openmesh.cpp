@@ -78,9 +78,14 @@ void check_ply_header_line(const std::string& line, int number, bool& inElement,
         if (!ok) fail("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
     } else if (k == "end_header") {
         if (w.size() != 1) fail("expected 'end_header' alone");
+    } else {
+        // Any other line is free text: some exporters (Blender 2.4) write one without
+        // "comment". OpenMesh reads the header word by word, not line by line, so a keyword
+        // inside such a line would act ("x property ..." with no element crashes it: fuzzing).
+        for (const std::string& word : w)
+            if (word == "element" || word == "property" || word == "end_header" || word == "format")
+                fail("'" + word + "' inside a line that starts with '" + k + "'");
     }
-    // Any other line is free text: some exporters (Blender 2.4) write one without "comment",
-    // and OpenMesh skips it.
 }
 
 // Reads the element counts a PLY header declares, or a binary STL's triangle count.
