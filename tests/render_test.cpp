@@ -112,6 +112,39 @@ TEST(Render, SameImageForAnyThreadCount) {
     }
 }
 
+// The built-in scene is the lab's first picture: each shading model must look different in it,
+// Gouraud included (its point-light hotspots on the big stone faces fall between vertices). A
+// pixel counts as different when a channel moves by more than 24/255 (plainly visible); each
+// pair must differ in more than 0.2% of the frame (the old camera and material gave 0.014% for
+// Gouraud against Phong).
+TEST(Render, EveryShadingModelLooksDifferentOnTheBuiltinScene) {
+    Scene scene = builtin();
+    std::vector<Image8> images;
+    const ShadingModel models[] = {ShadingModel::Flat, ShadingModel::Gouraud, ShadingModel::Phong,
+                                   ShadingModel::Pbr};
+    for (ShadingModel model : models) {
+        scene.shading = model;
+        Renderer renderer;
+        Framebuffer fb;
+        renderer.render(scene, RenderSettings{.width = 640, .height = 360}, fb);
+        images.push_back(resolve(fb, View::Color));
+    }
+    for (std::size_t a = 0; a < images.size(); ++a)
+        for (std::size_t b = a + 1; b < images.size(); ++b) {
+            int differing = 0;
+            for (std::size_t i = 0; i < images[a].rgba.size(); i += 4)
+                for (int c = 0; c < 3; ++c)
+                    if (std::abs(images[a].rgba[i + c] - images[b].rgba[i + c]) > 24) {
+                        ++differing;
+                        break;
+                    }
+            const double percent = 100.0 * differing / (640.0 * 360.0);
+            EXPECT_GT(percent, 0.2) << to_string(models[a]) << " vs " << to_string(models[b]);
+            RecordProperty(std::string(to_string(models[a])) + "_vs_" + to_string(models[b]),
+                           std::to_string(percent));
+        }
+}
+
 // Random overlapping triangles, more than one setup chunk (8192) of them: every float of every
 // buffer is the same for 1, 2 and 7 threads (tiles draw their triangles in submission order).
 TEST(Render, RandomTrianglesBitIdenticalForAnyThreadCount) {

@@ -321,8 +321,8 @@ const char* kMtl =
     "# Stone Circle materials, written by stone-circle-gen.\n"
     "newmtl stone\n"
     "Kd 1.0 1.0 1.0\n"
-    "Ks 0.25 0.25 0.25\n"
-    "Ns 24\n"
+    "Ks 0.6 0.6 0.6\n"
+    "Ns 40\n"
     "Pm 0.0\n"
     "Pr 0.8\n"
     "map_Kd stone.png\n"
@@ -342,8 +342,8 @@ const char* kScene = R"({
   "shading": "phong",
   "background": [0.01, 0.01, 0.03],
   "camera": {
-    "eye": [3.2, 1.5, 1.2],
-    "target": [0.0, 0.25, 0.0],
+    "eye": [0.5, 1.45, 3.95],
+    "target": [-0.3, 0.3, 0.4],
     "up": [0.0, 1.0, 0.0],
     "fov": 45,
     "near": 0.05,
@@ -361,7 +361,7 @@ const char* kScene = R"({
         "intensity": 1.0,
         "radius": 1.6,
         "falloff": "quadratic",
-        "pulse": { "enabled": true, "min_radius": 0.8, "max_radius": 2.0, "period": 4.0 }
+        "pulse": { "enabled": true, "min_radius": 1.2, "max_radius": 2.2, "period": 4.0 }
       }
     ],
     "spot": []
