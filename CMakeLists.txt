@@ -57,6 +57,7 @@ add_library(renderer STATIC
   renderer/src/mesh_polygons.cpp
   renderer/src/mesh_off.cpp
   renderer/src/mesh_openmesh.cpp
+  renderer/src/ply_check.cpp
   renderer/src/mesh_io.cpp
   renderer/src/texture.cpp
   renderer/src/image_io.cpp

@@ -133,5 +133,38 @@ TEST(OpenMeshFormats, RefusesKeywordsInsideFreeTextPlyHeaderLines) {
     EXPECT_EQ(m.mesh.triangle_count(), 1u);
 }
 
+// Found by fuzzing: a list count beyond its type ran OpenMesh's reader for minutes; the body
+// walk refuses it, and a binary body that ends early, naming the element, row and line.
+TEST(OpenMeshFormats, PlyBodyIsWalkedAgainstTheHeader) {
+    test::TempDir dir;
+    const std::string header =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    const auto error_of = [&](const std::string& name, const std::string& text) {
+        try {
+            load_mesh(dir.write(name, text));
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_NE(error_of("a.ply", header + "0 0 0\n1 0 0\n0 1 0\n399999999999 0 1 2\n")
+                  .find("element 'face' row 0 (line 13): '399999999999' is not a uchar"),
+              std::string::npos);
+    EXPECT_NE(error_of("b.ply", header + "0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n")
+                  .find("element 'vertex' row 1 (line 11): 'x' is not a number"),
+              std::string::npos);
+    EXPECT_NE(error_of("c.ply", header + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n").find("truncated"),
+              std::string::npos);
+    std::string binary =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nend_header\n";
+    binary.append(7, '\0');  // one float and three bytes of the next
+    EXPECT_NE(error_of("d.ply", binary).find("element 'vertex' row 1: the file ends early"),
+              std::string::npos);
+    EXPECT_EQ(load_mesh(dir.write("ok.ply", header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"))
+                  .mesh.triangle_count(),
+              1u);
+}
+
 }  // namespace
 }  // namespace stone
