@@ -75,7 +75,11 @@ add_library(renderer STATIC
   renderer/src/star_field.cpp
   renderer/src/render.cpp
   renderer/src/resolve.cpp
+  # accuracy: the reference renderer and image metrics
+  renderer/src/quality.cpp
+  renderer/src/reference_render.cpp
   renderer/src/image_metrics.cpp
+  renderer/src/flip.cpp
 )
 target_include_directories(renderer PUBLIC renderer/include PRIVATE renderer/src)
 target_compile_definitions(renderer PRIVATE STONE_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
@@ -87,7 +91,8 @@ target_link_libraries(renderer
   PRIVATE stone_warnings OpenMeshCore nlohmann_json::nlohmann_json PkgConfig::STB)
 
 # ---- Front ends --------------------------------------------------------------------------------
-add_executable(stonelab-cli app/cli/main.cpp app/cli/bench_suite.cpp app/cli/soak.cpp)
+add_executable(stonelab-cli app/cli/main.cpp app/cli/accuracy.cpp app/cli/bench_suite.cpp
+                            app/cli/soak.cpp)
 target_include_directories(stonelab-cli PRIVATE app/common)
 target_link_libraries(stonelab-cli PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json)
 

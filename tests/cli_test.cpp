@@ -173,8 +173,59 @@ TEST(Cli, CompareScoresTwoRendersAndRefusesMismatchedSizes) {
     const nlohmann::json j = nlohmann::json::parse(differ.out);
     EXPECT_GT(j["max_abs_error"].get<double>(), 0.0);
     EXPECT_GT(j["psnr_db"].get<double>(), 20.0);
+    EXPECT_GT(j["flip_mean"].get<double>(), 0.0);
     EXPECT_EQ(stone::load_texture(dir.file("h.png")).width, 160);
     const CliResult mismatch = run("compare " + dir.file("a.png") + " " + dir.file("c.png"));
     EXPECT_EQ(mismatch.status, 1);
     EXPECT_NE(mismatch.err.find("error: images differ in size"), std::string::npos);
+}
+
+// The ladder end to end at a small size: every rung of every scene in the JSON with the
+// documented keys, the exact preset within its bar, and the plot and heatmaps on disk.
+TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
+    stone::test::TempDir dir;
+    const CliResult r = run("accuracy --json --size 128x72 --frames 1 --out " + dir.path());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["rungs"].size(), 30u);
+    int exact = 0;
+    for (const nlohmann::json& rung : j["rungs"]) {
+        for (const char* key : {"name", "median_ms", "psnr_db", "max_abs_error", "flip_mean"})
+            EXPECT_TRUE(rung.contains(key)) << key;
+        const std::string stem =
+            dir.file(rung["scene"].get<std::string>() + "-" + rung["name"].get<std::string>());
+        EXPECT_TRUE(std::filesystem::exists(stem + "-flip.png")) << stem;
+        if (rung["name"] == "exact") {
+            ++exact;
+            EXPECT_TRUE(rung["psnr_db"].is_null() || rung["psnr_db"].get<double>() >= 48.0);
+            EXPECT_LE(rung["flip_mean"].get<double>(), 0.01);
+        }
+    }
+    EXPECT_EQ(exact, 3);
+    for (const char* scene : {"stone-circle", "sphere-close-light", "textured-model"})
+        EXPECT_EQ(stone::load_texture(dir.file(std::string(scene) + "-pareto.png")).width, 640);
+    const std::string md = [&] {
+        std::ifstream in(dir.file("accuracy.md"));
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    }();
+    EXPECT_NE(md.find("| gouraud |"), std::string::npos);
+}
+
+TEST(Cli, PresetsAndLadderOptionsRender) {
+    stone::test::TempDir dir;
+    for (const char* opts :
+         {"--preset fast", "--preset exact", "--subpixel-bits 4", "--supersample 2"}) {
+        const CliResult r =
+            run(std::string("render --size 64x36 ") + opts + " --out " + dir.file("p.png"));
+        EXPECT_EQ(r.status, 0) << opts << r.err;
+        EXPECT_EQ(stone::load_texture(dir.file("p.png")).width, 64) << opts;
+    }
+    for (const char* bad : {"--preset turbo", "--subpixel-bits 6", "--supersample 3"}) {
+        const CliResult r =
+            run(std::string("render --size 64x36 ") + bad + " --out " + dir.file("q.png"));
+        EXPECT_EQ(r.status, 1) << bad;
+        EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << bad << r.err;
+    }
 }

@@ -77,6 +77,30 @@ TEST(PrimitiveSetup, HugeTrianglesAreClippedToTheGuardBand) {
     }
 }
 
+// The 4-subpixel-bit rung snaps to every 16th point of the 16.8 grid (the nearest one); 8 bits
+// to the nearest 1/256 pixel.
+TEST(PrimitiveSetup, SubpixelBitsSetTheSnappingGrid) {
+    const double px[3][2] = {{10.03, 5.3}, {40.71, 6.1}, {20.2, 50.93}};
+    std::vector<glm::vec4> corners;
+    for (const auto& p : px) corners.push_back(test::at_pixel(p[0], p[1], kW, kH));
+    for (int bits : {8, 4}) {
+        const auto r = run_stages(corners, kW, kH, false, nullptr, 0.01f, bits);
+        ASSERT_EQ(r.triangles.size(), 1u);
+        const RasterTriangle& t = r.triangles[0];
+        const int step = kSubpixelOne >> bits;
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(t.x[k] % step, 0) << bits;
+            EXPECT_EQ(t.y[k] % step, 0) << bits;
+            // Every corner lies within half a grid step of one of the exact positions.
+            double best = 1e9;
+            for (const auto& p : px)
+                best = std::min(
+                    best, std::hypot(t.x[k] - p[0] * kSubpixelOne, t.y[k] - p[1] * kSubpixelOne));
+            EXPECT_LE(best, step * 0.5 * std::sqrt(2.0) + 0.01) << bits;
+        }
+    }
+}
+
 TEST(PrimitiveSetup, NonFiniteTrianglesAreDropped) {
     const auto r = run_stages({{NAN, 0.0f, 0.0f, 1.0f},
                                {0.5f, -0.5f, 0.0f, 1.0f},

@@ -41,7 +41,7 @@ struct StageResult {
 // with a clipFromWorld matrix, in world space (w ignored) with that camera and near plane.
 inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, int h,
                               bool cull = false, const glm::mat4* clipFromWorld = nullptr,
-                              float nearPlane = 0.01f) {
+                              float nearPlane = 0.01f, int subpixelBits = 8) {
     Mesh mesh = mesh_from_triangles(clipCorners);
     FrameUniforms u;
     u.clipFromWorld = clipFromWorld ? *clipFromWorld : glm::mat4(1.0f);
@@ -53,6 +53,7 @@ inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, 
     u.settings.width = w;
     u.settings.height = h;
     u.settings.backfaceCulling = cull;
+    u.settings.subpixelBits = subpixelBits;
     u.nearPlane = nearPlane;
     u.farPlane = 100.0f;
 

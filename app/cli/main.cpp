@@ -17,14 +17,17 @@
 #include <thread>
 #include <vector>
 
+#include "accuracy.h"
 #include "arguments.h"
 #include "bench_suite.h"
 #include "soak.h"
 #include "stone/error.h"
+#include "stone/flip.h"
 #include "stone/image_io.h"
 #include "stone/image_metrics.h"
 #include "stone/mesh_io.h"
 #include "stone/mesh_shapes.h"
+#include "stone/quality.h"
 #include "stone/render.h"
 #include "stone/resolve.h"
 #include "stone/scene_io.h"
@@ -43,7 +46,9 @@ const char* kUsage =
     "  bench [scene options] [--frames N] [--warmup N] [--view VIEW] [--json]\n"
     "  bench-suite --out DIR [--quick]   the benchmark report (Markdown + JSON)\n"
     "  soak [--frames N] [--size WxH] [--seed S] [--no-memory-check]   random parameters\n"
-    "  compare A.png B.png [--json] [--heatmap OUT.png]   PSNR, max and mean abs error\n"
+    "  compare A.png B.png [--json] [--heatmap OUT.png]   PSNR, max and mean abs error, FLIP\n"
+    "  accuracy [--out DIR] [--json] [--size WxH] [--frames N] [--model FILE] [--threads N]\n"
+    "                        the speed/accuracy ladder against the reference renderer\n"
     "  info MESH [--json]\n"
     "\n"
     "scene options:\n"
@@ -60,6 +65,9 @@ const char* kUsage =
     "  --filter nearest|bilinear   --wrap repeat|clamp   --affine   --no-texture\n"
     "  --no-cull             draw back faces\n"
     "  --no-stars            hide the star field\n"
+    "  --preset fast|balanced|exact   the ladder's presets (later options override them)\n"
+    "  --subpixel-bits 4|8   vertex snapping grid (default 8: 16.8 fixed point)\n"
+    "  --supersample 1|2|4   samples per pixel per axis\n"
     "\n"
     "views: color normals depth overdraw lighting uv\n";
 
@@ -153,7 +161,21 @@ struct SceneOptions {
             settings.perspectiveCorrect = false;
         else if (flag == "--no-texture")
             settings.textures = false;
-        else if (flag == "--filter") {
+        else if (flag == "--preset") {
+            const std::string name = args.value(flag);
+            const stone::QualityPreset* p = stone::find_quality_preset(name);
+            if (!p) throw Error("--preset must be fast, balanced or exact (got '" + name + "')");
+            stone::Scene shadingOnly;
+            stone::apply_quality_preset(*p, shadingOnly, settings);
+            shading = shadingOnly.shading;
+        } else if (flag == "--subpixel-bits") {
+            settings.subpixelBits = parse_int(flag, args.value(flag), 4, 8);
+            if (settings.subpixelBits != 4 && settings.subpixelBits != 8)
+                throw Error("--subpixel-bits must be 4 or 8");
+        } else if (flag == "--supersample") {
+            settings.supersample = parse_int(flag, args.value(flag), 1, 4);
+            if (settings.supersample == 3) throw Error("--supersample must be 1, 2 or 4 (got 3)");
+        } else if (flag == "--filter") {
             const std::string v = args.value(flag);
             if (v == "nearest")
                 settings.filter = stone::TextureFilter::Nearest;
@@ -370,16 +392,19 @@ int command_compare(Args& args) {
     if (paths.size() != 2) throw Error("compare: give two images (A.png B.png)");
     const stone::Image8 a = read_image(paths[0]), b = read_image(paths[1]);
     const stone::ImageError e = stone::compare_images(a, b);
+    const double flipMean = stone::flip(a, b).mean;
     if (!heatmap.empty()) stone::write_png(heatmap, stone::error_heatmap(a, b));
     if (asJson) {
-        nlohmann::json j = {{"max_abs_error", e.maxAbsError}, {"mean_abs_error", e.meanAbsError}};
+        nlohmann::json j = {{"max_abs_error", e.maxAbsError},
+                            {"mean_abs_error", e.meanAbsError},
+                            {"flip_mean", flipMean}};
         j["psnr_db"] = std::isinf(e.psnrDb) ? nlohmann::json(nullptr) : nlohmann::json(e.psnrDb);
         std::cout << j.dump(2) << "\n";
         return 0;
     }
-    std::printf("PSNR %s dB  max abs error %.6f  mean abs error %.6f\n",
+    std::printf("PSNR %s dB  max abs error %.6f  mean abs error %.6f  mean FLIP %.6f\n",
                 std::isinf(e.psnrDb) ? "inf" : std::to_string(e.psnrDb).c_str(), e.maxAbsError,
-                e.meanAbsError);
+                e.meanAbsError, flipMean);
     return 0;
 }
 
@@ -460,6 +485,8 @@ int main(int argc, char** argv) {
         if (command == "info") return command_info(args);
         if (command == "bench") return command_bench(args);
         if (command == "compare") return command_compare(args);
+        if (command == "accuracy")
+            return run_accuracy(std::vector<std::string>(argv + 2, argv + argc));
         if (command == "soak") return run_soak(std::vector<std::string>(argv + 2, argv + argc));
         if (command == "bench-suite")
             return run_bench_suite(std::filesystem::read_symlink("/proc/self/exe").string(),

@@ -46,16 +46,26 @@ ImageError compare_images(const Image8& a, const Image8& b) {
 
 Image8 error_heatmap(const Image8& a, const Image8& b) {
     check_same_size(a, b);
-    Image8 out;
-    out.width = a.width;
-    out.height = a.height;
-    out.rgba.resize(a.rgba.size());
-    for (std::size_t p = 0; p < std::size_t(a.width) * a.height; ++p) {
+    std::vector<float> values(std::size_t(a.width) * a.height);
+    for (std::size_t p = 0; p < values.size(); ++p) {
         int d = 0;
         for (int c = 0; c < 3; ++c)
             d = std::max(d, std::abs(int(a.rgba[4 * p + c]) - int(b.rgba[4 * p + c])));
         // sqrt spreads small errors over more of the ramp: 1/255 is already a dark red.
-        const double t = std::sqrt(d / 255.0);
+        values[p] = float(std::sqrt(d / 255.0));
+    }
+    return heatmap_image(values, a.width, a.height);
+}
+
+Image8 heatmap_image(const std::vector<float>& values, int width, int height) {
+    if (width <= 0 || height <= 0 || values.size() != std::size_t(width) * height)
+        throw Error("heatmap values do not match the image size");
+    Image8 out;
+    out.width = width;
+    out.height = height;
+    out.rgba.resize(4 * values.size());
+    for (std::size_t p = 0; p < values.size(); ++p) {
+        const double t = std::isfinite(values[p]) ? values[p] : 1.0;
         const auto ramp = [&](double lo) {
             return std::uint8_t(std::lround(255.0 * std::clamp((t - lo) * 3.0, 0.0, 1.0)));
         };

@@ -110,13 +110,16 @@ struct ScreenVertex {
     float z, invW;
 };
 
-ScreenVertex to_screen(const glm::dvec4& clip, int width, int height) {
+// `subpixelBits` 8 snaps to the 16.8 grid; 4 to every 16th point of it.
+ScreenVertex to_screen(const glm::dvec4& clip, int width, int height, int subpixelBits) {
     const double invW = 1.0 / clip.w;
     const double sx = (clip.x * invW * 0.5 + 0.5) * width;
     const double sy = (0.5 - clip.y * invW * 0.5) * height;
     const float z = saturate(float(clip.z * invW * 0.5 + 0.5));
-    return {std::int32_t(std::lrint(sx * kSubpixelOne)),
-            std::int32_t(std::lrint(sy * kSubpixelOne)), z, float(invW)};
+    const double grid = double(1 << subpixelBits);
+    const std::int32_t step = kSubpixelOne >> subpixelBits;
+    return {std::int32_t(std::lrint(sx * grid)) * step, std::int32_t(std::lrint(sy * grid)) * step,
+            z, float(invW)};
 }
 
 // Pixel index range whose centres (i + 0.5) can lie in [lo, hi] (fixed point).
@@ -208,7 +211,8 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
             continue;
         }
         ScreenVertex s[kMaxClipVertices];
-        for (int i = 0; i < count; ++i) s[i] = to_screen(poly[i].clip, width, height);
+        for (int i = 0; i < count; ++i)
+            s[i] = to_screen(poly[i].clip, width, height, u.settings.subpixelBits);
         // Where each polygon corner's attributes live: the vertex stage's output when the corner
         // is an original, unmodified vertex; else a copy kept with the chunk.
         const float* cornerAttr[kMaxClipVertices];

@@ -70,6 +70,30 @@ void clear_tile(Framebuffer& fb, glm::vec3 background, int x0, int y0, int x1, i
     }
 }
 
+// `big` reduced by `k` per axis into `fb`: colour averaged over each k x k block, every other
+// buffer taken from the block's first sample.
+void downsample(const Framebuffer& big, int k, Framebuffer& fb) {
+    fb.resize(big.width / k, big.height / k, big.buffers);
+    fb.linearColor = big.linearColor;
+    fb.nearPlane = big.nearPlane;
+    fb.farPlane = big.farPlane;
+    const float norm = 1.0f / float(k * k);
+    for (int y = 0; y < fb.height; ++y)
+        for (int x = 0; x < fb.width; ++x) {
+            const std::size_t i = std::size_t(y) * fb.width + x;
+            const std::size_t first = std::size_t(y) * k * big.width + std::size_t(x) * k;
+            glm::vec3 sum(0.0f);
+            for (int dy = 0; dy < k; ++dy)
+                for (int dx = 0; dx < k; ++dx) sum += big.color[first + dy * big.width + dx];
+            fb.color[i] = sum * norm;
+            fb.depth[i] = big.depth[first];
+            if (!fb.normal.empty()) fb.normal[i] = big.normal[first];
+            if (!fb.overdraw.empty()) fb.overdraw[i] = big.overdraw[first];
+            if (!fb.lighting.empty()) fb.lighting[i] = big.lighting[first];
+            if (!fb.uv.empty()) fb.uv[i] = big.uv[first];
+        }
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -84,6 +108,7 @@ struct Renderer::Impl {
     // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
     std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
     std::vector<std::uint64_t> tileShaded;
+    Framebuffer supersampled;  // the large frame of a supersampled render
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
@@ -97,8 +122,31 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
                     "x" + std::to_string(kMaxFramebufferSide) + " (got " +
                     std::to_string(settings.width) + "x" + std::to_string(settings.height) + ")");
     if (!scene.mesh) throw Error("scene has no mesh");
-    const Mesh& mesh = *scene.mesh;
+    if (settings.subpixelBits != 4 && settings.subpixelBits != 8)
+        throw Error("subpixel bits must be 4 or 8 (got " + std::to_string(settings.subpixelBits) +
+                    ")");
+    if (settings.supersample != 1 && settings.supersample != 2 && settings.supersample != 4)
+        throw Error("supersampling must be 1, 2 or 4 samples per axis (got " +
+                    std::to_string(settings.supersample) + ")");
     Impl& s = *impl_;
+    if (settings.supersample > 1) {
+        const int k = settings.supersample;
+        if (settings.width * k > kMaxFramebufferSide || settings.height * k > kMaxFramebufferSide)
+            throw Error(std::to_string(k) + "x" + std::to_string(k) + " supersampling of " +
+                        std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+                        " exceeds the largest frame (" + std::to_string(kMaxFramebufferSide) +
+                        " per side)");
+        RenderSettings big = settings;
+        big.width *= k;
+        big.height *= k;
+        big.supersample = 1;
+        RenderStats stats = render(scene, big, s.supersampled);
+        const Clock::time_point t = Clock::now();
+        downsample(s.supersampled, k, fb);
+        stats.times.totalMs += ms_since(t);
+        return stats;
+    }
+    const Mesh& mesh = *scene.mesh;
     if (!s.pool || s.poolThreads != settings.threads) {
         s.pool = std::make_unique<ThreadPool>(settings.threads);
         s.poolThreads = settings.threads;

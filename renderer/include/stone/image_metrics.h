@@ -2,6 +2,8 @@
 // PSNR, maximum and mean absolute error over the RGB channels, in [0, 1] units (alpha ignored).
 #pragma once
 
+#include <vector>
+
 #include "stone/resolve.h"
 
 namespace stone {
@@ -15,8 +17,11 @@ struct ImageError {
 // Throws stone::Error when the sizes differ or an image is empty.
 ImageError compare_images(const Image8& a, const Image8& b);
 
-// Per-pixel error heatmap: the largest channel difference, black (0) through red to yellow and
-// white (the full range), so small errors stay visible.
+// Per-pixel error heatmap: the square root of the largest channel difference on the ramp of
+// heatmap_image, so small errors stay visible.
 Image8 error_heatmap(const Image8& a, const Image8& b);
+
+// Values in [0, 1] (row 0 = top) on a black -> red -> yellow -> white ramp.
+Image8 heatmap_image(const std::vector<float>& values, int width, int height);
 
 }  // namespace stone

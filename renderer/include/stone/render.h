@@ -21,6 +21,13 @@ struct RenderSettings {
     TextureFilter filter = TextureFilter::Bilinear;
     TextureWrap wrap = TextureWrap::Repeat;
     bool perspectiveCorrect = true;  // false = affine interpolation, the lower-accuracy rung
+    // Vertex snapping: 8 (16.8 fixed point) or 4 (vertices on a 1/16-pixel grid, the
+    // lower-accuracy rung; coverage is still evaluated on the 16.8 grid).
+    int subpixelBits = 8;
+    // Samples per pixel per axis (1, 2 or 4): the frame is drawn at that many times the size and
+    // each block of colour averaged (in the colour buffer's space); depth and the debug buffers
+    // keep each block's first sample. Costs about supersample^2 times the pixel work.
+    int supersample = 1;
     float timeSeconds = 0.0f;        // animation time (the point-light pulse)
     std::uint32_t debugBuffers = 0;  // DebugBuffer bits
 };
@@ -53,6 +60,8 @@ class Renderer {
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
+    // Throws stone::Error for settings outside their documented ranges (size, subpixel bits,
+    // supersampling) and for a scene without a mesh.
     RenderStats render(const Scene& scene, const RenderSettings& settings,
                        Framebuffer& framebuffer);
 

@@ -1,0 +1,375 @@
+#include "accuracy.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "arguments.h"
+#include "stone/error.h"
+#include "stone/flip.h"
+#include "stone/image_io.h"
+#include "stone/image_metrics.h"
+#include "stone/mesh_io.h"
+#include "stone/mesh_shapes.h"
+#include "stone/quality.h"
+#include "stone/reference_render.h"
+#include "stone/scene_io.h"
+
+namespace {
+
+using nlohmann::json;
+using stone::Error;
+
+struct NamedScene {
+    std::string name;
+    stone::Scene scene;
+};
+
+// The built-in circle, with the point light's pulse at its widest.
+NamedScene circle_scene() {
+    stone::Scene s = stone::load_scene(stone::builtin_scene_path()).scene;
+    s.stars.enabled = false;
+    return {"stone-circle", s};
+}
+
+// A smooth 80k-triangle sphere with a glossy material and a point light just off its surface:
+// the case where per-vertex lighting and snapping show.
+NamedScene sphere_scene() {
+    stone::Scene s;
+    s.mesh = std::make_shared<const stone::Mesh>(stone::make_uv_sphere(80000));
+    s.camera.eye = {0.0f, 0.0f, 3.05f};
+    s.camera.target = {0.0f, 0.0f, 0.0f};
+    s.camera.fovYDegrees = 45.0f;
+    s.camera.nearPlane = 0.5f;
+    s.camera.farPlane = 10.0f;
+    s.lights.point.push_back({true,
+                              {0.55f, 0.45f, 1.25f},
+                              {1.0f, 0.95f, 0.85f},
+                              1.2f,
+                              1.4f,
+                              stone::Falloff::Quadratic,
+                              {}});
+    s.lights.directional.push_back({true, {0.6f, -0.3f, -0.75f}, {0.3f, 0.4f, 0.6f}, 1.0f});
+    s.lights.ambient = {{1.0f, 1.0f, 1.0f}, 0.06f};
+    s.materialOverride.baseColor = glm::vec3(0.75f, 0.32f, 0.22f);
+    s.materialOverride.specularIntensity = 0.8f;
+    s.materialOverride.specularPower = 90.0f;
+    s.materialOverride.roughness = 0.3f;
+    s.stars.enabled = false;
+    return {"sphere-close-light", s};
+}
+
+// A textured real model, framed, lit by the circle's directional light and a point light above.
+NamedScene model_scene(const std::string& path, float aspect) {
+    stone::LoadedMesh loaded = stone::load_mesh(path);
+    stone::Scene s;
+    const stone::Bounds b = stone::compute_bounds(loaded.mesh);
+    s.camera = stone::frame_bounds(b, 45.0f, aspect);
+    const glm::vec3 centre = (b.min + b.max) * 0.5f;
+    const float extent = glm::length(b.max - b.min);
+    s.mesh = std::make_shared<const stone::Mesh>(std::move(loaded.mesh));
+    s.lights.directional.push_back({true, {-0.577f, -0.577f, 0.577f}, {0.75f, 0.75f, 0.94f}, 1.0f});
+    s.lights.point.push_back({true,
+                              centre + glm::vec3(0.0f, 0.4f, 0.3f) * extent,
+                              {1.0f, 1.0f, 0.6f},
+                              1.0f,
+                              0.9f * extent,
+                              stone::Falloff::Quadratic,
+                              {}});
+    s.lights.ambient = {{1.0f, 1.0f, 1.0f}, 0.12f};
+    s.stars.enabled = false;
+    return {"textured-model", s};
+}
+
+struct Rung {
+    std::string name;
+    std::function<void(stone::Scene&, stone::RenderSettings&)> apply;
+};
+
+// The presets, then the balanced preset with one setting moved.
+std::vector<Rung> ladder() {
+    const auto preset = [](const char* name) {
+        return [name](stone::Scene& s, stone::RenderSettings& r) {
+            stone::apply_quality_preset(*stone::find_quality_preset(name), s, r);
+        };
+    };
+    const auto balancedWith =
+        [preset](std::function<void(stone::Scene&, stone::RenderSettings&)> f) {
+            return [preset, f](stone::Scene& s, stone::RenderSettings& r) {
+                preset("balanced")(s, r);
+                f(s, r);
+            };
+        };
+    using S = stone::Scene;
+    using R = stone::RenderSettings;
+    return {
+        {"fast", preset("fast")},
+        {"balanced", preset("balanced")},
+        {"exact", preset("exact")},
+        {"flat", balancedWith([](S& s, R&) { s.shading = stone::ShadingModel::Flat; })},
+        {"gouraud", balancedWith([](S& s, R&) { s.shading = stone::ShadingModel::Gouraud; })},
+        {"nearest", balancedWith([](S&, R& r) { r.filter = stone::TextureFilter::Nearest; })},
+        {"affine", balancedWith([](S&, R& r) { r.perspectiveCorrect = false; })},
+        {"subpixel-4", balancedWith([](S&, R& r) { r.subpixelBits = 4; })},
+        {"ss-2x2", balancedWith([](S&, R& r) { r.supersample = 2; })},
+        {"pbr", balancedWith([](S& s, R&) { s.shading = stone::ShadingModel::Pbr; })},
+    };
+}
+
+struct Result {
+    std::string scene, rung;
+    double medianMs = 0.0;
+    stone::ImageError error;
+    double flipMean = 0.0;
+    double flipVsSupersampled = -1.0;  // < 0: not comparable (another shading model)
+    std::string reference;
+    bool pareto = false;
+    std::string dominatedBy;
+};
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string fmt(double v, int decimals) {
+    char s[64];
+    std::snprintf(s, sizeof s, "%.*f", decimals, v);
+    return s;
+}
+
+// ---- The plot: median ms (x) against mean FLIP versus the 4x4 reference (y) -------------------
+
+void fill_rect(stone::Image8& im, int x0, int y0, int x1, int y1, std::uint32_t rgb) {
+    for (int y = std::max(0, y0); y <= std::min(im.height - 1, y1); ++y)
+        for (int x = std::max(0, x0); x <= std::min(im.width - 1, x1); ++x) {
+            std::uint8_t* p = &im.rgba[4 * (std::size_t(y) * im.width + x)];
+            p[0] = std::uint8_t(rgb >> 16);
+            p[1] = std::uint8_t(rgb >> 8);
+            p[2] = std::uint8_t(rgb);
+            p[3] = 255;
+        }
+}
+
+void line(stone::Image8& im, double x0, double y0, double x1, double y1, std::uint32_t rgb) {
+    const int steps = int(std::max(std::fabs(x1 - x0), std::fabs(y1 - y0))) + 1;
+    for (int i = 0; i <= steps; ++i) {
+        const double t = double(i) / steps;
+        const int x = int(std::lround(x0 + (x1 - x0) * t)),
+                  y = int(std::lround(y0 + (y1 - y0) * t));
+        fill_rect(im, x, y, x, y, rgb);
+    }
+}
+
+// Axes from the origin, grid lines at each tenth, the Pareto front joined in green, its points
+// green, dominated rungs red, the others white.
+stone::Image8 plot(const std::vector<const Result*>& rows) {
+    constexpr int W = 640, H = 400, left = 40, right = 20, top = 20, bottom = 40;
+    stone::Image8 im{W, H, std::vector<std::uint8_t>(std::size_t(W) * H * 4, 0)};
+    fill_rect(im, 0, 0, W - 1, H - 1, 0x101018);
+    double maxMs = 1e-9, maxFlip = 1e-9;
+    for (const Result* r : rows) {
+        maxMs = std::max(maxMs, r->medianMs);
+        maxFlip = std::max(maxFlip, r->flipVsSupersampled);
+    }
+    maxMs *= 1.1;
+    maxFlip *= 1.1;
+    const auto px = [&](double ms) { return left + ms / maxMs * (W - left - right); };
+    const auto py = [&](double f) { return H - bottom - f / maxFlip * (H - top - bottom); };
+    for (int i = 1; i <= 10; ++i) {
+        line(im, px(maxMs * i / 10), top, px(maxMs * i / 10), H - bottom, 0x262633);
+        line(im, left, py(maxFlip * i / 10), W - right, py(maxFlip * i / 10), 0x262633);
+    }
+    line(im, left, H - bottom, W - right, H - bottom, 0xA0A0A0);
+    line(im, left, top, left, H - bottom, 0xA0A0A0);
+    std::vector<const Result*> front;
+    for (const Result* r : rows)
+        if (r->pareto) front.push_back(r);
+    std::sort(front.begin(), front.end(),
+              [](const Result* a, const Result* b) { return a->medianMs < b->medianMs; });
+    for (std::size_t i = 1; i < front.size(); ++i)
+        line(im, px(front[i - 1]->medianMs), py(front[i - 1]->flipVsSupersampled),
+             px(front[i]->medianMs), py(front[i]->flipVsSupersampled), 0x30C050);
+    for (const Result* r : rows) {
+        const std::uint32_t c =
+            r->pareto ? 0x40F060 : (r->dominatedBy.empty() ? 0xE0E0E0 : 0xF04040);
+        const int x = int(std::lround(px(r->medianMs))),
+                  y = int(std::lround(py(r->flipVsSupersampled)));
+        fill_rect(im, x - 3, y - 3, x + 3, y + 3, c);
+    }
+    return im;
+}
+
+}  // namespace
+
+int run_accuracy(const std::vector<std::string>& args) {
+    std::string outDir = "accuracy";
+    std::string modelPath = "/usr/share/assimp/models/OBJ/spider.obj";
+    bool asJson = false;
+    int width = 640, height = 360, frames = 5, threads = 0;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string& a = args[i];
+        const auto value = [&]() -> const std::string& {
+            if (i + 1 >= args.size()) throw Error(a + " needs a value");
+            return args[++i];
+        };
+        if (a == "--out")
+            outDir = value();
+        else if (a == "--json")
+            asJson = true;
+        else if (a == "--model")
+            modelPath = value();
+        else if (a == "--size")
+            app::parse_size(a, value(), width, height, 4096);
+        else if (a == "--frames")
+            frames = app::parse_int(a, value(), 1, 1000);
+        else if (a == "--threads")
+            threads = app::parse_int(a, value(), 0, 256);
+        else
+            throw Error("accuracy: unknown option '" + a +
+                        "' (options: --out DIR, --json, --model FILE, --size WxH, --frames N, "
+                        "--threads N)");
+    }
+    std::filesystem::create_directories(outDir);
+
+    std::vector<NamedScene> scenes = {circle_scene(), sphere_scene(),
+                                      model_scene(modelPath, float(width) / float(height))};
+    const std::vector<Rung> rungs = ladder();
+    std::vector<Result> results;
+    stone::Renderer renderer;
+    for (const NamedScene& named : scenes) {
+        stone::RenderSettings base;
+        base.width = width;
+        base.height = height;
+        base.threads = threads;
+        base.timeSeconds = 2.0f;  // the pulse at its widest
+        std::fprintf(stderr, "accuracy: %s references\n", named.name.c_str());
+        stone::Scene blinn = named.scene;
+        blinn.shading = stone::ShadingModel::Phong;
+        stone::Scene pbr = named.scene;
+        pbr.shading = stone::ShadingModel::Pbr;
+        const stone::Image8 ref1 = stone::render_reference(blinn, base, 1);
+        const stone::Image8 ref4 = stone::render_reference(blinn, base, 4);
+        const stone::Image8 refPbr = stone::render_reference(pbr, base, 1);
+        stone::write_png(outDir + "/" + named.name + "-reference.png", ref1);
+        stone::write_png(outDir + "/" + named.name + "-reference-4x4.png", ref4);
+
+        const std::size_t first = results.size();
+        for (const Rung& rung : rungs) {
+            std::fprintf(stderr, "accuracy: %s %s\n", named.name.c_str(), rung.name.c_str());
+            stone::Scene scene = named.scene;
+            stone::RenderSettings settings = base;
+            rung.apply(scene, settings);
+            stone::Framebuffer fb;
+            renderer.render(scene, settings, fb);  // warm-up
+            std::vector<double> ms;
+            for (int f = 0; f < frames; ++f)
+                ms.push_back(renderer.render(scene, settings, fb).times.totalMs);
+            const stone::Image8 image = stone::resolve(fb, stone::View::Color);
+            const bool isPbr = scene.shading == stone::ShadingModel::Pbr;
+            const bool super = settings.supersample > 1;
+            const stone::Image8& ref = isPbr ? refPbr : (super ? ref4 : ref1);
+            Result r;
+            r.scene = named.name;
+            r.rung = rung.name;
+            r.medianMs = median(ms);
+            r.error = stone::compare_images(ref, image);
+            const stone::FlipResult f = stone::flip(ref, image);
+            r.flipMean = f.mean;
+            r.reference = isPbr ? "pbr 1x" : (super ? "4x4" : "1x");
+            if (!isPbr) r.flipVsSupersampled = super ? f.mean : stone::flip(ref4, image).mean;
+            const std::string stem = outDir + "/" + named.name + "-" + rung.name;
+            stone::write_png(stem + ".png", image);
+            stone::write_png(stem + "-flip.png", stone::flip_heatmap(f));
+            results.push_back(r);
+        }
+        // Pareto front and dominated rungs on (time, FLIP against the 4x4 reference): a rung is
+        // dominated when another is no slower and more accurate, or faster and no less accurate.
+        for (std::size_t a = first; a < results.size(); ++a) {
+            Result& A = results[a];
+            if (A.flipVsSupersampled < 0) continue;
+            A.pareto = true;
+            for (std::size_t b = first; b < results.size(); ++b) {
+                const Result& B = results[b];
+                if (a == b || B.flipVsSupersampled < 0) continue;
+                // Times within 5% count as equal (timing noise), FLIP within 1e-6 too.
+                const bool noSlower = B.medianMs <= A.medianMs * 1.05;
+                const bool faster = B.medianMs < A.medianMs * 0.95;
+                const bool moreAccurate = B.flipVsSupersampled < A.flipVsSupersampled - 1e-6;
+                const bool noLessAccurate = B.flipVsSupersampled <= A.flipVsSupersampled + 1e-6;
+                const bool dominates = (noSlower && moreAccurate) || (faster && noLessAccurate);
+                if (dominates) {
+                    A.pareto = false;
+                    if (A.dominatedBy.empty()) A.dominatedBy = B.rung;
+                }
+            }
+        }
+        std::vector<const Result*> rows;
+        for (std::size_t i = first; i < results.size(); ++i)
+            if (results[i].flipVsSupersampled >= 0) rows.push_back(&results[i]);
+        stone::write_png(outDir + "/" + named.name + "-pareto.png", plot(rows));
+    }
+
+    // ---- Report
+    std::ostringstream md;
+    md << "# Accuracy ladder\n\n"
+       << width << "x" << height << ", median of " << frames
+       << " frames per rung. Errors against the reference renderer (double precision; `1x` one "
+          "sample per pixel centre, `4x4` supersampled, `pbr 1x` the physically based model). "
+          "\"FLIP vs 4x4\" scores every Blinn-Phong rung against the supersampled reference, so "
+          "aliasing counts; the Pareto front and dominated rungs are judged on it and time. Plots: "
+          "`<scene>-pareto.png` (x: median ms, y: FLIP vs 4x4; green = Pareto front, red = "
+          "dominated). Heatmaps: `<scene>-<rung>-flip.png`.\n";
+    json j;
+    j["size"] = {width, height};
+    j["frames"] = frames;
+    j["rungs"] = json::array();
+    for (const NamedScene& named : scenes) {
+        md << "\n## " << named.name << "\n\n"
+           << "| rung | median ms | PSNR dB | max error | mean FLIP | FLIP vs 4x4 | reference | "
+              "note |\n|---|---:|---:|---:|---:|---:|---|---|\n";
+        for (const Result& r : results) {
+            if (r.scene != named.name) continue;
+            const std::string psnr = std::isinf(r.error.psnrDb) ? "inf" : fmt(r.error.psnrDb, 2);
+            const std::string note = r.pareto ? "Pareto front"
+                                     : !r.dominatedBy.empty()
+                                         ? "slower and less accurate than " + r.dominatedBy
+                                         : "";
+            md << "| " << r.rung << " | " << fmt(r.medianMs, 2) << " | " << psnr << " | "
+               << fmt(r.error.maxAbsError, 4) << " | " << fmt(r.flipMean, 5) << " | "
+               << (r.flipVsSupersampled < 0 ? "-" : fmt(r.flipVsSupersampled, 5)) << " | "
+               << r.reference << " | " << note << " |\n";
+            json row = {
+                {"scene", r.scene},
+                {"name", r.rung},
+                {"median_ms", r.medianMs},
+                {"max_abs_error", r.error.maxAbsError},
+                {"mean_abs_error", r.error.meanAbsError},
+                {"flip_mean", r.flipMean},
+                {"reference", r.reference},
+                {"pareto", r.pareto},
+                {"dominated_by", r.dominatedBy.empty() ? json(nullptr) : json(r.dominatedBy)}};
+            row["psnr_db"] = std::isinf(r.error.psnrDb) ? json(nullptr) : json(r.error.psnrDb);
+            row["flip_mean_vs_supersampled"] =
+                r.flipVsSupersampled < 0 ? json(nullptr) : json(r.flipVsSupersampled);
+            j["rungs"].push_back(row);
+        }
+    }
+    std::ofstream(outDir + "/accuracy.md") << md.str();
+    std::ofstream(outDir + "/accuracy.json") << j.dump(2) << "\n";
+    if (asJson)
+        std::cout << j.dump(2) << "\n";
+    else
+        std::cout << md.str();
+    std::fprintf(stderr, "accuracy: wrote %s/accuracy.md, accuracy.json, plots and heatmaps\n",
+                 outDir.c_str());
+    return 0;
+}

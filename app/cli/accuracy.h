@@ -1,0 +1,12 @@
+// `stonelab-cli accuracy`: the speed/accuracy ladder measured. Each rung (a preset, or the
+// balanced preset with one setting changed) renders three scenes; its median time and its error
+// against the reference renderer (PSNR, maximum error, mean FLIP) go into a Markdown table, a
+// JSON report, a time-against-error plot per scene with the Pareto front marked, and a FLIP
+// heatmap per rung and scene.
+#pragma once
+
+#include <string>
+#include <vector>
+
+// `args` are the options after the subcommand. Returns the exit status.
+int run_accuracy(const std::vector<std::string>& args);

@@ -1,0 +1,28 @@
+// The reference renderer, for measuring accuracy only (issue 7's ladder scores every rung
+// against it). Slow on purpose: one thread, no tiles, no packets.
+//
+// It keeps what defines the picture's geometry as the fast renderer has it: 16.8 fixed-point
+// snapping, the top-left rule, back-face culling by snapped winding, the near/far planes and the
+// guard band. Everything else is done in double precision with exact functions: the camera
+// matrices and transforms, clipping, perspective-correct interpolation at each sample, depth,
+// bilinear texture reconstruction, and per-sample lighting. Flat and Gouraud scenes are lit
+// per sample with Blinn-Phong, the model they approximate; PBR scenes with the same
+// Cook-Torrance terms as shading.h (GGX, height-correlated Smith, Schlick), in double.
+//
+// The star field is not drawn (accuracy scenes switch it off). RenderSettings' filter and
+// perspectiveCorrect are ignored (always bilinear and perspective-correct); width, height,
+// backfaceCulling, textures, wrap and timeSeconds are honoured.
+#pragma once
+
+#include "stone/render.h"
+#include "stone/resolve.h"
+
+namespace stone {
+
+// `samplesPerAxis` 1 samples each pixel centre; 2 or 4 draws the frame that many times larger
+// and averages each block in the colour buffer's space (display values for Blinn-Phong, linear
+// light for PBR) before the resolve: the samples of RenderSettings::supersample. Throws
+// stone::Error for another count or for settings render() would refuse.
+Image8 render_reference(const Scene& scene, const RenderSettings& settings, int samplesPerAxis = 1);
+
+}  // namespace stone
