@@ -3,14 +3,49 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline.h"
+#include "shading_packet.h"
 #include "stone/math.h"
 
 namespace stone {
 
+namespace {
+
+// Gouraud light for vertices [first, first + count) (count <= kLanes, one material), as one
+// packet: eight vertices cost about what one does.
+void light_vertices(const FrameUniforms& u, const FrameMaterial& m, ClipVertex* out, int count) {
+    SurfacePacket s{};  // unused lanes stay zero
+    for (int i = 0; i < count; ++i) {
+        const float* a = out[i].attr.data();
+        s.position.x[i] = a[kAttrWorldPos];
+        s.position.y[i] = a[kAttrWorldPos + 1];
+        s.position.z[i] = a[kAttrWorldPos + 2];
+        s.normal.x[i] = a[kAttrNormal];
+        s.normal.y[i] = a[kAttrNormal + 1];
+        s.normal.z[i] = a[kAttrNormal + 2];
+    }
+    s.baseColor = broadcast(m.baseColor);
+    s.specularIntensity = m.specularIntensity;
+    s.specularPower = m.specularPower;
+    s.metallic = m.metallic;
+    s.roughness = m.roughness;
+    Vec3Packet diffuse, specular;
+    shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
+    for (int i = 0; i < count; ++i) {
+        float* a = out[i].attr.data();
+        a[kAttrDiffuse] = diffuse.x[i];
+        a[kAttrDiffuse + 1] = diffuse.y[i];
+        a[kAttrDiffuse + 2] = diffuse.z[i];
+        a[kAttrSpecular] = specular.x[i];
+        a[kAttrSpecular + 1] = specular.y[i];
+        a[kAttrSpecular + 2] = specular.z[i];
+    }
+}
+
+}  // namespace
+
 void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
                       const std::vector<std::uint32_t>& vertexMaterial, std::size_t first,
                       std::size_t last, ClipVertex* out) {
-    const bool gouraud = u.shading == ShadingModel::Gouraud;
     for (std::size_t i = first; i < last; ++i) {
         const glm::vec3 worldPos =
             glm::vec3(u.worldFromObject * glm::vec4(mesh.positions[i], 1.0f));
@@ -25,18 +60,17 @@ void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
         v.attr[kAttrNormal + 2] = worldNormal.z;
         v.attr[kAttrUv + 0] = mesh.uvs[i].x;
         v.attr[kAttrUv + 1] = mesh.uvs[i].y;
-        LightSample light;
-        if (gouraud) {
-            const FrameMaterial& m = u.materials[vertexMaterial[i]];
-            light = shade_blinn_phong(u.lights,
-                                      {worldPos, worldNormal, m.baseColor, m.specularIntensity,
-                                       m.specularPower, m.metallic, m.roughness},
-                                      u.cameraPosition);
-        }
-        for (int c = 0; c < 3; ++c) {
-            v.attr[kAttrDiffuse + c] = light.diffuse[c];
-            v.attr[kAttrSpecular + c] = light.specular[c];
-        }
+        for (int c = 0; c < 3; ++c) v.attr[kAttrDiffuse + c] = v.attr[kAttrSpecular + c] = 0.0f;
+    }
+    if (u.shading != ShadingModel::Gouraud) return;
+    // Runs of up to kLanes consecutive vertices that share a material, one packet each.
+    for (std::size_t i = first; i < last;) {
+        const std::uint32_t material = vertexMaterial[i];
+        std::size_t end = i + 1;
+        while (end < last && end - i < std::size_t(kLanes) && vertexMaterial[end] == material)
+            ++end;
+        light_vertices(u, u.materials[material], out + (i - first), int(end - i));
+        i = end;
     }
 }
 
