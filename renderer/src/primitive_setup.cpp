@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline.h"
+#include "shading_packet.h"
 #include "stone/math.h"
 
 namespace stone {
@@ -130,21 +131,60 @@ std::int32_t last_pixel(std::int32_t hi) {
     return (hi - kSubpixelOne / 2) >> kSubpixelBits;
 }
 
-// Flat shading: one light evaluation per face, at its centroid with the face normal.
-void apply_flat_shading(const FrameUniforms& u, const FrameMaterial& m, PolyVertex* v) {
-    glm::vec3 p[3];
-    for (int i = 0; i < 3; ++i)
-        p[i] = {v[i].attr[kAttrWorldPos], v[i].attr[kAttrWorldPos + 1],
-                v[i].attr[kAttrWorldPos + 2]};
-    const glm::vec3 normal = safe_normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
-    const glm::vec3 centroid = (p[0] + p[1] + p[2]) / 3.0f;
-    const LightSample light = shade_blinn_phong(u.lights,
-                                                {centroid, normal, m.baseColor, m.specularIntensity,
-                                                 m.specularPower, m.metallic, m.roughness},
-                                                u.cameraPosition);
+// Flat shading: one light evaluation per face, at its centroid with the face normal; faces are
+// lit eight to a packet (runs of one material), before clipping needs them.
+struct FaceLight {
+    glm::vec3 normal, diffuse, specular;
+};
+
+void light_faces(const Mesh& mesh, const FrameUniforms& u, const std::vector<ClipVertex>& vertices,
+                 const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
+                 std::size_t last, std::vector<FaceLight>& out) {
+    out.resize(last - first);
+    for (std::size_t t = first; t < last;) {
+        const std::uint32_t material = triangleMaterial[t];
+        std::size_t end = t + 1;
+        while (end < last && end - t < std::size_t(kLanes) && triangleMaterial[end] == material)
+            ++end;
+        const FrameMaterial& m = u.materials[material];
+        SurfacePacket s{};  // unused lanes stay zero
+        for (std::size_t f = t; f < end; ++f) {
+            glm::vec3 p[3];
+            for (int i = 0; i < 3; ++i) {
+                const float* a = vertices[mesh.indices[3 * f + i]].attr.data();
+                p[i] = {a[kAttrWorldPos], a[kAttrWorldPos + 1], a[kAttrWorldPos + 2]};
+            }
+            const glm::vec3 normal = safe_normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+            const glm::vec3 centroid = (p[0] + p[1] + p[2]) / 3.0f;
+            const int lane = int(f - t);
+            s.position.x[lane] = centroid.x;
+            s.position.y[lane] = centroid.y;
+            s.position.z[lane] = centroid.z;
+            s.normal.x[lane] = normal.x;
+            s.normal.y[lane] = normal.y;
+            s.normal.z[lane] = normal.z;
+            out[f - first].normal = normal;
+        }
+        s.baseColor = broadcast(m.baseColor);
+        s.specularIntensity = m.specularIntensity;
+        s.specularPower = m.specularPower;
+        s.metallic = m.metallic;
+        s.roughness = m.roughness;
+        Vec3Packet diffuse, specular;
+        shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
+        for (std::size_t f = t; f < end; ++f) {
+            const int lane = int(f - t);
+            out[f - first].diffuse = {diffuse.x[lane], diffuse.y[lane], diffuse.z[lane]};
+            out[f - first].specular = {specular.x[lane], specular.y[lane], specular.z[lane]};
+        }
+        t = end;
+    }
+}
+
+void apply_face_light(const FaceLight& light, PolyVertex* v) {
     for (int i = 0; i < 3; ++i)
         for (int c = 0; c < 3; ++c) {
-            v[i].attr[kAttrNormal + c] = normal[c];
+            v[i].attr[kAttrNormal + c] = light.normal[c];
             v[i].attr[kAttrDiffuse + c] = light.diffuse[c];
             v[i].attr[kAttrSpecular + c] = light.specular[c];
         }
@@ -163,6 +203,9 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                             (float(width) * 0.5f + kGuardBandPixels) / (float(width) * 0.5f),
                             (float(height) * 0.5f + kGuardBandPixels) / (float(height) * 0.5f)};
     const bool perspective = u.settings.perspectiveCorrect;
+    const bool flat = u.shading == ShadingModel::Flat;
+    std::vector<FaceLight> faceLights;
+    if (flat) light_faces(mesh, u, vertices, triangleMaterial, first, last, faceLights);
 
     for (std::size_t t = first; t < last; ++t) {
         PolyVertex poly[kMaxClipVertices];
@@ -187,7 +230,7 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
             continue;
         }
         const std::uint32_t material = triangleMaterial[t];
-        if (u.shading == ShadingModel::Flat) apply_flat_shading(u, u.materials[material], poly);
+        if (flat) apply_face_light(faceLights[t - first], poly);
 
         int count = 3;
         if (orCode != 0) {
@@ -216,7 +259,7 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         // Where each polygon corner's attributes live: the vertex stage's output when the corner
         // is an original, unmodified vertex; else a copy kept with the chunk.
         const float* cornerAttr[kMaxClipVertices];
-        const bool originalCorners = orCode == 0 && u.shading != ShadingModel::Flat;
+        const bool originalCorners = orCode == 0 && !flat;
         for (int i = 0; i < count; ++i)
             cornerAttr[i] = originalCorners ? vertices[mesh.indices[3 * t + i]].attr.data()
                                             : clipped.emplace_back(poly[i].attr).data();
