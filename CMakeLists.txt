@@ -76,6 +76,7 @@ add_library(renderer STATIC
   renderer/src/render.cpp
   renderer/src/resolve.cpp
   # accuracy: the reference renderer and image metrics
+  renderer/src/accuracy.cpp
   renderer/src/quality.cpp
   renderer/src/reference_render.cpp
   renderer/src/image_metrics.cpp

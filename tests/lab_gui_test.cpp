@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <glm/common.hpp>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
@@ -268,6 +269,46 @@ class RunningLab {
     pid_t pid_ = -1;
     std::string window_;
 };
+
+// The accuracy panel: measuring fills a table of the current settings and each preset against the
+// reference, the FLIP heatmap replaces the main view, and a preset button sets its settings.
+TEST_F(LabGui, AccuracyPanelMeasuresThePresetsAndShowsTheHeatmap) {
+    RunningLab lab(dir_);
+    ASSERT_TRUE(lab.ok());
+    const auto click = [&](const std::vector<float>& r) {
+        lab.xdo("mousemove " + std::to_string(int(r[0] + r[2] / 2)) + " " +
+                std::to_string(int(r[1] + r[3] / 2)) +
+                " sleep 0.1 mousedown 1 sleep 0.15 mouseup 1 "
+                "sleep 0.2");
+    };
+    const Shot start = lab.shot();
+    click(start.rect("accuracy_header"));
+    const Shot open = lab.shot();
+    click(open.rect("accuracy_measure"));
+    // The measurement holds the UI for a second or two; a key pressed meanwhile would be missed.
+    std::this_thread::sleep_for(6s);
+    const Shot measured = lab.shot();
+    ASSERT_EQ(measured.state["accuracy"].size(), 4u) << measured.state.dump();
+    std::map<std::string, nlohmann::json> rows;
+    for (const nlohmann::json& r : measured.state["accuracy"]) rows[r["name"]] = r;
+    EXPECT_GE(rows["exact"]["psnr_db"].get<double>(), 48.0);
+    EXPECT_LE(rows["exact"]["flip_mean"].get<double>(), 0.01);
+    EXPECT_GT(rows["fast"]["flip_mean"].get<double>(), rows["balanced"]["flip_mean"].get<double>());
+    EXPECT_GT(rows["exact"]["median_ms"].get<double>(),
+              rows["balanced"]["median_ms"].get<double>());
+
+    click(measured.rect("accuracy_heatmap"));
+    const Shot heat = lab.shot();
+    EXPECT_TRUE(heat.state["showing_accuracy"].get<bool>());
+    EXPECT_GT(
+        mean_abs_difference(region(measured, "viewport_image"), region(heat, "viewport_image")),
+        0.02f);
+
+    click(heat.rect("preset_fast"));
+    const Shot fast = lab.shot();
+    EXPECT_EQ(fast.state["shading"], "gouraud");
+    EXPECT_EQ(fast.state["subpixel_bits"], 4);
+}
 
 TEST_F(LabGui, KeyboardMouseAndFileDialogChangeWhatIsDrawn) {
     RunningLab lab(dir_);

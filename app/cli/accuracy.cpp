@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "arguments.h"
+#include "stone/accuracy.h"
 #include "stone/error.h"
 #include "stone/flip.h"
 #include "stone/image_io.h"
@@ -133,12 +134,6 @@ struct Result {
     bool pareto = false;
     std::string dominatedBy;
 };
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 std::string fmt(double v, int decimals) {
     char s[64];
@@ -268,27 +263,23 @@ int run_accuracy(const std::vector<std::string>& args) {
             stone::Scene scene = named.scene;
             stone::RenderSettings settings = base;
             rung.apply(scene, settings);
-            stone::Framebuffer fb;
-            renderer.render(scene, settings, fb);  // warm-up
-            std::vector<double> ms;
-            for (int f = 0; f < frames; ++f)
-                ms.push_back(renderer.render(scene, settings, fb).times.totalMs);
-            const stone::Image8 image = stone::resolve(fb, stone::View::Color);
             const bool isPbr = scene.shading == stone::ShadingModel::Pbr;
             const bool super = settings.supersample > 1;
             const stone::Image8& ref = isPbr ? refPbr : (super ? ref4 : ref1);
+            const stone::RungMeasurement m =
+                stone::measure_rung(renderer, scene, settings, frames, ref);
             Result r;
             r.scene = named.name;
             r.rung = rung.name;
-            r.medianMs = median(ms);
-            r.error = stone::compare_images(ref, image);
-            const stone::FlipResult f = stone::flip(ref, image);
-            r.flipMean = f.mean;
+            r.medianMs = m.medianMs;
+            r.error = m.error;
+            r.flipMean = m.flip.mean;
             r.reference = isPbr ? "pbr 1x" : (super ? "4x4" : "1x");
-            if (!isPbr) r.flipVsSupersampled = super ? f.mean : stone::flip(ref4, image).mean;
+            if (!isPbr)
+                r.flipVsSupersampled = super ? m.flip.mean : stone::flip(ref4, m.image).mean;
             const std::string stem = outDir + "/" + named.name + "-" + rung.name;
-            stone::write_png(stem + ".png", image);
-            stone::write_png(stem + "-flip.png", stone::flip_heatmap(f));
+            stone::write_png(stem + ".png", m.image);
+            stone::write_png(stem + "-flip.png", stone::flip_heatmap(m.flip));
             results.push_back(r);
         }
         // Pareto front and dominated rungs on (time, FLIP against the 4x4 reference): a rung is

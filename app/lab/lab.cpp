@@ -297,7 +297,17 @@ void Lab::draw_views(bool& changed) {
 
     if (layout_ == Layout::Single) {
         Rect shown;
-        draw_view_image(*textures_[mainView_], viewport, shown);
+        const bool heatmap = showAccuracy_ && accuracyTexture_ && !accuracyTexture_->empty();
+        draw_view_image(heatmap ? *accuracyTexture_ : *textures_[mainView_], viewport, shown);
+        if (heatmap && !accuracyRows_.empty()) {
+            char label[160];
+            std::snprintf(label, sizeof label,
+                          "FLIP against the reference: mean %.5f, PSNR %.1f dB (black = "
+                          "indistinguishable, white = most visible)",
+                          accuracyRows_[0].flipMean, accuracyRows_[0].psnrDb);
+            draw->AddText(ImVec2(shown.x + 6, shown.y + shown.h - 20), IM_COL32(255, 255, 255, 230),
+                          label);
+        }
         layoutRects_["viewport_image"] = shown;
         draw_overlays(shown);
     } else {
@@ -574,6 +584,15 @@ void Lab::write_screenshot() {
     state["frame_version"] = shown_.version;
     state["frame_ms"] = shown_.stats.times.totalMs;
     state["render_size"] = {shown_.width, shown_.height};
+    state["accuracy"] = nlohmann::json::array();
+    for (const AccuracyRow& r : accuracyRows_)
+        state["accuracy"].push_back({{"name", r.name},
+                                     {"median_ms", r.ms},
+                                     {"psnr_db", r.psnrDb},
+                                     {"flip_mean", r.flipMean}});
+    state["showing_accuracy"] = showAccuracy_;
+    state["subpixel_bits"] = settings_.subpixelBits;
+    state["supersample"] = settings_.supersample;
     try {
         const std::string tmpPng = screenshotPath_ + ".tmp.png";
         stone::write_png(tmpPng, image);

@@ -55,6 +55,7 @@ class Lab {
     bool panel_pipeline();
     bool panel_camera();
     bool panel_views();
+    bool panel_accuracy();
     void panel_stats();
 
     // lab.cpp
@@ -70,6 +71,7 @@ class Lab {
     void save_scene_dialog();
     void adopt_scene(stone::Scene scene);
     void frame_mesh();
+    void measure_accuracy();
     void write_screenshot();
     void remember(const std::string& name);
     void add_recent(const std::string& path);
@@ -117,6 +119,17 @@ class Lab {
     int pendingHeight_ = 0;
     int thumbnailWidth_ = 0;
     int thumbnailHeight_ = 0;
+
+    // Accuracy: the current settings and each preset measured against the reference renderer,
+    // at a reduced size (the reference is slow on purpose), on demand.
+    struct AccuracyRow {
+        std::string name;
+        double ms, psnrDb, flipMean;
+    };
+    std::vector<AccuracyRow> accuracyRows_;
+    std::unique_ptr<ViewTexture> accuracyTexture_;  // FLIP heatmap of the current settings
+    bool showAccuracy_ = false;
+    int accuracyWidth_ = 0, accuracyHeight_ = 0;
 
     // Files and messages.
     std::string status_;

@@ -11,7 +11,9 @@
 #include <thread>
 
 #include "lab.h"
+#include "stone/accuracy.h"
 #include "stone/math.h"
+#include "stone/quality.h"
 #include "stone/scene_io.h"
 
 namespace lab {
@@ -84,6 +86,9 @@ bool Lab::draw_panel() {
         "interpolated, light per pixel. Physically based: Cook-Torrance GGX in linear light, the "
         "most arithmetic per pixel. G cycles through them.");
 
+    const bool accuracyOpen = ImGui::CollapsingHeader("Quality and accuracy");
+    remember("accuracy_header");
+    if (accuracyOpen) changed |= panel_accuracy();
     if (ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen))
         changed |= panel_lights();
     if (ImGui::CollapsingHeader("Material", ImGuiTreeNodeFlags_DefaultOpen))
@@ -140,19 +145,19 @@ bool Lab::panel_file() {
     ImGui::TextDisabled("%s  (%zu triangles)",
                         std::filesystem::path(scene_.meshPath).filename().c_str(),
                         scene_.mesh ? scene_.mesh->triangle_count() : 0);
-    if (!status_.empty()) {
-        ImGui::PushTextWrapPos(0.0f);
-        if (statusIsError_)
-            ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.35f, 1.0f), "%s", status_.c_str());
-        else
-            ImGui::TextUnformatted(status_.c_str());
-        ImGui::PopTextWrapPos();
-        remember("status");
-        if (!warnings_.empty() && ImGui::IsItemHovered()) {
-            ImGui::BeginTooltip();
-            for (const std::string& w : warnings_) ImGui::TextUnformatted(w.c_str());
-            ImGui::EndTooltip();
-        }
+    // The status line is always there (empty when there is nothing to say), so the panel below
+    // does not jump when a message comes or goes.
+    ImGui::PushTextWrapPos(0.0f);
+    if (statusIsError_)
+        ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.35f, 1.0f), "%s", status_.c_str());
+    else
+        ImGui::TextUnformatted(status_.c_str());
+    ImGui::PopTextWrapPos();
+    remember("status");
+    if (!warnings_.empty() && ImGui::IsItemHovered()) {
+        ImGui::BeginTooltip();
+        for (const std::string& w : warnings_) ImGui::TextUnformatted(w.c_str());
+        ImGui::EndTooltip();
     }
     return false;
 }
@@ -411,6 +416,94 @@ bool Lab::panel_views() {
     ImGui::Checkbox("light gizmos", &showGizmos_);
     tip("Point and spot positions, the current point radius, directional and spot directions.");
     return changed;
+}
+
+bool Lab::panel_accuracy() {
+    bool changed = false;
+    const std::vector<stone::QualityPreset>& presets = stone::quality_presets();
+    for (const stone::QualityPreset& p : presets) {
+        if (ImGui::Button(p.name)) {
+            stone::apply_quality_preset(p, scene_, settings_);
+            changed = true;
+        }
+        remember(std::string("preset_") + p.name);
+        tip(p.summary);
+        ImGui::SameLine();
+    }
+    ImGui::TextUnformatted("presets");
+    int bits = settings_.subpixelBits == 4 ? 0 : 1;
+    if (ImGui::Combo("subpixel bits", &bits,
+                     "4\0"
+                     "8\0")) {
+        settings_.subpixelBits = bits == 0 ? 4 : 8;
+        changed = true;
+    }
+    tip("Vertex snapping grid: 8 = 1/256 pixel (16.8 fixed point), 4 = 1/16 pixel. Same cost; 4 "
+        "moves edges by up to 1/32 pixel.");
+    int samples = settings_.supersample == 4 ? 2 : settings_.supersample - 1;
+    if (ImGui::Combo("supersample", &samples,
+                     "1x\0"
+                     "2x2\0"
+                     "4x4\0")) {
+        settings_.supersample = samples == 2 ? 4 : samples + 1;
+        changed = true;
+    }
+    tip("Samples per pixel: the frame is drawn 4 or 16 times larger and averaged. Costs about "
+        "that many times the pixel work; removes jagged edges.");
+    if (ImGui::Button("measure against the reference")) measure_accuracy();
+    remember("accuracy_measure");
+    tip("Renders the current settings and each preset at up to 480 pixels wide, and the "
+        "double-precision reference (1x or 4x4), then shows time, PSNR and mean FLIP. Takes a "
+        "second or two.");
+    if (!accuracyRows_.empty()) {
+        ImGui::Checkbox("show FLIP heatmap", &showAccuracy_);
+        remember("accuracy_heatmap");
+        tip("The main view shows where the current settings differ from the reference (black = "
+            "indistinguishable, red, yellow, white = most visible).");
+        ImGui::Text("at %dx%d:   ms     PSNR dB   FLIP", accuracyWidth_, accuracyHeight_);
+        for (const AccuracyRow& r : accuracyRows_)
+            ImGui::Text("%-9s %7.2f  %7.2f   %.5f", r.name.c_str(), r.ms, r.psnrDb, r.flipMean);
+    }
+    return changed;
+}
+
+void Lab::measure_accuracy() {
+    const int w = std::min(480, std::max(1, pendingWidth_));
+    const int h =
+        std::max(1, int(std::lround(double(w) * pendingHeight_ / std::max(1, pendingWidth_))));
+    accuracyWidth_ = w;
+    accuracyHeight_ = h;
+    accuracyRows_.clear();
+    try {
+        stone::Renderer renderer;
+        const auto measure = [&](const std::string& name, const stone::Scene& scene,
+                                 stone::RenderSettings settings, bool heatmap) {
+            settings.width = w;
+            settings.height = h;
+            settings.timeSeconds = time_;
+            settings.debugBuffers = 0;
+            const stone::RungMeasurement m = stone::measure_rung(
+                renderer, scene, settings, 3, stone::reference_for(scene, settings));
+            accuracyRows_.push_back(
+                {name, m.medianMs, std::min(m.error.psnrDb, 999.0), m.flip.mean});
+            if (heatmap) {
+                if (!accuracyTexture_) accuracyTexture_ = std::make_unique<ViewTexture>();
+                accuracyTexture_->upload(stone::flip_heatmap(m.flip));
+            }
+        };
+        measure("current", scene_, settings_, true);
+        for (const stone::QualityPreset& p : stone::quality_presets()) {
+            stone::Scene scene = scene_;
+            stone::RenderSettings settings = settings_;
+            stone::apply_quality_preset(p, scene, settings);
+            measure(p.name, scene, settings, false);
+        }
+        status_ = "accuracy measured at " + std::to_string(w) + "x" + std::to_string(h);
+        statusIsError_ = false;
+    } catch (const std::exception& e) {
+        status_ = std::string("accuracy: ") + e.what();
+        statusIsError_ = true;
+    }
 }
 
 void Lab::panel_stats() {
