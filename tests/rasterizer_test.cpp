@@ -136,5 +136,115 @@ TEST(Rasterizer, ZeroAreaAfterSnappingIsDropped) {
     for (std::uint16_t c : r.fb.overdraw) ASSERT_EQ(c, 0);
 }
 
+// A grid of quads rotated by 17 degrees about the target's centre, drawn additively (the overdraw
+// count): inside the grid no pixel is covered twice and none is missed.
+TEST(Rasterizer, RotatedQuadGridIsWatertight) {
+    const int w = 80, h = 80, cells = 10;
+    const double angle = 17.0 * 3.14159265358979 / 180.0, c = std::cos(angle), sn = std::sin(angle);
+    const auto at = [&](int i, int j) {
+        const double x = (i - cells / 2) * 9.0, y = (j - cells / 2) * 9.0;
+        return at_pixel(40.0 + c * x - sn * y, 40.0 + sn * x + c * y, w, h);
+    };
+    std::vector<glm::vec4> corners;
+    for (int j = 0; j < cells; ++j)
+        for (int i = 0; i < cells; ++i) {
+            corners.insert(corners.end(), {at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+            corners.insert(corners.end(), {at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+        }
+    const auto r = run_stages(corners, w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int n = r.fb.overdraw[std::size_t(y) * w + x];
+            ASSERT_LE(n, 1) << x << "," << y;
+            // The pixel centre in the grid's own frame: clearly inside the 90 x 90 grid -> covered,
+            // clearly outside -> not (within 0.01 px of its border either may hold).
+            const double px = x + 0.5 - 40.0, py = y + 0.5 - 40.0;
+            const double gx = c * px + sn * py, gy = -sn * px + c * py;
+            const double inside = 45.0 - std::max(std::fabs(gx), std::fabs(gy));
+            if (inside > 0.01) ASSERT_EQ(n, 1) << x << "," << y;
+            if (inside < -0.01) ASSERT_EQ(n, 0) << x << "," << y;
+        }
+}
+
+// Sub-pixel translations move coverage only where the 16.8 grid says: a shift smaller than half a
+// subpixel leaves every snapped vertex (and so the coverage) unchanged; a shift of whole
+// subpixels changes it exactly as the shifted integer edge functions predict.
+TEST(Rasterizer, SubpixelTranslationMovesCoverageOnlyOnTheGrid) {
+    const int w = 40, h = 40;
+    const std::vector<double> tri = {3.3, 4.1, 17.9, 6.2, 8.05, 19.7};
+    auto draw = [&](double dx, double dy) {
+        return covered(run_stages({at_pixel(tri[0] + dx, tri[1] + dy, w, h),
+                                   at_pixel(tri[4] + dx, tri[5] + dy, w, h),
+                                   at_pixel(tri[2] + dx, tri[3] + dy, w, h)},
+                                  w, h)
+                           .fb);
+    };
+    // Coverage by the rule itself, on the snapped vertices shifted by whole subpixels.
+    auto rule = [&](int sx, int sy) {
+        std::int64_t X[3], Y[3];
+        const int order[3][2] = {{0, 1}, {4, 5}, {2, 3}};
+        for (int k = 0; k < 3; ++k) {
+            X[k] = std::llrint(tri[order[k][0]] * 256.0) + sx;
+            Y[k] = std::llrint(tri[order[k][1]] * 256.0) + sy;
+        }
+        std::set<std::pair<int, int>> s;
+        const auto edge = [&](int a, int b, std::int64_t px, std::int64_t py) {
+            return (X[b] - X[a]) * (py - Y[a]) - (Y[b] - Y[a]) * (px - X[a]);
+        };
+        const std::int64_t area = edge(0, 1, X[2], Y[2]);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const std::int64_t px = x * 256 + 128, py = y * 256 + 128;
+                const std::int64_t e[3] = {edge(1, 2, px, py), edge(2, 0, px, py),
+                                           edge(0, 1, px, py)};
+                bool in = true;
+                for (int k = 0; k < 3; ++k) {
+                    const int a = (k + 1) % 3, b = (k + 2) % 3;
+                    const std::int64_t v = area < 0 ? -e[k] : e[k];
+                    // Top-left rule in the rasterizer's orientation (positive area).
+                    std::int64_t dx = X[b] - X[a], dy = Y[b] - Y[a];
+                    if (area < 0) dx = -dx, dy = -dy;
+                    const bool topLeft = (dy == 0 && dx > 0) || dy < 0;
+                    in = in && (v > 0 || (v == 0 && topLeft));
+                }
+                if (in) s.insert({x, y});
+            }
+        return s;
+    };
+    const auto base = draw(0, 0);
+    ASSERT_GT(base.size(), 50u);
+    EXPECT_EQ(base, rule(0, 0));
+    EXPECT_EQ(draw(0.4 / 256.0, -0.3 / 256.0), base);
+    for (int step : {1, 5, 37, 128}) EXPECT_EQ(draw(step / 256.0, 0.0), rule(step, 0)) << step;
+}
+
+// Needles and near-zero w: a 4000 x 0.001 pixel needle snaps to (almost) nothing and never covers
+// a pixel twice; a corner at w = 1e-30 or with x = 30000 w is clipped to something well formed.
+TEST(Rasterizer, NeedlesAndExtremeWStayWellFormed) {
+    const int w = 4096, h = 16;
+    const auto needle = run_stages(
+        {at_pixel(20.0, 8.3, w, h), at_pixel(4020.0, 8.3005, w, h), at_pixel(20.0, 8.301, w, h)}, w,
+        h);
+    int total = 0;
+    for (std::uint16_t n : needle.fb.overdraw) {
+        ASSERT_LE(n, 1);
+        total += n;
+    }
+    EXPECT_LE(total, 4000);
+    for (const glm::vec4 corner :
+         {glm::vec4(0.2f, 0.3f, 0.0f, 1e-30f), glm::vec4(30000.0f * 2.0f, 0.5f, 0.0f, 2.0f),
+          glm::vec4(-30000.0f, -30000.0f, 0.0f, 1.0f)}) {
+        const auto r = run_stages(
+            {glm::vec4(-0.5f, -0.5f, 0.0f, 1.0f), glm::vec4(0.5f, -0.5f, 0.0f, 1.0f), corner}, 64,
+            64);
+        for (const RasterTriangle& t : r.triangles)
+            for (int k = 0; k < 3; ++k) {
+                EXPECT_TRUE(std::isfinite(t.invW[k]) && t.invW[k] > 0.0f);
+                EXPECT_LE(std::abs(t.x[k]), (64 + kGuardBandPixels) * kSubpixelOne);
+            }
+        for (std::uint16_t n : r.fb.overdraw) ASSERT_LE(n, 1);
+    }
+}
+
 }  // namespace
 }  // namespace stone

@@ -11,7 +11,9 @@
 #include <random>
 
 #include "stone/error.h"
+#include "stone/image_metrics.h"
 #include "stone/math.h"
+#include "stone/reference_render.h"
 #include "stone/resolve.h"
 #include "stone/scene_io.h"
 
@@ -32,14 +34,15 @@ std::shared_ptr<Mesh> ground_quad() {
 
 // Largest |uv - exact| over covered pixels, exact from a double-precision ray cast through each
 // pixel centre onto the plane.
-double max_uv_error(bool perspectiveCorrect) {
+double max_uv_error(bool perspectiveCorrect, double nearPlane = 0.1, double farPlane = 100.0,
+                    int minPixels = 4000) {
     Scene scene;
     scene.mesh = ground_quad();
     scene.camera.eye = {0.0f, 1.0f, 0.0f};
     scene.camera.target = {0.0f, 0.0f, -6.0f};
     scene.camera.fovYDegrees = 60.0f;
-    scene.camera.nearPlane = 0.1f;
-    scene.camera.farPlane = 100.0f;
+    scene.camera.nearPlane = float(nearPlane);
+    scene.camera.farPlane = float(farPlane);
     scene.stars.enabled = false;
     RenderSettings settings{.width = 160,
                             .height = 120,
@@ -51,7 +54,8 @@ double max_uv_error(bool perspectiveCorrect) {
 
     const glm::dmat4 view =
         glm::lookAt(glm::dvec3(0, 1, 0), glm::dvec3(0, 0, -6), glm::dvec3(0, 1, 0));
-    const glm::dmat4 proj = glm::perspective(glm::radians(60.0), 160.0 / 120.0, 0.1, 100.0);
+    const glm::dmat4 proj = glm::perspective(glm::radians(60.0), 160.0 / 120.0,
+                                             double(float(nearPlane)), double(float(farPlane)));
     const glm::dmat4 inv = glm::inverse(proj * view);
     double worst = 0.0;
     int pixels = 0;
@@ -73,7 +77,7 @@ double max_uv_error(bool perspectiveCorrect) {
             worst = std::fmax(worst, std::fabs(fb.uv[i].y - hit.z));
             ++pixels;
         }
-    EXPECT_GT(pixels, 4000);
+    EXPECT_GT(pixels, minPixels);
     return worst;
 }
 
@@ -83,6 +87,105 @@ TEST(Render, PerspectiveCorrectInterpolationMatchesDoublePrecision) {
     // uv spans ~30 units; float interpolation keeps well under a thousandth of a unit per unit.
     EXPECT_LT(correct, 0.02);
     EXPECT_GT(affine, 1.0);  // affine interpolation is visibly wrong on this plane
+}
+
+// The same plane with the near/far ratio from 10 to 1e4 (the far plane beyond the quad): the
+// interpolation error against double precision stays bounded, and is recorded.
+TEST(Render, InterpolationErrorStaysBoundedForEveryNearFarRatio) {
+    for (double ratio : {10.0, 100.0, 1e3, 1e4}) {
+        const double nearPlane = 40.0 / ratio;  // far = 40, past the quad's far end at z = -30
+        const double error = max_uv_error(true, nearPlane, 40.0, 1000);  // near 4 clips a part
+        EXPECT_LT(error, 0.02) << ratio;
+        RecordProperty("max_uv_error_ratio_" + std::to_string(int(ratio)), std::to_string(error));
+    }
+}
+
+// A small triangle ten thousand units from the origin: world positions interpolated in float
+// stay within float's own resolution there (1e4 * 2^-23 ~ 0.001) of the exact values.
+TEST(Render, SmallTriangleFarFromTheOriginInterpolatesToFloatResolution) {
+    Scene scene;
+    auto m = std::make_shared<Mesh>();
+    const glm::vec3 o(1e4f, 0.0f, -1e4f);
+    m->positions = {o + glm::vec3(-0.5f, -0.5f, 0), o + glm::vec3(0.5f, -0.5f, 0),
+                    o + glm::vec3(0.0f, 0.5f, 0)};
+    m->normals.assign(3, {0, 0, 1});
+    m->uvs.assign(3, {0, 0});
+    m->indices = {0, 1, 2};
+    m->materials.push_back(Material{});
+    m->groups.push_back({0, 1, 0});
+    scene.mesh = m;
+    scene.camera.eye = o + glm::vec3(0, 0, 2);
+    scene.camera.target = o;
+    scene.camera.nearPlane = 0.5f;
+    scene.camera.farPlane = 10.0f;
+    scene.stars.enabled = false;
+    // Shade with the lighting view off and read back the world position through a point light at
+    // the triangle: the reference renderer is the double-precision yardstick.
+    scene.lights.point.push_back(
+        {true, o + glm::vec3(0.1f, 0.0f, 0.3f), {1, 1, 1}, 1.0f, 1.0f, Falloff::Linear, {}});
+    scene.lights.ambient.strength = 0.0f;
+    const RenderSettings settings{.width = 96, .height = 96};
+    Renderer renderer;
+    Framebuffer fb;
+    renderer.render(scene, settings, fb);
+    const Image8 fast = resolve(fb, View::Color);
+    const Image8 exact = render_reference(scene, settings, 1);
+    const ImageError e = compare_images(exact, fast);
+    EXPECT_GT(e.psnrDb, 40.0);
+    EXPECT_LE(e.maxAbsError, 8.0 / 255.0);
+    RecordProperty("psnr_db", std::to_string(e.psnrDb));
+}
+
+// Depth resolution: window depth z(d) = f / (f - n) (1 - n / d) is stored as a float, so two
+// surfaces at view distances d and d + delta separate when z changes by one float step there:
+// delta ~ 2^-24 (f - n) d^2 / (f n). Two screen-filling quads, the far one drawn first: the
+// smallest delta (in powers of two of that estimate) at which the near one wins every pixel is
+// within a factor 8 of it at each distance (measured: 2x at d = 1, 4x at 10 and 100, the
+// float interpolation of z costing a step or two). Standard depth only; reversed-Z is not
+// offered.
+TEST(Render, SmallestSeparableDepthMatchesTheAnalyticStep) {
+    const double n = 0.1, f = 1000.0;
+    for (double d : {1.0, 10.0, 100.0}) {
+        const double analytic = std::ldexp(1.0, -24) * (f - n) * d * d / (f * n);
+        double smallest = 0.0;
+        for (int e = -4; e <= 4 && smallest == 0.0; ++e) {
+            const double delta = std::ldexp(analytic, e);
+            auto m = std::make_shared<Mesh>();
+            const float s = float(d);  // half size: fills the 90-degree view at distance d
+            for (float z : {float(-(d + delta)), float(-d)})
+                for (glm::vec2 c :
+                     {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)})
+                    m->positions.push_back({c.x * s * 2.0f, c.y * s * 2.0f, z});
+            m->normals.assign(8, {0, 0, 1});
+            m->uvs.assign(8, {0, 0});
+            m->indices = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
+            Material far, near;
+            far.baseColor = {0, 1, 0};
+            near.baseColor = {1, 0, 0};
+            m->materials = {far, near};
+            m->groups = {{0, 2, 0}, {2, 2, 1}};
+            Scene scene;
+            scene.mesh = m;
+            scene.camera.eye = {0, 0, 0};
+            scene.camera.target = {0, 0, -1};
+            scene.camera.fovYDegrees = 90.0f;
+            scene.camera.nearPlane = float(n);
+            scene.camera.farPlane = float(f);
+            scene.stars.enabled = false;
+            scene.lights.ambient = {{1, 1, 1}, 1.0f};
+            Renderer renderer;
+            Framebuffer fb;
+            renderer.render(scene, RenderSettings{.width = 64, .height = 64}, fb);
+            bool nearEverywhere = true;
+            for (const glm::vec3& c : fb.color) nearEverywhere &= c.x > 0.5f && c.y < 0.5f;
+            if (nearEverywhere) smallest = delta;
+        }
+        ASSERT_GT(smallest, 0.0) << d;
+        EXPECT_LE(smallest, 8.0 * analytic) << d;
+        EXPECT_GE(smallest, analytic / 4.0) << d;
+        RecordProperty("separable_at_" + std::to_string(int(d)),
+                       std::to_string(smallest) + " (analytic " + std::to_string(analytic) + ")");
+    }
 }
 
 Scene builtin() {
