@@ -199,5 +199,24 @@ TEST(Quality, SupersamplingAveragesTheLargeFrame) {
         }
 }
 
+// Fast maths touches the specular highlight only: the same picture without specular, a different
+// (wider-lobed, so brighter in total) one with it.
+TEST(Quality, FastMathChangesOnlyTheHighlight) {
+    Scene scene = builtin_without_stars();
+    RenderSettings exact{.width = 160, .height = 90, .timeSeconds = 2.0f};
+    RenderSettings fast = exact;
+    fast.fastMath = true;
+    const auto total = [](const Image8& im) {
+        double sum = 0.0;
+        for (std::uint8_t v : im.rgba) sum += v;
+        return sum;
+    };
+    const Image8 a = render_image(scene, exact), b = render_image(scene, fast);
+    EXPECT_NE(a.rgba, b.rgba);
+    EXPECT_GT(total(b), total(a));
+    scene.materialOverride.specularIntensity = 0.0f;
+    EXPECT_EQ(render_image(scene, exact).rgba, render_image(scene, fast).rgba);
+}
+
 }  // namespace
 }  // namespace stone

@@ -161,8 +161,12 @@ TEST(Rasterizer, RotatedQuadGridIsWatertight) {
             const double px = x + 0.5 - 40.0, py = y + 0.5 - 40.0;
             const double gx = c * px + sn * py, gy = -sn * px + c * py;
             const double inside = 45.0 - std::max(std::fabs(gx), std::fabs(gy));
-            if (inside > 0.01) ASSERT_EQ(n, 1) << x << "," << y;
-            if (inside < -0.01) ASSERT_EQ(n, 0) << x << "," << y;
+            if (inside > 0.01) {
+                ASSERT_EQ(n, 1) << x << "," << y;
+            }
+            if (inside < -0.01) {
+                ASSERT_EQ(n, 0) << x << "," << y;
+            }
         }
 }
 

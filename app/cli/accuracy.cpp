@@ -119,6 +119,7 @@ std::vector<Rung> ladder() {
         {"nearest", balancedWith([](S&, R& r) { r.filter = stone::TextureFilter::Nearest; })},
         {"affine", balancedWith([](S&, R& r) { r.perspectiveCorrect = false; })},
         {"subpixel-4", balancedWith([](S&, R& r) { r.subpixelBits = 4; })},
+        {"fast-math", balancedWith([](S&, R& r) { r.fastMath = true; })},
         {"ss-2x2", balancedWith([](S&, R& r) { r.supersample = 2; })},
         {"pbr", balancedWith([](S& s, R&) { s.shading = stone::ShadingModel::Pbr; })},
     };

@@ -68,6 +68,7 @@ const char* kUsage =
     "  --preset fast|balanced|exact   the ladder's presets (later options override them)\n"
     "  --subpixel-bits 4|8   vertex snapping grid (default 8: 16.8 fixed point)\n"
     "  --supersample 1|2|4   samples per pixel per axis\n"
+    "  --fast-math           approximate specular power (Schlick's rational)\n"
     "\n"
     "views: color normals depth overdraw lighting uv\n";
 
@@ -161,6 +162,8 @@ struct SceneOptions {
             settings.perspectiveCorrect = false;
         else if (flag == "--no-texture")
             settings.textures = false;
+        else if (flag == "--fast-math")
+            settings.fastMath = true;
         else if (flag == "--preset") {
             const std::string name = args.value(flag);
             const stone::QualityPreset* p = stone::find_quality_preset(name);

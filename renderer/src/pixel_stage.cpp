@@ -41,6 +41,7 @@ void shade_batch(const FrameUniforms& u, const RasterTriangle& t, const Fragment
     s.specularPower = m.specularPower;
     s.metallic = m.metallic;
     s.roughness = m.roughness;
+    s.fastMath = u.settings.fastMath;
 
     // Shading model.
     Vec3Packet color, lighting;

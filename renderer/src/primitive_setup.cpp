@@ -170,6 +170,7 @@ void light_faces(const Mesh& mesh, const FrameUniforms& u, const std::vector<Cli
         s.specularPower = m.specularPower;
         s.metallic = m.metallic;
         s.roughness = m.roughness;
+        s.fastMath = u.settings.fastMath;
         Vec3Packet diffuse, specular;
         shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
         for (std::size_t f = t; f < end; ++f) {

@@ -4,12 +4,12 @@ namespace stone {
 
 const std::vector<QualityPreset>& quality_presets() {
     static const std::vector<QualityPreset> presets = {
-        {"fast", "Gouraud, nearest texels, affine, 4 subpixel bits", ShadingModel::Gouraud,
-         TextureFilter::Nearest, false, 4, 1},
+        {"fast", "Gouraud, nearest texels, affine, 4 subpixel bits, fast maths",
+         ShadingModel::Gouraud, TextureFilter::Nearest, false, 4, 1, true},
         {"balanced", "Phong, bilinear, perspective-correct, 8 subpixel bits", ShadingModel::Phong,
-         TextureFilter::Bilinear, true, 8, 1},
+         TextureFilter::Bilinear, true, 8, 1, false},
         {"exact", "balanced with 4x4 supersampling", ShadingModel::Phong, TextureFilter::Bilinear,
-         true, 8, 4},
+         true, 8, 4, false},
     };
     return presets;
 }
@@ -26,6 +26,7 @@ void apply_quality_preset(const QualityPreset& preset, Scene& scene, RenderSetti
     settings.perspectiveCorrect = preset.perspectiveCorrect;
     settings.subpixelBits = preset.subpixelBits;
     settings.supersample = preset.supersample;
+    settings.fastMath = preset.fastMath;
 }
 
 }  // namespace stone

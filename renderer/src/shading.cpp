@@ -271,7 +271,11 @@ void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
         Vec3Packet hn;
         half_vectors(v, in.travel, n, hn);
         float highlight[kLanes];
-        if (powered)
+        if (powered && s.fastMath)
+            for (int i = 0; i < kLanes; ++i)
+                highlight[i] = pow01_fast(
+                    saturate(n.x[i] * hn.x[i] + n.y[i] * hn.y[i] + n.z[i] * hn.z[i]), power);
+        else if (powered)
             for (int i = 0; i < kLanes; ++i)
                 highlight[i] =
                     pow01(saturate(n.x[i] * hn.x[i] + n.y[i] * hn.y[i] + n.z[i] * hn.z[i]), power);

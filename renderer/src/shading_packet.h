@@ -41,6 +41,7 @@ struct SurfacePacket {
     float specularPower = 0.0f;
     float metallic = 0.0f;
     float roughness = 0.0f;
+    bool fastMath = false;  // RenderSettings::fastMath
 };
 
 // safe_normalize per lane, with a fallback per lane.
@@ -115,6 +116,14 @@ inline float pow01(float x, float y) {
     __builtin_memcpy(&f1, &b1, 4);
     __builtin_memcpy(&f2, &b2, 4);
     return e * f1 * f2 * float(xc > 0.0f);  // 0^y = 0 (a product: a select blocks vectorising)
+}
+
+// Schlick's rational stand-in for x^n on [0, 1] ("An Inexpensive BRDF Model for Physically-based
+// Rendering", 1994): x / (n - n x + x). Exact at 0 and 1, one division instead of a log and an
+// exp; the lobe is wider than the true power's (the fast-maths rung). n > 0.
+inline float pow01_fast(float x, float n) {
+    const float xc = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
+    return xc / (n - n * xc + xc);
 }
 
 }  // namespace stone

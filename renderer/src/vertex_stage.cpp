@@ -28,6 +28,7 @@ void light_vertices(const FrameUniforms& u, const FrameMaterial& m, ClipVertex* 
     s.specularPower = m.specularPower;
     s.metallic = m.metallic;
     s.roughness = m.roughness;
+    s.fastMath = u.settings.fastMath;
     Vec3Packet diffuse, specular;
     shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
     for (int i = 0; i < count; ++i) {

@@ -19,9 +19,10 @@ struct QualityPreset {
     bool perspectiveCorrect;
     int subpixelBits;
     int supersample;
+    bool fastMath;
 };
 
-// fast:     Gouraud, nearest texels, affine interpolation, 4 subpixel bits, 1 sample
+// fast:     Gouraud, nearest texels, affine interpolation, 4 subpixel bits, 1 sample, fast maths
 // balanced: Phong, bilinear, perspective-correct, 8 subpixel bits, 1 sample
 // exact:    balanced with 4x4 supersampling
 const std::vector<QualityPreset>& quality_presets();

@@ -28,6 +28,10 @@ struct RenderSettings {
     // each block of colour averaged (in the colour buffer's space); depth and the debug buffers
     // keep each block's first sample. Costs about supersample^2 times the pixel work.
     int supersample = 1;
+    // Fast maths: the Blinn-Phong highlight uses Schlick's rational x / (n - n x + x) instead of
+    // the accurate power (a wider lobe, cheaper). The lower-accuracy rung; the reference ignores
+    // it.
+    bool fastMath = false;
     float timeSeconds = 0.0f;        // animation time (the point-light pulse)
     std::uint32_t debugBuffers = 0;  // DebugBuffer bits
 };
