@@ -248,6 +248,34 @@ TEST(Render, EveryShadingModelLooksDifferentOnTheBuiltinScene) {
         }
 }
 
+// "Model only what a scene requires": the specialised pixel stages and the general one give the
+// same bytes in every buffer, for every model, with and without textures and debug buffers.
+TEST(Render, SpecialisedPixelStagesMatchTheGeneralOne) {
+    Scene scene = builtin();
+    for (ShadingModel model :
+         {ShadingModel::Flat, ShadingModel::Gouraud, ShadingModel::Phong, ShadingModel::Pbr})
+        for (bool textures : {true, false})
+            for (std::uint32_t buffers : {0u, std::uint32_t(kBufferAll)}) {
+                scene.shading = model;
+                std::vector<std::uint8_t> images[2];
+                for (int general = 0; general < 2; ++general) {
+                    RenderSettings settings{
+                        .width = 200, .height = 120, .textures = textures, .debugBuffers = buffers};
+                    settings.specialisePixelStage = general == 0;
+                    Renderer renderer;
+                    Framebuffer fb;
+                    renderer.render(scene, settings, fb);
+                    for (View v : {View::Color, View::Normals, View::Lighting, View::Uv}) {
+                        const Image8 im = resolve(fb, v);
+                        images[general].insert(images[general].end(), im.rgba.begin(),
+                                               im.rgba.end());
+                    }
+                }
+                EXPECT_EQ(images[0], images[1])
+                    << to_string(model) << " textures " << textures << " buffers " << buffers;
+            }
+}
+
 // Random overlapping triangles, more than one setup chunk (8192) of them: every float of every
 // buffer is the same for 1, 2 and 7 threads (tiles draw their triangles in submission order).
 TEST(Render, RandomTrianglesBitIdenticalForAnyThreadCount) {

@@ -69,6 +69,7 @@ const char* kUsage =
     "  --subpixel-bits 4|8   vertex snapping grid (default 8: 16.8 fixed point)\n"
     "  --supersample 1|2|4   samples per pixel per axis\n"
     "  --fast-math           approximate specular power (Schlick's rational)\n"
+    "  --general-pixel-stage the unspecialised pixel stage (same image, for comparison)\n"
     "\n"
     "views: color normals depth overdraw lighting uv\n";
 
@@ -164,6 +165,8 @@ struct SceneOptions {
             settings.textures = false;
         else if (flag == "--fast-math")
             settings.fastMath = true;
+        else if (flag == "--general-pixel-stage")
+            settings.specialisePixelStage = false;
         else if (flag == "--preset") {
             const std::string name = args.value(flag);
             const stone::QualityPreset* p = stone::find_quality_preset(name);

@@ -4,22 +4,41 @@
 
 namespace stone {
 
-STONE_PACKET_CLONES
-void shade_batch(const FrameUniforms& u, const RasterTriangle& t, const FragmentBatch& batch,
-                 Framebuffer& fb) {
-    // Interpolation: every attribute, every lane.
+namespace {
+
+// The pixel stage for one combination of what a triangle needs. kAnyModel with Textured and
+// Debug set is the general path: every attribute interpolated, the model chosen per batch, the
+// texture sampled when the material has one, every requested debug buffer written. The other
+// instantiations leave out what their combination cannot use (attributes, the texture, the
+// debug-buffer writes); they give the same image.
+constexpr int kAnyModel = -1;
+
+template <int Model, bool Textured, bool Debug>
+STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const RasterTriangle& t,
+                                     const FragmentBatch& batch, Framebuffer& fb) {
+    const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
+    const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
+    const bool pbr = model == ShadingModel::Pbr;
+    const bool general = Model == kAnyModel;
+
+    // Interpolation of the attributes this combination reads.
     float a[kAttrCount][kLanes];
-    for (int k = 0; k < kAttrCount; ++k)
-        for (int i = 0; i < kLanes; ++i)
-            a[k][i] = batch.b0[i] * t.attr[0][k] + batch.b1[i] * t.attr[1][k] +
-                      batch.b2[i] * t.attr[2][k];
+    const auto interpolate = [&](int first, int count) {
+        for (int k = first; k < first + count; ++k)
+            for (int i = 0; i < kLanes; ++i)
+                a[k][i] = batch.b0[i] * t.attr[0][k] + batch.b1[i] * t.attr[1][k] +
+                          batch.b2[i] * t.attr[2][k];
+    };
+    if (general || perPixel) interpolate(kAttrWorldPos, 3);
+    if (general || perPixel || Debug) interpolate(kAttrNormal, 3);
+    if (general || Textured || Debug) interpolate(kAttrUv, 2);
+    if (general || !perPixel) interpolate(kAttrDiffuse, 6);  // diffuse and specular
 
     // Material: base colour, times the texture where there is one.
     const FrameMaterial& m = u.materials[t.material];
-    const bool pbr = u.shading == ShadingModel::Pbr;
     SurfacePacket s;
     s.baseColor = broadcast(m.baseColor);
-    if (m.texture)
+    if (Textured && m.texture)
         for (int i = 0; i < batch.count; ++i) {
             const glm::vec3 texel = sample(*m.texture, {a[kAttrUv][i], a[kAttrUv + 1][i]},
                                            u.settings.filter, u.settings.wrap, pbr);
@@ -27,16 +46,21 @@ void shade_batch(const FrameUniforms& u, const RasterTriangle& t, const Fragment
             s.baseColor.y[i] *= texel.y;
             s.baseColor.z[i] *= texel.z;
         }
-    Vec3Packet rawNormal;
-    for (int i = 0; i < kLanes; ++i) {
-        rawNormal.x[i] = a[kAttrNormal][i];
-        rawNormal.y[i] = a[kAttrNormal + 1][i];
-        rawNormal.z[i] = a[kAttrNormal + 2][i];
-        s.position.x[i] = a[kAttrWorldPos][i];
-        s.position.y[i] = a[kAttrWorldPos + 1][i];
-        s.position.z[i] = a[kAttrWorldPos + 2][i];
+    if (general || perPixel || Debug) {
+        Vec3Packet rawNormal;
+        for (int i = 0; i < kLanes; ++i) {
+            rawNormal.x[i] = a[kAttrNormal][i];
+            rawNormal.y[i] = a[kAttrNormal + 1][i];
+            rawNormal.z[i] = a[kAttrNormal + 2][i];
+        }
+        normalize_lanes(rawNormal, broadcast({0.0f, 0.0f, 1.0f}), s.normal);
     }
-    normalize_lanes(rawNormal, broadcast({0.0f, 0.0f, 1.0f}), s.normal);
+    if (general || perPixel)
+        for (int i = 0; i < kLanes; ++i) {
+            s.position.x[i] = a[kAttrWorldPos][i];
+            s.position.y[i] = a[kAttrWorldPos + 1][i];
+            s.position.z[i] = a[kAttrWorldPos + 2][i];
+        }
     s.specularIntensity = m.specularIntensity;
     s.specularPower = m.specularPower;
     s.metallic = m.metallic;
@@ -49,7 +73,7 @@ void shade_batch(const FrameUniforms& u, const RasterTriangle& t, const Fragment
         shade_pbr_packet(u.lights, s, u.cameraPosition, color, lighting);
     } else {
         Vec3Packet diffuse, specular;
-        if (u.shading == ShadingModel::Phong) {
+        if (perPixel) {
             shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
         } else {  // flat and Gouraud: light computed per face or per vertex, interpolated
             for (int i = 0; i < kLanes; ++i) {
@@ -65,22 +89,51 @@ void shade_batch(const FrameUniforms& u, const RasterTriangle& t, const Fragment
             color.x[i] = diffuse.x[i] * s.baseColor.x[i] + specular.x[i];
             color.y[i] = diffuse.y[i] * s.baseColor.y[i] + specular.y[i];
             color.z[i] = diffuse.z[i] * s.baseColor.z[i] + specular.z[i];
-            lighting.x[i] = diffuse.x[i] + specular.x[i];
-            lighting.y[i] = diffuse.y[i] + specular.y[i];
-            lighting.z[i] = diffuse.z[i] + specular.z[i];
+            if (Debug) {
+                lighting.x[i] = diffuse.x[i] + specular.x[i];
+                lighting.y[i] = diffuse.y[i] + specular.y[i];
+                lighting.z[i] = diffuse.z[i] + specular.z[i];
+            }
         }
     }
 
     // Output merge (the depth test already passed when the fragment joined the batch).
-    const std::uint32_t buffers = fb.buffers;
+    const std::uint32_t buffers = Debug ? fb.buffers : 0u;
     for (int i = 0; i < batch.count; ++i) {
         const std::uint32_t p = batch.pixel[i];
         fb.color[p] = {color.x[i], color.y[i], color.z[i]};
+        if (!Debug) continue;
         if (buffers & kBufferNormals) fb.normal[p] = {s.normal.x[i], s.normal.y[i], s.normal.z[i]};
         if (buffers & kBufferLighting)
             fb.lighting[p] = {lighting.x[i], lighting.y[i], lighting.z[i]};
         if (buffers & kBufferUv) fb.uv[p] = {a[kAttrUv][i], a[kAttrUv + 1][i]};
     }
+}
+
+template <int Model>
+ShadeBatchFn for_model(bool textured, bool debug) {
+    if (textured) return debug ? shade_batch<Model, true, true> : shade_batch<Model, true, false>;
+    return debug ? shade_batch<Model, false, true> : shade_batch<Model, false, false>;
+}
+
+}  // namespace
+
+ShadeBatchFn pixel_stage_for(const FrameUniforms& u, const FrameMaterial& m) {
+    if (!u.settings.specialisePixelStage) return shade_batch<kAnyModel, true, true>;
+    // Debug buffers that the pixel stage writes (overdraw is counted by the rasterizer).
+    const bool debug = (u.settings.debugBuffers & (kBufferNormals | kBufferLighting | kBufferUv));
+    const bool textured = m.texture != nullptr;
+    switch (u.shading) {
+        case ShadingModel::Flat:
+            return for_model<int(ShadingModel::Flat)>(textured, debug);
+        case ShadingModel::Gouraud:
+            return for_model<int(ShadingModel::Gouraud)>(textured, debug);
+        case ShadingModel::Phong:
+            return for_model<int(ShadingModel::Phong)>(textured, debug);
+        case ShadingModel::Pbr:
+            return for_model<int(ShadingModel::Pbr)>(textured, debug);
+    }
+    return shade_batch<kAnyModel, true, true>;
 }
 
 }  // namespace stone

@@ -18,7 +18,13 @@ struct FragmentBatch {
 };
 
 // Shades the batch's fragments of triangle t and writes colour and the debug buffers.
-void shade_batch(const FrameUniforms& u, const RasterTriangle& t, const FragmentBatch& batch,
-                 Framebuffer& fb);
+using ShadeBatchFn = void (*)(const FrameUniforms& u, const RasterTriangle& t,
+                              const FragmentBatch& batch, Framebuffer& fb);
+
+// "Model only what a scene requires": the pixel stage specialised for the frame's shading model,
+// whether the material has a texture and whether a debug buffer the pixel stage writes is asked
+// for (the light types present and specular on/off are hoisted inside the shading models), chosen
+// per triangle at draw time. With RenderSettings::specialisePixelStage off, the general stage.
+ShadeBatchFn pixel_stage_for(const FrameUniforms& u, const FrameMaterial& m);
 
 }  // namespace stone

@@ -45,6 +45,7 @@ std::uint64_t rasterize_triangle(const FrameUniforms& u, const RasterTriangle& t
     const std::int64_t row2 = edge_at(t.x[0], t.y[0], t.x[1], t.y[1], px, py);
 
     const float invArea = float(1.0 / double(t.area2));
+    const ShadeBatchFn shade_batch = pixel_stage_for(u, u.materials[t.material]);
     const std::uint32_t buffers = fb.buffers;
     const int width = fb.width;
     std::uint64_t shaded = 0;

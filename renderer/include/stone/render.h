@@ -32,6 +32,10 @@ struct RenderSettings {
     // the accurate power (a wider lobe, cheaper). The lower-accuracy rung; the reference ignores
     // it.
     bool fastMath = false;
+    // The pixel stage specialised for what the frame uses (shading model, texture, debug
+    // buffers); false runs the general one (every attribute, every feature), which gives the same
+    // image more slowly: for comparison and benchmarks.
+    bool specialisePixelStage = true;
     float timeSeconds = 0.0f;        // animation time (the point-light pulse)
     std::uint32_t debugBuffers = 0;  // DebugBuffer bits
 };
