@@ -51,6 +51,7 @@ add_library(renderer STATIC
   renderer/src/color.cpp
   renderer/src/mesh.cpp
   renderer/src/mesh_shapes.cpp
+  renderer/src/mesh_lod.cpp
   renderer/src/polygon.cpp
   renderer/src/mesh_normals.cpp
   renderer/src/mesh_obj.cpp
@@ -89,7 +90,7 @@ target_compile_definitions(renderer PRIVATE STONE_ASSET_DIR="${CMAKE_SOURCE_DIR}
 target_compile_options(renderer PRIVATE -fno-math-errno -fno-trapping-math)
 target_link_libraries(renderer
   PUBLIC glm::glm Threads::Threads stone_sanitizers
-  PRIVATE stone_warnings OpenMeshCore nlohmann_json::nlohmann_json PkgConfig::STB)
+  PRIVATE stone_warnings OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json PkgConfig::STB)
 
 # ---- Front ends --------------------------------------------------------------------------------
 add_executable(stonelab-cli app/cli/main.cpp app/cli/accuracy.cpp app/cli/bench_suite.cpp

@@ -187,7 +187,7 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
     const CliResult r = run("accuracy --json --size 128x72 --frames 1 --out " + dir.path());
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    ASSERT_EQ(j["rungs"].size(), 33u);
+    ASSERT_EQ(j["rungs"].size(), 36u);
     int exact = 0;
     for (const nlohmann::json& rung : j["rungs"]) {
         for (const char* key : {"name", "median_ms", "psnr_db", "max_abs_error", "flip_mean"})
@@ -215,14 +215,15 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
 
 TEST(Cli, PresetsAndLadderOptionsRender) {
     stone::test::TempDir dir;
-    for (const char* opts :
-         {"--preset fast", "--preset exact", "--subpixel-bits 4", "--supersample 2"}) {
+    for (const char* opts : {"--preset fast", "--preset exact", "--subpixel-bits 4",
+                             "--supersample 2", "--lod 0.5", "--fast-math"}) {
         const CliResult r =
             run(std::string("render --size 64x36 ") + opts + " --out " + dir.file("p.png"));
         EXPECT_EQ(r.status, 0) << opts << r.err;
         EXPECT_EQ(stone::load_texture(dir.file("p.png")).width, 64) << opts;
     }
-    for (const char* bad : {"--preset turbo", "--subpixel-bits 6", "--supersample 3"}) {
+    for (const char* bad :
+         {"--preset turbo", "--subpixel-bits 6", "--supersample 3", "--lod 0", "--lod 2"}) {
         const CliResult r =
             run(std::string("render --size 64x36 ") + bad + " --out " + dir.file("q.png"));
         EXPECT_EQ(r.status, 1) << bad;

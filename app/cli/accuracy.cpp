@@ -18,6 +18,7 @@
 #include "stone/image_io.h"
 #include "stone/image_metrics.h"
 #include "stone/mesh_io.h"
+#include "stone/mesh_lod.h"
 #include "stone/mesh_shapes.h"
 #include "stone/quality.h"
 #include "stone/reference_render.h"
@@ -120,6 +121,9 @@ std::vector<Rung> ladder() {
         {"affine", balancedWith([](S&, R& r) { r.perspectiveCorrect = false; })},
         {"subpixel-4", balancedWith([](S&, R& r) { r.subpixelBits = 4; })},
         {"fast-math", balancedWith([](S&, R& r) { r.fastMath = true; })},
+        {"lod-25%", balancedWith([](S& s, R&) {
+             s.mesh = std::make_shared<const stone::Mesh>(stone::decimate_mesh(*s.mesh, 0.25f));
+         })},
         {"ss-2x2", balancedWith([](S&, R& r) { r.supersample = 2; })},
         {"pbr", balancedWith([](S& s, R&) { s.shading = stone::ShadingModel::Pbr; })},
     };

@@ -26,6 +26,7 @@
 #include "stone/image_io.h"
 #include "stone/image_metrics.h"
 #include "stone/mesh_io.h"
+#include "stone/mesh_lod.h"
 #include "stone/mesh_shapes.h"
 #include "stone/quality.h"
 #include "stone/render.h"
@@ -57,6 +58,7 @@ const char* kUsage =
     "                        --eye is given\n"
     "  --sphere N            replace the mesh with a UV sphere of about N triangles covering\n"
     "                        ~31% of the frame (the benchmark sphere)\n"
+    "  --lod SHARE           decimate the mesh to that share of its triangles (0..1]\n"
     "  --size WxH            image size (default 1280x720)\n"
     "  --shading MODEL       flat | gouraud | phong | pbr\n"
     "  --eye X,Y,Z --target X,Y,Z --fov DEG --near N --far F\n"
@@ -120,6 +122,7 @@ struct SceneOptions {
     std::string scenePath;
     std::string meshPath;
     std::size_t sphereTriangles = 0;
+    float lod = 1.0f;
     std::optional<stone::ShadingModel> shading;
     std::optional<glm::vec3> eye, target;
     std::optional<float> fov, nearPlane, farPlane;
@@ -132,7 +135,12 @@ struct SceneOptions {
             scenePath = args.value(flag);
         else if (flag == "--mesh")
             meshPath = args.value(flag);
-        else if (flag == "--sphere")
+        else if (flag == "--lod") {
+            lod = parse_number(flag, args.value(flag));
+            if (!(lod > 0.0f && lod <= 1.0f))
+                throw Error("--lod expects a share of the triangles in (0, 1] (got " +
+                            std::to_string(lod) + ")");
+        } else if (flag == "--sphere")
             sphereTriangles = std::size_t(parse_int(flag, args.value(flag), 8, 20'000'000));
         else if (flag == "--size")
             parse_size(flag, args.value(flag), settings.width, settings.height);
@@ -228,6 +236,9 @@ struct SceneOptions {
             scene.camera.target = {0.0f, 0.0f, 0.0f};
             scene.camera.fovYDegrees = 45.0f;
         }
+        if (lod < 1.0f)
+            scene.mesh =
+                std::make_shared<const stone::Mesh>(stone::decimate_mesh(*scene.mesh, lod));
         if (shading) scene.shading = *shading;
         if (eye) scene.camera.eye = *eye;
         if (target) scene.camera.target = *target;
