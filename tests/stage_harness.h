@@ -73,7 +73,10 @@ inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, 
     std::fill(r.fb.depth.begin(), r.fb.depth.end(), 1.0f);
     std::vector<const RasterTriangle*> list;
     for (const RasterTriangle& t : r.triangles) list.push_back(&t);
-    rasterize_tile(u, list.data(), list.size(), 0, 0, w, h, r.fb);
+    TileVisibility tile;
+    tile.reset(0, 0, w, h);
+    rasterize_into(list.data(), list.size(), tile, r.fb);
+    shade_tile(u, tile, r.fb);
     return r;
 }
 

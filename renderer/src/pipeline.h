@@ -112,10 +112,24 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                          std::size_t last, std::vector<RasterTriangle>& out,
                          ClippedAttributes& clipped, SetupCounts& counts);
 
-// Rasterizes and shades `triangles` (in order) inside one tile; returns pixels shaded.
-std::uint64_t rasterize_tile(const FrameUniforms& u, const RasterTriangle* const* triangles,
-                             std::size_t count, int tileX0, int tileY0, int tileX1, int tileY1,
-                             Framebuffer& fb);
+// A tile's visibility buffer: for each pixel, the nearest fragment so far (its triangle, null for
+// none, and its perspective-correct corner weights). Rasterization fills it and the depth buffer;
+// the pixel stage then shades each visible pixel once, in batches of kLanes pixels that share a
+// material whatever their triangles, so hidden fragments and small triangles cost no shading.
+struct TileVisibility {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the tile: [x0, x1) x [y0, y1)
+    std::vector<const RasterTriangle*> triangle;
+    std::vector<float> b0, b1, b2;
+
+    void reset(int tileX0, int tileY0, int tileX1, int tileY1);
+};
+
+// Rasterizes `triangles` (in order) into the tile: coverage, early depth test, overdraw count.
+void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, TileVisibility& tile,
+                    Framebuffer& fb);
+
+// The pixel stage and output merge for every visible pixel of the tile; returns pixels shaded.
+std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Framebuffer& fb);
 
 void draw_star_field(const StarField& stars, const FrameUniforms& u, Framebuffer& fb);
 

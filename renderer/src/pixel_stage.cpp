@@ -14,8 +14,8 @@ namespace {
 constexpr int kAnyModel = -1;
 
 template <int Model, bool Textured, bool Debug>
-STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const RasterTriangle& t,
-                                     const FragmentBatch& batch, Framebuffer& fb) {
+STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch& batch,
+                                     Framebuffer& fb) {
     const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
     const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
     const bool pbr = model == ShadingModel::Pbr;
@@ -25,9 +25,11 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const RasterTriangl
     float a[kAttrCount][kLanes];
     const auto interpolate = [&](int first, int count) {
         for (int k = first; k < first + count; ++k)
-            for (int i = 0; i < kLanes; ++i)
+            for (int i = 0; i < kLanes; ++i) {
+                const RasterTriangle& t = *batch.triangle[i];
                 a[k][i] = batch.b0[i] * t.attr[0][k] + batch.b1[i] * t.attr[1][k] +
                           batch.b2[i] * t.attr[2][k];
+            }
     };
     if (general || perPixel) interpolate(kAttrWorldPos, 3);
     if (general || perPixel || Debug) interpolate(kAttrNormal, 3);
@@ -35,7 +37,7 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const RasterTriangl
     if (general || !perPixel) interpolate(kAttrDiffuse, 6);  // diffuse and specular
 
     // Material: base colour, times the texture where there is one.
-    const FrameMaterial& m = u.materials[t.material];
+    const FrameMaterial& m = u.materials[batch.triangle[0]->material];
     SurfacePacket s;
     s.baseColor = broadcast(m.baseColor);
     if (Textured && m.texture)

@@ -9,17 +9,18 @@
 
 namespace stone {
 
-// Fragments that passed the depth test, waiting to be shaded.
+// Visible pixels waiting to be shaded: one material, each lane its own triangle. Lanes from
+// `count` on repeat lane 0 (so every lane reads valid, finite attributes) and are not written.
 struct FragmentBatch {
     int count = 0;
     std::uint32_t pixel[kLanes] = {};
-    // Weights of the three corners' attributes: perspective-correct barycentrics.
+    const RasterTriangle* triangle[kLanes] = {};
+    // Weights of each lane's triangle's three corners: perspective-correct barycentrics.
     float b0[kLanes] = {}, b1[kLanes] = {}, b2[kLanes] = {};
 };
 
-// Shades the batch's fragments of triangle t and writes colour and the debug buffers.
-using ShadeBatchFn = void (*)(const FrameUniforms& u, const RasterTriangle& t,
-                              const FragmentBatch& batch, Framebuffer& fb);
+// Shades the batch and writes colour and the debug buffers.
+using ShadeBatchFn = void (*)(const FrameUniforms& u, const FragmentBatch& batch, Framebuffer& fb);
 
 // "Model only what a scene requires": the pixel stage specialised for the frame's shading model,
 // whether the material has a texture and whether a debug buffer the pixel stage writes is asked

@@ -1,6 +1,7 @@
 // Rasterization and output merge, one screen tile at a time: integer edge functions on the 16.8
-// snapped vertices with the top-left rule, perspective-correct barycentrics, early depth test,
-// the pixel stage, then colour, depth and debug-buffer writes.
+// snapped vertices with the top-left rule, perspective-correct barycentrics and the early depth
+// test into the tile's visibility buffer; then the pixel stage for each visible pixel, with the
+// colour and debug-buffer writes.
 #include <algorithm>
 #include <cmath>
 
@@ -33,8 +34,8 @@ std::int64_t edge_at(std::int32_t ax, std::int32_t ay, std::int32_t bx, std::int
     return (std::int64_t(bx) - ax) * (py - ay) - (std::int64_t(by) - ay) * (px - ax);
 }
 
-std::uint64_t rasterize_triangle(const FrameUniforms& u, const RasterTriangle& t, int x0, int y0,
-                                 int x1, int y1, Framebuffer& fb) {
+void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
+                        TileVisibility& tile, Framebuffer& fb) {
     const Edge e0 = make_edge(t.x[1], t.y[1], t.x[2], t.y[2]);
     const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
     const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
@@ -45,11 +46,9 @@ std::uint64_t rasterize_triangle(const FrameUniforms& u, const RasterTriangle& t
     const std::int64_t row2 = edge_at(t.x[0], t.y[0], t.x[1], t.y[1], px, py);
 
     const float invArea = float(1.0 / double(t.area2));
-    const ShadeBatchFn shade_batch = pixel_stage_for(u, u.materials[t.material]);
     const std::uint32_t buffers = fb.buffers;
     const int width = fb.width;
-    std::uint64_t shaded = 0;
-    FragmentBatch batch;
+    const int tileWidth = tile.x1 - tile.x0;
 
     // Pixels of [bx0, bx1] x [by0, by1]; r0..r2 are the edge values at (bx0, by0).
     auto scan = [&](int bx0, int by0, int bx1, int by1, std::int64_t r0, std::int64_t r1,
@@ -70,16 +69,12 @@ std::uint64_t rasterize_triangle(const FrameUniforms& u, const RasterTriangle& t
                         // a = sum(l_k a_k / w_k) / sum(l_k / w_k): corner weights l_k / w_k / sum.
                         const float q0 = l0 * t.invW[0], q1 = l1 * t.invW[1], q2 = l2 * t.invW[2];
                         const float w = 1.0f / (q0 + q1 + q2);
-                        const int k = batch.count++;
-                        batch.pixel[k] = std::uint32_t(i);
-                        batch.b0[k] = q0 * w;
-                        batch.b1[k] = q1 * w;
-                        batch.b2[k] = q2 * w;
-                        if (batch.count == kLanes) {
-                            shade_batch(u, t, batch, fb);
-                            batch.count = 0;
-                        }
-                        ++shaded;
+                        const std::size_t k =
+                            std::size_t(y - tile.y0) * tileWidth + std::size_t(x - tile.x0);
+                        tile.triangle[k] = &t;
+                        tile.b0[k] = q0 * w;
+                        tile.b1[k] = q1 * w;
+                        tile.b2[k] = q2 * w;
                     }
                 }
                 w0 += e0.stepX;
@@ -115,25 +110,71 @@ std::uint64_t rasterize_triangle(const FrameUniforms& u, const RasterTriangle& t
             scan(bx, by, bx1, by1, r0, r1, r2);
         }
     }
-    if (batch.count > 0) shade_batch(u, t, batch, fb);
-    return shaded;
 }
 
 }  // namespace
 
-std::uint64_t rasterize_tile(const FrameUniforms& u, const RasterTriangle* const* triangles,
-                             std::size_t count, int tileX0, int tileY0, int tileX1, int tileY1,
-                             Framebuffer& fb) {
-    std::uint64_t shaded = 0;
+void TileVisibility::reset(int tileX0, int tileY0, int tileX1, int tileY1) {
+    x0 = tileX0;
+    y0 = tileY0;
+    x1 = tileX1;
+    y1 = tileY1;
+    const std::size_t n = std::size_t(x1 - x0) * std::size_t(y1 - y0);
+    triangle.assign(n, nullptr);
+    b0.resize(n);
+    b1.resize(n);
+    b2.resize(n);
+}
+
+void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, TileVisibility& tile,
+                    Framebuffer& fb) {
     for (std::size_t i = 0; i < count; ++i) {
         const RasterTriangle& t = *triangles[i];
-        const int x0 = std::max(t.minX, tileX0);
-        const int y0 = std::max(t.minY, tileY0);
-        const int x1 = std::min(t.maxX, tileX1 - 1);
-        const int y1 = std::min(t.maxY, tileY1 - 1);
+        const int x0 = std::max(t.minX, tile.x0);
+        const int y0 = std::max(t.minY, tile.y0);
+        const int x1 = std::min(t.maxX, tile.x1 - 1);
+        const int y1 = std::min(t.maxY, tile.y1 - 1);
         if (x0 > x1 || y0 > y1) continue;
-        shaded += rasterize_triangle(u, t, x0, y0, x1, y1, fb);
+        rasterize_triangle(t, x0, y0, x1, y1, tile, fb);
     }
+}
+
+std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Framebuffer& fb) {
+    FragmentBatch batch;
+    ShadeBatchFn shade = nullptr;
+    std::uint32_t material = 0;
+    std::uint64_t shaded = 0;
+    const auto flush = [&] {
+        for (int i = batch.count; i < kLanes; ++i) {
+            batch.triangle[i] = batch.triangle[0];
+            batch.b0[i] = batch.b0[0];
+            batch.b1[i] = batch.b1[0];
+            batch.b2[i] = batch.b2[0];
+        }
+        shade(u, batch, fb);
+        shaded += std::uint64_t(batch.count);
+        batch.count = 0;
+    };
+    const int tileWidth = tile.x1 - tile.x0;
+    for (int y = tile.y0; y < tile.y1; ++y)
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            const std::size_t k = std::size_t(y - tile.y0) * tileWidth + std::size_t(x - tile.x0);
+            const RasterTriangle* t = tile.triangle[k];
+            if (!t) continue;
+            if (batch.count > 0 && t->material != material) flush();
+            if (batch.count == 0) {
+                material = t->material;
+                shade = pixel_stage_for(u, u.materials[material]);
+            }
+            const int lane = batch.count++;
+            batch.pixel[lane] = std::uint32_t(std::size_t(y) * fb.width + x);
+            batch.triangle[lane] = t;
+            batch.b0[lane] = tile.b0[k];
+            batch.b1[lane] = tile.b1[k];
+            batch.b2[lane] = tile.b2[k];
+            if (batch.count == kLanes) flush();
+        }
+    if (batch.count > 0) flush();
     return shaded;
 }
 

@@ -225,10 +225,13 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
         const int x1 = std::min(x0 + kTileSize, settings.width);
         const int y1 = std::min(y0 + kTileSize, settings.height);
         clear_tile(fb, background, x0, y0, x1, y1);
+        thread_local TileVisibility visibility;  // one per worker, reused tile after tile
+        visibility.reset(x0, y0, x1, y1);
         for (int c = 0; c < chunks; ++c) {
             const auto& bin = s.bins[c][tile];
-            s.tileShaded[tile] += rasterize_tile(u, bin.data(), bin.size(), x0, y0, x1, y1, fb);
+            rasterize_into(bin.data(), bin.size(), visibility, fb);
         }
+        s.tileShaded[tile] = shade_tile(u, visibility, fb);
     });
     for (std::uint64_t n : s.tileShaded) stats.pixelsShaded += n;
     stats.times.rasterMs = ms_since(t);
