@@ -96,7 +96,8 @@ target_link_libraries(renderer
 add_executable(stonelab-cli app/cli/main.cpp app/cli/accuracy.cpp app/cli/bench_suite.cpp
                             app/cli/soak.cpp)
 target_include_directories(stonelab-cli PRIVATE app/common)
-target_link_libraries(stonelab-cli PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json)
+target_link_libraries(stonelab-cli PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json
+                                           PkgConfig::STB)
 
 add_executable(stone-circle-gen app/gen/stone_circle_gen.cpp)
 target_link_libraries(stone-circle-gen PRIVATE renderer stone_warnings)

@@ -64,7 +64,10 @@ inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, 
     run_vertex_stage(mesh, u, material, 0, mesh.positions.size(), vertices.data());
     // w is not a position component: the vertex stage computed clip = (x, y, z, 1); restore w.
     if (!clipFromWorld)
-        for (std::size_t i = 0; i < vertices.size(); ++i) vertices[i].clip = clipCorners[i];
+        for (std::size_t i = 0; i < vertices.size(); ++i) {
+            vertices[i].clip = clipCorners[i];
+            finish_clip_vertex(u, clip_planes_for(u), vertices[i]);
+        }
 
     std::vector<std::uint32_t> triMaterial(mesh.triangle_count(), 0);
     run_primitive_setup(mesh, u, vertices, triMaterial, 0, mesh.triangle_count(), r.triangles,

@@ -11,6 +11,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+// stb_easy_font labels the plot; its unused helpers are static.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#include <stb_easy_font.h>
+#pragma GCC diagnostic pop
+
 #include "arguments.h"
 #include "stone/accuracy.h"
 #include "stone/error.h"
@@ -169,6 +177,19 @@ void line(stone::Image8& im, double x0, double y0, double x1, double y1, std::ui
     }
 }
 
+// Text in stb_easy_font's 8-pixel-high strokes, top-left at (x, y).
+void text(stone::Image8& im, float x, float y, const std::string& s, std::uint32_t rgb) {
+    static char buffer[64 * 1024];
+    std::string copy = s;
+    const int quads = stb_easy_font_print(x, y, copy.data(), nullptr, buffer, sizeof buffer);
+    for (int q = 0; q < quads; ++q) {
+        const float* v = reinterpret_cast<const float*>(buffer + q * 64);  // 4 vertices, 16 bytes
+        const float x0 = v[0], y0 = v[1], x1 = v[8], y1 = v[9];            // corners 0 and 2
+        fill_rect(im, int(std::lround(x0)), int(std::lround(y0)), int(std::lround(x1)) - 1,
+                  int(std::lround(y1)) - 1, rgb);
+    }
+}
+
 // Axes from the origin, grid lines at each tenth, the Pareto front joined in green, its points
 // green, dominated rungs red, the others white.
 stone::Image8 plot(const std::vector<const Result*>& rows) {
@@ -204,6 +225,7 @@ stone::Image8 plot(const std::vector<const Result*>& rows) {
         const int x = int(std::lround(px(r->medianMs))),
                   y = int(std::lround(py(r->flipVsSupersampled)));
         fill_rect(im, x - 3, y - 3, x + 3, y + 3, c);
+        text(im, float(x + 6), float(y - 4), r->rung, c);
     }
     return im;
 }

@@ -450,6 +450,9 @@ bool Lab::panel_accuracy() {
     }
     tip("Samples per pixel: the frame is drawn 4 or 16 times larger and averaged. Costs about "
         "that many times the pixel work; removes jagged edges.");
+    changed |= ImGui::Checkbox("fast maths", &settings_.fastMath);
+    tip("Schlick's rational x / (n - n x + x) in place of the specular power: one division "
+        "instead of a log and an exp; a wider, brighter highlight.");
     if (ImGui::Button("measure against the reference")) measure_accuracy();
     remember("accuracy_measure");
     tip("Renders the current settings and each preset at up to 480 pixels wide, and the "

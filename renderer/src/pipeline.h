@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <glm/mat4x4.hpp>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "stone/framebuffer.h"
+#include "stone/math.h"
 #include "stone/render.h"
 #include "stone/scene.h"
 #include "stone/shading.h"
@@ -42,9 +44,21 @@ enum Attribute : int {
     kAttrCount = 14,
 };
 
+// A vertex's position on screen: 16.8 fixed point, window depth, 1 / w.
+struct ScreenVertex {
+    std::int32_t x, y;
+    float z, invW;
+};
+
 struct ClipVertex {
     glm::vec4 clip;
     std::array<float, kAttrCount> attr;
+    // Filled by finish_clip_vertex, so a triangle that needs no clipping reuses its corners'
+    // tests and snapped positions instead of redoing them per triangle:
+    ScreenVertex screen;       // valid when outcode == 0
+    std::uint8_t outcode;      // ClipPlanes::outcode bits
+    std::uint8_t viewportOut;  // viewport_outcode bits
+    bool finite;
 };
 
 // ---- Per-frame state shared by the stages ----------------------------------------------------
@@ -70,6 +84,79 @@ struct FrameUniforms {
     float nearPlane;
     float farPlane;
 };
+
+// ---- Clip space and the viewport ---------------------------------------------------------------
+
+constexpr int kPlaneCount = 6;
+constexpr int kMaxClipVertices = 3 + kPlaneCount;
+
+// Signed distances to the clip planes (inside >= 0): near (w = near), far (z = w), then the
+// guard band left, right, bottom, top.
+struct ClipPlanes {
+    double nearPlane;
+    double gx;  // guard band half-width in NDC units
+    double gy;
+
+    double distance(int plane, const glm::dvec4& c) const {
+        switch (plane) {
+            case 0:
+                return c.w - nearPlane;
+            case 1:
+                return c.w - c.z;
+            case 2:
+                return c.x + gx * c.w;
+            case 3:
+                return gx * c.w - c.x;
+            case 4:
+                return c.y + gy * c.w;
+            default:
+                return gy * c.w - c.y;
+        }
+    }
+
+    unsigned outcode(const glm::dvec4& c) const {
+        unsigned code = 0;
+        for (int p = 0; p < kPlaneCount; ++p)
+            if (distance(p, c) < 0.0) code |= 1u << p;
+        return code;
+    }
+};
+
+// Outside the viewport proper (not the guard band): a triangle wholly beyond one of these edges
+// covers no pixel.
+inline unsigned viewport_outcode(const glm::dvec4& c) {
+    return (c.x < -c.w ? 1u : 0u) | (c.x > c.w ? 2u : 0u) | (c.y < -c.w ? 4u : 0u) |
+           (c.y > c.w ? 8u : 0u);
+}
+
+inline ClipPlanes clip_planes_for(const FrameUniforms& u) {
+    const float width = float(u.settings.width), height = float(u.settings.height);
+    return {u.nearPlane, (width * 0.5f + kGuardBandPixels) / (width * 0.5f),
+            (height * 0.5f + kGuardBandPixels) / (height * 0.5f)};
+}
+
+// `subpixelBits` 8 snaps to the 16.8 grid; 4 to every 16th point of it.
+inline ScreenVertex to_screen(const glm::dvec4& clip, int width, int height, int subpixelBits) {
+    const double invW = 1.0 / clip.w;
+    const double sx = (clip.x * invW * 0.5 + 0.5) * width;
+    const double sy = (0.5 - clip.y * invW * 0.5) * height;
+    const float z = saturate(float(clip.z * invW * 0.5 + 0.5));
+    const double grid = double(1 << subpixelBits);
+    const std::int32_t step = kSubpixelOne >> subpixelBits;
+    return {std::int32_t(std::lrint(sx * grid)) * step, std::int32_t(std::lrint(sy * grid)) * step,
+            z, float(invW)};
+}
+
+// Outcodes, finiteness and (inside every plane) the snapped screen position of v.clip.
+inline void finish_clip_vertex(const FrameUniforms& u, const ClipPlanes& planes, ClipVertex& v) {
+    const glm::dvec4 c(v.clip);
+    v.finite = std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
+    v.outcode = std::uint8_t(v.finite ? planes.outcode(c) : 0x3Fu);
+    v.viewportOut = std::uint8_t(v.finite ? viewport_outcode(c) : 0u);
+    v.screen = v.outcode == 0
+                   ? to_screen(c, u.settings.width, u.settings.height, u.settings.subpixelBits)
+                   : ScreenVertex{0, 0, 0.0f, 0.0f};
+}
 
 // A triangle ready to rasterize: snapped, counter-clockwise on screen (positive area in the edge
 // function convention). Its corners' attributes are not copied: they point into the vertex

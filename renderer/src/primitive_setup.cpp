@@ -13,48 +13,6 @@ namespace stone {
 
 namespace {
 
-constexpr int kPlaneCount = 6;
-constexpr int kMaxClipVertices = 3 + kPlaneCount;
-
-// Signed distances to the clip planes (inside >= 0): near (w = near), far (z = w), then the
-// guard band left, right, bottom, top.
-struct ClipPlanes {
-    double nearPlane;
-    double gx;  // guard band half-width in NDC units
-    double gy;
-
-    double distance(int plane, const glm::dvec4& c) const {
-        switch (plane) {
-            case 0:
-                return c.w - nearPlane;
-            case 1:
-                return c.w - c.z;
-            case 2:
-                return c.x + gx * c.w;
-            case 3:
-                return gx * c.w - c.x;
-            case 4:
-                return c.y + gy * c.w;
-            default:
-                return gy * c.w - c.y;
-        }
-    }
-
-    unsigned outcode(const glm::dvec4& c) const {
-        unsigned code = 0;
-        for (int p = 0; p < kPlaneCount; ++p)
-            if (distance(p, c) < 0.0) code |= 1u << p;
-        return code;
-    }
-};
-
-// Outside the viewport proper (not the guard band): a triangle wholly beyond one of these edges
-// covers no pixel.
-unsigned viewport_outcode(const glm::dvec4& c) {
-    return (c.x < -c.w ? 1u : 0u) | (c.x > c.w ? 2u : 0u) | (c.y < -c.w ? 4u : 0u) |
-           (c.y > c.w ? 8u : 0u);
-}
-
 // Clipping runs in double precision: an intersection computed from vertices at 1e12 still lands
 // on the guard band to well under a subpixel.
 struct PolyVertex {
@@ -104,23 +62,6 @@ int clip_polygon(const ClipPlanes& planes, unsigned planesToClip, PolyVertex* po
     if (in != poly)
         for (int i = 0; i < count; ++i) poly[i] = in[i];
     return count;
-}
-
-struct ScreenVertex {
-    std::int32_t x, y;
-    float z, invW;
-};
-
-// `subpixelBits` 8 snaps to the 16.8 grid; 4 to every 16th point of it.
-ScreenVertex to_screen(const glm::dvec4& clip, int width, int height, int subpixelBits) {
-    const double invW = 1.0 / clip.w;
-    const double sx = (clip.x * invW * 0.5 + 0.5) * width;
-    const double sy = (0.5 - clip.y * invW * 0.5) * height;
-    const float z = saturate(float(clip.z * invW * 0.5 + 0.5));
-    const double grid = double(1 << subpixelBits);
-    const std::int32_t step = kSubpixelOne >> subpixelBits;
-    return {std::int32_t(std::lrint(sx * grid)) * step, std::int32_t(std::lrint(sy * grid)) * step,
-            z, float(invW)};
 }
 
 // Pixel index range whose centres (i + 0.5) can lie in [lo, hi] (fixed point).
@@ -200,30 +141,24 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                          ClippedAttributes& clipped, SetupCounts& counts) {
     const int width = u.settings.width;
     const int height = u.settings.height;
-    const ClipPlanes planes{u.nearPlane,
-                            (float(width) * 0.5f + kGuardBandPixels) / (float(width) * 0.5f),
-                            (float(height) * 0.5f + kGuardBandPixels) / (float(height) * 0.5f)};
+    const ClipPlanes planes = clip_planes_for(u);
     const bool perspective = u.settings.perspectiveCorrect;
     const bool flat = u.shading == ShadingModel::Flat;
     std::vector<FaceLight> faceLights;
     if (flat) light_faces(mesh, u, vertices, triangleMaterial, first, last, faceLights);
 
     for (std::size_t t = first; t < last; ++t) {
-        PolyVertex poly[kMaxClipVertices];
+        const ClipVertex* corner[3];
         bool finite = true;
         unsigned orCode = 0;
         unsigned andCode = ~0u;
         unsigned andViewport = ~0u;
         for (int i = 0; i < 3; ++i) {
-            const ClipVertex& in = vertices[mesh.indices[3 * t + i]];
-            poly[i] = {glm::dvec4(in.clip), in.attr};
-            const glm::dvec4& c = poly[i].clip;
-            finite = finite && std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) &&
-                     std::isfinite(c.w);
-            const unsigned code = planes.outcode(c);
-            orCode |= code;
-            andCode &= code;
-            andViewport &= viewport_outcode(c);
+            corner[i] = &vertices[mesh.indices[3 * t + i]];
+            finite = finite && corner[i]->finite;
+            orCode |= corner[i]->outcode;
+            andCode &= corner[i]->outcode;
+            andViewport &= corner[i]->viewportOut;
         }
         // Wholly beyond one plane, or beyond one viewport edge in front of the eye.
         if (!finite || andCode != 0 || (andViewport != 0 && (orCode & 1u) == 0)) {
@@ -231,39 +166,48 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
             continue;
         }
         const std::uint32_t material = triangleMaterial[t];
-        if (flat) apply_face_light(faceLights[t - first], poly);
 
         int count = 3;
-        if (orCode != 0) {
-            ++counts.clipped;
-            count = clip_polygon(planes, orCode, poly, count);
-        }
-        // The guarantees the rasterizer relies on: every vertex in front of the near plane, and
-        // inside the guard band, so snapped coordinates fit their integers. Intersections of
-        // edges between points at 1e30 carry rounding errors of 1e14 even in double (found by
-        // fuzzing); they belong on the plane they were cut at, so they are put there.
-        bool behind = false;
-        for (int i = 0; i < count; ++i) {
-            glm::dvec4& c = poly[i].clip;
-            behind |= !(c.w >= planes.nearPlane * (1.0 - 1e-9));
-            c.x = std::clamp(c.x, -planes.gx * c.w, planes.gx * c.w);
-            c.y = std::clamp(c.y, -planes.gy * c.w, planes.gy * c.w);
-            c.z = std::clamp(c.z, -c.w, c.w);
-        }
-        if (behind) {
-            ++counts.dropped;
-            continue;
-        }
         ScreenVertex s[kMaxClipVertices];
-        for (int i = 0; i < count; ++i)
-            s[i] = to_screen(poly[i].clip, width, height, u.settings.subpixelBits);
         // Where each polygon corner's attributes live: the vertex stage's output when the corner
         // is an original, unmodified vertex; else a copy kept with the chunk.
         const float* cornerAttr[kMaxClipVertices];
-        const bool originalCorners = orCode == 0 && !flat;
-        for (int i = 0; i < count; ++i)
-            cornerAttr[i] = originalCorners ? vertices[mesh.indices[3 * t + i]].attr.data()
-                                            : clipped.emplace_back(poly[i].attr).data();
+        if (orCode == 0 && !flat) {
+            // Inside every plane: the corners' own snapped positions and attributes.
+            for (int i = 0; i < 3; ++i) {
+                s[i] = corner[i]->screen;
+                cornerAttr[i] = corner[i]->attr.data();
+            }
+        } else {
+            PolyVertex poly[kMaxClipVertices];
+            for (int i = 0; i < 3; ++i) poly[i] = {glm::dvec4(corner[i]->clip), corner[i]->attr};
+            if (flat) apply_face_light(faceLights[t - first], poly);
+            if (orCode != 0) {
+                ++counts.clipped;
+                count = clip_polygon(planes, orCode, poly, count);
+            }
+            // The guarantees the rasterizer relies on: every vertex in front of the near plane,
+            // and inside the guard band, so snapped coordinates fit their integers.
+            // Intersections of edges between points at 1e30 carry rounding errors of 1e14 even in
+            // double (found by fuzzing); they belong on the plane they were cut at, so they are
+            // put there.
+            bool behind = false;
+            for (int i = 0; i < count; ++i) {
+                glm::dvec4& c = poly[i].clip;
+                behind |= !(c.w >= planes.nearPlane * (1.0 - 1e-9));
+                c.x = std::clamp(c.x, -planes.gx * c.w, planes.gx * c.w);
+                c.y = std::clamp(c.y, -planes.gy * c.w, planes.gy * c.w);
+                c.z = std::clamp(c.z, -c.w, c.w);
+            }
+            if (behind) {
+                ++counts.dropped;
+                continue;
+            }
+            for (int i = 0; i < count; ++i) {
+                s[i] = to_screen(poly[i].clip, width, height, u.settings.subpixelBits);
+                cornerAttr[i] = clipped.emplace_back(poly[i].attr).data();
+            }
+        }
 
         bool anyDrawn = false;
         bool anyCulled = false;

@@ -47,6 +47,7 @@ void light_vertices(const FrameUniforms& u, const FrameMaterial& m, ClipVertex* 
 void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
                       const std::vector<std::uint32_t>& vertexMaterial, std::size_t first,
                       std::size_t last, ClipVertex* out) {
+    const ClipPlanes planes = clip_planes_for(u);
     for (std::size_t i = first; i < last; ++i) {
         const glm::vec3 worldPos =
             glm::vec3(u.worldFromObject * glm::vec4(mesh.positions[i], 1.0f));
@@ -62,6 +63,7 @@ void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
         v.attr[kAttrUv + 0] = mesh.uvs[i].x;
         v.attr[kAttrUv + 1] = mesh.uvs[i].y;
         for (int c = 0; c < 3; ++c) v.attr[kAttrDiffuse + c] = v.attr[kAttrSpecular + c] = 0.0f;
+        finish_clip_vertex(u, planes, v);
     }
     if (u.shading != ShadingModel::Gouraud) return;
     // Runs of up to kLanes consecutive vertices that share a material, one packet each.
