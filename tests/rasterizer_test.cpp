@@ -106,22 +106,26 @@ TEST(Rasterizer, JitteredQuadGridIsWatertight) {
             ASSERT_EQ(r.fb.overdraw[std::size_t(y) * w + x], 1) << x << "," << y;
 }
 
+// One triangle of the translation tests, in a 40x40 target, corners (x, y) in pixels, drawn
+// shifted by (dx, dy) pixels.
+constexpr int kShiftW = 40, kShiftH = 40;
+const std::vector<double> kShiftTriangle = {3.3, 4.1, 17.9, 6.2, 8.05, 19.7};
+std::set<std::pair<int, int>> draw_shifted(double dx, double dy) {
+    const std::vector<double>& t = kShiftTriangle;
+    return covered(run_stages({at_pixel(t[0] + dx, t[1] + dy, kShiftW, kShiftH),
+                               at_pixel(t[4] + dx, t[5] + dy, kShiftW, kShiftH),
+                               at_pixel(t[2] + dx, t[3] + dy, kShiftW, kShiftH)},
+                              kShiftW, kShiftH)
+                       .fb);
+}
+
 TEST(Rasterizer, IntegerTranslationShiftsCoverageExactly) {
-    const int w = 40, h = 40;
-    const std::vector<double> tri = {3.3, 4.1, 17.9, 6.2, 8.05, 19.7};
-    auto draw = [&](int dx, int dy) {
-        return covered(run_stages({at_pixel(tri[0] + dx, tri[1] + dy, w, h),
-                                   at_pixel(tri[4] + dx, tri[5] + dy, w, h),
-                                   at_pixel(tri[2] + dx, tri[3] + dy, w, h)},
-                                  w, h)
-                           .fb);
-    };
-    const auto base = draw(0, 0);
+    const auto base = draw_shifted(0, 0);
     ASSERT_GT(base.size(), 50u);
     for (auto [dx, dy] : {std::pair{1, 0}, std::pair{0, 3}, std::pair{7, 5}}) {
         std::set<std::pair<int, int>> shifted;
         for (auto [x, y] : base) shifted.insert({x + dx, y + dy});
-        EXPECT_EQ(draw(dx, dy), shifted) << dx << "," << dy;
+        EXPECT_EQ(draw_shifted(dx, dy), shifted) << dx << "," << dy;
     }
 }
 
@@ -174,15 +178,8 @@ TEST(Rasterizer, RotatedQuadGridIsWatertight) {
 // subpixel leaves every snapped vertex (and so the coverage) unchanged; a shift of whole
 // subpixels changes it exactly as the shifted integer edge functions predict.
 TEST(Rasterizer, SubpixelTranslationMovesCoverageOnlyOnTheGrid) {
-    const int w = 40, h = 40;
-    const std::vector<double> tri = {3.3, 4.1, 17.9, 6.2, 8.05, 19.7};
-    auto draw = [&](double dx, double dy) {
-        return covered(run_stages({at_pixel(tri[0] + dx, tri[1] + dy, w, h),
-                                   at_pixel(tri[4] + dx, tri[5] + dy, w, h),
-                                   at_pixel(tri[2] + dx, tri[3] + dy, w, h)},
-                                  w, h)
-                           .fb);
-    };
+    const int w = kShiftW, h = kShiftH;
+    const std::vector<double>& tri = kShiftTriangle;
     // Coverage by the rule itself, on the snapped vertices shifted by whole subpixels.
     auto rule = [&](int sx, int sy) {
         std::int64_t X[3], Y[3];
@@ -215,11 +212,12 @@ TEST(Rasterizer, SubpixelTranslationMovesCoverageOnlyOnTheGrid) {
             }
         return s;
     };
-    const auto base = draw(0, 0);
+    const auto base = draw_shifted(0, 0);
     ASSERT_GT(base.size(), 50u);
     EXPECT_EQ(base, rule(0, 0));
-    EXPECT_EQ(draw(0.4 / 256.0, -0.3 / 256.0), base);
-    for (int step : {1, 5, 37, 128}) EXPECT_EQ(draw(step / 256.0, 0.0), rule(step, 0)) << step;
+    EXPECT_EQ(draw_shifted(0.4 / 256.0, -0.3 / 256.0), base);
+    for (int step : {1, 5, 37, 128})
+        EXPECT_EQ(draw_shifted(step / 256.0, 0.0), rule(step, 0)) << step;
 }
 
 // Needles and near-zero w: a 4000 x 0.001 pixel needle snaps to (almost) nothing and never covers

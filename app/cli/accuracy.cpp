@@ -1,7 +1,6 @@
 #include "accuracy.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -42,7 +41,7 @@ struct NamedScene {
     stone::Scene scene;
 };
 
-// The built-in circle, with the point light's pulse at its widest.
+// The built-in circle, without its star field (the reference draws none).
 NamedScene circle_scene() {
     stone::Scene s = stone::load_scene(stone::builtin_scene_path()).scene;
     s.stars.enabled = false;

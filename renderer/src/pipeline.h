@@ -14,6 +14,7 @@
 #include <glm/vec4.hpp>
 #include <vector>
 
+#include "shading_packet.h"
 #include "stone/framebuffer.h"
 #include "stone/math.h"
 #include "stone/render.h"
@@ -84,6 +85,16 @@ struct FrameUniforms {
     float nearPlane;
     float farPlane;
 };
+
+// A packet's material: the frame material's parameters, its base colour on every lane.
+inline void set_material(SurfacePacket& s, const FrameMaterial& m, const RenderSettings& settings) {
+    s.baseColor = broadcast(m.baseColor);
+    s.specularIntensity = m.specularIntensity;
+    s.specularPower = m.specularPower;
+    s.metallic = m.metallic;
+    s.roughness = m.roughness;
+    s.fastMath = settings.fastMath;
+}
 
 // ---- Clip space and the viewport ---------------------------------------------------------------
 

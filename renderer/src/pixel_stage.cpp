@@ -39,7 +39,7 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
     // Material: base colour, times the texture where there is one.
     const FrameMaterial& m = u.materials[batch.triangle[0]->material];
     SurfacePacket s;
-    s.baseColor = broadcast(m.baseColor);
+    set_material(s, m, u.settings);
     if (Textured && m.texture)
         for (int i = 0; i < batch.count; ++i) {
             const glm::vec3 texel = sample(*m.texture, {a[kAttrUv][i], a[kAttrUv + 1][i]},
@@ -63,11 +63,6 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
             s.position.y[i] = a[kAttrWorldPos + 1][i];
             s.position.z[i] = a[kAttrWorldPos + 2][i];
         }
-    s.specularIntensity = m.specularIntensity;
-    s.specularPower = m.specularPower;
-    s.metallic = m.metallic;
-    s.roughness = m.roughness;
-    s.fastMath = u.settings.fastMath;
 
     // Shading model.
     Vec3Packet color, lighting;

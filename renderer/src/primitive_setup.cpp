@@ -6,7 +6,6 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline.h"
-#include "shading_packet.h"
 #include "stone/math.h"
 
 namespace stone {
@@ -97,27 +96,16 @@ void light_faces(const Mesh& mesh, const FrameUniforms& u, const std::vector<Cli
             }
             const glm::vec3 normal = safe_normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
             const glm::vec3 centroid = (p[0] + p[1] + p[2]) / 3.0f;
-            const int lane = int(f - t);
-            s.position.x[lane] = centroid.x;
-            s.position.y[lane] = centroid.y;
-            s.position.z[lane] = centroid.z;
-            s.normal.x[lane] = normal.x;
-            s.normal.y[lane] = normal.y;
-            s.normal.z[lane] = normal.z;
+            set_lane(s.position, int(f - t), centroid);
+            set_lane(s.normal, int(f - t), normal);
             out[f - first].normal = normal;
         }
-        s.baseColor = broadcast(m.baseColor);
-        s.specularIntensity = m.specularIntensity;
-        s.specularPower = m.specularPower;
-        s.metallic = m.metallic;
-        s.roughness = m.roughness;
-        s.fastMath = u.settings.fastMath;
+        set_material(s, m, u.settings);
         Vec3Packet diffuse, specular;
         shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
         for (std::size_t f = t; f < end; ++f) {
-            const int lane = int(f - t);
-            out[f - first].diffuse = {diffuse.x[lane], diffuse.y[lane], diffuse.z[lane]};
-            out[f - first].specular = {specular.x[lane], specular.y[lane], specular.z[lane]};
+            out[f - first].diffuse = get_lane(diffuse, int(f - t));
+            out[f - first].specular = get_lane(specular, int(f - t));
         }
         t = end;
     }

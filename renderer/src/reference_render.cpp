@@ -171,23 +171,7 @@ RefVertex lerp(const RefVertex& a, const RefVertex& b, double t) {
 }
 
 // Near (w = near), far (z = w), guard band x and y, as primitive setup clips.
-int clip_polygon(RefVertex* poly, int count, double nearPlane, double gx, double gy) {
-    const auto distance = [&](int plane, const dvec4& c) {
-        switch (plane) {
-            case 0:
-                return c.w - nearPlane;
-            case 1:
-                return c.w - c.z;
-            case 2:
-                return c.x + gx * c.w;
-            case 3:
-                return gx * c.w - c.x;
-            case 4:
-                return c.y + gy * c.w;
-            default:
-                return gy * c.w - c.y;
-        }
-    };
+int clip_polygon(RefVertex* poly, int count, const ClipPlanes& planes) {
     RefVertex buffer[2][12];
     RefVertex* in = poly;
     for (int p = 0; p < 6 && count > 0; ++p) {
@@ -196,7 +180,7 @@ int clip_polygon(RefVertex* poly, int count, double nearPlane, double gx, double
         for (int i = 0; i < count; ++i) {
             const RefVertex& a = in[i];
             const RefVertex& b = in[(i + 1) % count];
-            const double da = distance(p, a.clip), db = distance(p, b.clip);
+            const double da = planes.distance(p, a.clip), db = planes.distance(p, b.clip);
             if (da >= 0.0) out[n++] = a;
             if ((da >= 0.0) != (db >= 0.0)) out[n++] = lerp(a, b, da / (da - db));
         }
@@ -237,8 +221,8 @@ void draw(const Scene& scene, const RenderSettings& settings, const FrameUniform
     const int W = settings.width, H = settings.height;
     std::fill(target.depth.begin(), target.depth.end(), 1.0);
     std::fill(target.color.begin(), target.color.end(), background);
-    const double gx = (W * 0.5 + kGuardBandPixels) / (W * 0.5);
-    const double gy = (H * 0.5 + kGuardBandPixels) / (H * 0.5);
+    const ClipPlanes planes{scene.camera.nearPlane, (W * 0.5 + kGuardBandPixels) / (W * 0.5),
+                            (H * 0.5 + kGuardBandPixels) / (H * 0.5)};
     const bool pbr = scene.shading == ShadingModel::Pbr;
     const dvec3 camera(scene.camera.eye);
     for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
@@ -249,7 +233,7 @@ void draw(const Scene& scene, const RenderSettings& settings, const FrameUniform
             for (int k = 0; k < 4; ++k) finite = finite && std::isfinite(poly[i].clip[k]);
         }
         if (!finite) continue;
-        const int count = clip_polygon(poly, 3, scene.camera.nearPlane, gx, gy);
+        const int count = clip_polygon(poly, 3, planes);
         Corner c[12];
         for (int i = 0; i < count; ++i) {
             const dvec4& p = poly[i].clip;

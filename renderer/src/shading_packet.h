@@ -56,6 +56,16 @@ inline void normalize_lanes(const Vec3Packet& v, const Vec3Packet& fallback, Vec
     }
 }
 
+inline void set_lane(Vec3Packet& p, int lane, glm::vec3 v) {
+    p.x[lane] = v.x;
+    p.y[lane] = v.y;
+    p.z[lane] = v.z;
+}
+
+inline glm::vec3 get_lane(const Vec3Packet& p, int lane) {
+    return {p.x[lane], p.y[lane], p.z[lane]};
+}
+
 inline Vec3Packet broadcast(glm::vec3 v) {
     Vec3Packet p;
     for (int i = 0; i < kLanes; ++i) {

@@ -3,7 +3,6 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline.h"
-#include "shading_packet.h"
 #include "stone/math.h"
 
 namespace stone {
@@ -16,19 +15,10 @@ void light_vertices(const FrameUniforms& u, const FrameMaterial& m, ClipVertex* 
     SurfacePacket s{};  // unused lanes stay zero
     for (int i = 0; i < count; ++i) {
         const float* a = out[i].attr.data();
-        s.position.x[i] = a[kAttrWorldPos];
-        s.position.y[i] = a[kAttrWorldPos + 1];
-        s.position.z[i] = a[kAttrWorldPos + 2];
-        s.normal.x[i] = a[kAttrNormal];
-        s.normal.y[i] = a[kAttrNormal + 1];
-        s.normal.z[i] = a[kAttrNormal + 2];
+        set_lane(s.position, i, {a[kAttrWorldPos], a[kAttrWorldPos + 1], a[kAttrWorldPos + 2]});
+        set_lane(s.normal, i, {a[kAttrNormal], a[kAttrNormal + 1], a[kAttrNormal + 2]});
     }
-    s.baseColor = broadcast(m.baseColor);
-    s.specularIntensity = m.specularIntensity;
-    s.specularPower = m.specularPower;
-    s.metallic = m.metallic;
-    s.roughness = m.roughness;
-    s.fastMath = u.settings.fastMath;
+    set_material(s, m, u.settings);
     Vec3Packet diffuse, specular;
     shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
     for (int i = 0; i < count; ++i) {
