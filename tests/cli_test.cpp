@@ -187,7 +187,7 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
     const CliResult r = run("accuracy --json --size 128x72 --frames 1 --out " + dir.path());
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    ASSERT_EQ(j["rungs"].size(), 36u);
+    ASSERT_EQ(j["rungs"].size(), 39u);
     int exact = 0;
     for (const nlohmann::json& rung : j["rungs"]) {
         for (const char* key : {"name", "median_ms", "psnr_db", "max_abs_error", "flip_mean"})

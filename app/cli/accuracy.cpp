@@ -125,6 +125,7 @@ std::vector<Rung> ladder() {
         {"flat", balancedWith([](S& s, R&) { s.shading = stone::ShadingModel::Flat; })},
         {"gouraud", balancedWith([](S& s, R&) { s.shading = stone::ShadingModel::Gouraud; })},
         {"nearest", balancedWith([](S&, R& r) { r.filter = stone::TextureFilter::Nearest; })},
+        {"trilinear", balancedWith([](S&, R& r) { r.filter = stone::TextureFilter::Trilinear; })},
         {"affine", balancedWith([](S&, R& r) { r.perspectiveCorrect = false; })},
         {"subpixel-4", balancedWith([](S&, R& r) { r.subpixelBits = 4; })},
         {"fast-math", balancedWith([](S&, R& r) { r.fastMath = true; })},

@@ -64,7 +64,7 @@ const char* kUsage =
     "  --eye X,Y,Z --target X,Y,Z --fov DEG --near N --far F\n"
     "  --time SECONDS        animation time (point-light pulse)\n"
     "  --threads N           worker threads (0 = one per hardware thread)\n"
-    "  --filter nearest|bilinear   --wrap repeat|clamp   --affine   --no-texture\n"
+    "  --filter nearest|bilinear|trilinear   --wrap repeat|clamp   --affine   --no-texture\n"
     "  --no-cull             draw back faces\n"
     "  --no-stars            hide the star field\n"
     "  --preset fast|balanced|exact   the ladder's presets (later options override them)\n"
@@ -195,8 +195,10 @@ struct SceneOptions {
                 settings.filter = stone::TextureFilter::Nearest;
             else if (v == "bilinear")
                 settings.filter = stone::TextureFilter::Bilinear;
+            else if (v == "trilinear")
+                settings.filter = stone::TextureFilter::Trilinear;
             else
-                throw Error("--filter must be nearest or bilinear (got '" + v + "')");
+                throw Error("--filter must be nearest, bilinear or trilinear (got '" + v + "')");
         } else if (flag == "--wrap") {
             const std::string v = args.value(flag);
             if (v == "repeat")

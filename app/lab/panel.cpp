@@ -325,12 +325,13 @@ bool Lab::panel_material() {
     changed |= ImGui::Checkbox("texture", &settings_.textures);
     tip("Sample map_Kd textures. Off: base colour only (one fetch fewer per pixel).");
     int filter = int(settings_.filter);
-    if (ImGui::Combo("filter", &filter, "nearest\0bilinear\0")) {
+    if (ImGui::Combo("filter", &filter, "nearest\0bilinear\0trilinear\0")) {
         settings_.filter = stone::TextureFilter(filter);
         changed = true;
     }
     tip("nearest: one texel, blocky up close. bilinear: four texels blended, about 4x the "
-        "texture reads.");
+        "texture reads. trilinear: bilinear in the two mip levels that match the pixel's "
+        "footprint, blended: no shimmer on minified textures, twice bilinear's reads.");
     int wrap = int(settings_.wrap);
     if (ImGui::Combo("wrap", &wrap, "repeat\0clamp\0")) {
         settings_.wrap = stone::TextureWrap(wrap);

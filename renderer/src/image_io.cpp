@@ -33,6 +33,7 @@ Texture load_texture(const std::string& path) {
     for (std::size_t i = 0; i < t.texels.size(); ++i)
         t.texels[i] = std::uint32_t(rgb[3 * i]) | std::uint32_t(rgb[3 * i + 1]) << 8 |
                       std::uint32_t(rgb[3 * i + 2]) << 16;
+    build_mips(t);
     return t;
 }
 

@@ -1,5 +1,7 @@
 #include "pixel_stage.h"
 
+#include <cmath>
+
 #include "stone/texture.h"
 
 namespace stone {
@@ -12,6 +14,34 @@ namespace {
 // instantiations leave out what their combination cannot use (attributes, the texture, the
 // debug-buffer writes); they give the same image.
 constexpr int kAnyModel = -1;
+
+// Trilinear's level of detail per lane: log2 of the texels one pixel step covers (the longer of
+// the x and y steps). The screen-space derivative of the perspective-correct uv = sum q_k uv_k /
+// sum q_k, q_k = l_k / w_k with l_k affine on screen, is sum (dl_k/dx / w_k)(uv_k - uv) / sum q_k.
+void texel_lod(const FragmentBatch& batch, const float (&u)[kLanes], const float (&v)[kLanes],
+               const Texture& texture, float (&lod)[kLanes]) {
+    for (int i = 0; i < kLanes; ++i) {
+        const RasterTriangle& t = *batch.triangle[i];
+        const float b[3] = {batch.b0[i], batch.b1[i], batch.b2[i]};
+        const float sumQ = 1.0f / (b[0] / t.invW[0] + b[1] / t.invW[1] + b[2] / t.invW[2]);
+        const float pixel = float(kSubpixelOne) / float(t.area2);
+        float dudx = 0, dvdx = 0, dudy = 0, dvdy = 0;
+        for (int k = 0; k < 3; ++k) {
+            const int a = (k + 1) % 3, c = (k + 2) % 3;  // l_k is the edge from corner a to c
+            const float dldx = -float(t.y[c] - t.y[a]) * pixel * t.invW[k];
+            const float dldy = float(t.x[c] - t.x[a]) * pixel * t.invW[k];
+            const float du = t.attr[k][kAttrUv] - u[i], dv = t.attr[k][kAttrUv + 1] - v[i];
+            dudx += dldx * du;
+            dvdx += dldx * dv;
+            dudy += dldy * du;
+            dvdy += dldy * dv;
+        }
+        const float w = float(texture.width) / sumQ, h = float(texture.height) / sumQ;
+        const float rho2 = std::fmax(dudx * dudx * w * w + dvdx * dvdx * h * h,
+                                     dudy * dudy * w * w + dvdy * dvdy * h * h);
+        lod[i] = rho2 > 1.0f ? 0.5f * std::log2(rho2) : 0.0f;
+    }
+}
 
 template <int Model, bool Textured, bool Debug>
 STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch& batch,
@@ -40,10 +70,13 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
     const FrameMaterial& m = u.materials[batch.triangle[0]->material];
     SurfacePacket s;
     set_material(s, m, u.settings);
+    float lod[kLanes] = {};
+    if (Textured && m.texture && u.settings.filter == TextureFilter::Trilinear)
+        texel_lod(batch, a[kAttrUv], a[kAttrUv + 1], *m.texture, lod);
     if (Textured && m.texture)
         for (int i = 0; i < batch.count; ++i) {
             const glm::vec3 texel = sample(*m.texture, {a[kAttrUv][i], a[kAttrUv + 1][i]},
-                                           u.settings.filter, u.settings.wrap, pbr);
+                                           u.settings.filter, u.settings.wrap, pbr, lod[i]);
             s.baseColor.x[i] *= texel.x;
             s.baseColor.y[i] *= texel.y;
             s.baseColor.z[i] *= texel.z;

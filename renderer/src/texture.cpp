@@ -1,6 +1,7 @@
-// Texture construction and sampling (nearest / bilinear, repeat / clamp).
+// Texture construction, mip chains and sampling (nearest / bilinear / trilinear, repeat / clamp).
 #include "stone/texture.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "stone/color.h"
@@ -46,7 +47,39 @@ Texture make_texture(int width, int height, const std::vector<glm::vec3>& encode
         const glm::vec3 c = encodedTexels[i];
         t.texels[i] = quantize(c.x) | quantize(c.y) << 8 | quantize(c.z) << 16;
     }
+    build_mips(t);
     return t;
+}
+
+void build_mips(Texture& t) {
+    t.mips.clear();
+    int w = t.width, h = t.height;
+    const std::uint32_t* src = t.texels.data();
+    while (w > 1 || h > 1) {
+        MipLevel level;
+        level.width = std::max(1, w / 2);
+        level.height = std::max(1, h / 2);
+        level.texels.resize(std::size_t(level.width) * level.height);
+        for (int y = 0; y < level.height; ++y)
+            for (int x = 0; x < level.width; ++x) {
+                const int x0 = std::min(2 * x, w - 1), x1 = std::min(2 * x + 1, w - 1);
+                const int y0 = std::min(2 * y, h - 1), y1 = std::min(2 * y + 1, h - 1);
+                const std::uint32_t q[4] = {
+                    src[std::size_t(y0) * w + x0], src[std::size_t(y0) * w + x1],
+                    src[std::size_t(y1) * w + x0], src[std::size_t(y1) * w + x1]};
+                std::uint32_t out = 0;
+                for (int c = 0; c < 3; ++c) {
+                    unsigned sum = 2;  // rounds the mean of four to nearest
+                    for (std::uint32_t v : q) sum += (v >> (8 * c)) & 0xFF;
+                    out |= (sum / 4) << (8 * c);
+                }
+                level.texels[std::size_t(y) * level.width + x] = out;
+            }
+        t.mips.push_back(std::move(level));
+        w = t.mips.back().width;
+        h = t.mips.back().height;
+        src = t.mips.back().texels.data();
+    }
 }
 
 glm::vec3 texel(const Texture& texture, std::size_t index, bool linear) {
@@ -88,22 +121,12 @@ float reduce(float x, TextureWrap wrap) {
 
 }  // namespace
 
-glm::vec3 sample(const Texture& texture, glm::vec2 uv, TextureFilter filter, TextureWrap wrap,
-                 bool linear) {
-    const std::uint32_t* texels = texture.texels.data();
-    const float* table = linear ? tables().linear : tables().unorm;
-    const int w = texture.width;
-    const int h = texture.height;
-    if (w <= 0 || h <= 0) return glm::vec3(1.0f);
-    const float x = reduce(uv.x, wrap) * float(w);
-    const float y = (1.0f - reduce(uv.y, wrap)) * float(h);  // in [0, h]
-    if (filter == TextureFilter::Nearest) {
-        const int ix = wrap_near(floor_to_int(x), w, wrap);
-        const int iy = wrap_near(floor_to_int(y), h, wrap);
-        return decode(texels[std::size_t(iy) * w + ix], table);
-    }
-    const float fx = x - 0.5f;
-    const float fy = y - 0.5f;
+namespace {
+
+glm::vec3 bilinear(const std::uint32_t* texels, int w, int h, float rx, float ry, TextureWrap wrap,
+                   const float* table) {
+    const float fx = rx * float(w) - 0.5f;
+    const float fy = (1.0f - ry) * float(h) - 0.5f;  // in [-0.5, h - 0.5]
     const int x0 = floor_to_int(fx);
     const int y0 = floor_to_int(fy);
     const float tx = fx - float(x0);
@@ -116,6 +139,37 @@ glm::vec3 sample(const Texture& texture, glm::vec2 uv, TextureFilter filter, Tex
     const glm::vec3 bottom =
         decode(texels[row1 + ix0], table) * (1.0f - tx) + decode(texels[row1 + ix1], table) * tx;
     return top * (1.0f - ty) + bottom * ty;
+}
+
+}  // namespace
+
+glm::vec3 sample(const Texture& texture, glm::vec2 uv, TextureFilter filter, TextureWrap wrap,
+                 bool linear, float lod) {
+    const std::uint32_t* texels = texture.texels.data();
+    const float* table = linear ? tables().linear : tables().unorm;
+    const int w = texture.width;
+    const int h = texture.height;
+    if (w <= 0 || h <= 0) return glm::vec3(1.0f);
+    const float rx = reduce(uv.x, wrap);
+    const float ry = reduce(uv.y, wrap);
+    if (filter == TextureFilter::Nearest) {
+        const int ix = wrap_near(floor_to_int(rx * float(w)), w, wrap);
+        const int iy = wrap_near(floor_to_int((1.0f - ry) * float(h)), h, wrap);
+        return decode(texels[std::size_t(iy) * w + ix], table);
+    }
+    const int levels = int(texture.mips.size());
+    if (filter == TextureFilter::Bilinear || levels == 0 || !(lod > 0.0f))
+        return bilinear(texels, w, h, rx, ry, wrap, table);
+    const float l = std::fmin(lod, float(levels));
+    const int l0 = int(l);
+    const float t = l - float(l0);
+    const auto level = [&](int i) {
+        return i == 0 ? bilinear(texels, w, h, rx, ry, wrap, table)
+                      : bilinear(texture.mips[i - 1].texels.data(), texture.mips[i - 1].width,
+                                 texture.mips[i - 1].height, rx, ry, wrap, table);
+    };
+    const glm::vec3 a = level(l0);
+    return t > 0.0f && l0 < levels ? a * (1.0f - t) + level(l0 + 1) * t : a;
 }
 
 }  // namespace stone

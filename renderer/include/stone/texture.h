@@ -8,17 +8,31 @@
 
 namespace stone {
 
-enum class TextureFilter { Nearest, Bilinear };
+// Trilinear: bilinear in the two mip levels around the pixel's texel footprint, blended
+// (minified textures stop shimmering; magnified ones sample level 0 as bilinear does).
+enum class TextureFilter { Nearest, Bilinear, Trilinear };
 enum class TextureWrap { Repeat, Clamp };
 
 // 8 bits per channel as in the file (sRGB-encoded for colour images), 4 bytes per texel: a third
 // of the memory of float texels, so sampling stays in cache. Values decode through 256-entry
 // tables, to the display value (byte / 255) or to linear light (sRGB-decoded) for the PBR path.
+struct MipLevel {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint32_t> texels;
+};
+
 struct Texture {
     int width = 0;
     int height = 0;
     std::vector<std::uint32_t> texels;  // 0x00BBGGRR, row 0 = top of the image
+    // Levels 1.. of the mip chain, each half the size of the one before (rounded down, at least
+    // 1), texels the mean of a 2x2 block of encoded values. Empty: trilinear samples level 0.
+    std::vector<MipLevel> mips;
 };
+
+// Fills texture.mips from its texels (load_texture and make_texture call it).
+void build_mips(Texture& texture);
 
 // Builds a texture from encoded values in [0, 1] (row 0 = top), rounded to 8 bits.
 Texture make_texture(int width, int height, const std::vector<glm::vec3>& encodedTexels);
@@ -30,8 +44,9 @@ glm::vec3 texel(const Texture& texture, std::size_t index, bool linear = false);
 Texture make_checker_texture(int size = 64, int cells = 8);
 
 // uv (0,0) is the bottom-left of the image (OBJ convention). Texel centres sit at (i + 0.5) / size.
-// `linear` decodes sRGB to linear light. Non-finite uv samples texel (0, 0).
+// `linear` decodes sRGB to linear light. Non-finite uv samples texel (0, 0). `lod` (trilinear
+// only) is log2 of the texels per pixel, clamped to the chain; non-finite means level 0.
 glm::vec3 sample(const Texture& texture, glm::vec2 uv, TextureFilter filter, TextureWrap wrap,
-                 bool linear = false);
+                 bool linear = false, float lod = 0.0f);
 
 }  // namespace stone
