@@ -211,6 +211,12 @@ stone::Image8 plot(const std::vector<const Result*>& rows) {
     }
     line(im, left, H - bottom, W - right, H - bottom, 0xA0A0A0);
     line(im, left, top, left, H - bottom, 0xA0A0A0);
+    text(im, left - 4, H - bottom + 6, "0", 0xA0A0A0);
+    text(im, W - right - 60, H - bottom + 6, fmt(maxMs, 2) + " ms", 0xA0A0A0);
+    text(im, W / 2 - 70, H - bottom + 22, "median frame time (ms)", 0xC0C0C0);
+    text(im, 4, 6, "mean FLIP against the 4x4 reference (top of the axis: " + fmt(maxFlip, 4) + ")",
+         0xC0C0C0);
+    text(im, W - 230, top + 6, "green: Pareto front, red: dominated", 0xC0C0C0);
     std::vector<const Result*> front;
     for (const Result* r : rows)
         if (r->pareto) front.push_back(r);
