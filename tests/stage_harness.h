@@ -31,7 +31,7 @@ inline glm::vec4 at_pixel(double x, double y, int w, int h, float clipW = 1.0f) 
 
 struct StageResult {
     std::vector<ClipVertex> vertices;  // the triangles point into these two
-    ClippedAttributes clipped;
+    SetupStorage storage;
     std::vector<RasterTriangle> triangles;
     SetupCounts counts;
     Framebuffer fb;  // overdraw = how many triangles covered each pixel
@@ -71,7 +71,7 @@ inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, 
 
     std::vector<std::uint32_t> triMaterial(mesh.triangle_count(), 0);
     run_primitive_setup(mesh, u, vertices, triMaterial, 0, mesh.triangle_count(), r.triangles,
-                        r.clipped, r.counts);
+                        r.storage, r.counts);
     r.fb.resize(w, h, kBufferOverdraw | kBufferUv);
     std::fill(r.fb.depth.begin(), r.fb.depth.end(), 1.0f);
     std::vector<const RasterTriangle*> list;

@@ -169,10 +169,15 @@ inline void finish_clip_vertex(const FrameUniforms& u, const ClipPlanes& planes,
                    : ScreenVertex{0, 0, 0.0f, 0.0f};
 }
 
+// Flat shading's light: one evaluation per face, at its centroid with the face normal.
+struct FaceLight {
+    glm::vec3 normal, diffuse, specular;
+};
+
 // A triangle ready to rasterize: snapped, counter-clockwise on screen (positive area in the edge
 // function convention). Its corners' attributes are not copied: they point into the vertex
-// stage's output, or into the setup chunk's ClippedAttributes for corners made by clipping (and
-// for flat shading's per-face light), which keeps the triangle small for dense meshes.
+// stage's output, or into the setup chunk's SetupStorage for corners made by clipping; flat
+// shading's light is the face's own (also in SetupStorage), so flat triangles copy nothing either.
 struct RasterTriangle {
     std::int32_t x[3];
     std::int32_t y[3];
@@ -181,12 +186,17 @@ struct RasterTriangle {
     float z[3];                           // window depth in [0, 1]
     float invW[3];                        // 1 / w (1 for affine interpolation)
     const float* attr[3];                 // kAttrCount values per corner
+    const FaceLight* face;                // flat shading's light of the whole face; else null
     std::uint32_t material;
 };
 
-// Attributes of corners that do not exist in the vertex stage's output. A deque: pointers to its
-// elements stay valid as it grows.
-using ClippedAttributes = std::deque<std::array<float, kAttrCount>>;
+// What one setup chunk's triangles point into besides the vertex stage's output: attributes of
+// corners made by clipping (a deque: pointers to its elements stay valid as it grows) and the
+// faces' flat light.
+struct SetupStorage {
+    std::deque<std::array<float, kAttrCount>> clipped;
+    std::vector<FaceLight> faceLights;  // indexed by triangle - first of the chunk
+};
 
 struct SetupCounts {
     std::uint64_t culled = 0;
@@ -202,13 +212,13 @@ void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
                       const std::vector<std::uint32_t>& vertexMaterial, std::size_t first,
                       std::size_t last, ClipVertex* out);
 
-// Triangles [first, last): cull, clip, snap; appends to `out` (and to `clipped` for corners that
-// are not among `vertices`, which must outlive `out`).
+// Triangles [first, last): cull, clip, snap; appends to `out`, whose triangles point into
+// `vertices` and `storage` (both must outlive them).
 void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                          const std::vector<ClipVertex>& vertices,
                          const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
-                         std::size_t last, std::vector<RasterTriangle>& out,
-                         ClippedAttributes& clipped, SetupCounts& counts);
+                         std::size_t last, std::vector<RasterTriangle>& out, SetupStorage& storage,
+                         SetupCounts& counts);
 
 // A tile's visibility buffer: for each pixel, the nearest fragment so far (its triangle, null for
 // none, and its perspective-correct corner weights). Rasterization fills it and the depth buffer;

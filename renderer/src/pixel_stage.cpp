@@ -49,6 +49,7 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
     const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
     const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
     const bool pbr = model == ShadingModel::Pbr;
+    const bool flat = model == ShadingModel::Flat;
     const bool general = Model == kAnyModel;
 
     // Interpolation of the attributes this combination reads.
@@ -62,9 +63,9 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
             }
     };
     if (general || perPixel) interpolate(kAttrWorldPos, 3);
-    if (general || perPixel || Debug) interpolate(kAttrNormal, 3);
+    if (general || perPixel || (Debug && !flat)) interpolate(kAttrNormal, 3);
     if (general || Textured || Debug) interpolate(kAttrUv, 2);
-    if (general || !perPixel) interpolate(kAttrDiffuse, 6);  // diffuse and specular
+    if (general || model == ShadingModel::Gouraud) interpolate(kAttrDiffuse, 6);  // and specular
 
     // Material: base colour, times the texture where there is one.
     const FrameMaterial& m = u.materials[batch.triangle[0]->material];
@@ -81,7 +82,9 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
             s.baseColor.y[i] *= texel.y;
             s.baseColor.z[i] *= texel.z;
         }
-    if (general || perPixel || Debug) {
+    if (flat && Debug) {  // the face's normal
+        for (int i = 0; i < kLanes; ++i) set_lane(s.normal, i, batch.triangle[i]->face->normal);
+    } else if (general || perPixel || Debug) {
         Vec3Packet rawNormal;
         for (int i = 0; i < kLanes; ++i) {
             rawNormal.x[i] = a[kAttrNormal][i];
@@ -105,7 +108,12 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
         Vec3Packet diffuse, specular;
         if (perPixel) {
             shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
-        } else {  // flat and Gouraud: light computed per face or per vertex, interpolated
+        } else if (flat) {  // light computed per face
+            for (int i = 0; i < kLanes; ++i) {
+                set_lane(diffuse, i, batch.triangle[i]->face->diffuse);
+                set_lane(specular, i, batch.triangle[i]->face->specular);
+            }
+        } else {  // Gouraud: light computed per vertex, interpolated
             for (int i = 0; i < kLanes; ++i) {
                 diffuse.x[i] = a[kAttrDiffuse][i];
                 diffuse.y[i] = a[kAttrDiffuse + 1][i];

@@ -71,12 +71,7 @@ std::int32_t last_pixel(std::int32_t hi) {
     return (hi - kSubpixelOne / 2) >> kSubpixelBits;
 }
 
-// Flat shading: one light evaluation per face, at its centroid with the face normal; faces are
-// lit eight to a packet (runs of one material), before clipping needs them.
-struct FaceLight {
-    glm::vec3 normal, diffuse, specular;
-};
-
+// Flat shading: faces lit eight to a packet (runs of one material).
 void light_faces(const Mesh& mesh, const FrameUniforms& u, const std::vector<ClipVertex>& vertices,
                  const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
                  std::size_t last, std::vector<FaceLight>& out) {
@@ -111,29 +106,21 @@ void light_faces(const Mesh& mesh, const FrameUniforms& u, const std::vector<Cli
     }
 }
 
-void apply_face_light(const FaceLight& light, PolyVertex* v) {
-    for (int i = 0; i < 3; ++i)
-        for (int c = 0; c < 3; ++c) {
-            v[i].attr[kAttrNormal + c] = light.normal[c];
-            v[i].attr[kAttrDiffuse + c] = light.diffuse[c];
-            v[i].attr[kAttrSpecular + c] = light.specular[c];
-        }
-}
-
 }  // namespace
 
 void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                          const std::vector<ClipVertex>& vertices,
                          const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
-                         std::size_t last, std::vector<RasterTriangle>& out,
-                         ClippedAttributes& clipped, SetupCounts& counts) {
+                         std::size_t last, std::vector<RasterTriangle>& out, SetupStorage& storage,
+                         SetupCounts& counts) {
     const int width = u.settings.width;
     const int height = u.settings.height;
     const ClipPlanes planes = clip_planes_for(u);
     const bool perspective = u.settings.perspectiveCorrect;
     const bool flat = u.shading == ShadingModel::Flat;
-    std::vector<FaceLight> faceLights;
-    if (flat) light_faces(mesh, u, vertices, triangleMaterial, first, last, faceLights);
+    storage.clipped.clear();
+    storage.faceLights.clear();
+    if (flat) light_faces(mesh, u, vertices, triangleMaterial, first, last, storage.faceLights);
 
     for (std::size_t t = first; t < last; ++t) {
         const ClipVertex* corner[3];
@@ -160,7 +147,7 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         // Where each polygon corner's attributes live: the vertex stage's output when the corner
         // is an original, unmodified vertex; else a copy kept with the chunk.
         const float* cornerAttr[kMaxClipVertices];
-        if (orCode == 0 && !flat) {
+        if (orCode == 0) {
             // Inside every plane: the corners' own snapped positions and attributes.
             for (int i = 0; i < 3; ++i) {
                 s[i] = corner[i]->screen;
@@ -169,11 +156,8 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         } else {
             PolyVertex poly[kMaxClipVertices];
             for (int i = 0; i < 3; ++i) poly[i] = {glm::dvec4(corner[i]->clip), corner[i]->attr};
-            if (flat) apply_face_light(faceLights[t - first], poly);
-            if (orCode != 0) {
-                ++counts.clipped;
-                count = clip_polygon(planes, orCode, poly, count);
-            }
+            ++counts.clipped;
+            count = clip_polygon(planes, orCode, poly, count);
             // The guarantees the rasterizer relies on: every vertex in front of the near plane,
             // and inside the guard band, so snapped coordinates fit their integers.
             // Intersections of edges between points at 1e30 carry rounding errors of 1e14 even in
@@ -193,7 +177,7 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
             }
             for (int i = 0; i < count; ++i) {
                 s[i] = to_screen(poly[i].clip, width, height, u.settings.subpixelBits);
-                cornerAttr[i] = clipped.emplace_back(poly[i].attr).data();
+                cornerAttr[i] = storage.clipped.emplace_back(poly[i].attr).data();
             }
         }
 
@@ -240,6 +224,7 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                 r.invW[k] = perspective ? sv.invW : 1.0f;
                 r.attr[k] = cornerAttr[idx[k]];
             }
+            r.face = flat ? &storage.faceLights[t - first] : nullptr;
             r.material = material;
             anyDrawn = true;
         }

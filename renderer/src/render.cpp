@@ -103,7 +103,7 @@ struct Renderer::Impl {
     std::vector<std::uint32_t> vertexMaterial;
     std::vector<std::uint32_t> triangleMaterial;
     std::vector<std::vector<RasterTriangle>> chunkTriangles;
-    std::vector<ClippedAttributes> chunkClipped;
+    std::vector<SetupStorage> chunkStorage;
     std::vector<SetupCounts> chunkCounts;
     // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
     std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
@@ -189,7 +189,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     const int tileCount = tilesX * tilesY;
     const int chunks = chunk_count(mesh.triangle_count(), kTriangleChunk);
     s.chunkTriangles.resize(chunks);
-    s.chunkClipped.resize(chunks);
+    s.chunkStorage.resize(chunks);
     s.chunkCounts.assign(chunks, SetupCounts{});
     s.bins.resize(chunks);
     pool.parallel_for(chunks, [&](int c) {
@@ -197,9 +197,8 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
         const std::size_t last = std::min(first + kTriangleChunk, mesh.triangle_count());
         std::vector<RasterTriangle>& tris = s.chunkTriangles[c];
         tris.clear();
-        s.chunkClipped[c].clear();
         run_primitive_setup(mesh, u, s.vertices, s.triangleMaterial, first, last, tris,
-                            s.chunkClipped[c], s.chunkCounts[c]);
+                            s.chunkStorage[c], s.chunkCounts[c]);
         std::vector<std::vector<const RasterTriangle*>>& bins = s.bins[c];
         bins.resize(tileCount);
         for (auto& bin : bins) bin.clear();
