@@ -104,11 +104,13 @@ target_link_libraries(stone-circle-gen PRIVATE renderer stone_warnings)
 
 if(STONE_BUILD_LAB)
   add_subdirectory(third_party)
-  # The window-free parts (camera, render thread, async loading) are a library the tests use.
+  # The window-free parts (camera, render thread, async loading, accuracy measurement) are a
+  # library the tests use.
   add_library(lab_core STATIC
     app/lab/orbit_camera.cpp
     app/lab/render_worker.cpp
-    app/lab/async_load.cpp)
+    app/lab/async_load.cpp
+    app/lab/accuracy_job.cpp)
   target_include_directories(lab_core PUBLIC app/lab)
   target_link_libraries(lab_core PUBLIC renderer PRIVATE stone_warnings)
 

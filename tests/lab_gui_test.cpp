@@ -285,8 +285,7 @@ TEST_F(LabGui, AccuracyPanelMeasuresThePresetsAndShowsTheHeatmap) {
     click(start.rect("accuracy_header"));
     const Shot open = lab.shot();
     click(open.rect("accuracy_measure"));
-    // The measurement holds the UI for a second or two; a key pressed meanwhile would be missed.
-    std::this_thread::sleep_for(6s);
+    // The measurement runs off the UI thread; the screenshot waits for it (settled()).
     const Shot measured = lab.shot();
     ASSERT_EQ(measured.state["accuracy"].size(), 4u) << measured.state.dump();
     std::map<std::string, nlohmann::json> rows;

@@ -96,7 +96,8 @@ bool Lab::animated() const {
 }
 
 bool Lab::settled() const {
-    return shown_.version == version_ && !worker_.busy() && !load_.running();
+    return shown_.version == version_ && !worker_.busy() && !load_.running() &&
+           !accuracyJob_.running();
 }
 
 // Views shown in the main viewport (or saved): resolved at render size. Thumbnails are resolved
@@ -117,6 +118,7 @@ void Lab::frame(float dtSeconds) {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     layoutRects_.clear();
+    poll_accuracy();  // before the panel, so the frame that shows the figures lays them out
 
     bool changed = false;
     if (animated()) {
@@ -530,6 +532,24 @@ void Lab::adopt_scene(stone::Scene scene) {
     scene_ = std::move(scene);
     orbit_ = orbit_from_camera(scene_.camera);
     homeCamera_ = scene_.camera;
+}
+
+void Lab::poll_accuracy() {
+    AccuracyResult result;
+    if (!accuracyJob_.take(result)) return;
+    if (!result.error.empty()) {
+        status_ = "accuracy: " + result.error;
+        statusIsError_ = true;
+        return;
+    }
+    accuracyRows_ = std::move(result.rows);
+    accuracyWidth_ = result.width;
+    accuracyHeight_ = result.height;
+    if (!accuracyTexture_) accuracyTexture_ = std::make_unique<ViewTexture>();
+    accuracyTexture_->upload(result.heatmap);
+    status_ = "accuracy measured at " + std::to_string(result.width) + "x" +
+              std::to_string(result.height);
+    statusIsError_ = false;
 }
 
 void Lab::frame_mesh() {

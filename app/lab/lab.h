@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "accuracy_job.h"
 #include "async_load.h"
 #include "file_dialog.h"
 #include "orbit_camera.h"
@@ -71,7 +72,7 @@ class Lab {
     void save_scene_dialog();
     void adopt_scene(stone::Scene scene);
     void frame_mesh();
-    void measure_accuracy();
+    void poll_accuracy();
     void write_screenshot();
     void remember(const std::string& name);
     void add_recent(const std::string& path);
@@ -121,11 +122,8 @@ class Lab {
     int thumbnailHeight_ = 0;
 
     // Accuracy: the current settings and each preset measured against the reference renderer,
-    // at a reduced size (the reference is slow on purpose), on demand.
-    struct AccuracyRow {
-        std::string name;
-        double ms, psnrDb, flipMean;
-    };
+    // on demand, off the UI thread.
+    AccuracyJob accuracyJob_;
     std::vector<AccuracyRow> accuracyRows_;
     std::unique_ptr<ViewTexture> accuracyTexture_;  // FLIP heatmap of the current settings
     bool showAccuracy_ = false;

@@ -454,11 +454,17 @@ bool Lab::panel_accuracy() {
     changed |= ImGui::Checkbox("fast maths", &settings_.fastMath);
     tip("Schlick's rational x / (n - n x + x) in place of the specular power: one division "
         "instead of a log and an exp; a wider, brighter highlight.");
-    if (ImGui::Button("measure against the reference")) measure_accuracy();
+    if (accuracyJob_.running()) {
+        ImGui::TextDisabled("measuring against the reference...");
+    } else if (ImGui::Button("measure against the reference")) {
+        accuracyJob_.start(scene_, settings_, time_, pendingWidth_, pendingHeight_);
+        status_ = "measuring accuracy...";
+        statusIsError_ = false;
+    }
     remember("accuracy_measure");
     tip("Renders the current settings and each preset at up to 480 pixels wide, and the "
         "double-precision reference (1x or 4x4), then shows time, PSNR and mean FLIP. Takes a "
-        "second or two.");
+        "second or two, off the UI thread.");
     if (!accuracyRows_.empty()) {
         ImGui::Checkbox("show FLIP heatmap", &showAccuracy_);
         remember("accuracy_heatmap");
@@ -469,45 +475,6 @@ bool Lab::panel_accuracy() {
             ImGui::Text("%-9s %7.2f  %7.2f   %.5f", r.name.c_str(), r.ms, r.psnrDb, r.flipMean);
     }
     return changed;
-}
-
-void Lab::measure_accuracy() {
-    const int w = std::min(480, std::max(1, pendingWidth_));
-    const int h =
-        std::max(1, int(std::lround(double(w) * pendingHeight_ / std::max(1, pendingWidth_))));
-    accuracyWidth_ = w;
-    accuracyHeight_ = h;
-    accuracyRows_.clear();
-    try {
-        stone::Renderer renderer;
-        const auto measure = [&](const std::string& name, const stone::Scene& scene,
-                                 stone::RenderSettings settings, bool heatmap) {
-            settings.width = w;
-            settings.height = h;
-            settings.timeSeconds = time_;
-            settings.debugBuffers = 0;
-            const stone::RungMeasurement m = stone::measure_rung(
-                renderer, scene, settings, 3, stone::reference_for(scene, settings));
-            accuracyRows_.push_back(
-                {name, m.medianMs, std::min(m.error.psnrDb, 999.0), m.flip.mean});
-            if (heatmap) {
-                if (!accuracyTexture_) accuracyTexture_ = std::make_unique<ViewTexture>();
-                accuracyTexture_->upload(stone::flip_heatmap(m.flip));
-            }
-        };
-        measure("current", scene_, settings_, true);
-        for (const stone::QualityPreset& p : stone::quality_presets()) {
-            stone::Scene scene = scene_;
-            stone::RenderSettings settings = settings_;
-            stone::apply_quality_preset(p, scene, settings);
-            measure(p.name, scene, settings, false);
-        }
-        status_ = "accuracy measured at " + std::to_string(w) + "x" + std::to_string(h);
-        statusIsError_ = false;
-    } catch (const std::exception& e) {
-        status_ = std::string("accuracy: ") + e.what();
-        statusIsError_ = true;
-    }
 }
 
 void Lab::panel_stats() {

@@ -1,0 +1,41 @@
+// The lab's accuracy measurement, off the UI thread: the current settings and each preset against
+// the reference renderer, at a reduced size (the reference is slow on purpose).
+#pragma once
+
+#include <future>
+#include <string>
+#include <vector>
+
+#include "stone/render.h"
+#include "stone/resolve.h"
+#include "stone/scene.h"
+
+namespace lab {
+
+struct AccuracyRow {
+    std::string name;
+    double ms, psnrDb, flipMean;
+};
+
+struct AccuracyResult {
+    int width = 0, height = 0;
+    std::vector<AccuracyRow> rows;  // "current", then each preset
+    stone::Image8 heatmap;          // FLIP of the current settings
+    std::string error;              // set when the measurement failed
+};
+
+class AccuracyJob {
+  public:
+    // Starts measuring copies of `scene` and `settings` at up to 480 pixels wide, keeping the
+    // aspect of viewWidth x viewHeight. Ignored while a measurement runs.
+    void start(const stone::Scene& scene, const stone::RenderSettings& settings, float timeSeconds,
+               int viewWidth, int viewHeight);
+    bool running() const { return future_.valid(); }
+    // The finished measurement, once (false while running or when none was started).
+    bool take(AccuracyResult& out);
+
+  private:
+    std::future<AccuracyResult> future_;
+};
+
+}  // namespace lab
