@@ -203,7 +203,7 @@ std::vector<double> feature_difference(const Planes& r, const Planes& t, double 
 }  // namespace
 
 FlipResult flip(const Image8& reference, const Image8& test, double pixelsPerDegree) {
-    compare_images(reference, test);  // the same size checks
+    check_comparable(reference, test);
     if (!(pixelsPerDegree > 0.0) || !std::isfinite(pixelsPerDegree))
         throw Error("FLIP needs a positive pixels-per-degree");
     const Planes r = decode(reference), t = decode(test);

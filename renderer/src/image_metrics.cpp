@@ -10,9 +10,7 @@
 
 namespace stone {
 
-namespace {
-
-void check_same_size(const Image8& a, const Image8& b) {
+void check_comparable(const Image8& a, const Image8& b) {
     if (a.width <= 0 || a.height <= 0 || b.width <= 0 || b.height <= 0)
         throw Error("cannot compare an empty image");
     if (a.width != b.width || a.height != b.height)
@@ -21,10 +19,8 @@ void check_same_size(const Image8& a, const Image8& b) {
                     std::to_string(b.height) + ")");
 }
 
-}  // namespace
-
 ImageError compare_images(const Image8& a, const Image8& b) {
-    check_same_size(a, b);
+    check_comparable(a, b);
     const std::size_t pixels = std::size_t(a.width) * a.height;
     double sumSquared = 0.0, sum = 0.0;
     int worst = 0;
@@ -45,7 +41,7 @@ ImageError compare_images(const Image8& a, const Image8& b) {
 }
 
 Image8 error_heatmap(const Image8& a, const Image8& b) {
-    check_same_size(a, b);
+    check_comparable(a, b);
     std::vector<float> values(std::size_t(a.width) * a.height);
     for (std::size_t p = 0; p < values.size(); ++p) {
         int d = 0;

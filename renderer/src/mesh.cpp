@@ -1,6 +1,8 @@
 // Mesh invariants and bounds.
 #include "stone/mesh.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <glm/common.hpp>
 
@@ -8,6 +10,12 @@
 #include "stone/math.h"
 
 namespace stone {
+
+void triangle_materials(const Mesh& mesh, std::vector<std::uint32_t>& out) {
+    out.assign(mesh.triangle_count(), 0);
+    for (const MaterialGroup& g : mesh.groups)
+        std::fill_n(out.begin() + g.firstTriangle, g.triangleCount, g.material);
+}
 
 Bounds compute_bounds(const Mesh& mesh) {
     if (mesh.positions.empty()) return {};

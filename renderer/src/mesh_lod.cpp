@@ -36,9 +36,8 @@ Mesh decimate_mesh(const Mesh& mesh, float keep) {
         handles[i] = om.add_vertex(LodMesh::Point(p.x, p.y, p.z));
         om.property(source, handles[i]) = int(i);
     }
-    std::vector<std::uint32_t> triangleMaterial(mesh.triangle_count(), 0);
-    for (const MaterialGroup& g : mesh.groups)
-        std::fill_n(triangleMaterial.begin() + g.firstTriangle, g.triangleCount, g.material);
+    std::vector<std::uint32_t> triangleMaterial;
+    triangle_materials(mesh, triangleMaterial);
     std::vector<std::size_t> refused;  // non-manifold for OpenMesh: kept as they are
     for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
         const LodMesh::FaceHandle f =

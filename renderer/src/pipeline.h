@@ -205,6 +205,13 @@ struct SetupCounts {
     std::uint64_t drawn = 0;
 };
 
+// The frame's materials: overrides applied, base colour linearised for PBR, textures only when
+// on (shared by the renderer and the reference renderer).
+std::vector<FrameMaterial> frame_materials(const Scene& scene, const RenderSettings& settings);
+
+// Throws stone::Error naming the size when a frame side is outside [1, kMaxFramebufferSide].
+void check_frame_size(int width, int height);
+
 // ---- Stage entry points ----------------------------------------------------------------------
 
 // Vertices [first, last) of the mesh to clip space plus attributes.

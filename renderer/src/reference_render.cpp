@@ -312,10 +312,7 @@ Image8 render_reference(const Scene& scene, const RenderSettings& settings, int 
     if (samplesPerAxis != 1 && samplesPerAxis != 2 && samplesPerAxis != 4)
         throw Error("reference samples per axis must be 1, 2 or 4 (got " +
                     std::to_string(samplesPerAxis) + ")");
-    if (settings.width < 1 || settings.height < 1 || settings.width > kMaxFramebufferSide ||
-        settings.height > kMaxFramebufferSide)
-        throw Error("image size must be between 1x1 and " + std::to_string(kMaxFramebufferSide) +
-                    "x" + std::to_string(kMaxFramebufferSide));
+    check_frame_size(settings.width, settings.height);
     if (!scene.mesh) throw Error("scene has no mesh");
     const Mesh& mesh = *scene.mesh;
     const bool pbr = scene.shading == ShadingModel::Pbr;
@@ -323,16 +320,9 @@ Image8 render_reference(const Scene& scene, const RenderSettings& settings, int 
     // Lights and materials as the fast renderer resolves them (scene values, not approximations).
     FrameUniforms u;
     u.lights = resolve_lights(scene.lights, settings.timeSeconds);
-    for (const Material& original : mesh.materials) {
-        const Material m = apply_override(original, scene.materialOverride);
-        u.materials.push_back({pbr ? srgb_to_linear(m.baseColor) : m.baseColor,
-                               settings.textures ? m.texture.get() : nullptr, m.specularIntensity,
-                               m.specularPower, m.metallic, m.roughness});
-    }
-    std::vector<std::uint32_t> triMaterial(mesh.triangle_count(), 0);
-    for (const MaterialGroup& g : mesh.groups)
-        for (std::uint32_t i = g.firstTriangle; i < g.firstTriangle + g.triangleCount; ++i)
-            triMaterial[i] = g.material;
+    u.materials = frame_materials(scene, settings);
+    std::vector<std::uint32_t> triMaterial;
+    triangle_materials(mesh, triMaterial);
 
     const glm::dmat4 clipFromWorld =
         clip_from_world(scene.camera, double(settings.width) / settings.height);

@@ -43,13 +43,7 @@ FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) 
     u.settings = settings;
     u.nearPlane = scene.camera.nearPlane;
     u.farPlane = scene.camera.farPlane;
-    const bool pbr = scene.shading == ShadingModel::Pbr;
-    for (const Material& original : scene.mesh->materials) {
-        const Material m = apply_override(original, scene.materialOverride);
-        u.materials.push_back({pbr ? srgb_to_linear(m.baseColor) : m.baseColor,
-                               settings.textures ? m.texture.get() : nullptr, m.specularIntensity,
-                               m.specularPower, m.metallic, m.roughness});
-    }
+    u.materials = frame_materials(scene, settings);
     return u;
 }
 
@@ -96,6 +90,25 @@ void downsample(const Framebuffer& big, int k, Framebuffer& fb) {
 
 }  // namespace
 
+std::vector<FrameMaterial> frame_materials(const Scene& scene, const RenderSettings& settings) {
+    const bool pbr = scene.shading == ShadingModel::Pbr;
+    std::vector<FrameMaterial> out;
+    for (const Material& original : scene.mesh->materials) {
+        const Material m = apply_override(original, scene.materialOverride);
+        out.push_back({pbr ? srgb_to_linear(m.baseColor) : m.baseColor,
+                       settings.textures ? m.texture.get() : nullptr, m.specularIntensity,
+                       m.specularPower, m.metallic, m.roughness});
+    }
+    return out;
+}
+
+void check_frame_size(int width, int height) {
+    if (width < 1 || height < 1 || width > kMaxFramebufferSide || height > kMaxFramebufferSide)
+        throw Error("image size must be between 1x1 and " + std::to_string(kMaxFramebufferSide) +
+                    "x" + std::to_string(kMaxFramebufferSide) + " (got " + std::to_string(width) +
+                    "x" + std::to_string(height) + ")");
+}
+
 struct Renderer::Impl {
     std::unique_ptr<ThreadPool> pool;
     int poolThreads = -1;  // settings.threads the pool was made for
@@ -116,11 +129,7 @@ Renderer::~Renderer() = default;
 
 RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings, Framebuffer& fb) {
     const Clock::time_point frameStart = Clock::now();
-    if (settings.width < 1 || settings.height < 1 || settings.width > kMaxFramebufferSide ||
-        settings.height > kMaxFramebufferSide)
-        throw Error("image size must be between 1x1 and " + std::to_string(kMaxFramebufferSide) +
-                    "x" + std::to_string(kMaxFramebufferSide) + " (got " +
-                    std::to_string(settings.width) + "x" + std::to_string(settings.height) + ")");
+    check_frame_size(settings.width, settings.height);
     if (!scene.mesh) throw Error("scene has no mesh");
     if (settings.subpixelBits != 4 && settings.subpixelBits != 8)
         throw Error("subpixel bits must be 4 or 8 (got " + std::to_string(settings.subpixelBits) +
@@ -167,13 +176,11 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
 
     // ---- Vertex stage
     Clock::time_point t = Clock::now();
+    triangle_materials(mesh, s.triangleMaterial);
     s.vertexMaterial.assign(mesh.positions.size(), 0);
-    s.triangleMaterial.assign(mesh.triangle_count(), 0);
-    for (const MaterialGroup& g : mesh.groups)
-        for (std::uint32_t i = g.firstTriangle; i < g.firstTriangle + g.triangleCount; ++i) {
-            s.triangleMaterial[i] = g.material;
-            for (int k = 0; k < 3; ++k) s.vertexMaterial[mesh.indices[3 * i + k]] = g.material;
-        }
+    for (std::size_t i = 0; i < mesh.triangle_count(); ++i)
+        for (int k = 0; k < 3; ++k)
+            s.vertexMaterial[mesh.indices[3 * i + k]] = s.triangleMaterial[i];
     s.vertices.resize(mesh.positions.size());
     pool.parallel_for(chunk_count(mesh.positions.size(), kVertexChunk), [&](int c) {
         const std::size_t first = std::size_t(c) * kVertexChunk;

@@ -15,6 +15,9 @@ struct ImageError {
 };
 
 // Throws stone::Error when the sizes differ or an image is empty.
+void check_comparable(const Image8& a, const Image8& b);
+
+// Throws as check_comparable.
 ImageError compare_images(const Image8& a, const Image8& b);
 
 // Per-pixel error heatmap: the square root of the largest channel difference on the ramp of

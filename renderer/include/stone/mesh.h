@@ -52,6 +52,9 @@ struct Bounds {
 
 Bounds compute_bounds(const Mesh& mesh);
 
+// The material index of every triangle, from the groups (into `out`, reusing its storage).
+void triangle_materials(const Mesh& mesh, std::vector<std::uint32_t>& out);
+
 // Checks the invariants above (sizes agree, indices in range, groups cover the triangles,
 // everything finite); throws stone::Error naming the first violation.
 void validate_mesh(const Mesh& mesh);
