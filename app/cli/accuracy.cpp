@@ -19,6 +19,7 @@
 #pragma GCC diagnostic pop
 
 #include "arguments.h"
+#include "format.h"
 #include "stone/accuracy.h"
 #include "stone/error.h"
 #include "stone/flip.h"
@@ -148,12 +149,6 @@ struct Result {
     std::string dominatedBy;
 };
 
-std::string fmt(double v, int decimals) {
-    char s[64];
-    std::snprintf(s, sizeof s, "%.*f", decimals, v);
-    return s;
-}
-
 // ---- The plot: median ms (x) against mean FLIP versus the 4x4 reference (y) -------------------
 
 void fill_rect(stone::Image8& im, int x0, int y0, int x1, int y1, std::uint32_t rgb) {
@@ -212,9 +207,10 @@ stone::Image8 plot(const std::vector<const Result*>& rows) {
     line(im, left, H - bottom, W - right, H - bottom, 0xA0A0A0);
     line(im, left, top, left, H - bottom, 0xA0A0A0);
     text(im, left - 4, H - bottom + 6, "0", 0xA0A0A0);
-    text(im, W - right - 60, H - bottom + 6, fmt(maxMs, 2) + " ms", 0xA0A0A0);
+    text(im, W - right - 60, H - bottom + 6, app::fixed(maxMs, 2) + " ms", 0xA0A0A0);
     text(im, W / 2 - 70, H - bottom + 22, "median frame time (ms)", 0xC0C0C0);
-    text(im, 4, 6, "mean FLIP against the 4x4 reference (top of the axis: " + fmt(maxFlip, 4) + ")",
+    text(im, 4, 6,
+         "mean FLIP against the 4x4 reference (top of the axis: " + app::fixed(maxFlip, 4) + ")",
          0xC0C0C0);
     text(im, W - 230, top + 6, "green: Pareto front, red: dominated", 0xC0C0C0);
     std::vector<const Result*> front;
@@ -362,14 +358,15 @@ int run_accuracy(const std::vector<std::string>& args) {
               "note |\n|---|---:|---:|---:|---:|---:|---|---|\n";
         for (const Result& r : results) {
             if (r.scene != named.name) continue;
-            const std::string psnr = std::isinf(r.error.psnrDb) ? "inf" : fmt(r.error.psnrDb, 2);
+            const std::string psnr =
+                std::isinf(r.error.psnrDb) ? "inf" : app::fixed(r.error.psnrDb, 2);
             const std::string note = r.pareto ? "Pareto front"
                                      : !r.dominatedBy.empty()
                                          ? "slower and less accurate than " + r.dominatedBy
                                          : "";
-            md << "| " << r.rung << " | " << fmt(r.medianMs, 2) << " | " << psnr << " | "
-               << fmt(r.error.maxAbsError, 4) << " | " << fmt(r.flipMean, 5) << " | "
-               << (r.flipVsSupersampled < 0 ? "-" : fmt(r.flipVsSupersampled, 5)) << " | "
+            md << "| " << r.rung << " | " << app::fixed(r.medianMs, 2) << " | " << psnr << " | "
+               << app::fixed(r.error.maxAbsError, 4) << " | " << app::fixed(r.flipMean, 5) << " | "
+               << (r.flipVsSupersampled < 0 ? "-" : app::fixed(r.flipVsSupersampled, 5)) << " | "
                << r.reference << " | " << note << " |\n";
             json row = {
                 {"scene", r.scene},

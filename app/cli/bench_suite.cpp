@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "format.h"
 #include "stone/error.h"
 
 namespace {
@@ -37,12 +38,6 @@ json run_case(const std::string& self, const Case& c, bool quick) {
     j["name"] = c.name;
     j["args"] = c.args;
     return j;
-}
-
-std::string fmt(double v, int decimals = 2) {
-    char s[64];
-    std::snprintf(s, sizeof s, "%.*f", decimals, v);
-    return s;
 }
 
 }  // namespace
@@ -101,10 +96,10 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
         double rss = 0.0;
         for (const char* model : models) {
             const json& r = find("builtin", std::string(size) + " " + model);
-            md << " | " << fmt(r["median_ms"].get<double>());
+            md << " | " << app::fixed(r["median_ms"].get<double>());
             rss = std::max(rss, r["peak_rss_mb"].get<double>());
         }
-        md << " | " << fmt(rss, 0) << " |\n";
+        md << " | " << app::fixed(rss, 0) << " |\n";
     }
     md << "\n## Meshes\n\n| case | triangles | median | min | max | vertex | setup | raster | peak "
           "RSS MB |\n"
@@ -113,9 +108,10 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
         if (r["group"] != "sphere") continue;
         const json& st = r["stages_median_ms"];
         md << "| " << r["name"].get<std::string>() << " | " << r["triangles"].get<std::size_t>()
-           << " | " << fmt(r["median_ms"]) << " | " << fmt(r["min_ms"]) << " | " << fmt(r["max_ms"])
-           << " | " << fmt(st["vertex"]) << " | " << fmt(st["setup"]) << " | " << fmt(st["raster"])
-           << " | " << fmt(r["peak_rss_mb"], 0) << " |\n";
+           << " | " << app::fixed(r["median_ms"]) << " | " << app::fixed(r["min_ms"]) << " | "
+           << app::fixed(r["max_ms"]) << " | " << app::fixed(st["vertex"]) << " | "
+           << app::fixed(st["setup"]) << " | " << app::fixed(st["raster"]) << " | "
+           << app::fixed(r["peak_rss_mb"], 0) << " |\n";
     }
     md << "\n## Cost against triangle count (sphere, 1280x720, Phong)\n\n"
           "| triangles | median ms | ms per million triangles | vertex | setup | raster | peak RSS "
@@ -125,10 +121,10 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
         if (r["group"] != "triangles") continue;
         const double tris = double(r["triangles"].get<std::size_t>());
         const json& st = r["stages_median_ms"];
-        md << "| " << r["triangles"].get<std::size_t>() << " | " << fmt(r["median_ms"]) << " | "
-           << fmt(r["median_ms"].get<double>() / (tris / 1e6)) << " | " << fmt(st["vertex"])
-           << " | " << fmt(st["setup"]) << " | " << fmt(st["raster"]) << " | "
-           << fmt(r["peak_rss_mb"], 0) << " |\n";
+        md << "| " << r["triangles"].get<std::size_t>() << " | " << app::fixed(r["median_ms"])
+           << " | " << app::fixed(r["median_ms"].get<double>() / (tris / 1e6)) << " | "
+           << app::fixed(st["vertex"]) << " | " << app::fixed(st["setup"]) << " | "
+           << app::fixed(st["raster"]) << " | " << app::fixed(r["peak_rss_mb"], 0) << " |\n";
     }
     md << "\n## Cost against pixel count (built-in scene, Phong)\n\n"
           "| size | pixels | pixels shaded | median ms | ns per pixel |\n|---|---|---|---|---|\n";
@@ -136,13 +132,14 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
         if (r["group"] != "pixels") continue;
         const double pixels = double(r["size"][0].get<int>()) * r["size"][1].get<int>();
         md << "| " << r["name"].get<std::string>() << " | " << std::size_t(pixels) << " | "
-           << r["pixels_shaded"].get<std::size_t>() << " | " << fmt(r["median_ms"]) << " | "
-           << fmt(r["median_ms"].get<double>() * 1e6 / pixels) << " |\n";
+           << r["pixels_shaded"].get<std::size_t>() << " | " << app::fixed(r["median_ms"]) << " | "
+           << app::fixed(r["median_ms"].get<double>() * 1e6 / pixels) << " |\n";
     }
     const double one = find("threads", "1")["median_ms"], two = find("threads", "2")["median_ms"];
     md << "\n## Threads (built-in scene, 1280x720, Phong)\n\n| threads | median ms |\n|---|---|\n| "
           "1 | "
-       << fmt(one) << " |\n| 2 | " << fmt(two) << " |\n\nSpeed-up: " << fmt(one / two) << "x\n";
+       << app::fixed(one) << " |\n| 2 | " << app::fixed(two)
+       << " |\n\nSpeed-up: " << app::fixed(one / two) << "x\n";
 
     struct Target {
         std::string what;
@@ -165,8 +162,8 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
     json targetJson = json::array();
     for (const Target& t : targets) {
         const bool met = t.atLeast ? t.measured >= t.limit : t.measured <= t.limit;
-        md << "| " << t.what << " | " << (t.atLeast ? ">= " : "<= ") << fmt(t.limit, 1) << " "
-           << t.unit << " | " << fmt(t.measured) << " " << t.unit << " | "
+        md << "| " << t.what << " | " << (t.atLeast ? ">= " : "<= ") << app::fixed(t.limit, 1)
+           << " " << t.unit << " | " << app::fixed(t.measured) << " " << t.unit << " | "
            << (met ? "yes" : "**no**") << " |\n";
         targetJson.push_back({{"target", t.what},
                               {"limit", t.limit},

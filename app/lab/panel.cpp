@@ -62,6 +62,28 @@ bool falloff_combo(stone::Falloff& falloff) {
     return changed;
 }
 
+// One light's header row: its enable box (with `enableTip` when given), "KIND i" and a remove
+// button, which sets `remove` to i. Returns whether the enable box changed.
+bool light_header(const char* kind, std::size_t i, bool& enabled, const char* enableTip,
+                  int& remove) {
+    ImGui::Separator();
+    const bool changed = ImGui::Checkbox("##on", &enabled);
+    if (enableTip) tip(enableTip);
+    ImGui::SameLine();
+    ImGui::Text("%s %zu", kind, i);
+    ImGui::SameLine(ImGui::GetContentRegionAvail().x - 40.0f);
+    if (ImGui::SmallButton("remove")) remove = int(i);
+    return changed;
+}
+
+// Removes lights[remove] when a remove button asked for it.
+template <typename Light>
+bool remove_light(std::vector<Light>& lights, int remove) {
+    if (remove < 0) return false;
+    lights.erase(lights.begin() + remove);
+    return true;
+}
+
 }  // namespace
 
 bool Lab::draw_panel() {
@@ -169,14 +191,10 @@ bool Lab::panel_lights() {
     for (std::size_t i = 0; i < lights.directional.size(); ++i) {
         stone::DirectionalLight& l = lights.directional[i];
         ImGui::PushID(int(i));
-        ImGui::Separator();
-        changed |= ImGui::Checkbox("##on", &l.enabled);
-        tip("Enable this light. Each enabled light adds its cost to every shaded pixel (or "
-            "vertex).");
-        ImGui::SameLine();
-        ImGui::Text("Directional %zu", i);
-        ImGui::SameLine(ImGui::GetContentRegionAvail().x - 40.0f);
-        if (ImGui::SmallButton("remove")) remove = int(i);
+        changed |= light_header("Directional", i, l.enabled,
+                                "Enable this light. Each enabled light adds its cost to every "
+                                "shaded pixel (or vertex).",
+                                remove);
         changed |= direction_widget("direction", l.direction);
         changed |= ImGui::ColorEdit3("colour", &l.color.x, ImGuiColorEditFlags_Float);
         changed |= ImGui::SliderFloat("intensity", &l.intensity, 0.0f, 4.0f);
@@ -184,20 +202,12 @@ bool Lab::panel_lights() {
         tip("Scales the light's colour.");
         ImGui::PopID();
     }
-    if (remove >= 0) {
-        lights.directional.erase(lights.directional.begin() + remove);
-        changed = true;
-    }
+    changed |= remove_light(lights.directional, remove);
     remove = -1;
     for (std::size_t i = 0; i < lights.point.size(); ++i) {
         stone::PointLight& l = lights.point[i];
         ImGui::PushID(1000 + int(i));
-        ImGui::Separator();
-        changed |= ImGui::Checkbox("##on", &l.enabled);
-        ImGui::SameLine();
-        ImGui::Text("Point %zu", i);
-        ImGui::SameLine(ImGui::GetContentRegionAvail().x - 40.0f);
-        if (ImGui::SmallButton("remove")) remove = int(i);
+        changed |= light_header("Point", i, l.enabled, nullptr, remove);
         changed |= ImGui::DragFloat3("position", &l.position.x, 0.02f);
         changed |= ImGui::ColorEdit3("colour", &l.color.x, ImGuiColorEditFlags_Float);
         changed |= ImGui::SliderFloat("intensity", &l.intensity, 0.0f, 4.0f);
@@ -214,20 +224,12 @@ bool Lab::panel_lights() {
         }
         ImGui::PopID();
     }
-    if (remove >= 0) {
-        lights.point.erase(lights.point.begin() + remove);
-        changed = true;
-    }
+    changed |= remove_light(lights.point, remove);
     remove = -1;
     for (std::size_t i = 0; i < lights.spot.size(); ++i) {
         stone::SpotLight& l = lights.spot[i];
         ImGui::PushID(2000 + int(i));
-        ImGui::Separator();
-        changed |= ImGui::Checkbox("##on", &l.enabled);
-        ImGui::SameLine();
-        ImGui::Text("Spot %zu", i);
-        ImGui::SameLine(ImGui::GetContentRegionAvail().x - 40.0f);
-        if (ImGui::SmallButton("remove")) remove = int(i);
+        changed |= light_header("Spot", i, l.enabled, nullptr, remove);
         changed |= ImGui::DragFloat3("position", &l.position.x, 0.02f);
         changed |= direction_widget("direction", l.direction);
         changed |= ImGui::ColorEdit3("colour", &l.color.x, ImGuiColorEditFlags_Float);
@@ -240,10 +242,7 @@ bool Lab::panel_lights() {
         changed |= falloff_combo(l.falloff);
         ImGui::PopID();
     }
-    if (remove >= 0) {
-        lights.spot.erase(lights.spot.begin() + remove);
-        changed = true;
-    }
+    changed |= remove_light(lights.spot, remove);
     ImGui::Separator();
     if (ImGui::Button("+ directional")) {
         lights.directional.push_back({});
