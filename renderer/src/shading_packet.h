@@ -1,6 +1,6 @@
 // The shading models over packets of kLanes surface points in structure-of-arrays form, so the
-// compiler vectorises every per-light loop (shading.cpp builds them for AVX2 and for baseline
-// x86-64 and picks one at load time). The scalar shade_blinn_phong / shade_pbr in shading.h run a
+// compiler vectorises every per-light loop (shading.cpp builds them for x86-64-v3 and for
+// baseline x86-64 and picks one at load time). The scalar shade_blinn_phong / shade_pbr in shading.h run a
 // one-lane packet: there is one implementation of each model. Internal to the renderer.
 #pragma once
 
@@ -13,13 +13,16 @@ namespace stone {
 
 constexpr int kLanes = 8;
 
-// Functions whose loops run over packets are built twice, for AVX2 and for baseline x86-64; the
-// dynamic loader picks one for the running CPU (GCC's target_clones, an ifunc). flatten inlines
-// every helper into each clone, so the helpers are built for the same target.
+// Functions whose loops run over packets are built twice, for x86-64-v3 (AVX2 and FMA: fused
+// multiply-adds took a sixth off the built-in scene's frame) and for baseline x86-64; the dynamic
+// loader picks one for the running CPU (GCC's target_clones, an ifunc). flatten inlines every
+// helper into each clone, so the helpers are built for the same target. The two builds round
+// differently (a fused multiply-add rounds once), so their images may differ in the last bit of a
+// few pixels; one machine always runs the same build, whatever the thread count.
 // Not under the sanitizers: their runtimes start after ifunc resolvers run.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
     !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-#define STONE_PACKET_CLONES __attribute__((target_clones("avx2", "default"), flatten))
+#define STONE_PACKET_CLONES __attribute__((target_clones("arch=x86-64-v3", "default"), flatten))
 #else
 #define STONE_PACKET_CLONES
 #endif
