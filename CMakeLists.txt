@@ -16,7 +16,9 @@ option(STONE_BUILD_LAB "Build the GLFW + ImGui lab window" ON)
 
 # ---- Interface targets: warnings and sanitizers ------------------------------------------------
 add_library(stone_warnings INTERFACE)
-target_compile_options(stone_warnings INTERFACE -Wall -Wextra)
+# -Wno-psabi: GCC and Clang note that 32-byte vector values (the shading packets' Lanes) are
+# passed differently with and without AVX; they only pass between functions of one build.
+target_compile_options(stone_warnings INTERFACE -Wall -Wextra -Wno-psabi)
 
 add_library(stone_sanitizers INTERFACE)
 if(STONE_FUZZ)

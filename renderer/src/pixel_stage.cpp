@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "stone/texture.h"
+#include "texture_packet.h"
 
 namespace stone {
 
@@ -18,8 +18,8 @@ constexpr int kAnyModel = -1;
 // Trilinear's level of detail per lane: log2 of the texels one pixel step covers (the longer of
 // the x and y steps). The screen-space derivative of the perspective-correct uv = sum q_k uv_k /
 // sum q_k, q_k = l_k / w_k with l_k affine on screen, is sum (dl_k/dx / w_k)(uv_k - uv) / sum q_k.
-void texel_lod(const FragmentBatch& batch, const float (&u)[kLanes], const float (&v)[kLanes],
-               const Texture& texture, float (&lod)[kLanes]) {
+Lanes texel_lod(const FragmentBatch& batch, Lanes u, Lanes v, const Texture& texture) {
+    Lanes lod{};
     for (int i = 0; i < kLanes; ++i) {
         const RasterTriangle& t = *batch.triangle[i];
         const float b[3] = {batch.b0[i], batch.b1[i], batch.b2[i]};
@@ -41,6 +41,32 @@ void texel_lod(const FragmentBatch& batch, const float (&u)[kLanes], const float
                                      dudy * dudy * w * w + dvdy * dvdy * h * h);
         lod[i] = rho2 > 1.0f ? 0.5f * std::log2(rho2) : 0.0f;
     }
+    return lod;
+}
+
+// Attributes [first, first + count) of every lane's triangle, interpolated with the lane's
+// corner weights. When all lanes share one triangle (most batches inside a large triangle) its
+// corners are read once.
+void interpolate(const FragmentBatch& batch, int first, int count, Lanes* out) {
+    const RasterTriangle* t0 = batch.triangle[0];
+    bool one = true;
+    for (int i = 1; i < kLanes; ++i) one &= batch.triangle[i] == t0;
+    for (int k = first; k < first + count; ++k) {
+        Lanes c0{}, c1{}, c2{};
+        if (one) {
+            c0 = splat(t0->attr[0][k]);
+            c1 = splat(t0->attr[1][k]);
+            c2 = splat(t0->attr[2][k]);
+        } else {
+            for (int i = 0; i < kLanes; ++i) {
+                const RasterTriangle& t = *batch.triangle[i];
+                c0[i] = t.attr[0][k];
+                c1[i] = t.attr[1][k];
+                c2[i] = t.attr[2][k];
+            }
+        }
+        out[k] = batch.b0 * c0 + batch.b1 * c1 + batch.b2 * c2;
+    }
 }
 
 template <int Model, bool Textured, bool Debug>
@@ -53,59 +79,39 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
     const bool general = Model == kAnyModel;
 
     // Interpolation of the attributes this combination reads.
-    float a[kAttrCount][kLanes];
-    const auto interpolate = [&](int first, int count) {
-        for (int k = first; k < first + count; ++k)
-            for (int i = 0; i < kLanes; ++i) {
-                const RasterTriangle& t = *batch.triangle[i];
-                a[k][i] = batch.b0[i] * t.attr[0][k] + batch.b1[i] * t.attr[1][k] +
-                          batch.b2[i] * t.attr[2][k];
-            }
-    };
-    if (general || perPixel) interpolate(kAttrWorldPos, 3);
-    if (general || perPixel || (Debug && !flat)) interpolate(kAttrNormal, 3);
-    if (general || Textured || Debug) interpolate(kAttrUv, 2);
-    if (general || model == ShadingModel::Gouraud) interpolate(kAttrDiffuse, 6);  // and specular
+    Lanes a[kAttrCount];
+    if (general || perPixel) interpolate(batch, kAttrWorldPos, 3, a);
+    if (general || perPixel || (Debug && !flat)) interpolate(batch, kAttrNormal, 3, a);
+    if (general || Textured || Debug) interpolate(batch, kAttrUv, 2, a);
+    if (general || model == ShadingModel::Gouraud) interpolate(batch, kAttrDiffuse, 6, a);
 
     // Material: base colour, times the texture where there is one.
     const FrameMaterial& m = u.materials[batch.triangle[0]->material];
-    SurfacePacket s;
+    SurfacePacket s{};
     set_material(s, m, u.settings);
-    float lod[kLanes] = {};
-    if (Textured && m.texture && u.settings.filter == TextureFilter::Trilinear)
-        texel_lod(batch, a[kAttrUv], a[kAttrUv + 1], *m.texture, lod);
-    if (Textured && m.texture)
-        for (int i = 0; i < batch.count; ++i) {
-            const glm::vec3 texel = sample(*m.texture, {a[kAttrUv][i], a[kAttrUv + 1][i]},
-                                           u.settings.filter, u.settings.wrap, pbr, lod[i]);
-            s.baseColor.x[i] *= texel.x;
-            s.baseColor.y[i] *= texel.y;
-            s.baseColor.z[i] *= texel.z;
-        }
+    if (Textured && m.texture) {
+        const Lanes lod = u.settings.filter == TextureFilter::Trilinear
+                              ? texel_lod(batch, a[kAttrUv], a[kAttrUv + 1], *m.texture)
+                              : Lanes{};
+        const Vec3Packet texel = sample_lanes(*m.texture, a[kAttrUv], a[kAttrUv + 1], lod,
+                                              u.settings.filter, u.settings.wrap, pbr);
+        s.baseColor = {s.baseColor.x * texel.x, s.baseColor.y * texel.y, s.baseColor.z * texel.z};
+    }
     if (flat && Debug) {  // the face's normal
         for (int i = 0; i < kLanes; ++i) set_lane(s.normal, i, batch.triangle[i]->face->normal);
     } else if (general || perPixel || Debug) {
-        Vec3Packet rawNormal;
-        for (int i = 0; i < kLanes; ++i) {
-            rawNormal.x[i] = a[kAttrNormal][i];
-            rawNormal.y[i] = a[kAttrNormal + 1][i];
-            rawNormal.z[i] = a[kAttrNormal + 2][i];
-        }
-        normalize_lanes(rawNormal, broadcast({0.0f, 0.0f, 1.0f}), s.normal);
+        s.normal = normalize_lanes({a[kAttrNormal], a[kAttrNormal + 1], a[kAttrNormal + 2]},
+                                   broadcast({0.0f, 0.0f, 1.0f}));
     }
     if (general || perPixel)
-        for (int i = 0; i < kLanes; ++i) {
-            s.position.x[i] = a[kAttrWorldPos][i];
-            s.position.y[i] = a[kAttrWorldPos + 1][i];
-            s.position.z[i] = a[kAttrWorldPos + 2][i];
-        }
+        s.position = {a[kAttrWorldPos], a[kAttrWorldPos + 1], a[kAttrWorldPos + 2]};
 
     // Shading model.
     Vec3Packet color, lighting;
     if (pbr) {
         shade_pbr_packet(u.lights, s, u.cameraPosition, color, lighting);
     } else {
-        Vec3Packet diffuse, specular;
+        Vec3Packet diffuse{}, specular{};
         if (perPixel) {
             shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
         } else if (flat) {  // light computed per face
@@ -114,36 +120,23 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
                 set_lane(specular, i, batch.triangle[i]->face->specular);
             }
         } else {  // Gouraud: light computed per vertex, interpolated
-            for (int i = 0; i < kLanes; ++i) {
-                diffuse.x[i] = a[kAttrDiffuse][i];
-                diffuse.y[i] = a[kAttrDiffuse + 1][i];
-                diffuse.z[i] = a[kAttrDiffuse + 2][i];
-                specular.x[i] = a[kAttrSpecular][i];
-                specular.y[i] = a[kAttrSpecular + 1][i];
-                specular.z[i] = a[kAttrSpecular + 2][i];
-            }
+            diffuse = {a[kAttrDiffuse], a[kAttrDiffuse + 1], a[kAttrDiffuse + 2]};
+            specular = {a[kAttrSpecular], a[kAttrSpecular + 1], a[kAttrSpecular + 2]};
         }
-        for (int i = 0; i < kLanes; ++i) {
-            color.x[i] = diffuse.x[i] * s.baseColor.x[i] + specular.x[i];
-            color.y[i] = diffuse.y[i] * s.baseColor.y[i] + specular.y[i];
-            color.z[i] = diffuse.z[i] * s.baseColor.z[i] + specular.z[i];
-            if (Debug) {
-                lighting.x[i] = diffuse.x[i] + specular.x[i];
-                lighting.y[i] = diffuse.y[i] + specular.y[i];
-                lighting.z[i] = diffuse.z[i] + specular.z[i];
-            }
-        }
+        color = {diffuse.x * s.baseColor.x + specular.x, diffuse.y * s.baseColor.y + specular.y,
+                 diffuse.z * s.baseColor.z + specular.z};
+        if (Debug)
+            lighting = {diffuse.x + specular.x, diffuse.y + specular.y, diffuse.z + specular.z};
     }
 
     // Output merge (the depth test already passed when the fragment joined the batch).
     const std::uint32_t buffers = Debug ? fb.buffers : 0u;
     for (int i = 0; i < batch.count; ++i) {
         const std::uint32_t p = batch.pixel[i];
-        fb.color[p] = {color.x[i], color.y[i], color.z[i]};
+        fb.color[p] = get_lane(color, i);
         if (!Debug) continue;
-        if (buffers & kBufferNormals) fb.normal[p] = {s.normal.x[i], s.normal.y[i], s.normal.z[i]};
-        if (buffers & kBufferLighting)
-            fb.lighting[p] = {lighting.x[i], lighting.y[i], lighting.z[i]};
+        if (buffers & kBufferNormals) fb.normal[p] = get_lane(s.normal, i);
+        if (buffers & kBufferLighting) fb.lighting[p] = get_lane(lighting, i);
         if (buffers & kBufferUv) fb.uv[p] = {a[kAttrUv][i], a[kAttrUv + 1][i]};
     }
 }

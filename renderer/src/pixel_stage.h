@@ -1,6 +1,5 @@
 // Pixel stage: turns interpolated attributes into a colour, per shading model, for a batch of up
-// to kLanes fragments of one triangle at a time (structure of arrays, so the interpolation and
-// the shading loops vectorise). Materials turn parameters and textures into surface values; the
+// to kLanes fragments of one material at a time (lane-wise arithmetic on Lanes). Materials turn parameters and textures into surface values; the
 // shading models in shading.cpp turn surface values into light. Internal to the renderer.
 #pragma once
 
@@ -16,7 +15,7 @@ struct FragmentBatch {
     std::uint32_t pixel[kLanes] = {};
     const RasterTriangle* triangle[kLanes] = {};
     // Weights of each lane's triangle's three corners: perspective-correct barycentrics.
-    float b0[kLanes] = {}, b1[kLanes] = {}, b2[kLanes] = {};
+    Lanes b0 = {}, b1 = {}, b2 = {};
 };
 
 // Shades the batch and writes colour and the debug buffers.

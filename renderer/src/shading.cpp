@@ -56,27 +56,71 @@ FrameLights resolve_lights(const LightSet& lights, float timeSeconds) {
 }
 
 // ---- The original lab's terms ----------------------------------------------------------------
-
-float lambert_ratio(glm::vec3 lightTravel, glm::vec3 normal) {
-    return saturate(glm::dot(-lightTravel, normal));
-}
+//
+// Each term is written once, for T = float (the scalar functions in shading.h) and T = Lanes (the
+// packets below): arithmetic and ?: read the same for both.
 
 namespace {
 
+template <typename T>
+T constant(float v) {
+    return T{} + v;
+}
+
 // The falloff curves of distance_attenuation for x = saturate(d / r), r valid.
-template <Falloff F>
-float falloff_curve(float x, float distance) {
+template <Falloff F, typename T>
+T falloff_curve(T x, T distance) {
     if constexpr (F == Falloff::Linear) return 1.0f - x;
     if constexpr (F == Falloff::Quadratic) return (1.0f - x) * (1.0f - x);
     if constexpr (F == Falloff::InverseSquare) {
-        const float x2 = x * x;
-        const float window = saturate(1.0f - x2 * x2);
-        const float d = distance > 0.01f ? distance : 0.01f;
+        const T x2 = x * x;
+        const T window = saturate(1.0f - x2 * x2);
+        const T d = distance > 0.01f ? distance : constant<T>(0.01f);
         return window * window / (d * d);
     }
 }
 
+// spot_cone for surfaceRatio = saturate(dot(toSurface, coneDirection)).
+template <typename T>
+T cone_weight(T surfaceRatio, float cosInner, float cosOuter) {
+    const float edge = cosInner - cosOuter;
+    // Equal (or nearly equal) cone angles: a hard cut instead of a division by ~0.
+    if (!(edge > 1e-6f)) return surfaceRatio >= cosOuter ? constant<T>(1.0f) : constant<T>(0.0f);
+    return 1.0f - saturate((cosInner - surfaceRatio) / edge);
+}
+
+template <typename T>
+T d_ggx(T NoH, float alpha) {
+    const float a = alpha > 0.002f ? alpha : 0.002f;
+    const float a2 = a * a;
+    const T nh = saturate(NoH);
+    const T f = (nh * a2 - nh) * nh + 1.0f;  // (NoH^2 (a^2 - 1) + 1), >= a^2 > 0
+    return a2 / (kPi * f * f);
+}
+
+template <typename T>
+T v_smith_ggx_correlated(T NoV, T NoL, float alpha) {
+    const T nv = saturate(NoV) > 1e-4f ? saturate(NoV) : constant<T>(1e-4f);
+    const T nl = saturate(NoL) > 1e-4f ? saturate(NoL) : constant<T>(1e-4f);
+    const float a2 = alpha * alpha;
+    const T ggxV = nl * lanes_sqrt(nv * nv * (1.0f - a2) + a2);
+    const T ggxL = nv * lanes_sqrt(nl * nl * (1.0f - a2) + a2);
+    return 0.5f / (ggxV + ggxL);
+}
+
+// Schlick's (1 - VoH)^5: F = f0 + (1 - f0) * weight.
+template <typename T>
+T schlick_weight(T VoH) {
+    const T m = 1.0f - saturate(VoH);
+    const T m2 = m * m;
+    return m2 * m2 * m;
+}
+
 }  // namespace
+
+float lambert_ratio(glm::vec3 lightTravel, glm::vec3 normal) {
+    return saturate(glm::dot(-lightTravel, normal));
+}
 
 float distance_attenuation(float distance, float radius, Falloff falloff) {
     if (!positive_finite(radius)) return 0.0f;
@@ -93,11 +137,7 @@ float distance_attenuation(float distance, float radius, Falloff falloff) {
 }
 
 float spot_cone(glm::vec3 toSurface, glm::vec3 coneDirection, float cosInner, float cosOuter) {
-    const float surfaceRatio = saturate(glm::dot(toSurface, coneDirection));
-    const float edge = cosInner - cosOuter;
-    // Equal (or nearly equal) cone angles: a hard cut instead of a division by ~0.
-    if (!(edge > 1e-6f)) return surfaceRatio >= cosOuter ? 1.0f : 0.0f;
-    return 1.0f - saturate((cosInner - surfaceRatio) / edge);
+    return cone_weight(saturate(glm::dot(toSurface, coneDirection)), cosInner, cosOuter);
 }
 
 float blinn_phong_specular(glm::vec3 normal, glm::vec3 lightTravel, glm::vec3 toViewer,
@@ -111,26 +151,15 @@ float blinn_phong_specular(glm::vec3 normal, glm::vec3 lightTravel, glm::vec3 to
 // ---- Physically based terms ------------------------------------------------------------------
 
 float D_GGX(float NoH, float alpha) {
-    const float a = alpha > 0.002f ? alpha : 0.002f;
-    const float a2 = a * a;
-    const float nh = saturate(NoH);
-    const float f = (nh * a2 - nh) * nh + 1.0f;  // (NoH^2 (a^2 - 1) + 1), >= a^2 > 0
-    return a2 / (kPi * f * f);
+    return d_ggx(NoH, alpha);
 }
 
 float V_SmithGGXCorrelated(float NoV, float NoL, float alpha) {
-    const float nv = saturate(NoV) > 1e-4f ? saturate(NoV) : 1e-4f;
-    const float nl = saturate(NoL) > 1e-4f ? saturate(NoL) : 1e-4f;
-    const float a2 = alpha * alpha;
-    const float ggxV = nl * std::sqrt(nv * nv * (1.0f - a2) + a2);
-    const float ggxL = nv * std::sqrt(nl * nl * (1.0f - a2) + a2);
-    return 0.5f / (ggxV + ggxL);
+    return v_smith_ggx_correlated(NoV, NoL, alpha);
 }
 
 glm::vec3 F_Schlick(glm::vec3 f0, float VoH) {
-    const float m = 1.0f - saturate(VoH);
-    const float m2 = m * m;
-    return f0 + (glm::vec3(1.0f) - f0) * (m2 * m2 * m);
+    return f0 + (glm::vec3(1.0f) - f0) * schlick_weight(VoH);
 }
 
 float Fd_Lambert() {
@@ -139,9 +168,9 @@ float Fd_Lambert() {
 
 // ---- Shading models, over packets ------------------------------------------------------------
 //
-// Every loop runs over all kLanes lanes with selects instead of branches, so it vectorises; the
-// conditions that skip a light in the formulas (behind the surface, attenuated to zero, outside
-// the cone) become a zero weight. Light-wide choices (falloff, specular on/off) are hoisted out.
+// Lane-wise arithmetic with selects instead of branches; the conditions that skip a light in the
+// formulas (behind the surface, attenuated to zero, outside the cone) become a zero weight.
+// Light-wide choices (falloff, specular on/off) are hoisted out.
 
 namespace {
 
@@ -149,64 +178,40 @@ namespace {
 // times cone; 0 = no light) that scales its radiance.
 struct IncidentPacket {
     Vec3Packet travel;
-    float weight[kLanes];
+    Lanes weight;
     glm::vec3 radiance;
 };
 
-template <Falloff F>
-void attenuate_lanes(const float* distance, float radius, float* weight) {
-    if (!positive_finite(radius)) {
-        for (int i = 0; i < kLanes; ++i) weight[i] = 0.0f;
-        return;
-    }
-    for (int i = 0; i < kLanes; ++i)
-        weight[i] = falloff_curve<F>(saturate(distance[i] / radius), distance[i]);
-}
-
 // Distance attenuation per lane; the falloff is one per light, so the switch sits outside.
-void attenuate(const float* distance, float radius, Falloff falloff, float* weight) {
+Lanes attenuate(Lanes distance, float radius, Falloff falloff) {
+    if (!positive_finite(radius)) return Lanes{};
+    const Lanes x = saturate(distance / radius);
     switch (falloff) {
         case Falloff::Linear:
-            return attenuate_lanes<Falloff::Linear>(distance, radius, weight);
+            return falloff_curve<Falloff::Linear>(x, distance);
         case Falloff::Quadratic:
-            return attenuate_lanes<Falloff::Quadratic>(distance, radius, weight);
+            return falloff_curve<Falloff::Quadratic>(x, distance);
         case Falloff::InverseSquare:
-            return attenuate_lanes<Falloff::InverseSquare>(distance, radius, weight);
+            return falloff_curve<Falloff::InverseSquare>(x, distance);
     }
+    return Lanes{};
 }
 
-// d = position - origin per lane, and its length.
-void offsets_from(const Vec3Packet& position, glm::vec3 origin, Vec3Packet& d, float* distance) {
-    for (int i = 0; i < kLanes; ++i) {
-        d.x[i] = position.x[i] - origin.x;
-        d.y[i] = position.y[i] - origin.y;
-        d.z[i] = position.z[i] - origin.z;
-        distance[i] = std::sqrt(d.x[i] * d.x[i] + d.y[i] * d.y[i] + d.z[i] * d.z[i]);
-    }
+Vec3Packet offsets_from(const Vec3Packet& position, glm::vec3 origin) {
+    return {position.x - origin.x, position.y - origin.y, position.z - origin.z};
 }
 
 // Unit vectors from each lane's position to the camera; the normal where the camera sits on the
 // surface (no view direction: looking along the normal is the limit that keeps BRDFs finite).
-void to_viewer(const SurfacePacket& s, glm::vec3 cameraPosition, Vec3Packet& v) {
-    Vec3Packet toCamera;
-    for (int i = 0; i < kLanes; ++i) {
-        toCamera.x[i] = cameraPosition.x - s.position.x[i];
-        toCamera.y[i] = cameraPosition.y - s.position.y[i];
-        toCamera.z[i] = cameraPosition.z - s.position.z[i];
-    }
-    normalize_lanes(toCamera, s.normal, v);
+Vec3Packet to_viewer(const SurfacePacket& s, glm::vec3 cameraPosition) {
+    const Vec3Packet toCamera{cameraPosition.x - s.position.x, cameraPosition.y - s.position.y,
+                              cameraPosition.z - s.position.z};
+    return normalize_lanes(toCamera, s.normal);
 }
 
 // Half vectors normalize(-travel + v); the normal where they vanish (light straight at the viewer).
-void half_vectors(const Vec3Packet& v, const Vec3Packet& travel, const Vec3Packet& n,
-                  Vec3Packet& hn) {
-    Vec3Packet h;
-    for (int i = 0; i < kLanes; ++i) {
-        h.x[i] = v.x[i] - travel.x[i];
-        h.y[i] = v.y[i] - travel.y[i];
-        h.z[i] = v.z[i] - travel.z[i];
-    }
-    normalize_lanes(h, n, hn);
+Vec3Packet half_vectors(const Vec3Packet& v, const Vec3Packet& travel, const Vec3Packet& n) {
+    return normalize_lanes({v.x - travel.x, v.y - travel.y, v.z - travel.z}, n);
 }
 
 // Calls f(IncidentPacket) for every light, in the order directional, point, spot.
@@ -215,29 +220,28 @@ void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position
     IncidentPacket in;
     for (const FrameDirectional& l : lights.directional) {
         in.travel = broadcast(l.direction);
-        for (int i = 0; i < kLanes; ++i) in.weight[i] = 1.0f;
+        in.weight = splat(1.0f);
         in.radiance = l.radiance;
         f(in);
     }
     // A surface point exactly at the light has no incident direction: treat it as lit head-on
     // (straight down, the up-facing default normal's opposite).
     const Vec3Packet down = broadcast({0.0f, -1.0f, 0.0f});
-    Vec3Packet d;
-    float distance[kLanes];
     for (const FramePoint& l : lights.point) {
-        offsets_from(position, l.position, d, distance);
-        attenuate(distance, l.radius, l.falloff, in.weight);
-        normalize_lanes(d, down, in.travel);
+        const Vec3Packet d = offsets_from(position, l.position);
+        const Lanes distance = lanes_sqrt(dot(d, d));
+        in.weight = attenuate(distance, l.radius, l.falloff);
+        in.travel = normalize_lanes(d, down);
         in.radiance = l.radiance;
         f(in);
     }
     for (const FrameSpot& l : lights.spot) {
-        offsets_from(position, l.position, d, distance);
-        attenuate(distance, l.range, l.falloff, in.weight);
-        normalize_lanes(d, broadcast(l.direction), in.travel);
-        for (int i = 0; i < kLanes; ++i)
-            in.weight[i] *= spot_cone({in.travel.x[i], in.travel.y[i], in.travel.z[i]}, l.direction,
-                                      l.cosInner, l.cosOuter);
+        const Vec3Packet d = offsets_from(position, l.position);
+        const Lanes distance = lanes_sqrt(dot(d, d));
+        const Vec3Packet direction = broadcast(l.direction);
+        in.travel = normalize_lanes(d, direction);
+        in.weight = attenuate(distance, l.range, l.falloff) *
+                    cone_weight(saturate(dot(in.travel, direction)), l.cosInner, l.cosOuter);
         in.radiance = l.radiance;
         f(in);
     }
@@ -248,103 +252,76 @@ void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position
 STONE_PACKET_CLONES
 void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
                               glm::vec3 cameraPosition, Vec3Packet& diffuse, Vec3Packet& specular) {
-    const Vec3Packet& n = s.normal;
-    Vec3Packet v;
-    to_viewer(s, cameraPosition, v);
-    diffuse = broadcast(lights.ambient);
-    specular = Vec3Packet{};
+    const Vec3Packet n = s.normal;
+    const Vec3Packet v = to_viewer(s, cameraPosition);
+    Vec3Packet dif = broadcast(lights.ambient), spec{};
     const bool withSpecular = s.specularIntensity > 0.0f;
     const bool powered = s.specularPower > 0.0f;  // power <= 0: pow(x, 0) = 1
     const float power = std::fmin(s.specularPower, 1e30f);
     for_each_light_packet(lights, s.position, [&](const IncidentPacket& in) {
-        float ratio[kLanes];
-        for (int i = 0; i < kLanes; ++i) {
-            const float r = saturate(
-                -(in.travel.x[i] * n.x[i] + in.travel.y[i] * n.y[i] + in.travel.z[i] * n.z[i]));
-            ratio[i] = (r > 0.0f) & (in.weight[i] > 0.0f) ? r : 0.0f;
-            const float w = ratio[i] > 0.0f ? in.weight[i] * ratio[i] : 0.0f;
-            diffuse.x[i] += in.radiance.x * w;
-            diffuse.y[i] += in.radiance.y * w;
-            diffuse.z[i] += in.radiance.z * w;
-        }
+        const Lanes r = saturate(-dot(in.travel, n));
+        const LaneInts lit = (r > 0.0f) & (in.weight > 0.0f);
+        const Lanes w = lit ? in.weight * r : splat(0.0f);
+        dif.x += in.radiance.x * w;
+        dif.y += in.radiance.y * w;
+        dif.z += in.radiance.z * w;
         if (!withSpecular) return;
-        Vec3Packet hn;
-        half_vectors(v, in.travel, n, hn);
-        float highlight[kLanes];
-        if (powered && s.fastMath)
-            for (int i = 0; i < kLanes; ++i)
-                highlight[i] = pow01_fast(
-                    saturate(n.x[i] * hn.x[i] + n.y[i] * hn.y[i] + n.z[i] * hn.z[i]), power);
-        else if (powered)
-            for (int i = 0; i < kLanes; ++i)
-                highlight[i] =
-                    pow01(saturate(n.x[i] * hn.x[i] + n.y[i] * hn.y[i] + n.z[i] * hn.z[i]), power);
-        else
-            for (int i = 0; i < kLanes; ++i) highlight[i] = 1.0f;
-        for (int i = 0; i < kLanes; ++i) {
-            const float w =
-                ratio[i] > 0.0f ? in.weight[i] * (s.specularIntensity * highlight[i]) : 0.0f;
-            specular.x[i] += in.radiance.x * w;
-            specular.y[i] += in.radiance.y * w;
-            specular.z[i] += in.radiance.z * w;
-        }
+        const Lanes nh = saturate(dot(n, half_vectors(v, in.travel, n)));
+        const Lanes highlight = !powered    ? splat(1.0f)
+                                : s.fastMath ? pow01_fast(nh, power)
+                                             : pow01(nh, power);
+        const Lanes ws = lit ? in.weight * (s.specularIntensity * highlight) : splat(0.0f);
+        spec.x += in.radiance.x * ws;
+        spec.y += in.radiance.y * ws;
+        spec.z += in.radiance.z * ws;
     });
-    for (int i = 0; i < kLanes; ++i) {
-        diffuse.x[i] = saturate(diffuse.x[i]);
-        diffuse.y[i] = saturate(diffuse.y[i]);
-        diffuse.z[i] = saturate(diffuse.z[i]);
-    }
+    diffuse = {saturate(dif.x), saturate(dif.y), saturate(dif.z)};
+    specular = spec;
 }
 
 STONE_PACKET_CLONES
 void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::vec3 cameraPosition,
                       Vec3Packet& color, Vec3Packet& irradiance) {
-    const Vec3Packet& n = s.normal;
-    Vec3Packet v;
-    to_viewer(s, cameraPosition, v);
+    const Vec3Packet n = s.normal;
+    const Vec3Packet v = to_viewer(s, cameraPosition);
     const float metallic = saturate(s.metallic);
     const float roughness = saturate(s.roughness);
     const float alpha = roughness * roughness;
-    Vec3Packet diffuseColor, f0;
-    float NoV[kLanes];
-    for (int i = 0; i < kLanes; ++i) {
-        const glm::vec3 base{s.baseColor.x[i], s.baseColor.y[i], s.baseColor.z[i]};
-        const glm::vec3 dc = base * (1.0f - metallic);
-        const glm::vec3 f = glm::vec3(0.04f) * (1.0f - metallic) + base * metallic;
-        diffuseColor.x[i] = dc.x;
-        diffuseColor.y[i] = dc.y;
-        diffuseColor.z[i] = dc.z;
-        f0.x[i] = f.x;
-        f0.y[i] = f.y;
-        f0.z[i] = f.z;
-        NoV[i] = n.x[i] * v.x[i] + n.y[i] * v.y[i] + n.z[i] * v.z[i];
-        color.x[i] = lights.ambient.x * (dc.x + f.x);
-        color.y[i] = lights.ambient.y * (dc.y + f.y);
-        color.z[i] = lights.ambient.z * (dc.z + f.z);
-    }
-    irradiance = broadcast(lights.ambient);
+    const Vec3Packet& base = s.baseColor;
+    const Vec3Packet diffuseColor{base.x * (1.0f - metallic), base.y * (1.0f - metallic),
+                                  base.z * (1.0f - metallic)};
+    const float dielectric = 0.04f * (1.0f - metallic);
+    const Vec3Packet f0{dielectric + base.x * metallic, dielectric + base.y * metallic,
+                        dielectric + base.z * metallic};
+    const Lanes NoV = dot(n, v);
+    Vec3Packet out{lights.ambient.x * (diffuseColor.x + f0.x),
+                   lights.ambient.y * (diffuseColor.y + f0.y),
+                   lights.ambient.z * (diffuseColor.z + f0.z)};
+    Vec3Packet arriving = broadcast(lights.ambient);
     for_each_light_packet(lights, s.position, [&](const IncidentPacket& in) {
-        Vec3Packet hn;
-        half_vectors(v, in.travel, n, hn);
-        for (int i = 0; i < kLanes; ++i) {
-            const float NoL = saturate(
-                -(n.x[i] * in.travel.x[i] + n.y[i] * in.travel.y[i] + n.z[i] * in.travel.z[i]));
-            const float NoH = saturate(n.x[i] * hn.x[i] + n.y[i] * hn.y[i] + n.z[i] * hn.z[i]);
-            const float VoH = saturate(v.x[i] * hn.x[i] + v.y[i] * hn.y[i] + v.z[i] * hn.z[i]);
-            const float specular = D_GGX(NoH, alpha) * V_SmithGGXCorrelated(NoV[i], NoL, alpha);
-            const glm::vec3 fr = specular * F_Schlick({f0.x[i], f0.y[i], f0.z[i]}, VoH);
-            const bool lit = (NoL > 0.0f) & (in.weight[i] > 0.0f);
-            // Radiance is scaled by pi so intensity 1 on a white Lambert surface reflects 1.
-            const float scale = lit ? kPi * NoL * in.weight[i] : 0.0f;
-            color.x[i] += (diffuseColor.x[i] * Fd_Lambert() + fr.x) * scale * in.radiance.x;
-            color.y[i] += (diffuseColor.y[i] * Fd_Lambert() + fr.y) * scale * in.radiance.y;
-            color.z[i] += (diffuseColor.z[i] * Fd_Lambert() + fr.z) * scale * in.radiance.z;
-            const float arriving = lit ? NoL * in.weight[i] : 0.0f;
-            irradiance.x[i] += in.radiance.x * arriving;
-            irradiance.y[i] += in.radiance.y * arriving;
-            irradiance.z[i] += in.radiance.z * arriving;
-        }
+        const Vec3Packet hn = half_vectors(v, in.travel, n);
+        const Lanes NoL = saturate(-dot(n, in.travel));
+        const Lanes NoH = saturate(dot(n, hn));
+        const Lanes VoH = saturate(dot(v, hn));
+        const Lanes specular = d_ggx(NoH, alpha) * v_smith_ggx_correlated(NoV, NoL, alpha);
+        const Lanes fresnel = schlick_weight(VoH);
+        const LaneInts lit = (NoL > 0.0f) & (in.weight > 0.0f);
+        // Radiance is scaled by pi so intensity 1 on a white Lambert surface reflects 1.
+        const Lanes scale = lit ? kPi * NoL * in.weight : splat(0.0f);
+        const auto channel = [&](Lanes diffuseC, Lanes f0C, float radiance) {
+            const Lanes fr = specular * (f0C + (1.0f - f0C) * fresnel);
+            return (diffuseC * Fd_Lambert() + fr) * scale * radiance;
+        };
+        out.x += channel(diffuseColor.x, f0.x, in.radiance.x);
+        out.y += channel(diffuseColor.y, f0.y, in.radiance.y);
+        out.z += channel(diffuseColor.z, f0.z, in.radiance.z);
+        const Lanes incoming = lit ? NoL * in.weight : splat(0.0f);
+        arriving.x += in.radiance.x * incoming;
+        arriving.y += in.radiance.y * incoming;
+        arriving.z += in.radiance.z * incoming;
     });
+    color = out;
+    irradiance = arriving;
 }
 
 // ---- Shading models, one surface point: a one-lane packet ----------------------------------

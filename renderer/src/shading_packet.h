@@ -1,7 +1,7 @@
-// The shading models over packets of kLanes surface points in structure-of-arrays form, so the
-// compiler vectorises every per-light loop (shading.cpp builds them for x86-64-v3 and for
-// baseline x86-64 and picks one at load time). The scalar shade_blinn_phong / shade_pbr in shading.h run a
-// one-lane packet: there is one implementation of each model. Internal to the renderer.
+// The shading models over packets of kLanes surface points, one value per lane in vector types
+// (shading.cpp builds them for x86-64-v3 and for baseline x86-64 and picks one at load time). The
+// scalar shade_blinn_phong / shade_pbr in shading.h run a one-lane packet: there is one
+// implementation of each model. Internal to the renderer.
 #pragma once
 
 #include <cmath>
@@ -12,6 +12,42 @@
 namespace stone {
 
 constexpr int kLanes = 8;
+
+// One float, or one 32-bit integer / comparison mask (all bits set = true), per lane: GCC's and
+// Clang's vector extensions. Arithmetic, comparisons and ?: work lane by lane and compile to
+// vector instructions (two SSE registers per value on baseline x86-64, one AVX register in the
+// x86-64-v3 build), so the shading maths stays in registers instead of going through arrays that
+// the auto-vectoriser may or may not take. Lanes are read and written with [i].
+using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
+using LaneInts = std::int32_t __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
+
+inline Lanes splat(float v) {
+    return Lanes{} + v;
+}
+
+inline Lanes lanes_sqrt(Lanes v) {
+    Lanes r{};
+    for (int i = 0; i < kLanes; ++i) r[i] = std::sqrt(v[i]);  // one vector square root
+    return r;
+}
+
+// The one-lane form, for terms written once for float and for Lanes.
+inline float lanes_sqrt(float v) {
+    return std::sqrt(v);
+}
+
+inline Lanes lanes_min(Lanes a, Lanes b) {
+    return a < b ? a : b;
+}
+
+inline Lanes lanes_max(Lanes a, Lanes b) {
+    return a > b ? a : b;
+}
+
+// Clamps to [0, 1] per lane; NaN maps to 0 (as stone::saturate).
+inline Lanes saturate(Lanes x) {
+    return x > 0.0f ? (x < 1.0f ? x : splat(1.0f)) : splat(0.0f);
+}
 
 // Functions whose loops run over packets are built twice, for x86-64-v3 (AVX2 and FMA: fused
 // multiply-adds took a sixth off the built-in scene's frame) and for baseline x86-64; the dynamic
@@ -27,13 +63,16 @@ constexpr int kLanes = 8;
 #define STONE_PACKET_CLONES
 #endif
 
-// No member initialisers: packets are built lane by lane in the hot loops; write Vec3Packet{}
-// where zeros are wanted.
+// Write Vec3Packet{} where zeros are wanted.
 struct Vec3Packet {
-    float x[kLanes];
-    float y[kLanes];
-    float z[kLanes];
+    Lanes x;
+    Lanes y;
+    Lanes z;
 };
+
+inline Lanes dot(const Vec3Packet& a, const Vec3Packet& b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 
 // Points on one material: position (world), unit normal (world) and base colour per lane.
 struct SurfacePacket {
@@ -48,15 +87,11 @@ struct SurfacePacket {
 };
 
 // safe_normalize per lane, with a fallback per lane.
-inline void normalize_lanes(const Vec3Packet& v, const Vec3Packet& fallback, Vec3Packet& out) {
-    for (int i = 0; i < kLanes; ++i) {
-        const float l2 = v.x[i] * v.x[i] + v.y[i] * v.y[i] + v.z[i] * v.z[i];
-        const bool ok = (l2 > 1e-30f) & (l2 <= 3.4028235e38f);  // & not &&: no branch
-        const float inv = 1.0f / std::sqrt(ok ? l2 : 1.0f);
-        out.x[i] = ok ? v.x[i] * inv : fallback.x[i];
-        out.y[i] = ok ? v.y[i] * inv : fallback.y[i];
-        out.z[i] = ok ? v.z[i] * inv : fallback.z[i];
-    }
+inline Vec3Packet normalize_lanes(const Vec3Packet& v, const Vec3Packet& fallback) {
+    const Lanes l2 = dot(v, v);
+    const LaneInts ok = (l2 > 1e-30f) & (l2 <= 3.4028235e38f);
+    const Lanes inv = 1.0f / lanes_sqrt(ok ? l2 : splat(1.0f));
+    return {ok ? v.x * inv : fallback.x, ok ? v.y * inv : fallback.y, ok ? v.z * inv : fallback.z};
 }
 
 inline void set_lane(Vec3Packet& p, int lane, glm::vec3 v) {
@@ -70,13 +105,7 @@ inline glm::vec3 get_lane(const Vec3Packet& p, int lane) {
 }
 
 inline Vec3Packet broadcast(glm::vec3 v) {
-    Vec3Packet p;
-    for (int i = 0; i < kLanes; ++i) {
-        p.x[i] = v.x;
-        p.y[i] = v.y;
-        p.z[i] = v.z;
-    }
-    return p;
+    return {splat(v.x), splat(v.y), splat(v.z)};
 }
 
 // Blinn-Phong light per lane, as LightSample: colour = diffuse * baseColor + specular.
@@ -90,52 +119,51 @@ void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& surface,
 // x^y for x in [0, 1] and y > 0 (x outside is clamped): 2^(y log2 x), log2 by the atanh series
 // on a mantissa in [sqrt(1/2), sqrt(2)) and exp2 by its Taylor series on [-1/2, 1/2], in float.
 // Relative error about 1e-7 * (1 + |y log2 x|): below the rounding already in x itself (an ulp of
-// x moves x^y by y * 6e-8 relative), and far below 8-bit output. Branch-free for the vectoriser.
+// x moves x^y by y * 6e-8 relative), and far below 8-bit output. Branch-free: selects per lane.
 // Inline: called in per-lane loops.
-inline float pow01(float x, float y) {
-    const float xc = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
+inline Lanes pow01(Lanes x, float y) {
+    const Lanes xc = saturate(x);
     // Denormals carry no exponent in their bits: scale them up first.
-    const bool tiny = xc < 1e-30f;
-    const float xs = tiny ? xc * 1.2676506e30f : xc;  // 2^100
-    std::uint32_t bits;
-    __builtin_memcpy(&bits, &xs, 4);
-    const std::uint32_t mantissaBits = (bits & 0x007FFFFFu) | 0x3F800000u;
-    float m;
-    __builtin_memcpy(&m, &mantissaBits, 4);  // [1, 2)
-    const bool high = m > 1.41421356f;
+    const LaneInts tiny = xc < 1e-30f;
+    const Lanes xs = tiny ? xc * 1.2676506e30f : xc;  // 2^100
+    const LaneInts bits = (LaneInts)xs;
+    Lanes m = (Lanes)((bits & 0x007FFFFF) | 0x3F800000);  // [1, 2)
+    const LaneInts high = m > 1.41421356f;
     m = high ? m * 0.5f : m;
-    const float exponent = float(int(bits >> 23) - 127 - (tiny ? 100 : 0) + (high ? 1 : 0));
-    const float s = (m - 1.0f) / (m + 1.0f);  // |s| < 0.1716
-    const float s2 = s * s;
-    const float series =
+    const LaneInts exponentBits = (bits >> 23) - 127 - (tiny & 100) - high;  // high is -1 or 0
+    const Lanes exponent = __builtin_convertvector(exponentBits, Lanes);
+    const Lanes s = (m - 1.0f) / (m + 1.0f);  // |s| < 0.1716
+    const Lanes s2 = s * s;
+    const Lanes series =
         1.0f + s2 * (1.0f / 3 + s2 * (1.0f / 5 + s2 * (1.0f / 7 + s2 * (1.0f / 9))));
-    const float log2x = exponent + (2.0f * 1.44269504f) * s * series;
-    float t = y * log2x;            // <= 0
-    t = t > -200.0f ? t : -200.0f;  // below 2^-150 the result is 0 anyway
-    t = t < 0.0f ? t : 0.0f;
-    const int n = int(t - 0.5f);                    // round to nearest (t <= 0)
-    const float g = (t - float(n)) * 0.693147181f;  // |g| <= 0.347
-    const float e =
+    const Lanes log2x = exponent + (2.0f * 1.44269504f) * s * series;
+    // <= 0; below 2^-150 the result is 0 anyway
+    const Lanes t = lanes_min(lanes_max(y * log2x, splat(-200.0f)), splat(0.0f));
+    const LaneInts n = __builtin_convertvector(t - 0.5f, LaneInts);  // round to nearest (t <= 0)
+    const Lanes g = (t - __builtin_convertvector(n, Lanes)) * 0.693147181f;  // |g| <= 0.347
+    const Lanes e =
         1.0f +
         g * (1.0f +
              g * (1.0f / 2 +
                   g * (1.0f / 6 +
                        g * (1.0f / 24 + g * (1.0f / 120 + g * (1.0f / 720 + g * (1.0f / 5040)))))));
     // 2^n as two float factors so n down to -200 stays representable step by step.
-    const int n1 = n > -126 ? n : -126;
-    const int n2 = n - n1 > -126 ? n - n1 : -126;
-    const std::uint32_t b1 = std::uint32_t(n1 + 127) << 23, b2 = std::uint32_t(n2 + 127) << 23;
-    float f1, f2;
-    __builtin_memcpy(&f1, &b1, 4);
-    __builtin_memcpy(&f2, &b2, 4);
-    return e * f1 * f2 * float(xc > 0.0f);  // 0^y = 0 (a product: a select blocks vectorising)
+    const LaneInts n1 = n > -126 ? n : -126;
+    const LaneInts n2 = n - n1 > -126 ? n - n1 : -126;
+    const Lanes f1 = (Lanes)((n1 + 127) << 23), f2 = (Lanes)((n2 + 127) << 23);
+    return xc > 0.0f ? e * f1 * f2 : splat(0.0f);  // 0^y = 0
+}
+
+// One lane of pow01 (tests and scalar callers).
+inline float pow01(float x, float y) {
+    return pow01(splat(x), y)[0];
 }
 
 // Schlick's rational stand-in for x^n on [0, 1] ("An Inexpensive BRDF Model for Physically-based
 // Rendering", 1994): x / (n - n x + x). Exact at 0 and 1, one division instead of a log and an
 // exp; the lobe is wider than the true power's (the fast-maths rung). n > 0.
-inline float pow01_fast(float x, float n) {
-    const float xc = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
+inline Lanes pow01_fast(Lanes x, float n) {
+    const Lanes xc = saturate(x);
     return xc / (n - n * xc + xc);
 }
 
