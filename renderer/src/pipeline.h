@@ -81,6 +81,7 @@ struct FrameUniforms {
     FrameLights lights;
     std::vector<FrameMaterial> materials;
     ShadingModel shading;
+    glm::vec3 background;  // linear for PBR, display values otherwise
     RenderSettings settings;
     float nearPlane;
     float farPlane;
@@ -243,7 +244,8 @@ struct TileVisibility {
 void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, TileVisibility& tile,
                     Framebuffer& fb);
 
-// The pixel stage and output merge for every visible pixel of the tile; returns pixels shaded.
+// The pixel stage and output merge for every visible pixel of the tile, and the background for
+// every other pixel (the colour buffer is not cleared beforehand); returns pixels shaded.
 std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Framebuffer& fb);
 
 void draw_star_field(const StarField& stars, const FrameUniforms& u, Framebuffer& fb);

@@ -34,6 +34,13 @@ std::int64_t edge_at(std::int32_t ax, std::int32_t ay, std::int32_t bx, std::int
     return (std::int64_t(bx) - ax) * (py - ay) - (std::int64_t(by) - ay) * (px - ax);
 }
 
+// Edge values of up to kLanes pixels of a row, as doubles: they are integers below 2^49 (see
+// kGuardBandPixels), which doubles hold exactly. Rounded to float they keep their sign, and
+// w >= 1 still holds exactly when it held, so the inside test on the float values is the integer
+// test; the barycentrics round as the integers would.
+using Doubles = double __attribute__((vector_size(kLanes * sizeof(double))));
+
+STONE_PACKET_CLONES
 void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
                         TileVisibility& tile, Framebuffer& fb) {
     const Edge e0 = make_edge(t.x[1], t.y[1], t.x[2], t.y[2]);
@@ -46,44 +53,48 @@ void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
     const std::int64_t row2 = edge_at(t.x[0], t.y[0], t.x[1], t.y[1], px, py);
 
     const float invArea = float(1.0 / double(t.area2));
-    const std::uint32_t buffers = fb.buffers;
+    const bool overdraw = fb.buffers & kBufferOverdraw;
     const int width = fb.width;
     const int tileWidth = tile.x1 - tile.x0;
+    Doubles lane{};
+    for (int i = 0; i < kLanes; ++i) lane[i] = double(i);
 
-    // Pixels of [bx0, bx1] x [by0, by1]; r0..r2 are the edge values at (bx0, by0).
+    // Pixels of [bx0, bx1] x [by0, by1] (at most kLanes wide); r0..r2 are the edge values at
+    // (bx0, by0). A pixel is inside when every edge value plus its bias is >= 0 (top-left rule).
     auto scan = [&](int bx0, int by0, int bx1, int by1, std::int64_t r0, std::int64_t r1,
                     std::int64_t r2) {
-        for (int y = by0; y <= by1; ++y) {
-            std::int64_t w0 = r0, w1 = r1, w2 = r2;
-            for (int x = bx0; x <= bx1; ++x) {
-                if (((w0 + e0.bias) | (w1 + e1.bias) | (w2 + e2.bias)) >= 0) {
-                    const std::size_t i = std::size_t(y) * width + x;
-                    if (buffers & kBufferOverdraw) ++fb.overdraw[i];
-                    const float l0 = float(w0) * invArea;
-                    const float l1 = float(w1) * invArea;
-                    const float l2 = float(w2) * invArea;
-                    const float z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
-                    if (z < fb.depth[i]) {
-                        fb.depth[i] = z;
-                        // Perspective-correct: interpolate a/w and 1/w linearly, divide.
-                        // a = sum(l_k a_k / w_k) / sum(l_k / w_k): corner weights l_k / w_k / sum.
-                        const float q0 = l0 * t.invW[0], q1 = l1 * t.invW[1], q2 = l2 * t.invW[2];
-                        const float w = 1.0f / (q0 + q1 + q2);
-                        const std::size_t k =
-                            std::size_t(y - tile.y0) * tileWidth + std::size_t(x - tile.x0);
-                        tile.triangle[k] = &t;
-                        tile.b0[k] = q0 * w;
-                        tile.b1[k] = q1 * w;
-                        tile.b2[k] = q2 * w;
-                    }
-                }
-                w0 += e0.stepX;
-                w1 += e1.stepX;
-                w2 += e2.stepX;
+        const int n = bx1 - bx0 + 1;
+        const LaneInts inRow = __builtin_convertvector(lane, Lanes) < float(n);
+        const Doubles step0 = lane * double(e0.stepX), step1 = lane * double(e1.stepX),
+                      step2 = lane * double(e2.stepX);
+        for (int y = by0; y <= by1; ++y, r0 += e0.stepY, r1 += e1.stepY, r2 += e2.stepY) {
+            const Lanes f0 = __builtin_convertvector(double(r0) + step0, Lanes);
+            const Lanes f1 = __builtin_convertvector(double(r1) + step1, Lanes);
+            const Lanes f2 = __builtin_convertvector(double(r2) + step2, Lanes);
+            const LaneInts inside = (f0 >= float(-e0.bias)) & (f1 >= float(-e1.bias)) &
+                                    (f2 >= float(-e2.bias)) & inRow;
+            std::int32_t any = 0;
+            for (int i = 0; i < kLanes; ++i) any |= inside[i];
+            if (!any) continue;
+            const Lanes l0 = f0 * invArea, l1 = f1 * invArea, l2 = f2 * invArea;
+            const Lanes z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
+            // Perspective-correct: interpolate a/w and 1/w linearly, divide.
+            // a = sum(l_k a_k / w_k) / sum(l_k / w_k): corner weights l_k / w_k / sum.
+            const Lanes q0 = l0 * t.invW[0], q1 = l1 * t.invW[1], q2 = l2 * t.invW[2];
+            const Lanes w = 1.0f / (q0 + q1 + q2);
+            const Lanes b0 = q0 * w, b1 = q1 * w, b2 = q2 * w;
+            const std::size_t first = std::size_t(y) * width + bx0;
+            const std::size_t k = std::size_t(y - tile.y0) * tileWidth + std::size_t(bx0 - tile.x0);
+            for (int i = 0; i < n; ++i) {
+                if (!inside[i]) continue;
+                if (overdraw) ++fb.overdraw[first + i];
+                if (!(z[i] < fb.depth[first + i])) continue;
+                fb.depth[first + i] = z[i];
+                tile.triangle[k + i] = &t;
+                tile.b0[k + i] = b0[i];
+                tile.b1[k + i] = b1[i];
+                tile.b2[k + i] = b2[i];
             }
-            r0 += e0.stepY;
-            r1 += e1.stepY;
-            r2 += e2.stepY;
         }
     };
 
@@ -94,7 +105,7 @@ void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
         const std::int64_t e11 = e10 + e.stepY * h;
         return std::max(std::max(e00, e10), std::max(e01, e11)) + e.bias < 0;
     };
-    constexpr int kBlock = 8;
+    constexpr int kBlock = kLanes;
     for (int by = y0; by <= y1; by += kBlock) {
         const int by1 = std::min(by + kBlock - 1, y1);
         const std::int64_t dy = by - y0;
@@ -160,7 +171,10 @@ std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Fra
         for (int x = tile.x0; x < tile.x1; ++x) {
             const std::size_t k = std::size_t(y - tile.y0) * tileWidth + std::size_t(x - tile.x0);
             const RasterTriangle* t = tile.triangle[k];
-            if (!t) continue;
+            if (!t) {
+                fb.color[std::size_t(y) * fb.width + x] = u.background;
+                continue;
+            }
             if (batch.count > 0 && t->material != material) flush();
             if (batch.count == 0) {
                 material = t->material;

@@ -40,6 +40,8 @@ FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) 
     u.cameraPosition = scene.camera.eye;
     u.lights = resolve_lights(scene.lights, settings.timeSeconds);
     u.shading = scene.shading;
+    u.background =
+        scene.shading == ShadingModel::Pbr ? srgb_to_linear(scene.background) : scene.background;
     u.settings = settings;
     u.nearPlane = scene.camera.nearPlane;
     u.farPlane = scene.camera.farPlane;
@@ -47,12 +49,11 @@ FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) 
     return u;
 }
 
-// Clears one tile's rows of every allocated buffer; run by the tile's own job, so the clear is
-// parallel and the tile is in cache when it is drawn.
-void clear_tile(Framebuffer& fb, glm::vec3 background, int x0, int y0, int x1, int y1) {
+// Clears one tile's rows of depth and the debug buffers (shade_tile writes every colour); run by
+// the tile's own job, so the clear is parallel and the tile is in cache when it is drawn.
+void clear_tile(Framebuffer& fb, int x0, int y0, int x1, int y1) {
     for (int y = y0; y < y1; ++y) {
         const std::size_t a = std::size_t(y) * fb.width + x0, b = std::size_t(y) * fb.width + x1;
-        std::fill(fb.color.begin() + a, fb.color.begin() + b, background);
         std::fill(fb.depth.begin() + a, fb.depth.begin() + b, 1.0f);
         if (!fb.normal.empty())
             std::fill(fb.normal.begin() + a, fb.normal.begin() + b, glm::vec3(0.0f));
@@ -171,8 +172,6 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     fb.linearColor = scene.shading == ShadingModel::Pbr;
     fb.nearPlane = scene.camera.nearPlane;
     fb.farPlane = scene.camera.farPlane;
-    const glm::vec3 background =
-        fb.linearColor ? srgb_to_linear(scene.background) : scene.background;
 
     // ---- Vertex stage
     Clock::time_point t = Clock::now();
@@ -230,7 +229,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
         const int y0 = (tile / tilesX) * kTileSize;
         const int x1 = std::min(x0 + kTileSize, settings.width);
         const int y1 = std::min(y0 + kTileSize, settings.height);
-        clear_tile(fb, background, x0, y0, x1, y1);
+        clear_tile(fb, x0, y0, x1, y1);
         thread_local TileVisibility visibility;  // one per worker, reused tile after tile
         visibility.reset(x0, y0, x1, y1);
         for (int c = 0; c < chunks; ++c) {
