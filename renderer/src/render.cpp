@@ -224,7 +224,14 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     // ---- Rasterization, pixel stage, output merge
     t = Clock::now();
     s.tileShaded.assign(tileCount, 0);
-    pool.parallel_for(tileCount, [&](int tile) {
+    // Jobs number the tiles column by column. The pool gives each thread a run of consecutive
+    // jobs, so a thread draws a band of columns, mostly the same band every frame (its tiles'
+    // colour and depth stay in its core's cache instead of moving between cores), and threads
+    // helping each other draw tiles one above the other, never side by side (side-by-side tiles
+    // share a cache line at their border in every row). Row-major order with items handed out one
+    // by one ran 2 threads only 1.35x faster than 1 on the built-in scene, Gouraud 1.05x.
+    pool.parallel_for(tileCount, [&](int job) {
+        const int tile = (job % tilesY) * tilesX + job / tilesY;
         const int x0 = (tile % tilesX) * kTileSize;
         const int y0 = (tile / tilesX) * kTileSize;
         const int x1 = std::min(x0 + kTileSize, settings.width);

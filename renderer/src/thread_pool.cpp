@@ -1,5 +1,5 @@
 // Thread pool: workers sleep on a condition variable between loops; items are claimed under the
-// mutex (loops here have tens to hundreds of coarse items, so contention is negligible).
+// mutex, each thread from its own run first.
 #include "thread_pool.h"
 
 namespace stone {
@@ -7,7 +7,8 @@ namespace stone {
 ThreadPool::ThreadPool(int threads) {
     if (threads <= 0) threads = int(std::thread::hardware_concurrency());
     if (threads <= 0) threads = 1;
-    for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+    runs_.resize(std::size_t(threads));
+    for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -19,10 +20,18 @@ ThreadPool::~ThreadPool() {
     for (std::thread& t : workers_) t.join();
 }
 
-void ThreadPool::run_items() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (next_ < count_) {
-        const int i = next_++;
+void ThreadPool::run_items(int self, unsigned generation, std::unique_lock<std::mutex>& lock) {
+    const int n = int(runs_.size());
+    // A worker that woke late must not take items of the loop after its own.
+    while (generation_ == generation) {
+        // Own run from its front; then the others' from their backs, which leaves their owners
+        // the items they had last time.
+        int i = -1;
+        for (int k = 0; k < n && i < 0; ++k) {
+            Run& r = runs_[std::size_t((self + k) % n)];
+            if (r.next < r.end) i = k == 0 ? r.next++ : --r.end;
+        }
+        if (i < 0) break;
         const std::function<void(int)>* body = body_;
         ++active_;
         lock.unlock();
@@ -33,16 +42,14 @@ void ThreadPool::run_items() {
     if (active_ == 0) done_.notify_all();
 }
 
-void ThreadPool::worker_loop() {
+void ThreadPool::worker_loop(int self) {
     unsigned seen = 0;
+    std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-        {
-            std::unique_lock<std::mutex> lock(mutex_);
-            wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-            if (stopping_) return;
-            seen = generation_;
-        }
-        run_items();
+        wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+        if (stopping_) return;
+        seen = generation_;
+        run_items(self, seen, lock);
     }
 }
 
@@ -52,17 +59,16 @@ void ThreadPool::parallel_for(int count, const std::function<void(int)>& body) {
         for (int i = 0; i < count; ++i) body(i);
         return;
     }
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        body_ = &body;
-        count_ = count;
-        next_ = 0;
-        ++generation_;
-    }
-    wake_.notify_all();
-    run_items();
     std::unique_lock<std::mutex> lock(mutex_);
-    done_.wait(lock, [&] { return next_ >= count_ && active_ == 0; });
+    const int n = int(runs_.size());
+    for (int k = 0; k < n; ++k)
+        runs_[std::size_t(k)] = {int(std::int64_t(count) * k / n),
+                                 int(std::int64_t(count) * (k + 1) / n)};
+    body_ = &body;
+    const unsigned generation = ++generation_;
+    wake_.notify_all();
+    run_items(0, generation, lock);
+    done_.wait(lock, [&] { return active_ == 0; });
     body_ = nullptr;
 }
 

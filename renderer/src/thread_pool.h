@@ -20,22 +20,33 @@ class ThreadPool {
 
     int size() const { return int(workers_.size()) + 1; }
 
-    // Calls body(i) for every i in [0, count), items handed out dynamically; returns when all are
-    // done. body must not throw.
+    // Calls body(i) for every i in [0, count); returns when all are done. body must not throw.
+    // Thread k of the pool takes the k-th of `size()` equal runs of items first, in order, then
+    // helps with what is left of the others' runs, from their ends: the same thread gets mostly
+    // the same items frame after frame (so their data stays in its core's cache), and no thread
+    // idles while work remains.
     void parallel_for(int count, const std::function<void(int)>& body);
 
   private:
-    void worker_loop();
-    void run_items();
+    struct Run {
+        int next = 0;
+        int end = 0;
+    };
+
+    void worker_loop(int self);
+    // Claims and runs items of loop `generation` until none is left; called and returns with
+    // `lock` held.
+    void run_items(int self, unsigned generation, std::unique_lock<std::mutex>& lock);
 
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_;
     std::condition_variable done_;
+    // Guarded by mutex_ (loops here have tens to hundreds of coarse items, so claiming under the
+    // lock costs nothing measurable):
+    std::vector<Run> runs_;  // one per thread, the caller's first
     const std::function<void(int)>* body_ = nullptr;
-    int count_ = 0;
-    int next_ = 0;
-    int active_ = 0;
+    int active_ = 0;  // items being run
     unsigned generation_ = 0;
     bool stopping_ = false;
 };
