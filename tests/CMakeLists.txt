@@ -47,7 +47,7 @@ endif()
 
 # 10,000 frames with every parameter random, extremes included: no NaN, memory flat after warm-up.
 # (AddressSanitizer's quarantine holds freed memory, so its build skips the memory check.)
-if(STONE_SANITIZE STREQUAL "address")
+if(STONE_SANITIZE)  # the sanitizers' own bookkeeping grows the resident set
   set(SOAK_MEMORY_CHECK --no-memory-check)
 endif()
 add_test(NAME Soak.TenThousandRandomFrames

@@ -170,9 +170,33 @@ std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Fra
     for (int y = tile.y0; y < tile.y1; ++y)
         for (int x = tile.x0; x < tile.x1; ++x) {
             const std::size_t k = std::size_t(y - tile.y0) * tileWidth + std::size_t(x - tile.x0);
+            const std::size_t p = std::size_t(y) * fb.width + x;
+            // kLanes visible pixels of one material in a row, with no batch begun: they are the
+            // batch, copied whole.
+            if (batch.count == 0 && x + kLanes <= tile.x1 && tile.triangle[k]) {
+                const RasterTriangle* const* run = &tile.triangle[k];
+                bool whole = true;
+                for (int i = 1; i < kLanes; ++i)
+                    whole &= run[i] == run[0] || (run[i] && run[i]->material == run[0]->material);
+                if (whole) {
+                    material = run[0]->material;
+                    shade = pixel_stage_for(u, u.materials[material]);
+                    batch.count = kLanes;
+                    for (int i = 0; i < kLanes; ++i) {
+                        batch.pixel[i] = std::uint32_t(p + i);
+                        batch.triangle[i] = run[i];
+                    }
+                    __builtin_memcpy(&batch.b0, &tile.b0[k], sizeof(Lanes));
+                    __builtin_memcpy(&batch.b1, &tile.b1[k], sizeof(Lanes));
+                    __builtin_memcpy(&batch.b2, &tile.b2[k], sizeof(Lanes));
+                    flush();
+                    x += kLanes - 1;
+                    continue;
+                }
+            }
             const RasterTriangle* t = tile.triangle[k];
             if (!t) {
-                fb.color[std::size_t(y) * fb.width + x] = u.background;
+                fb.color[p] = u.background;
                 continue;
             }
             if (batch.count > 0 && t->material != material) flush();
@@ -181,7 +205,7 @@ std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Fra
                 shade = pixel_stage_for(u, u.materials[material]);
             }
             const int lane = batch.count++;
-            batch.pixel[lane] = std::uint32_t(std::size_t(y) * fb.width + x);
+            batch.pixel[lane] = std::uint32_t(p);
             batch.triangle[lane] = t;
             batch.b0[lane] = tile.b0[k];
             batch.b1[lane] = tile.b1[k];
