@@ -120,6 +120,14 @@ void Lab::frame(float dtSeconds) {
     layoutRects_.clear();
     poll_accuracy();  // before the panel, so the frame that shows the figures lays them out
 
+    rateSeconds_ += dtSeconds;
+    ++rateWindowFrames_;
+    if (rateSeconds_ >= 1.0) {
+        windowFps_ = rateWindowFrames_ / rateSeconds_;
+        shownFps_ = rateShownFrames_ / rateSeconds_;
+        rateSeconds_ = 0.0;
+        rateWindowFrames_ = rateShownFrames_ = 0;
+    }
     bool changed = false;
     if (animated()) {
         time_ += dtSeconds;
@@ -228,6 +236,7 @@ void Lab::submit_if_changed(bool changed) {
 void Lab::take_finished_frame() {
     RenderedFrame frame;
     if (!worker_.take(frame)) return;
+    ++rateShownFrames_;
     if (frame.error.empty()) {
         for (int v = 0; v < kViewCount; ++v) {
             if (frame.views[v].width > 0) textures_[v]->upload(frame.views[v]);
@@ -381,9 +390,10 @@ void Lab::draw_overlays(const Rect& shown) {
     draw->PushClipRect(ImVec2(shown.x, shown.y), ImVec2(shown.x + shown.w, shown.y + shown.h),
                        true);
     char line[256];
-    std::snprintf(line, sizeof line, "%s  %.1f ms  %llu tris drawn  %dx%d",
-                  stone::to_string(scene_.shading), shown_.stats.times.totalMs,
-                  (unsigned long long)shown_.stats.trianglesDrawn, shown_.width, shown_.height);
+    std::snprintf(line, sizeof line, "%s  %.1f ms  %.0f fps (window %.0f)  %llu tris drawn  %dx%d",
+                  stone::to_string(scene_.shading), shown_.stats.times.totalMs, shownFps_,
+                  windowFps_, (unsigned long long)shown_.stats.trianglesDrawn, shown_.width,
+                  shown_.height);
     draw->AddText(ImVec2(shown.x + 6, shown.y + 4), IM_COL32(255, 255, 255, 220), line);
     if (!shown_.error.empty())
         draw->AddText(ImVec2(shown.x + 6, shown.y + 22), IM_COL32(255, 110, 90, 255),
@@ -603,6 +613,9 @@ void Lab::write_screenshot() {
     state["status_is_error"] = statusIsError_;
     state["frame_version"] = shown_.version;
     state["frame_ms"] = shown_.stats.times.totalMs;
+    state["resolve_ms"] = shown_.resolveMs;
+    state["shown_fps"] = shownFps_;
+    state["window_fps"] = windowFps_;
     state["render_size"] = {shown_.width, shown_.height};
     state["accuracy"] = nlohmann::json::array();
     for (const AccuracyRow& r : accuracyRows_)

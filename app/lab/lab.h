@@ -111,6 +111,10 @@ class Lab {
     std::uint64_t version_ = 0;
     std::uint32_t submittedViews_ = 0;
     std::uint32_t submittedThumbnails_ = 0;
+    // Frame rates over the last whole second: window frames, and rasterizer frames shown.
+    double rateSeconds_ = 0.0;
+    int rateWindowFrames_ = 0, rateShownFrames_ = 0;
+    double windowFps_ = 0.0, shownFps_ = 0.0;
     RenderedFrame shown_;
     std::array<std::unique_ptr<ViewTexture>, kViewCount> textures_;
     std::array<std::unique_ptr<ViewTexture>, kViewCount> thumbnailTextures_;

@@ -45,12 +45,6 @@ glm::vec3 unpack_color(PackedColor c) {
     return glm::vec3(float(channel(c, 16)), float(channel(c, 8)), float(channel(c, 0))) / 255.0f;
 }
 
-PackedColor pack_color(glm::vec3 rgb, std::uint8_t alpha) {
-    const glm::vec3 s = saturate(rgb) * 255.0f + 0.5f;
-    return (PackedColor(alpha) << 24) | (PackedColor(s.x) << 16) | (PackedColor(s.y) << 8) |
-           PackedColor(s.z);
-}
-
 float srgb_to_linear(float encoded) {
     const float c = saturate(encoded);
     return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);

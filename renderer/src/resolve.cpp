@@ -14,12 +14,31 @@ namespace {
 constexpr View kViews[] = {View::Color,    View::Normals,  View::Depth,
                            View::Overdraw, View::Lighting, View::Uv};
 
+// Pixel i of the image as opaque 8-bit RGBA (bytes R, G, B, A), one 32-bit store.
 void put(Image8& image, std::size_t i, glm::vec3 c) {
-    const PackedColor p = pack_color(c);
-    image.rgba[4 * i + 0] = std::uint8_t(p >> 16);
-    image.rgba[4 * i + 1] = std::uint8_t(p >> 8);
-    image.rgba[4 * i + 2] = std::uint8_t(p);
-    image.rgba[4 * i + 3] = 255;
+    const PackedColor p = pack_color(c);  // 0xAARRGGBB
+    const std::uint32_t rgba = (p & 0xFF00FF00u) | (p >> 16 & 0xFFu) | (p & 0xFFu) << 16;
+    __builtin_memcpy(&image.rgba[4 * i], &rgba, 4);
+}
+
+// Calls f(k, i) for output pixel k and the framebuffer pixel i behind it (nearest, pixel
+// centres); at full size i = k.
+template <typename F>
+void for_each_source(const Image8& image, const Framebuffer& fb, F&& f) {
+    if (image.width == fb.width && image.height == fb.height) {
+        const std::size_t n = std::size_t(fb.width) * fb.height;
+        for (std::size_t k = 0; k < n; ++k) f(k, k);
+        return;
+    }
+    std::vector<std::size_t> column(std::size_t(image.width));
+    for (int x = 0; x < image.width; ++x)
+        column[std::size_t(x)] = std::size_t((2 * x + 1) * fb.width / (2 * image.width));
+    for (int y = 0; y < image.height; ++y) {
+        const std::size_t row =
+            std::size_t((2 * y + 1) * fb.height / (2 * image.height)) * fb.width;
+        const std::size_t first = std::size_t(y) * image.width;
+        for (int x = 0; x < image.width; ++x) f(first + x, row + column[std::size_t(x)]);
+    }
 }
 
 // Eye distance from window depth for the GL projection: z_ndc = 2 d - 1,
@@ -81,65 +100,64 @@ Image8 resolve(const Framebuffer& fb, View view, int width, int height) {
     image.width = width > 0 && width < fb.width ? width : fb.width;
     image.height = height > 0 && height < fb.height ? height : fb.height;
     const std::size_t n = std::size_t(image.width) * image.height;
-    image.rgba.assign(4 * n, 0);
-    for (std::size_t k = 0; k < n; ++k) image.rgba[4 * k + 3] = 255;
+    image.rgba.resize(4 * n);
+    const std::uint32_t black = 0xFF000000u;
+    for (std::size_t k = 0; k < n; ++k) __builtin_memcpy(&image.rgba[4 * k], &black, 4);
     const std::uint32_t needed = buffer_for_view(view);
     if (needed != 0 && !(fb.buffers & needed)) return image;
 
-    // The framebuffer pixel behind each output pixel (nearest, pixel centres).
-    std::vector<std::size_t> source(n);
-    for (int y = 0; y < image.height; ++y) {
-        const std::size_t row =
-            std::size_t((2 * y + 1) * fb.height / (2 * image.height)) * fb.width;
-        for (int x = 0; x < image.width; ++x)
-            source[std::size_t(y) * image.width + x] =
-                row + std::size_t((2 * x + 1) * fb.width / (2 * image.width));
-    }
-
     switch (view) {
         case View::Color:
-            for (std::size_t k = 0; k < n; ++k) {
-                const glm::vec3 c = fb.color[source[k]];
-                put(image, k, fb.linearColor ? linear_to_srgb(c) : c);
-            }
+            if (fb.linearColor)
+                for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
+                    put(image, k, linear_to_srgb(fb.color[i]));
+                });
+            else
+                for_each_source(image, fb,
+                                [&](std::size_t k, std::size_t i) { put(image, k, fb.color[i]); });
             break;
         case View::Normals:
-            for (std::size_t k = 0; k < n; ++k)
-                if (fb.depth[source[k]] < 1.0f) put(image, k, fb.normal[source[k]] * 0.5f + 0.5f);
+            for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
+                if (fb.depth[i] < 1.0f) put(image, k, fb.normal[i] * 0.5f + 0.5f);
+            });
             break;
         case View::Depth: {
             float lo = INFINITY, hi = -INFINITY;
-            for (std::size_t k = 0; k < n; ++k)
-                if (const float z = fb.depth[source[k]]; z < 1.0f) {
+            for_each_source(image, fb, [&](std::size_t, std::size_t i) {
+                if (const float z = fb.depth[i]; z < 1.0f) {
                     const float d = linear_depth(z, fb.nearPlane, fb.farPlane);
                     lo = std::fmin(lo, d);
                     hi = std::fmax(hi, d);
                 }
+            });
             const float range = hi > lo ? hi - lo : 1.0f;
-            for (std::size_t k = 0; k < n; ++k)
-                if (const float z = fb.depth[source[k]]; z < 1.0f) {
+            for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
+                if (const float z = fb.depth[i]; z < 1.0f) {
                     const float d = linear_depth(z, fb.nearPlane, fb.farPlane);
                     // Near is white, far is dark grey; the background stays black.
                     put(image, k, glm::vec3(1.0f - 0.85f * (d - lo) / range));
                 }
+            });
             break;
         }
         case View::Overdraw:
-            for (std::size_t k = 0; k < n; ++k)
-                put(image, k, unpack_color(overdraw_color(fb.overdraw[source[k]])));
+            for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
+                put(image, k, unpack_color(overdraw_color(fb.overdraw[i])));
+            });
             break;
         case View::Lighting:
-            for (std::size_t k = 0; k < n; ++k) {
-                const glm::vec3 l = fb.lighting[source[k]];
+            for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
+                const glm::vec3 l = fb.lighting[i];
                 put(image, k, fb.linearColor ? linear_to_srgb(l) : l);
-            }
+            });
             break;
         case View::Uv:
-            for (std::size_t k = 0; k < n; ++k)
-                if (fb.depth[source[k]] < 1.0f) {
-                    const glm::vec2 uv = fb.uv[source[k]];
+            for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
+                if (fb.depth[i] < 1.0f) {
+                    const glm::vec2 uv = fb.uv[i];
                     put(image, k, {uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), 0.0f});
                 }
+            });
             break;
     }
     return image;

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <glm/vec3.hpp>
 
+#include "stone/math.h"
+
 namespace stone {
 
 using PackedColor = std::uint32_t;  // 0xAARRGGBB
@@ -18,9 +20,14 @@ PackedColor modulate_colors(PackedColor a, PackedColor b);
 glm::vec3 combine_colors(glm::vec3 a, glm::vec3 b);
 glm::vec3 modulate_colors(glm::vec3 a, glm::vec3 b);
 
-// 0xAARRGGBB <-> RGB in [0, 1] (alpha dropped / set). pack saturates and rounds.
+// 0xAARRGGBB <-> RGB in [0, 1] (alpha dropped / set). pack saturates and rounds (inline: resolve
+// packs every pixel of every view each frame).
 glm::vec3 unpack_color(PackedColor c);
-PackedColor pack_color(glm::vec3 rgb, std::uint8_t alpha = 0xFF);
+inline PackedColor pack_color(glm::vec3 rgb, std::uint8_t alpha = 0xFF) {
+    const glm::vec3 s = saturate(rgb) * 255.0f + 0.5f;
+    return (PackedColor(alpha) << 24) | (PackedColor(s.x) << 16) | (PackedColor(s.y) << 8) |
+           PackedColor(s.z);
+}
 
 // sRGB transfer functions (IEC 61966-2-1), exact piecewise form.
 float srgb_to_linear(float encoded);
