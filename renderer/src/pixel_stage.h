@@ -1,6 +1,7 @@
 // Pixel stage: turns interpolated attributes into a colour, per shading model, for a batch of up
-// to kLanes fragments of one material at a time (lane-wise arithmetic on Lanes). Materials turn parameters and textures into surface values; the
-// shading models in shading.cpp turn surface values into light. Internal to the renderer.
+// to kLanes fragments of one material at a time (lane-wise arithmetic on Lanes). Materials turn
+// parameters and textures into surface values; the shading models in shading.cpp turn surface
+// values into light. Internal to the renderer.
 #pragma once
 
 #include "pipeline.h"

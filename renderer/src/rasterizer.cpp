@@ -71,8 +71,8 @@ void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
             const Lanes f0 = __builtin_convertvector(double(r0) + step0, Lanes);
             const Lanes f1 = __builtin_convertvector(double(r1) + step1, Lanes);
             const Lanes f2 = __builtin_convertvector(double(r2) + step2, Lanes);
-            const LaneInts inside = (f0 >= float(-e0.bias)) & (f1 >= float(-e1.bias)) &
-                                    (f2 >= float(-e2.bias)) & inRow;
+            const LaneInts inside =
+                (f0 >= float(-e0.bias)) & (f1 >= float(-e1.bias)) & (f2 >= float(-e2.bias)) & inRow;
             std::int32_t any = 0;
             for (int i = 0; i < kLanes; ++i) any |= inside[i];
             if (!any) continue;

@@ -267,7 +267,7 @@ void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
         dif.z += in.radiance.z * w;
         if (!withSpecular) return;
         const Lanes nh = saturate(dot(n, half_vectors(v, in.travel, n)));
-        const Lanes highlight = !powered    ? splat(1.0f)
+        const Lanes highlight = !powered     ? splat(1.0f)
                                 : s.fastMath ? pow01_fast(nh, power)
                                              : pow01(nh, power);
         const Lanes ws = lit ? in.weight * (s.specularIntensity * highlight) : splat(0.0f);

@@ -49,8 +49,7 @@ inline Lanes reduce(Lanes x, bool clamp) {
 
 // The texels at `index` per lane, decoded and times `weight`, added to `out`. Display values
 // decode by arithmetic (the table holds the same products), linear light by the table.
-inline void fetch_add(const Grid& g, LaneInts index, Lanes weight, bool linear,
-                      Vec3Packet& out) {
+inline void fetch_add(const Grid& g, LaneInts index, Lanes weight, bool linear, Vec3Packet& out) {
     LaneInts t{};
     for (int i = 0; i < kLanes; ++i) t[i] = std::int32_t(g.texels[index[i]]);
     const LaneInts r = t & 0xFF, gr = (t >> 8) & 0xFF, b = (t >> 16) & 0xFF;
@@ -121,8 +120,8 @@ inline Vec3Packet sample_lanes(const Texture& texture, Lanes u, Lanes v, Lanes l
     // lane's weight for it (0 where the lane does not use it).
     const int levels = int(texture.mips.size());
     const bool trilinear = filter == TextureFilter::Trilinear && levels > 0;
-    const Lanes l = trilinear ? (lod > 0.0f ? lanes_min(lod, splat(float(levels))) : Lanes{})
-                              : Lanes{};
+    const Lanes l =
+        trilinear ? (lod > 0.0f ? lanes_min(lod, splat(float(levels))) : Lanes{}) : Lanes{};
     const LaneInts l0 = __builtin_convertvector(l, LaneInts);
     const Lanes t = l - __builtin_convertvector(l0, Lanes);
     int lowest = levels, highest = 0;
