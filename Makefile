@@ -29,7 +29,7 @@ test-sanitize: deps
 	ctest --test-dir build-asan --output-on-failure -j $(JOBS)
 	cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTONE_SANITIZE=thread -DSTONE_BUILD_LAB=OFF
 	cmake --build build-tsan -j $(JOBS) --target renderer_tests
-	ctest --test-dir build-tsan --output-on-failure -j $(JOBS) -R '^(Render|Resolve)\.'
+	ctest --test-dir build-tsan --output-on-failure -j $(JOBS) -R '^(Render|Resolve|ThreadPool)\.'
 
 FUZZ_SECONDS ?= 60
 FUZZ_CONFIGURE = CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTONE_FUZZ=ON -DSTONE_BUILD_LAB=OFF

@@ -16,6 +16,7 @@ add_executable(renderer_tests
   render_test.cpp
   image_metrics_test.cpp
   accuracy_test.cpp
+  thread_pool_test.cpp
   real_models_test.cpp
 )
 target_include_directories(renderer_tests PRIVATE ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_CURRENT_SOURCE_DIR})
