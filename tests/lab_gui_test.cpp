@@ -154,6 +154,24 @@ class LabGui : public ::testing::Test {
     stone::test::TempDir dir_;
 };
 
+// While the pulse animates, the thumbnails are drawn at most ten times a second; a screenshot
+// waits until they show the same frame as the main view. The window paces itself to the
+// display's refresh (60 Hz under Xvfb) and reports both frame rates.
+TEST_F(LabGui, ThumbnailsCatchUpWithTheShownFrameAndTheWindowKeepsPace) {
+    const std::string png = dir_.file("animated.png");
+    const pid_t lab =
+        spawn({STONE_LAB, "--size", "1280x720", "--frames", "120", "--screenshot", png});
+    ASSERT_GT(lab, 0);
+    ASSERT_EQ(wait_for(lab), 0);
+    const Shot s = read_shot(png);
+    EXPECT_GT(s.state["frame_version"].get<int>(), 20);  // the pulse changed every frame
+    EXPECT_EQ(s.state["thumbnails_version"], s.state["frame_version"]);
+    EXPECT_GT(s.state["shown_fps"].get<double>(), 0.0);
+    EXPECT_GT(s.state["window_fps"].get<double>(), 0.0);
+    EXPECT_LT(s.state["window_fps"].get<double>(), 65.0);
+    EXPECT_LE(s.state["shown_fps"].get<double>(), s.state["window_fps"].get<double>() + 1.0);
+}
+
 TEST_F(LabGui, StartsOnTheBuiltinSceneShowingTheOutputAndTheDebugViews) {
     const std::string png = dir_.file("start.png");
     const pid_t lab =

@@ -36,6 +36,7 @@ namespace {
 constexpr int kHistory = 120;
 constexpr std::size_t kWireframeMaxTriangles = 60000;
 constexpr std::size_t kRecentMax = 8;
+constexpr double kThumbnailsPerSecond = 10.0;
 
 std::string recent_file() {
     const char* config = std::getenv("XDG_CONFIG_HOME");
@@ -97,7 +98,7 @@ bool Lab::animated() const {
 
 bool Lab::settled() const {
     return shown_.version == version_ && !worker_.busy() && !load_.running() &&
-           !accuracyJob_.running();
+           !accuracyJob_.running() && (!showThumbnails_ || shownThumbnailsVersion_ == version_);
 }
 
 // Views shown in the main viewport (or saved): resolved at render size. Thumbnails are resolved
@@ -213,30 +214,46 @@ void Lab::submit_if_changed(bool changed) {
     }
     const std::uint32_t views = full_size_views();
     const std::uint32_t thumbnails = showThumbnails_ ? (1u << kViewCount) - 1 : 0;
-    // A view that was not resolved became visible: draw again.
-    if ((views & ~submittedViews_) || (thumbnails & ~submittedThumbnails_)) changed = true;
+    const double now = glfwGetTime();
+    bool thumbnailsDue = now - thumbnailsSubmittedAt_ >= 1.0 / kThumbnailsPerSecond;
+    // A view that was not resolved became visible: draw again, with it.
+    if ((views & ~submittedViews_) || (thumbnails & ~submittedThumbnails_)) {
+        changed = true;
+        thumbnailsDue = true;
+    }
     submittedViews_ = views;
     submittedThumbnails_ = thumbnails;
     if (changed || version_ == 0) {
         ++version_;
-        RenderJob job;
-        job.scene = scene_;
-        job.scene.camera = camera_from_orbit(scene_.camera, orbit_);
-        job.settings = settings_;
-        job.settings.timeSeconds = time_;
-        job.views = views;
-        job.thumbnails = thumbnails;
-        job.thumbnailWidth = thumbnailWidth_;
-        job.thumbnailHeight = thumbnailHeight_;
-        job.version = version_;
-        worker_.submit(std::move(job));
+        submit_job(views, thumbnailsDue ? thumbnails : 0);
+    } else if (thumbnails && thumbnailsVersion_ != version_ && !worker_.busy()) {
+        submit_job(views, thumbnails);  // nothing changed since: the thumbnails catch up
     }
+}
+
+void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
+    RenderJob job;
+    job.scene = scene_;
+    job.scene.camera = camera_from_orbit(scene_.camera, orbit_);
+    job.settings = settings_;
+    job.settings.timeSeconds = time_;
+    job.views = views;
+    job.thumbnails = thumbnails;
+    job.thumbnailWidth = thumbnailWidth_;
+    job.thumbnailHeight = thumbnailHeight_;
+    job.version = version_;
+    if (thumbnails) {
+        thumbnailsVersion_ = version_;
+        thumbnailsSubmittedAt_ = glfwGetTime();
+    }
+    worker_.submit(std::move(job));
 }
 
 void Lab::take_finished_frame() {
     RenderedFrame frame;
     if (!worker_.take(frame)) return;
     ++rateShownFrames_;
+    if (frame.thumbnailsVersion) shownThumbnailsVersion_ = frame.thumbnailsVersion;
     if (frame.error.empty()) {
         for (int v = 0; v < kViewCount; ++v) {
             if (frame.views[v].width > 0) textures_[v]->upload(frame.views[v]);
@@ -614,6 +631,7 @@ void Lab::write_screenshot() {
     state["frame_version"] = shown_.version;
     state["frame_ms"] = shown_.stats.times.totalMs;
     state["resolve_ms"] = shown_.resolveMs;
+    state["thumbnails_version"] = shownThumbnailsVersion_;
     state["shown_fps"] = shownFps_;
     state["window_fps"] = windowFps_;
     state["render_size"] = {shown_.width, shown_.height};

@@ -67,6 +67,7 @@ class Lab {
     bool viewport_input(const Rect& area);
     void submit_if_changed(bool changed);
     void take_finished_frame();
+    void submit_job(std::uint32_t views, std::uint32_t thumbnails);
     void poll_load();
     void open_file_dialog();
     void save_scene_dialog();
@@ -111,6 +112,12 @@ class Lab {
     std::uint64_t version_ = 0;
     std::uint32_t submittedViews_ = 0;
     std::uint32_t submittedThumbnails_ = 0;
+    // The debug thumbnails are drawn at most kThumbnailsPerSecond times a second (the debug
+    // buffers and their resolves cost a quarter of a frame): versions of the last job that asked
+    // for them and of the thumbnails shown, and when they were last asked for.
+    std::uint64_t thumbnailsVersion_ = 0;
+    std::uint64_t shownThumbnailsVersion_ = 0;
+    double thumbnailsSubmittedAt_ = -1.0e9;
     // Frame rates over the last whole second: window frames, and rasterizer frames shown.
     double rateSeconds_ = 0.0;
     int rateWindowFrames_ = 0, rateShownFrames_ = 0;

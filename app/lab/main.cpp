@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <thread>
 
 #include "arguments.h"
 #include "lab.h"
@@ -135,12 +136,19 @@ int run(const Options& options) {
         int frame = 0;
         double waitedFrom = 0.0;
         double last = glfwGetTime();
+        // The window draws no faster than the display refreshes. Where swapping does not wait for
+        // it (no vsync, as under Xvfb) the loop sleeps out the rest of the refresh interval, so
+        // the window does not take CPU time from the rasterizer for frames nobody sees.
+        const GLFWvidmode* mode = glfwGetVideoMode(glfwGetPrimaryMonitor());
+        const double interval = 1.0 / (mode && mode->refreshRate > 0 ? mode->refreshRate : 60);
         while (!glfwWindowShouldClose(window)) {
             glfwPollEvents();
             const double now = glfwGetTime();
             lab.frame(float(now - last));
             last = now;
             glfwSwapBuffers(window);
+            const double spare = now + interval - glfwGetTime();
+            if (spare > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(spare));
             ++frame;
             if (options.frames > 0 && frame == options.frames) {
                 lab.freeze_time();

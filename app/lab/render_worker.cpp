@@ -20,6 +20,12 @@ RenderWorker::~RenderWorker() {
 void RenderWorker::submit(RenderJob job) {
     {
         std::lock_guard lock(mutex_);
+        // A newer job replaces a pending one, but keeps the thumbnails that one asked for.
+        if (hasPending_ && pending_.thumbnails && !job.thumbnails) {
+            job.thumbnails = pending_.thumbnails;
+            job.thumbnailWidth = pending_.thumbnailWidth;
+            job.thumbnailHeight = pending_.thumbnailHeight;
+        }
         pending_ = std::move(job);
         hasPending_ = true;
     }
@@ -70,6 +76,7 @@ void RenderWorker::run() {
                     frame.thumbnails[v] = stone::resolve(framebuffer, stone::View(v),
                                                          job.thumbnailWidth, job.thumbnailHeight);
             }
+            if (job.thumbnails) frame.thumbnailsVersion = job.version;
             frame.resolveMs =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                     .count();
@@ -78,6 +85,11 @@ void RenderWorker::run() {
         }
         {
             std::lock_guard lock(mutex_);
+            // Replacing a frame the UI has not taken: keep its thumbnails if this one has none.
+            if (hasFinished_ && !frame.thumbnailsVersion && finished_.thumbnailsVersion) {
+                frame.thumbnails = std::move(finished_.thumbnails);
+                frame.thumbnailsVersion = finished_.thumbnailsVersion;
+            }
             finished_ = std::move(frame);
             hasFinished_ = true;
             drawing_ = false;

@@ -31,6 +31,9 @@ struct RenderedFrame {
     stone::RenderStats stats;
     std::array<stone::Image8, kViewCount> views;       // empty where not asked for
     std::array<stone::Image8, kViewCount> thumbnails;  // the same, at thumbnail size
+    // Version of the job whose thumbnails these are (an older one when this job asked for none
+    // and replaced an untaken frame that had them); 0 = none.
+    std::uint64_t thumbnailsVersion = 0;
     double resolveMs = 0.0;
     stone::Camera camera;  // as drawn, for gizmos and the wireframe overlay
     int width = 0;
