@@ -229,17 +229,17 @@ void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position
     const Vec3Packet down = broadcast({0.0f, -1.0f, 0.0f});
     for (const FramePoint& l : lights.point) {
         const Vec3Packet d = offsets_from(position, l.position);
-        const Lanes distance = lanes_sqrt(dot(d, d));
+        const Lanes d2 = dot(d, d), distance = lanes_sqrt(d2);
         in.weight = attenuate(distance, l.radius, l.falloff);
-        in.travel = normalize_lanes(d, down);
+        in.travel = normalize_lanes(d, d2, distance, down);
         in.radiance = l.radiance;
         f(in);
     }
     for (const FrameSpot& l : lights.spot) {
         const Vec3Packet d = offsets_from(position, l.position);
-        const Lanes distance = lanes_sqrt(dot(d, d));
+        const Lanes d2 = dot(d, d), distance = lanes_sqrt(d2);
         const Vec3Packet direction = broadcast(l.direction);
-        in.travel = normalize_lanes(d, direction);
+        in.travel = normalize_lanes(d, d2, distance, direction);
         in.weight = attenuate(distance, l.range, l.falloff) *
                     cone_weight(saturate(dot(in.travel, direction)), l.cosInner, l.cosOuter);
         in.radiance = l.radiance;

@@ -86,12 +86,18 @@ struct SurfacePacket {
     bool fastMath = false;  // RenderSettings::fastMath
 };
 
-// safe_normalize per lane, with a fallback per lane.
+// safe_normalize per lane, with a fallback per lane, for v whose squared length is l2 and length
+// sqrt(l2) (the caller may need the length too: one square root serves both).
+inline Vec3Packet normalize_lanes(const Vec3Packet& v, Lanes l2, Lanes length,
+                                  const Vec3Packet& fallback) {
+    const LaneInts ok = (l2 > 1e-30f) & (l2 <= 3.4028235e38f);
+    const Lanes inv = 1.0f / (ok ? length : splat(1.0f));
+    return {ok ? v.x * inv : fallback.x, ok ? v.y * inv : fallback.y, ok ? v.z * inv : fallback.z};
+}
+
 inline Vec3Packet normalize_lanes(const Vec3Packet& v, const Vec3Packet& fallback) {
     const Lanes l2 = dot(v, v);
-    const LaneInts ok = (l2 > 1e-30f) & (l2 <= 3.4028235e38f);
-    const Lanes inv = 1.0f / lanes_sqrt(ok ? l2 : splat(1.0f));
-    return {ok ? v.x * inv : fallback.x, ok ? v.y * inv : fallback.y, ok ? v.z * inv : fallback.z};
+    return normalize_lanes(v, l2, lanes_sqrt(l2), fallback);
 }
 
 inline void set_lane(Vec3Packet& p, int lane, glm::vec3 v) {
