@@ -214,7 +214,9 @@ Vec3Packet half_vectors(const Vec3Packet& v, const Vec3Packet& travel, const Vec
     return normalize_lanes({v.x - travel.x, v.y - travel.y, v.z - travel.z}, n);
 }
 
-// Calls f(IncidentPacket) for every light, in the order directional, point, spot.
+// Calls f(IncidentPacket) for every light, in the order directional, point, spot; a point or spot
+// light that reaches no lane (weight 0 on all of them, beyond its radius or outside its cone) is
+// skipped: its terms would all be zero.
 template <typename F>
 void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position, F&& f) {
     IncidentPacket in;
@@ -231,6 +233,7 @@ void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position
         const Vec3Packet d = offsets_from(position, l.position);
         const Lanes d2 = dot(d, d), distance = lanes_sqrt(d2);
         in.weight = attenuate(distance, l.radius, l.falloff);
+        if (!any_lane(in.weight > 0.0f)) continue;
         in.travel = normalize_lanes(d, d2, distance, down);
         in.radiance = l.radiance;
         f(in);
@@ -242,6 +245,7 @@ void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position
         in.travel = normalize_lanes(d, d2, distance, direction);
         in.weight = attenuate(distance, l.range, l.falloff) *
                     cone_weight(saturate(dot(in.travel, direction)), l.cosInner, l.cosOuter);
+        if (!any_lane(in.weight > 0.0f)) continue;
         in.radiance = l.radiance;
         f(in);
     }
@@ -265,7 +269,7 @@ void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
         dif.x += in.radiance.x * w;
         dif.y += in.radiance.y * w;
         dif.z += in.radiance.z * w;
-        if (!withSpecular) return;
+        if (!withSpecular || !any_lane(lit)) return;  // no lane lit: no highlight either
         const Lanes nh = saturate(dot(n, half_vectors(v, in.travel, n)));
         const Lanes highlight = !powered     ? splat(1.0f)
                                 : s.fastMath ? pow01_fast(nh, power)
@@ -299,13 +303,14 @@ void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::ve
                    lights.ambient.z * (diffuseColor.z + f0.z)};
     Vec3Packet arriving = broadcast(lights.ambient);
     for_each_light_packet(lights, s.position, [&](const IncidentPacket& in) {
-        const Vec3Packet hn = half_vectors(v, in.travel, n);
         const Lanes NoL = saturate(-dot(n, in.travel));
+        const LaneInts lit = (NoL > 0.0f) & (in.weight > 0.0f);
+        if (!any_lane(lit)) return;  // every term below would be zero
+        const Vec3Packet hn = half_vectors(v, in.travel, n);
         const Lanes NoH = saturate(dot(n, hn));
         const Lanes VoH = saturate(dot(v, hn));
         const Lanes specular = d_ggx(NoH, alpha) * v_smith_ggx_correlated(NoV, NoL, alpha);
         const Lanes fresnel = schlick_weight(VoH);
-        const LaneInts lit = (NoL > 0.0f) & (in.weight > 0.0f);
         // Radiance is scaled by pi so intensity 1 on a white Lambert surface reflects 1.
         const Lanes scale = lit ? kPi * NoL * in.weight : splat(0.0f);
         const auto channel = [&](Lanes diffuseC, Lanes f0C, float radiance) {

@@ -44,6 +44,15 @@ inline Lanes lanes_max(Lanes a, Lanes b) {
     return a > b ? a : b;
 }
 
+// True when any lane of the mask is set (read as 64-bit words, two lanes each).
+inline bool any_lane(LaneInts mask) {
+    std::uint64_t words[kLanes / 2];
+    __builtin_memcpy(words, &mask, sizeof mask);
+    std::uint64_t any = 0;
+    for (std::uint64_t w : words) any |= w;
+    return any != 0;
+}
+
 // Clamps to [0, 1] per lane; NaN maps to 0 (as stone::saturate).
 inline Lanes saturate(Lanes x) {
     return x > 0.0f ? (x < 1.0f ? x : splat(1.0f)) : splat(0.0f);
