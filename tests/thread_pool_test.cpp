@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -21,6 +23,29 @@ TEST(ThreadPool, RunsEveryItemExactlyOnce) {
             for (int i = 0; i < count; ++i)
                 ASSERT_EQ(runs[std::size_t(i)].load(), 1)
                     << "item " << i << " of " << count << ", " << threads << " threads";
+        }
+}
+
+// The same with the runs cut by cost: even, random, all on one item, all zero, negative.
+TEST(ThreadPool, RunsEveryItemExactlyOnceWhateverTheCosts) {
+    std::mt19937 random(7);
+    for (int threads : {2, 3, 7})
+        for (int count : {2, 5, 64, 241}) {
+            std::vector<std::vector<float>> costs(5, std::vector<float>(std::size_t(count), 1.0f));
+            for (float& c : costs[1]) c = std::uniform_real_distribution<float>(0.0f, 5.0f)(random);
+            std::fill(costs[2].begin(), costs[2].end(), 0.0f);
+            costs[2][std::size_t(count) / 2] = 100.0f;
+            std::fill(costs[3].begin(), costs[3].end(), 0.0f);
+            std::fill(costs[4].begin(), costs[4].end(), -1.0f);
+            ThreadPool pool(threads);
+            for (const std::vector<float>& cost : costs) {
+                std::vector<std::atomic<int>> runs(static_cast<std::size_t>(count));
+                pool.parallel_for(
+                    count, [&](int i) { runs[std::size_t(i)]++; }, &cost);
+                for (int i = 0; i < count; ++i)
+                    ASSERT_EQ(runs[std::size_t(i)].load(), 1)
+                        << "item " << i << " of " << count << ", " << threads << " threads";
+            }
         }
 }
 

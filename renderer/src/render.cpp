@@ -122,7 +122,8 @@ struct Renderer::Impl {
     // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
     std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
     std::vector<std::uint64_t> tileShaded;
-    Framebuffer supersampled;  // the large frame of a supersampled render
+    std::vector<float> jobCost, nextJobCost;  // ms per job of the tile loop, last frame and this
+    Framebuffer supersampled;                 // the large frame of a supersampled render
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
@@ -230,21 +231,30 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     // helping each other draw tiles one above the other, never side by side (side-by-side tiles
     // share a cache line at their border in every row). Row-major order with items handed out one
     // by one ran 2 threads only 1.35x faster than 1 on the built-in scene, Gouraud 1.05x.
-    pool.parallel_for(tileCount, [&](int job) {
-        const int tile = (job % tilesY) * tilesX + job / tilesY;
-        const int x0 = (tile % tilesX) * kTileSize;
-        const int y0 = (tile / tilesX) * kTileSize;
-        const int x1 = std::min(x0 + kTileSize, settings.width);
-        const int y1 = std::min(y0 + kTileSize, settings.height);
-        clear_tile(fb, x0, y0, x1, y1);
-        thread_local TileVisibility visibility;  // one per worker, reused tile after tile
-        visibility.reset(x0, y0, x1, y1);
-        for (int c = 0; c < chunks; ++c) {
-            const auto& bin = s.bins[c][tile];
-            rasterize_into(bin.data(), bin.size(), visibility, fb);
-        }
-        s.tileShaded[tile] = shade_tile(u, visibility, fb);
-    });
+    // Each job's time this frame splits the jobs between the threads next frame.
+    const bool costKnown = s.jobCost.size() == std::size_t(tileCount);
+    s.nextJobCost.assign(std::size_t(tileCount), 0.0f);
+    pool.parallel_for(
+        tileCount,
+        [&](int job) {
+            const Clock::time_point jobStart = Clock::now();
+            const int tile = (job % tilesY) * tilesX + job / tilesY;
+            const int x0 = (tile % tilesX) * kTileSize;
+            const int y0 = (tile / tilesX) * kTileSize;
+            const int x1 = std::min(x0 + kTileSize, settings.width);
+            const int y1 = std::min(y0 + kTileSize, settings.height);
+            clear_tile(fb, x0, y0, x1, y1);
+            thread_local TileVisibility visibility;  // one per worker, reused tile after tile
+            visibility.reset(x0, y0, x1, y1);
+            for (int c = 0; c < chunks; ++c) {
+                const auto& bin = s.bins[c][tile];
+                rasterize_into(bin.data(), bin.size(), visibility, fb);
+            }
+            s.tileShaded[tile] = shade_tile(u, visibility, fb);
+            s.nextJobCost[std::size_t(job)] = float(ms_since(jobStart));
+        },
+        costKnown ? &s.jobCost : nullptr);
+    std::swap(s.jobCost, s.nextJobCost);
     for (std::uint64_t n : s.tileShaded) stats.pixelsShaded += n;
     stats.times.rasterMs = ms_since(t);
 

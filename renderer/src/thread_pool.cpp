@@ -53,7 +53,8 @@ void ThreadPool::worker_loop(int self) {
     }
 }
 
-void ThreadPool::parallel_for(int count, const std::function<void(int)>& body) {
+void ThreadPool::parallel_for(int count, const std::function<void(int)>& body,
+                              const std::vector<float>* cost) {
     if (count <= 0) return;
     if (workers_.empty() || count == 1) {
         for (int i = 0; i < count; ++i) body(i);
@@ -61,9 +62,30 @@ void ThreadPool::parallel_for(int count, const std::function<void(int)>& body) {
     }
     std::unique_lock<std::mutex> lock(mutex_);
     const int n = int(runs_.size());
-    for (int k = 0; k < n; ++k)
-        runs_[std::size_t(k)] = {int(std::int64_t(count) * k / n),
-                                 int(std::int64_t(count) * (k + 1) / n)};
+    double total = 0.0;
+    if (cost && int(cost->size()) == count)
+        for (float c : *cost) total += c > 0.0f ? double(c) : 0.0;
+    if (total > 0.0) {
+        // Run k takes the items whose cost midpoints fall below (k + 1) / n of the total; the
+        // last run takes the rest.
+        double sum = 0.0;
+        int item = 0;
+        for (int k = 0; k < n; ++k) {
+            const int first = item;
+            const double target = total * double(k + 1) / double(n);
+            for (; item < count; ++item) {
+                const float c = (*cost)[std::size_t(item)];
+                const double share = c > 0.0f ? double(c) : 0.0;
+                if (k < n - 1 && sum + share / 2 > target) break;
+                sum += share;
+            }
+            runs_[std::size_t(k)] = {first, item};
+        }
+    } else {
+        for (int k = 0; k < n; ++k)
+            runs_[std::size_t(k)] = {int(std::int64_t(count) * k / n),
+                                     int(std::int64_t(count) * (k + 1) / n)};
+    }
     body_ = &body;
     const unsigned generation = ++generation_;
     wake_.notify_all();

@@ -25,7 +25,11 @@ class ThreadPool {
     // helps with what is left of the others' runs, from their ends: the same thread gets mostly
     // the same items frame after frame (so their data stays in its core's cache), and no thread
     // idles while work remains.
-    void parallel_for(int count, const std::function<void(int)>& body);
+    // With `cost` (count values >= 0, e.g. each item's time in the previous frame), the runs are
+    // cut at equal shares of the total cost instead of equal numbers of items, so that little
+    // needs taking over and each thread keeps its own items.
+    void parallel_for(int count, const std::function<void(int)>& body,
+                      const std::vector<float>* cost = nullptr);
 
   private:
     struct Run {
