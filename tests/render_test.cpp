@@ -10,6 +10,7 @@
 #include <glm/ext/matrix_transform.hpp>
 #include <random>
 
+#include "stone/color.h"
 #include "stone/error.h"
 #include "stone/image_metrics.h"
 #include "stone/math.h"
@@ -381,6 +382,25 @@ TEST(Resolve, OverdrawPaletteIsTheDocumentedOne) {
     EXPECT_EQ(overdraw_color(3), 0xFFFFFF00u);
     EXPECT_EQ(overdraw_color(4), 0xFFFF0000u);
     EXPECT_EQ(overdraw_color(900), 0xFFFF0000u);
+}
+
+// The colour view is pack_color of every pixel, whatever the value (out of range, NaN, infinite)
+// and on both the eight-at-a-time part of a row and its remainder (13 x 3 pixels).
+TEST(Resolve, ColourIsEachPixelPackedAndRounded) {
+    Framebuffer fb;
+    fb.resize(13, 3, 0);
+    const float values[] = {-1.0f, 0.0f, 0.001f,   0.5f,      0.50196f, 0.998f, 1.0f,
+                            2.0f,  NAN,  INFINITY, -INFINITY, 0.25f,    0.75f};
+    for (std::size_t i = 0; i < fb.color.size(); ++i)
+        fb.color[i] = {values[i % 13], values[(i + 5) % 13], values[(i + 9) % 13]};
+    const Image8 image = resolve(fb, View::Color);
+    for (std::size_t i = 0; i < fb.color.size(); ++i) {
+        const PackedColor p = pack_color(fb.color[i]);
+        EXPECT_EQ(image.rgba[4 * i + 0], std::uint8_t(p >> 16)) << i;
+        EXPECT_EQ(image.rgba[4 * i + 1], std::uint8_t(p >> 8)) << i;
+        EXPECT_EQ(image.rgba[4 * i + 2], std::uint8_t(p)) << i;
+        EXPECT_EQ(image.rgba[4 * i + 3], 255) << i;
+    }
 }
 
 // A thumbnail is the full image sampled at pixel centres: 4x smaller, every 4th pixel (offset 2).

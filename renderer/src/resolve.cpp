@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "shading_packet.h"
 #include "stone/color.h"
 #include "stone/math.h"
 
@@ -19,6 +20,23 @@ void put(Image8& image, std::size_t i, glm::vec3 c) {
     const PackedColor p = pack_color(c);  // 0xAARRGGBB
     const std::uint32_t rgba = (p & 0xFF00FF00u) | (p >> 16 & 0xFFu) | (p & 0xFFu) << 16;
     __builtin_memcpy(&image.rgba[4 * i], &rgba, 4);
+}
+
+// Pixels [k, k + kLanes) of the image from colours c[0..kLanes), as put() writes them, eight at
+// once with no branches: the lab resolves its main view every frame, and put's saturation
+// compiled to branches that took 13 ns a pixel.
+void put_lanes(Image8& image, std::size_t k, const glm::vec3* c) {
+    Lanes r{}, g{}, b{};
+    for (int i = 0; i < kLanes; ++i) {
+        r[i] = c[i].x;
+        g[i] = c[i].y;
+        b[i] = c[i].z;
+    }
+    const auto byte = [](Lanes v) {
+        return __builtin_convertvector(saturate(v) * 255.0f + 0.5f, LaneInts);
+    };
+    const LaneInts rgba = byte(r) | byte(g) << 8 | byte(b) << 16 | std::int32_t(0xFF000000u);
+    __builtin_memcpy(&image.rgba[4 * k], &rgba, sizeof rgba);
 }
 
 // Calls f(k, i) for output pixel k and the framebuffer pixel i behind it (nearest, pixel
@@ -108,13 +126,18 @@ Image8 resolve(const Framebuffer& fb, View view, int width, int height) {
 
     switch (view) {
         case View::Color:
-            if (fb.linearColor)
+            if (fb.linearColor) {
                 for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
                     put(image, k, linear_to_srgb(fb.color[i]));
                 });
-            else
+            } else if (image.width == fb.width && image.height == fb.height) {
+                std::size_t k = 0;
+                for (; k + kLanes <= n; k += kLanes) put_lanes(image, k, &fb.color[k]);
+                for (; k < n; ++k) put(image, k, fb.color[k]);
+            } else {
                 for_each_source(image, fb,
                                 [&](std::size_t k, std::size_t i) { put(image, k, fb.color[i]); });
+            }
             break;
         case View::Normals:
             for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
