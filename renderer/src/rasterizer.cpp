@@ -73,9 +73,7 @@ void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
             const Lanes f2 = __builtin_convertvector(double(r2) + step2, Lanes);
             const LaneInts inside =
                 (f0 >= float(-e0.bias)) & (f1 >= float(-e1.bias)) & (f2 >= float(-e2.bias)) & inRow;
-            std::int32_t any = 0;
-            for (int i = 0; i < kLanes; ++i) any |= inside[i];
-            if (!any) continue;
+            if (!any_lane(inside)) continue;
             const Lanes l0 = f0 * invArea, l1 = f1 * invArea, l2 = f2 * invArea;
             const Lanes z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
             // Perspective-correct: interpolate a/w and 1/w linearly, divide.
