@@ -228,16 +228,30 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                          std::size_t last, std::vector<RasterTriangle>& out, SetupStorage& storage,
                          SetupCounts& counts);
 
-// A tile's visibility buffer: for each pixel, the nearest fragment so far (its triangle, null for
-// none, and its perspective-correct corner weights). Rasterization fills it and the depth buffer;
-// the pixel stage then shades each visible pixel once, in batches of kLanes pixels that share a
-// material whatever their triangles, so hidden fragments and small triangles cost no shading.
+// A tile's visibility buffer: for each pixel, the nearest fragment so far (its depth, its
+// triangle, null for none, and its perspective-correct corner weights). Rasterization fills it;
+// the pixel stage then shades each visible pixel once, so hidden fragments cost no shading. Pixels
+// are kept in groups of kLanes of a row, one vector each, groups starting at x0 + a multiple of
+// kLanes (a row's last group is padded past x1 and never covered): rasterization tests and merges
+// a whole group at a time, and the pixel stage shades one.
 struct TileVisibility {
+    struct alignas(64) Group {
+        Lanes depth;  // window z; 1 = nothing drawn
+        Lanes b0, b1, b2;
+        const RasterTriangle* triangle[kLanes];
+    };
+
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the tile: [x0, x1) x [y0, y1)
-    std::vector<const RasterTriangle*> triangle;
-    std::vector<float> b0, b1, b2;
+    int groupsPerRow = 0;
+    std::vector<Group> groups;
 
     void reset(int tileX0, int tileY0, int tileX1, int tileY1);
+
+    // Index in `groups` of the group holding pixel (x, y) of the tile, x = x0 + a multiple of
+    // kLanes.
+    std::size_t group(int x, int y) const {
+        return std::size_t(y - y0) * std::size_t(groupsPerRow) + std::size_t((x - x0) / kLanes);
+    }
 };
 
 // Rasterizes `triangles` (in order) into the tile: coverage, early depth test, overdraw count.
@@ -245,7 +259,8 @@ void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, T
                     Framebuffer& fb);
 
 // The pixel stage and output merge for every visible pixel of the tile, and the background for
-// every other pixel (the colour buffer is not cleared beforehand); returns pixels shaded.
+// every other pixel; writes every pixel's depth too (neither colour nor depth is cleared
+// beforehand). Returns pixels shaded.
 std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Framebuffer& fb);
 
 void draw_star_field(const StarField& stars, const FrameUniforms& u, Framebuffer& fb);

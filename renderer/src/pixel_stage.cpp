@@ -1,5 +1,6 @@
 #include "pixel_stage.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "texture_packet.h"
@@ -14,6 +15,36 @@ namespace {
 // instantiations leave out what their combination cannot use (attributes, the texture, the
 // debug-buffer writes); they give the same image.
 constexpr int kAnyModel = -1;
+
+// The fragments a batch shades: each lane's triangle and perspective-correct corner weights.
+// Lanes outside the mask repeat its first lane, so every lane reads a valid triangle and finite
+// weights.
+struct FragmentBatch {
+    const RasterTriangle* triangle[kLanes];
+    Lanes b0, b1, b2;
+};
+
+FragmentBatch batch_of(const TileVisibility::Group& group, std::uint32_t mask) {
+    FragmentBatch batch;
+    if (mask == (1u << kLanes) - 1) {
+        std::copy(std::begin(group.triangle), std::end(group.triangle), batch.triangle);
+        batch.b0 = group.b0;
+        batch.b1 = group.b1;
+        batch.b2 = group.b2;
+        return batch;
+    }
+    const int lead = __builtin_ctz(mask);
+    LaneInts in{};
+    for (int i = 0; i < kLanes; ++i) {
+        const bool on = mask & (1u << i);
+        in[i] = on ? -1 : 0;
+        batch.triangle[i] = group.triangle[on ? i : lead];
+    }
+    batch.b0 = in ? group.b0 : splat(group.b0[lead]);
+    batch.b1 = in ? group.b1 : splat(group.b1[lead]);
+    batch.b2 = in ? group.b2 : splat(group.b2[lead]);
+    return batch;
+}
 
 // Trilinear's level of detail per lane: log2 of the texels one pixel step covers (the longer of
 // the x and y steps). The screen-space derivative of the perspective-correct uv = sum q_k uv_k /
@@ -70,8 +101,9 @@ void interpolate(const FragmentBatch& batch, int first, int count, Lanes* out) {
 }
 
 template <int Model, bool Textured, bool Debug>
-STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch& batch,
-                                     Framebuffer& fb) {
+STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const TileVisibility::Group& group,
+                                     std::uint32_t mask, std::uint32_t first, Framebuffer& fb) {
+    const FragmentBatch batch = batch_of(group, mask);
     const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
     const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
     const bool pbr = model == ShadingModel::Pbr;
@@ -87,7 +119,7 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
 
     // Material: base colour, times the texture where there is one.
     const FrameMaterial& m = u.materials[batch.triangle[0]->material];
-    SurfacePacket s{};
+    SurfacePacket s;
     set_material(s, m, u.settings);
     if (Textured && m.texture) {
         const Lanes lod = u.settings.filter == TextureFilter::Trilinear
@@ -111,7 +143,7 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
     if (pbr) {
         shade_pbr_packet(u.lights, s, u.cameraPosition, color, lighting);
     } else {
-        Vec3Packet diffuse{}, specular{};
+        Vec3Packet diffuse, specular;
         if (perPixel) {
             shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
         } else if (flat) {  // light computed per face
@@ -131,8 +163,9 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const FragmentBatch
 
     // Output merge (the depth test already passed when the fragment joined the batch).
     const std::uint32_t buffers = Debug ? fb.buffers : 0u;
-    for (int i = 0; i < batch.count; ++i) {
-        const std::uint32_t p = batch.pixel[i];
+    for (int i = 0; i < kLanes; ++i) {
+        if (!(mask & (1u << i))) continue;
+        const std::uint32_t p = first + std::uint32_t(i);
         fb.color[p] = get_lane(color, i);
         if (!Debug) continue;
         if (buffers & kBufferNormals) fb.normal[p] = get_lane(s.normal, i);

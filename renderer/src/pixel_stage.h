@@ -9,18 +9,10 @@
 
 namespace stone {
 
-// Visible pixels waiting to be shaded: one material, each lane its own triangle. Lanes from
-// `count` on repeat lane 0 (so every lane reads valid, finite attributes) and are not written.
-struct FragmentBatch {
-    int count = 0;
-    std::uint32_t pixel[kLanes] = {};
-    const RasterTriangle* triangle[kLanes] = {};
-    // Weights of each lane's triangle's three corners: perspective-correct barycentrics.
-    Lanes b0 = {}, b1 = {}, b2 = {};
-};
-
-// Shades the batch and writes colour and the debug buffers.
-using ShadeBatchFn = void (*)(const FrameUniforms& u, const FragmentBatch& batch, Framebuffer& fb);
+// Shades the lanes of `group` in `mask` (bit i: lane i; all on one material) and writes their
+// colour and debug buffers; lane i is framebuffer pixel first + i.
+using ShadeBatchFn = void (*)(const FrameUniforms& u, const TileVisibility::Group& group,
+                              std::uint32_t mask, std::uint32_t first, Framebuffer& fb);
 
 // "Model only what a scene requires": the pixel stage specialised for the frame's shading model,
 // whether the material has a texture and whether a debug buffer the pixel stage writes is asked

@@ -49,12 +49,11 @@ FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) 
     return u;
 }
 
-// Clears one tile's rows of depth and the debug buffers (shade_tile writes every colour); run by
+// Clears one tile's rows of the debug buffers (shade_tile writes every colour and depth); run by
 // the tile's own job, so the clear is parallel and the tile is in cache when it is drawn.
 void clear_tile(Framebuffer& fb, int x0, int y0, int x1, int y1) {
     for (int y = y0; y < y1; ++y) {
         const std::size_t a = std::size_t(y) * fb.width + x0, b = std::size_t(y) * fb.width + x1;
-        std::fill(fb.depth.begin() + a, fb.depth.begin() + b, 1.0f);
         if (!fb.normal.empty())
             std::fill(fb.normal.begin() + a, fb.normal.begin() + b, glm::vec3(0.0f));
         if (!fb.overdraw.empty())
