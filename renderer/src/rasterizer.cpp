@@ -34,13 +34,16 @@ std::int64_t edge_at(std::int32_t ax, std::int32_t ay, std::int32_t bx, std::int
     return (std::int64_t(bx) - ax) * (py - ay) - (std::int64_t(by) - ay) * (px - ax);
 }
 
-// Edge values of a group's kLanes pixels, as doubles: they are integers below 2^49 (see
-// kGuardBandPixels), which doubles hold exactly. Rounded to float they keep their sign, and
-// w >= 1 still holds exactly when it held, so the inside test on the float values is the integer
-// test; the barycentrics round as the integers would.
+// Edge values of a group's kLanes pixels are integers below 2^49 (see kGuardBandPixels). Where
+// every value the scan meets is below 2^30 (triangles a few tiles across or smaller) they run as
+// 32-bit lanes, else as doubles, which hold them exactly too. Rounded to float they keep their
+// sign, and w >= 1 still holds exactly when it held, so the inside test on the float values is
+// the integer test; the barycentrics round as the integers would, whichever lanes carried them.
 using Doubles = double __attribute__((vector_size(kLanes * sizeof(double))));
 // The triangle pointers of a group, as integers for a lane-wise select.
 using LaneWords = std::int64_t __attribute__((vector_size(kLanes * sizeof(std::int64_t))));
+
+constexpr std::int64_t kNarrowEdgeLimit = std::int64_t(1) << 30;
 
 STONE_PACKET_CLONES
 void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
@@ -63,15 +66,76 @@ void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
         lane[i] = double(i);
         laneIndex[i] = i;
     }
+    const LaneWords self = LaneWords{} + std::int64_t(reinterpret_cast<std::uintptr_t>(&t));
+
+    // The columns the groups cover, [firstGroup, lastColumn]; 32-bit lanes when every edge value
+    // there (largest at a corner of the rectangle: the functions are linear) is small enough.
+    const int firstGroup = tile.x0 + (x0 - tile.x0) / kLanes * kLanes;
+    const int lastColumn = firstGroup + (x1 - firstGroup) / kLanes * kLanes + kLanes - 1;
+    const auto fits = [&](std::int64_t r, const Edge& e) {
+        const std::int64_t left = r + (firstGroup - x0) * e.stepX;
+        const std::int64_t right = r + (lastColumn - x0) * e.stepX;
+        const std::int64_t down = (y1 - y0) * e.stepY;
+        return std::max({std::abs(left), std::abs(right), std::abs(left + down),
+                         std::abs(right + down)}) < kNarrowEdgeLimit;
+    };
+    const bool narrow = fits(row0, e0) && fits(row1, e1) && fits(row2, e2);
     const Doubles step0 = lane * double(e0.stepX), step1 = lane * double(e1.stepX),
                   step2 = lane * double(e2.stepX);
-    const LaneWords self = LaneWords{} + std::int64_t(reinterpret_cast<std::uintptr_t>(&t));
+    const LaneInts narrowStep0 = laneIndex * std::int32_t(narrow ? e0.stepX : 0);
+    const LaneInts narrowStep1 = laneIndex * std::int32_t(narrow ? e1.stepX : 0);
+    const LaneInts narrowStep2 = laneIndex * std::int32_t(narrow ? e2.stepX : 0);
+
+    // The fragments of row y of the group starting at column gx that are inside the triangle,
+    // with the edge values f0..f2 there: kept when nearer than the group's depth.
+    auto merge = [&](int gx, int y, LaneInts inside, Lanes f0, Lanes f1, Lanes f2) {
+        if (overdraw) {
+            const std::size_t first = std::size_t(y) * width + gx;
+            for (int i = 0; i < kLanes; ++i)
+                if (inside[i]) ++fb.overdraw[first + i];
+        }
+        const Lanes l0 = f0 * invArea, l1 = f1 * invArea, l2 = f2 * invArea;
+        const Lanes z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
+        TileVisibility::Group& g = tile.groups[tile.group(gx, y)];
+        const Lanes nearest = g.depth;
+        const LaneInts pass = inside & (z < nearest);
+        if (!any_lane(pass)) return;
+        // Perspective-correct: interpolate a/w and 1/w linearly, divide.
+        // a = sum(l_k a_k / w_k) / sum(l_k / w_k): corner weights l_k / w_k / sum.
+        const Lanes q0 = l0 * t.invW[0], q1 = l1 * t.invW[1], q2 = l2 * t.invW[2];
+        const Lanes w = 1.0f / (q0 + q1 + q2);
+        g.depth = pass ? z : nearest;
+        g.b0 = pass ? q0 * w : g.b0;
+        g.b1 = pass ? q1 * w : g.b1;
+        g.b2 = pass ? q2 * w : g.b2;
+        LaneWords triangles;
+        __builtin_memcpy(&triangles, g.triangle, sizeof triangles);
+        triangles = __builtin_convertvector(pass, LaneWords) ? self : triangles;
+        __builtin_memcpy(g.triangle, &triangles, sizeof triangles);
+    };
 
     // Rows by0..by1 of the group starting at column gx, lanes outside `columns` masked off; r0..r2
     // are the edge values at (gx, by0). A pixel is inside when every edge value plus its bias is
-    // >= 0 (top-left rule); it is kept when it is also nearer than the group's depth there.
+    // >= 0 (top-left rule).
     auto scan = [&](int gx, int by0, int by1, LaneInts columns, std::int64_t r0, std::int64_t r1,
                     std::int64_t r2) {
+        if (narrow) {
+            LaneInts i0 = narrowStep0 + std::int32_t(r0), i1 = narrowStep1 + std::int32_t(r1),
+                     i2 = narrowStep2 + std::int32_t(r2);
+            const std::int32_t down0 = std::int32_t(e0.stepY), down1 = std::int32_t(e1.stepY),
+                               down2 = std::int32_t(e2.stepY);
+            for (int y = by0; y <= by1; ++y, i0 += down0, i1 += down1, i2 += down2) {
+                // Sign bits: negative when any biased value is.
+                const LaneInts inside =
+                    (((i0 + std::int32_t(e0.bias)) | (i1 + std::int32_t(e1.bias)) |
+                      (i2 + std::int32_t(e2.bias))) >= 0) &
+                    columns;
+                if (!any_lane(inside)) continue;
+                merge(gx, y, inside, __builtin_convertvector(i0, Lanes),
+                      __builtin_convertvector(i1, Lanes), __builtin_convertvector(i2, Lanes));
+            }
+            return;
+        }
         for (int y = by0; y <= by1; ++y, r0 += e0.stepY, r1 += e1.stepY, r2 += e2.stepY) {
             const Lanes f0 = __builtin_convertvector(double(r0) + step0, Lanes);
             const Lanes f1 = __builtin_convertvector(double(r1) + step1, Lanes);
@@ -79,29 +143,7 @@ void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
             const LaneInts inside = (f0 >= float(-e0.bias)) & (f1 >= float(-e1.bias)) &
                                     (f2 >= float(-e2.bias)) & columns;
             if (!any_lane(inside)) continue;
-            if (overdraw) {
-                const std::size_t first = std::size_t(y) * width + gx;
-                for (int i = 0; i < kLanes; ++i)
-                    if (inside[i]) ++fb.overdraw[first + i];
-            }
-            const Lanes l0 = f0 * invArea, l1 = f1 * invArea, l2 = f2 * invArea;
-            const Lanes z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
-            TileVisibility::Group& g = tile.groups[tile.group(gx, y)];
-            const Lanes nearest = g.depth;
-            const LaneInts pass = inside & (z < nearest);
-            if (!any_lane(pass)) continue;
-            // Perspective-correct: interpolate a/w and 1/w linearly, divide.
-            // a = sum(l_k a_k / w_k) / sum(l_k / w_k): corner weights l_k / w_k / sum.
-            const Lanes q0 = l0 * t.invW[0], q1 = l1 * t.invW[1], q2 = l2 * t.invW[2];
-            const Lanes w = 1.0f / (q0 + q1 + q2);
-            g.depth = pass ? z : nearest;
-            g.b0 = pass ? q0 * w : g.b0;
-            g.b1 = pass ? q1 * w : g.b1;
-            g.b2 = pass ? q2 * w : g.b2;
-            LaneWords triangles;
-            __builtin_memcpy(&triangles, g.triangle, sizeof triangles);
-            triangles = __builtin_convertvector(pass, LaneWords) ? self : triangles;
-            __builtin_memcpy(g.triangle, &triangles, sizeof triangles);
+            merge(gx, y, inside, f0, f1, f2);
         }
     };
 
@@ -114,7 +156,6 @@ void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
         return std::max(std::max(e00, e10), std::max(e01, e11)) + e.bias < 0;
     };
     constexpr int kBlock = kLanes;
-    const int firstGroup = tile.x0 + (x0 - tile.x0) / kLanes * kLanes;
     for (int by = y0; by <= y1; by += kBlock) {
         const int by1 = std::min(by + kBlock - 1, y1);
         const std::int64_t dy = by - y0;
@@ -167,12 +208,28 @@ std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Fra
     std::uint64_t shaded = 0;
     std::uint32_t material = ~0u;  // of `shade`
     ShadeBatchFn shade = nullptr;
+    glm::vec3 background[kLanes];
+    std::fill(std::begin(background), std::end(background), u.background);
     for (int y = tile.y0; y < tile.y1; ++y)
         for (int gx = tile.x0; gx < tile.x1; gx += kLanes) {
             const TileVisibility::Group& g = tile.groups[tile.group(gx, y)];
-            const int n = std::min(kLanes, tile.x1 - gx);
             const std::uint32_t first = std::uint32_t(std::size_t(y) * fb.width + gx);
-            __builtin_memcpy(&fb.depth[first], &g.depth, std::size_t(n) * sizeof(float));
+            const bool whole = gx + kLanes <= tile.x1;
+            if (whole) {
+                __builtin_memcpy(&fb.depth[first], &g.depth, sizeof g.depth);
+                std::uint64_t words[kLanes];  // the triangle pointers, as integers
+                static_assert(sizeof words == sizeof g.triangle);
+                __builtin_memcpy(words, g.triangle, sizeof words);
+                std::uint64_t any = 0;
+                for (std::uint64_t w : words) any |= w;
+                if (!any) {  // nothing drawn here
+                    __builtin_memcpy(&fb.color[first], background, sizeof background);
+                    continue;
+                }
+            }
+            const int n = whole ? kLanes : tile.x1 - gx;
+            if (!whole)
+                __builtin_memcpy(&fb.depth[first], &g.depth, std::size_t(n) * sizeof(float));
             std::uint32_t covered = 0;
             for (int i = 0; i < n; ++i) {
                 if (g.triangle[i]) {
