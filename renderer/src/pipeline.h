@@ -1,7 +1,8 @@
 // Types passed between the pipeline stages (internal to the renderer). The stages, in order:
 //   vertex_stage.cpp     object -> world -> clip; Gouraud lighting per vertex
 //   primitive_setup.cpp  back-face culling, homogeneous clipping, w-divide, viewport, 16.8 snap
-//   rasterizer.cpp       tiles, edge functions, top-left rule, interpolation, pixel stage, merge
+//   rasterizer.cpp       tiles, edge functions, top-left rule, barycentrics, early depth test
+//   pixel_stage.cpp      interpolation, materials, shading per visible pixel, output merge
 //   star_field.cpp       depth-tested points behind the scene
 #pragma once
 

@@ -1,8 +1,11 @@
-#include "pixel_stage.h"
-
+// Pixel stage and output merge, one tile at a time: turns each visible pixel's interpolated
+// attributes into a colour, per shading model, a group of kLanes pixels of a row on one material
+// at a time (lane-wise arithmetic on Lanes). Materials turn parameters and textures into surface
+// values; the shading models in shading.cpp turn surface values into light.
 #include <algorithm>
 #include <cmath>
 
+#include "pipeline.h"
 #include "texture_packet.h"
 
 namespace stone {
@@ -100,9 +103,42 @@ void interpolate(const FragmentBatch& batch, int first, int count, Lanes* out) {
     }
 }
 
+// One of flat shading's per-face values (FaceLight) of each lane's triangle.
+Vec3Packet face_lanes(const FragmentBatch& batch, glm::vec3 FaceLight::*value) {
+    float x[kLanes], y[kLanes], z[kLanes];
+    for (int i = 0; i < kLanes; ++i) {
+        const glm::vec3 v = batch.triangle[i]->face->*value;
+        x[i] = v.x;
+        y[i] = v.y;
+        z[i] = v.z;
+    }
+    Vec3Packet p;
+    __builtin_memcpy(&p.x, x, sizeof x);
+    __builtin_memcpy(&p.y, y, sizeof y);
+    __builtin_memcpy(&p.z, z, sizeof z);
+    return p;
+}
+
+// Eight colours from lanes to the framebuffer's interleaved x, y, z: three vector stores.
+void store_colors(const Vec3Packet& c, glm::vec3* out) {
+    using Index = LaneInts;
+    // [x0 y0 z0 x1 y1 z1 x2 y2] [z2 x3 y3 z3 x4 y4 z4 x5] [y5 z5 x6 y6 z6 x7 y7 z7]: pairs of
+    // inputs first (indices 8.. name the second), then the third input's lanes put in.
+    const Lanes xy0 = __builtin_shuffle(c.x, c.y, Index{0, 8, 0, 1, 9, 0, 2, 10});
+    const Lanes xz1 = __builtin_shuffle(c.x, c.z, Index{10, 3, 0, 11, 4, 0, 12, 5});
+    const Lanes yz2 = __builtin_shuffle(c.y, c.z, Index{5, 13, 0, 6, 14, 0, 7, 15});
+    const Lanes out0 = __builtin_shuffle(xy0, c.z, Index{0, 1, 8, 3, 4, 9, 6, 7});
+    const Lanes out1 = __builtin_shuffle(xz1, c.y, Index{0, 1, 11, 3, 4, 12, 6, 7});
+    const Lanes out2 = __builtin_shuffle(yz2, c.x, Index{0, 1, 14, 3, 4, 15, 6, 7});
+    static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
+    __builtin_memcpy(reinterpret_cast<float*>(out), &out0, sizeof out0);
+    __builtin_memcpy(reinterpret_cast<float*>(out) + kLanes, &out1, sizeof out1);
+    __builtin_memcpy(reinterpret_cast<float*>(out) + 2 * kLanes, &out2, sizeof out2);
+}
+
 template <int Model, bool Textured, bool Debug>
-STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const TileVisibility::Group& group,
-                                     std::uint32_t mask, std::uint32_t first, Framebuffer& fb) {
+void shade_batch(const FrameUniforms& u, const TileVisibility::Group& group, std::uint32_t mask,
+                 std::uint32_t first, Framebuffer& fb) {
     const FragmentBatch batch = batch_of(group, mask);
     const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
     const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
@@ -130,7 +166,7 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const TileVisibilit
         s.baseColor = {s.baseColor.x * texel.x, s.baseColor.y * texel.y, s.baseColor.z * texel.z};
     }
     if (flat && Debug) {  // the face's normal
-        for (int i = 0; i < kLanes; ++i) set_lane(s.normal, i, batch.triangle[i]->face->normal);
+        s.normal = face_lanes(batch, &FaceLight::normal);
     } else if (general || perPixel || Debug) {
         s.normal = normalize_lanes({a[kAttrNormal], a[kAttrNormal + 1], a[kAttrNormal + 2]},
                                    broadcast({0.0f, 0.0f, 1.0f}));
@@ -147,10 +183,8 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const TileVisibilit
         if (perPixel) {
             shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
         } else if (flat) {  // light computed per face
-            for (int i = 0; i < kLanes; ++i) {
-                set_lane(diffuse, i, batch.triangle[i]->face->diffuse);
-                set_lane(specular, i, batch.triangle[i]->face->specular);
-            }
+            diffuse = face_lanes(batch, &FaceLight::diffuse);
+            specular = face_lanes(batch, &FaceLight::specular);
         } else {  // Gouraud: light computed per vertex, interpolated
             diffuse = {a[kAttrDiffuse], a[kAttrDiffuse + 1], a[kAttrDiffuse + 2]};
             specular = {a[kAttrSpecular], a[kAttrSpecular + 1], a[kAttrSpecular + 2]};
@@ -161,43 +195,93 @@ STONE_PACKET_CLONES void shade_batch(const FrameUniforms& u, const TileVisibilit
             lighting = {diffuse.x + specular.x, diffuse.y + specular.y, diffuse.z + specular.z};
     }
 
-    // Output merge (the depth test already passed when the fragment joined the batch).
-    const std::uint32_t buffers = Debug ? fb.buffers : 0u;
+    // Output merge (the depth test already passed in the rasterizer).
+    if (mask == (1u << kLanes) - 1) {
+        store_colors(color, &fb.color[first]);
+    } else {
+        for (int i = 0; i < kLanes; ++i)
+            if (mask & (1u << i)) fb.color[first + std::uint32_t(i)] = get_lane(color, i);
+    }
+    if (!Debug) return;
+    const std::uint32_t buffers = fb.buffers;
     for (int i = 0; i < kLanes; ++i) {
         if (!(mask & (1u << i))) continue;
         const std::uint32_t p = first + std::uint32_t(i);
-        fb.color[p] = get_lane(color, i);
-        if (!Debug) continue;
         if (buffers & kBufferNormals) fb.normal[p] = get_lane(s.normal, i);
         if (buffers & kBufferLighting) fb.lighting[p] = get_lane(lighting, i);
         if (buffers & kBufferUv) fb.uv[p] = {a[kAttrUv][i], a[kAttrUv + 1][i]};
     }
 }
 
+// The tile loop for one shading model and debug choice; the material's texture picks the
+// textured or untextured batch per group. kAnyModel with Debug is the general path (every batch
+// through the general stage).
+template <int Model, bool Debug>
+STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, const TileVisibility& tile,
+                                                Framebuffer& fb) {
+    std::uint64_t shaded = 0;
+    glm::vec3 background[kLanes];
+    std::fill(std::begin(background), std::end(background), u.background);
+    for (int y = tile.y0; y < tile.y1; ++y)
+        for (int gx = tile.x0; gx < tile.x1; gx += kLanes) {
+            const TileVisibility::Group& g = tile.groups[tile.group(gx, y)];
+            const std::uint32_t first = std::uint32_t(std::size_t(y) * fb.width + gx);
+            const int n = std::min(kLanes, tile.x1 - gx);
+            __builtin_memcpy(&fb.depth[first], &g.depth, std::size_t(n) * sizeof(float));
+            std::uint32_t covered = 0;
+            for (int i = 0; i < n; ++i) covered |= g.triangle[i] ? 1u << i : 0u;
+            if (covered == 0 && n == kLanes) {  // nothing drawn here
+                __builtin_memcpy(&fb.color[first], background, sizeof background);
+                continue;
+            }
+            for (int i = 0; i < n; ++i)
+                if (!(covered & (1u << i))) fb.color[first + i] = u.background;
+            // One batch per material in the group.
+            while (covered) {
+                const std::uint32_t material = g.triangle[__builtin_ctz(covered)]->material;
+                std::uint32_t mask = 0;
+                for (int i = 0; i < n; ++i)
+                    if ((covered & (1u << i)) && g.triangle[i]->material == material)
+                        mask |= 1u << i;
+                if (Model == kAnyModel || u.materials[material].texture)
+                    shade_batch<Model, true, Debug>(u, g, mask, first, fb);
+                else
+                    shade_batch<Model, false, Debug>(u, g, mask, first, fb);
+                shaded += std::uint64_t(__builtin_popcount(mask));
+                covered &= ~mask;
+            }
+        }
+    return shaded;
+}
+
 template <int Model>
-ShadeBatchFn for_model(bool textured, bool debug) {
-    if (textured) return debug ? shade_batch<Model, true, true> : shade_batch<Model, true, false>;
-    return debug ? shade_batch<Model, false, true> : shade_batch<Model, false, false>;
+std::uint64_t shade_tile_for(bool debug, const FrameUniforms& u, const TileVisibility& tile,
+                             Framebuffer& fb) {
+    return debug ? shade_tile_as<Model, true>(u, tile, fb)
+                 : shade_tile_as<Model, false>(u, tile, fb);
 }
 
 }  // namespace
 
-ShadeBatchFn pixel_stage_for(const FrameUniforms& u, const FrameMaterial& m) {
-    if (!u.settings.specialisePixelStage) return shade_batch<kAnyModel, true, true>;
-    // Debug buffers that the pixel stage writes (overdraw is counted by the rasterizer).
+std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Framebuffer& fb) {
+    // "Model only what a scene requires": the stage specialised for the frame's shading model,
+    // whether the material has a texture and whether a debug buffer the pixel stage writes is
+    // asked for (overdraw is counted by the rasterizer); the light types present and specular
+    // on/off are hoisted inside the shading models. With RenderSettings::specialisePixelStage off,
+    // the general stage.
+    if (!u.settings.specialisePixelStage) return shade_tile_as<kAnyModel, true>(u, tile, fb);
     const bool debug = (u.settings.debugBuffers & (kBufferNormals | kBufferLighting | kBufferUv));
-    const bool textured = m.texture != nullptr;
     switch (u.shading) {
         case ShadingModel::Flat:
-            return for_model<int(ShadingModel::Flat)>(textured, debug);
+            return shade_tile_for<int(ShadingModel::Flat)>(debug, u, tile, fb);
         case ShadingModel::Gouraud:
-            return for_model<int(ShadingModel::Gouraud)>(textured, debug);
+            return shade_tile_for<int(ShadingModel::Gouraud)>(debug, u, tile, fb);
         case ShadingModel::Phong:
-            return for_model<int(ShadingModel::Phong)>(textured, debug);
+            return shade_tile_for<int(ShadingModel::Phong)>(debug, u, tile, fb);
         case ShadingModel::Pbr:
-            return for_model<int(ShadingModel::Pbr)>(textured, debug);
+            return shade_tile_for<int(ShadingModel::Pbr)>(debug, u, tile, fb);
     }
-    return shade_batch<kAnyModel, true, true>;
+    return shade_tile_as<kAnyModel, true>(u, tile, fb);
 }
 
 }  // namespace stone

@@ -1,12 +1,10 @@
-// Rasterization and output merge, one screen tile at a time: integer edge functions on the 16.8
-// snapped vertices with the top-left rule, perspective-correct barycentrics and the early depth
-// test into the tile's visibility buffer; then the pixel stage for each visible pixel, with the
-// colour and debug-buffer writes.
+// Rasterization, one screen tile at a time: integer edge functions on the 16.8 snapped vertices
+// with the top-left rule, perspective-correct barycentrics and the early depth test into the
+// tile's visibility buffer (pixel_stage.cpp then shades it).
 #include <algorithm>
 #include <cmath>
 
 #include "pipeline.h"
-#include "pixel_stage.h"
 
 namespace stone {
 
@@ -202,59 +200,6 @@ void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, T
         if (x0 > x1 || y0 > y1) continue;
         rasterize_triangle(t, x0, y0, x1, y1, tile, fb);
     }
-}
-
-std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Framebuffer& fb) {
-    std::uint64_t shaded = 0;
-    std::uint32_t material = ~0u;  // of `shade`
-    ShadeBatchFn shade = nullptr;
-    glm::vec3 background[kLanes];
-    std::fill(std::begin(background), std::end(background), u.background);
-    for (int y = tile.y0; y < tile.y1; ++y)
-        for (int gx = tile.x0; gx < tile.x1; gx += kLanes) {
-            const TileVisibility::Group& g = tile.groups[tile.group(gx, y)];
-            const std::uint32_t first = std::uint32_t(std::size_t(y) * fb.width + gx);
-            const bool whole = gx + kLanes <= tile.x1;
-            if (whole) {
-                __builtin_memcpy(&fb.depth[first], &g.depth, sizeof g.depth);
-                std::uint64_t words[kLanes];  // the triangle pointers, as integers
-                static_assert(sizeof words == sizeof g.triangle);
-                __builtin_memcpy(words, g.triangle, sizeof words);
-                std::uint64_t any = 0;
-                for (std::uint64_t w : words) any |= w;
-                if (!any) {  // nothing drawn here
-                    __builtin_memcpy(&fb.color[first], background, sizeof background);
-                    continue;
-                }
-            }
-            const int n = whole ? kLanes : tile.x1 - gx;
-            if (!whole)
-                __builtin_memcpy(&fb.depth[first], &g.depth, std::size_t(n) * sizeof(float));
-            std::uint32_t covered = 0;
-            for (int i = 0; i < n; ++i) {
-                if (g.triangle[i]) {
-                    covered |= 1u << i;
-                    ++shaded;
-                } else {
-                    fb.color[first + i] = u.background;
-                }
-            }
-            // One batch per material in the group.
-            while (covered) {
-                const std::uint32_t m = g.triangle[__builtin_ctz(covered)]->material;
-                if (m != material) {
-                    material = m;
-                    shade = pixel_stage_for(u, u.materials[material]);
-                }
-                std::uint32_t mask = 0;
-                for (int i = 0; i < n; ++i)
-                    if ((covered & (1u << i)) && g.triangle[i]->material == material)
-                        mask |= 1u << i;
-                shade(u, g, mask, first, fb);
-                covered &= ~mask;
-            }
-        }
-    return shaded;
 }
 
 }  // namespace stone
