@@ -230,21 +230,23 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                          SetupCounts& counts);
 
 // A tile's visibility buffer: for each pixel, the nearest fragment so far (its depth, its
-// triangle, null for none, and its perspective-correct corner weights). Rasterization fills it;
-// the pixel stage then shades each visible pixel once, so hidden fragments cost no shading. Pixels
-// are kept in groups of kLanes of a row, one vector each, groups starting at x0 + a multiple of
-// kLanes (a row's last group is padded past x1 and never covered): rasterization tests and merges
-// a whole group at a time, and the pixel stage shades one.
+// triangle, and its perspective-correct corner weights). Rasterization fills it; the pixel stage
+// then shades each visible pixel once, so hidden fragments cost no shading. Pixels are kept in
+// groups of kLanes of a row, one vector each, groups starting at x0 + a multiple of kLanes (a
+// row's last group is padded past x1 and never covered): rasterization tests and merges a whole
+// group at a time, and the pixel stage shades one. Triangles are named by their index in
+// `triangles`, so a group's triangles are one vector of 32-bit lanes too.
 struct TileVisibility {
-    struct alignas(64) Group {
+    struct alignas(32) Group {
         Lanes depth;  // window z; 1 = nothing drawn
         Lanes b0, b1, b2;
-        const RasterTriangle* triangle[kLanes];
+        LaneInts triangle;  // index in `triangles`; 0 = none
     };
 
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the tile: [x0, x1) x [y0, y1)
     int groupsPerRow = 0;
     std::vector<Group> groups;
+    std::vector<const RasterTriangle*> triangles;  // the tile's triangles in draw order, after null
 
     void reset(int tileX0, int tileY0, int tileX1, int tileY1);
 

@@ -25,27 +25,22 @@ constexpr int kAnyModel = -1;
 struct FragmentBatch {
     const RasterTriangle* triangle[kLanes];
     Lanes b0, b1, b2;
+    bool one;  // every lane on one triangle (most batches inside a large triangle)
 };
 
-FragmentBatch batch_of(const TileVisibility::Group& group, std::uint32_t mask) {
+FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& group,
+                       std::uint32_t mask) {
     FragmentBatch batch;
-    if (mask == (1u << kLanes) - 1) {
-        std::copy(std::begin(group.triangle), std::end(group.triangle), batch.triangle);
-        batch.b0 = group.b0;
-        batch.b1 = group.b1;
-        batch.b2 = group.b2;
-        return batch;
-    }
+    LaneInts bit{};
+    for (int i = 0; i < kLanes; ++i) bit[i] = 1 << i;
     const int lead = __builtin_ctz(mask);
-    LaneInts in{};
-    for (int i = 0; i < kLanes; ++i) {
-        const bool on = mask & (1u << i);
-        in[i] = on ? -1 : 0;
-        batch.triangle[i] = group.triangle[on ? i : lead];
-    }
+    const LaneInts in = ((LaneInts{} + std::int32_t(mask)) & bit) != 0;
+    const LaneInts id = in ? group.triangle : LaneInts{} + group.triangle[lead];
     batch.b0 = in ? group.b0 : splat(group.b0[lead]);
     batch.b1 = in ? group.b1 : splat(group.b1[lead]);
     batch.b2 = in ? group.b2 : splat(group.b2[lead]);
+    for (int i = 0; i < kLanes; ++i) batch.triangle[i] = tile.triangles[std::size_t(id[i])];
+    batch.one = !any_lane(id != id[lead]);
     return batch;
 }
 
@@ -79,18 +74,14 @@ Lanes texel_lod(const FragmentBatch& batch, Lanes u, Lanes v, const Texture& tex
 }
 
 // Attributes [first, first + count) of every lane's triangle, interpolated with the lane's
-// corner weights. When all lanes share one triangle (most batches inside a large triangle) its
-// corners are read once.
+// corner weights; a batch on one triangle reads its corners once.
 void interpolate(const FragmentBatch& batch, int first, int count, Lanes* out) {
-    const RasterTriangle* t0 = batch.triangle[0];
-    bool one = true;
-    for (int i = 1; i < kLanes; ++i) one &= batch.triangle[i] == t0;
     for (int k = first; k < first + count; ++k) {
-        Lanes c0{}, c1{}, c2{};
-        if (one) {
-            c0 = splat(t0->attr[0][k]);
-            c1 = splat(t0->attr[1][k]);
-            c2 = splat(t0->attr[2][k]);
+        Lanes c0, c1, c2;
+        if (batch.one) {
+            c0 = splat(batch.triangle[0]->attr[0][k]);
+            c1 = splat(batch.triangle[0]->attr[1][k]);
+            c2 = splat(batch.triangle[0]->attr[2][k]);
         } else {
             for (int i = 0; i < kLanes; ++i) {
                 const RasterTriangle& t = *batch.triangle[i];
@@ -137,9 +128,10 @@ void store_colors(const Vec3Packet& c, glm::vec3* out) {
 }
 
 template <int Model, bool Textured, bool Debug>
-void shade_batch(const FrameUniforms& u, const TileVisibility::Group& group, std::uint32_t mask,
-                 std::uint32_t first, Framebuffer& fb) {
-    const FragmentBatch batch = batch_of(group, mask);
+void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
+                 const TileVisibility::Group& group, std::uint32_t mask, std::uint32_t first,
+                 Framebuffer& fb) {
+    const FragmentBatch batch = batch_of(tile, group, mask);
     const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
     const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
     const bool pbr = model == ShadingModel::Pbr;
@@ -230,6 +222,9 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, const Ti
             __builtin_memcpy(&fb.depth[first], &g.depth, std::size_t(n) * sizeof(float));
             std::uint32_t covered = 0;
             for (int i = 0; i < n; ++i) covered |= g.triangle[i] ? 1u << i : 0u;
+            const auto material_of = [&](int lane) {
+                return tile.triangles[std::size_t(g.triangle[lane])]->material;
+            };
             if (covered == 0 && n == kLanes) {  // nothing drawn here
                 __builtin_memcpy(&fb.color[first], background, sizeof background);
                 continue;
@@ -238,15 +233,14 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, const Ti
                 if (!(covered & (1u << i))) fb.color[first + i] = u.background;
             // One batch per material in the group.
             while (covered) {
-                const std::uint32_t material = g.triangle[__builtin_ctz(covered)]->material;
+                const std::uint32_t material = material_of(__builtin_ctz(covered));
                 std::uint32_t mask = 0;
                 for (int i = 0; i < n; ++i)
-                    if ((covered & (1u << i)) && g.triangle[i]->material == material)
-                        mask |= 1u << i;
+                    if ((covered & (1u << i)) && material_of(i) == material) mask |= 1u << i;
                 if (Model == kAnyModel || u.materials[material].texture)
-                    shade_batch<Model, true, Debug>(u, g, mask, first, fb);
+                    shade_batch<Model, true, Debug>(u, tile, g, mask, first, fb);
                 else
-                    shade_batch<Model, false, Debug>(u, g, mask, first, fb);
+                    shade_batch<Model, false, Debug>(u, tile, g, mask, first, fb);
                 shaded += std::uint64_t(__builtin_popcount(mask));
                 covered &= ~mask;
             }

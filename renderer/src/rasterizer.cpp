@@ -38,13 +38,11 @@ std::int64_t edge_at(std::int32_t ax, std::int32_t ay, std::int32_t bx, std::int
 // sign, and w >= 1 still holds exactly when it held, so the inside test on the float values is
 // the integer test; the barycentrics round as the integers would, whichever lanes carried them.
 using Doubles = double __attribute__((vector_size(kLanes * sizeof(double))));
-// The triangle pointers of a group, as integers for a lane-wise select.
-using LaneWords = std::int64_t __attribute__((vector_size(kLanes * sizeof(std::int64_t))));
 
 constexpr std::int64_t kNarrowEdgeLimit = std::int64_t(1) << 30;
 
 STONE_PACKET_CLONES
-void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
+void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0, int x1, int y1,
                         TileVisibility& tile, Framebuffer& fb) {
     const Edge e0 = make_edge(t.x[1], t.y[1], t.x[2], t.y[2]);
     const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
@@ -64,7 +62,6 @@ void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
         lane[i] = double(i);
         laneIndex[i] = i;
     }
-    const LaneWords self = LaneWords{} + std::int64_t(reinterpret_cast<std::uintptr_t>(&t));
 
     // The columns the groups cover, [firstGroup, lastColumn]; 32-bit lanes when every edge value
     // there (largest at a corner of the rectangle: the functions are linear) is small enough.
@@ -106,10 +103,7 @@ void rasterize_triangle(const RasterTriangle& t, int x0, int y0, int x1, int y1,
         g.b0 = pass ? q0 * w : g.b0;
         g.b1 = pass ? q1 * w : g.b1;
         g.b2 = pass ? q2 * w : g.b2;
-        LaneWords triangles;
-        __builtin_memcpy(&triangles, g.triangle, sizeof triangles);
-        triangles = __builtin_convertvector(pass, LaneWords) ? self : triangles;
-        __builtin_memcpy(g.triangle, &triangles, sizeof triangles);
+        g.triangle = pass ? id : g.triangle;
     };
 
     // Rows by0..by1 of the group starting at column gx, lanes outside `columns` masked off; r0..r2
@@ -185,8 +179,9 @@ void TileVisibility::reset(int tileX0, int tileY0, int tileX1, int tileY1) {
     groups.resize(n);
     for (Group& g : groups) {
         g.depth = splat(1.0f);
-        std::fill(std::begin(g.triangle), std::end(g.triangle), nullptr);
+        g.triangle = LaneInts{};
     }
+    triangles.assign(1, nullptr);
 }
 
 void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, TileVisibility& tile,
@@ -198,7 +193,8 @@ void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, T
         const int x1 = std::min(t.maxX, tile.x1 - 1);
         const int y1 = std::min(t.maxY, tile.y1 - 1);
         if (x0 > x1 || y0 > y1) continue;
-        rasterize_triangle(t, x0, y0, x1, y1, tile, fb);
+        tile.triangles.push_back(&t);
+        rasterize_triangle(t, std::int32_t(tile.triangles.size() - 1), x0, y0, x1, y1, tile, fb);
     }
 }
 
