@@ -219,23 +219,34 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, const Ti
             const TileVisibility::Group& g = tile.groups[tile.group(gx, y)];
             const std::uint32_t first = std::uint32_t(std::size_t(y) * fb.width + gx);
             const int n = std::min(kLanes, tile.x1 - gx);
-            __builtin_memcpy(&fb.depth[first], &g.depth, std::size_t(n) * sizeof(float));
+            if (n == kLanes)
+                __builtin_memcpy(&fb.depth[first], &g.depth, sizeof g.depth);
+            else
+                __builtin_memcpy(&fb.depth[first], &g.depth, std::size_t(n) * sizeof(float));
             std::uint32_t covered = 0;
             for (int i = 0; i < n; ++i) covered |= g.triangle[i] ? 1u << i : 0u;
-            const auto material_of = [&](int lane) {
-                return tile.triangles[std::size_t(g.triangle[lane])]->material;
-            };
             if (covered == 0 && n == kLanes) {  // nothing drawn here
                 __builtin_memcpy(&fb.color[first], background, sizeof background);
                 continue;
             }
             for (int i = 0; i < n; ++i)
                 if (!(covered & (1u << i))) fb.color[first + i] = u.background;
-            // One batch per material in the group.
+            // One batch per material in the group (one batch when there is one material, or one
+            // triangle under every covered lane).
+            const auto material_of = [&](int lane) {
+                return tile.triangles[std::size_t(g.triangle[lane])]->material;
+            };
+            const LaneInts sameTriangle = g.triangle == g.triangle[__builtin_ctz(covered)];
+            bool oneMaterial = u.materials.size() == 1;
+            if (!oneMaterial) {
+                oneMaterial = true;
+                for (int i = 0; i < n; ++i)
+                    oneMaterial &= !(covered & (1u << i)) || sameTriangle[i];
+            }
             while (covered) {
                 const std::uint32_t material = material_of(__builtin_ctz(covered));
-                std::uint32_t mask = 0;
-                for (int i = 0; i < n; ++i)
+                std::uint32_t mask = oneMaterial ? covered : 0;
+                for (int i = 0; i < n && !oneMaterial; ++i)
                     if ((covered & (1u << i)) && material_of(i) == material) mask |= 1u << i;
                 if (Model == kAnyModel || u.materials[material].texture)
                     shade_batch<Model, true, Debug>(u, tile, g, mask, first, fb);
