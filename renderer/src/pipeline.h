@@ -3,7 +3,7 @@
 //   primitive_setup.cpp  back-face culling, homogeneous clipping, w-divide, viewport, 16.8 snap
 //   rasterizer.cpp       tiles, edge functions, top-left rule, barycentrics, early depth test
 //   pixel_stage.cpp      interpolation, materials, shading per visible pixel, output merge
-//   star_field.cpp       depth-tested points behind the scene
+//   star_field.cpp       depth-tested points behind the scene, drawn per tile
 #pragma once
 
 #include <array>
@@ -266,6 +266,28 @@ void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, T
 // beforehand). Returns pixels shaded.
 std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Framebuffer& fb);
 
-void draw_star_field(const StarField& stars, const FrameUniforms& u, Framebuffer& fb);
+// A star where it lands this frame: its pixel and its colour (linear for PBR, display values
+// otherwise).
+struct PlacedStar {
+    std::uint32_t pixel;
+    glm::vec3 color;
+};
+
+// A star field's stars in the world, generated once for its settings (`madeFor`): world position
+// and display colour.
+struct StarSet {
+    StarField madeFor;
+    std::vector<glm::vec3> position;
+    std::vector<glm::vec3> color;
+};
+
+// The stars in front of the camera and inside the frame, in order, each listed under the tile
+// holding its pixel (tileStars[tileY * tilesX + tileX], one list per tile); `set` keeps the
+// generated stars between frames.
+void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, StarSet& set,
+                      std::vector<std::vector<PlacedStar>>& tileStars);
+
+// Draws stars where no surface is (depth still 1), after their tile is shaded.
+void draw_stars(const std::vector<PlacedStar>& stars, Framebuffer& fb);
 
 }  // namespace stone

@@ -1,6 +1,6 @@
 // The draw function. It reads like the pipeline in DESIGN.md:
-//   vertex stage -> primitive setup + binning -> per tile, in parallel: clear, rasterization,
-//   pixel stage, output merge -> star field.
+//   vertex stage -> primitive setup + binning (and the star field's placing) -> per tile, in
+//   parallel: clear, rasterization, pixel stage, output merge, the tile's stars.
 // Triangles are set up in fixed-size chunks whose results are kept in chunk order, and each tile
 // draws its triangles in that order, so the image is the same for any thread count.
 #include "stone/render.h"
@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <glm/matrix.hpp>
+#include <memory>
 
 #include "pipeline.h"
 #include "stone/color.h"
@@ -113,6 +114,10 @@ struct Renderer::Impl {
     std::unique_ptr<ThreadPool> pool;
     int poolThreads = -1;  // settings.threads the pool was made for
     std::vector<ClipVertex> vertices;
+    // Each triangle's and each vertex's material, for the mesh `materialsOf` (worked out again
+    // only when the mesh changes: for a dense mesh it is a serial pass as long as a thread's share
+    // of the vertex stage).
+    std::weak_ptr<const Mesh> materialsOf;
     std::vector<std::uint32_t> vertexMaterial;
     std::vector<std::uint32_t> triangleMaterial;
     std::vector<std::vector<RasterTriangle>> chunkTriangles;
@@ -120,6 +125,8 @@ struct Renderer::Impl {
     std::vector<SetupCounts> chunkCounts;
     // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
     std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
+    StarSet stars;
+    std::vector<std::vector<PlacedStar>> tileStars;  // [tile]: the stars landing in it, in order
     std::vector<std::uint64_t> tileShaded;
     std::vector<float> jobCost, nextJobCost;  // ms per job of the tile loop, last frame and this
     Framebuffer supersampled;                 // the large frame of a supersampled render
@@ -175,11 +182,14 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
 
     // ---- Vertex stage
     Clock::time_point t = Clock::now();
-    triangle_materials(mesh, s.triangleMaterial);
-    s.vertexMaterial.assign(mesh.positions.size(), 0);
-    for (std::size_t i = 0; i < mesh.triangle_count(); ++i)
-        for (int k = 0; k < 3; ++k)
-            s.vertexMaterial[mesh.indices[3 * i + k]] = s.triangleMaterial[i];
+    if (s.materialsOf.lock() != scene.mesh) {
+        triangle_materials(mesh, s.triangleMaterial);
+        s.vertexMaterial.assign(mesh.positions.size(), 0);
+        for (std::size_t i = 0; i < mesh.triangle_count(); ++i)
+            for (int k = 0; k < 3; ++k)
+                s.vertexMaterial[mesh.indices[3 * i + k]] = s.triangleMaterial[i];
+        s.materialsOf = scene.mesh;
+    }
     s.vertices.resize(mesh.positions.size());
     pool.parallel_for(chunk_count(mesh.positions.size(), kVertexChunk), [&](int c) {
         const std::size_t first = std::size_t(c) * kVertexChunk;
@@ -198,7 +208,15 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     s.chunkStorage.resize(chunks);
     s.chunkCounts.assign(chunks, SetupCounts{});
     s.bins.resize(chunks);
-    pool.parallel_for(chunks, [&](int c) {
+    s.tileStars.resize(std::size_t(tileCount));
+    // One more job than chunks: the star field's, placing each star in its tile.
+    pool.parallel_for(chunks + 1, [&](int c) {
+        if (c == chunks) {
+            const Clock::time_point starsStart = Clock::now();
+            place_star_field(scene.stars, u, tilesX, s.stars, s.tileStars);
+            stats.times.starsMs = ms_since(starsStart);
+            return;
+        }
         const std::size_t first = std::size_t(c) * kTriangleChunk;
         const std::size_t last = std::min(first + kTriangleChunk, mesh.triangle_count());
         std::vector<RasterTriangle>& tris = s.chunkTriangles[c];
@@ -250,17 +268,13 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
                 rasterize_into(bin.data(), bin.size(), visibility, fb);
             }
             s.tileShaded[tile] = shade_tile(u, visibility, fb);
+            draw_stars(s.tileStars[std::size_t(tile)], fb);
             s.nextJobCost[std::size_t(job)] = float(ms_since(jobStart));
         },
         costKnown ? &s.jobCost : nullptr);
     std::swap(s.jobCost, s.nextJobCost);
     for (std::uint64_t n : s.tileShaded) stats.pixelsShaded += n;
     stats.times.rasterMs = ms_since(t);
-
-    // ---- Star field
-    t = Clock::now();
-    draw_star_field(scene.stars, u, fb);
-    stats.times.starsMs = ms_since(t);
 
     stats.times.totalMs = ms_since(frameStart);
     return stats;

@@ -1,6 +1,7 @@
 // Star field: points at fixed pseudo-random directions on a sphere far from the origin. They are
-// projected with the scene's camera but placed at the far end of the depth range, so the depth
-// test keeps them behind every surface.
+// projected with the scene's camera, listed under the tile they land in, and drawn by that tile's
+// job once it is shaded, at the far end of the depth range: the depth test keeps them behind every
+// surface.
 #include <cmath>
 
 #include "pipeline.h"
@@ -28,31 +29,49 @@ struct Pcg32 {
 
 }  // namespace
 
-void draw_star_field(const StarField& stars, const FrameUniforms& u, Framebuffer& fb) {
+void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, StarSet& set,
+                      std::vector<std::vector<PlacedStar>>& tileStars) {
+    for (std::vector<PlacedStar>& list : tileStars) list.clear();
     if (!stars.enabled || stars.count <= 0) return;
-    Pcg32 rng(stars.seed);
-    const float w = float(fb.width);
-    const float h = float(fb.height);
-    for (int s = 0; s < stars.count; ++s) {
-        // Uniform on the sphere: z uniform in [-1, 1], azimuth uniform (Archimedes).
-        const float z = 2.0f * rng.uniform() - 1.0f;
-        const float phi = 6.2831853f * rng.uniform();
-        const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
-        const float brightness = 0.25f + 0.75f * rng.uniform() * rng.uniform();
-        const float tint = rng.uniform();
-        const glm::vec3 world = glm::vec3(r * std::cos(phi), z, r * std::sin(phi)) * stars.distance;
-        const glm::vec4 clip = u.clipFromWorld * glm::vec4(world, 1.0f);
+    if (!(set.madeFor == stars) || set.position.empty()) {
+        set.madeFor = stars;
+        set.position.clear();
+        set.color.clear();
+        Pcg32 rng(stars.seed);
+        for (int s = 0; s < stars.count; ++s) {
+            // Uniform on the sphere: z uniform in [-1, 1], azimuth uniform (Archimedes).
+            const float z = 2.0f * rng.uniform() - 1.0f;
+            const float phi = 6.2831853f * rng.uniform();
+            const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
+            const float brightness = 0.25f + 0.75f * rng.uniform() * rng.uniform();
+            const float tint = rng.uniform();
+            set.position.push_back(glm::vec3(r * std::cos(phi), z, r * std::sin(phi)) *
+                                   stars.distance);
+            // Slightly blue or warm white, as display values.
+            set.color.push_back(glm::vec3(0.85f + 0.15f * tint, 0.9f, 1.0f - 0.15f * tint) *
+                                brightness);
+        }
+    }
+    const int width = u.settings.width, height = u.settings.height;
+    const float w = float(width);
+    const float h = float(height);
+    const bool linear = u.shading == ShadingModel::Pbr;
+    for (std::size_t s = 0; s < set.position.size(); ++s) {
+        const glm::vec4 clip = u.clipFromWorld * glm::vec4(set.position[s], 1.0f);
         if (!(clip.w > u.nearPlane)) continue;
         const float sx = (clip.x / clip.w * 0.5f + 0.5f) * w;
         const float sy = (0.5f - clip.y / clip.w * 0.5f) * h;
         if (!(sx >= 0.0f && sx < w && sy >= 0.0f && sy < h)) continue;
-        const std::size_t i = std::size_t(sy) * fb.width + std::size_t(sx);
-        if (fb.depth[i] < 1.0f) continue;  // a surface is in front
-        // Slightly blue or warm white, as display values.
-        glm::vec3 c = glm::vec3(0.85f + 0.15f * tint, 0.9f, 1.0f - 0.15f * tint) * brightness;
-        if (fb.linearColor) c = srgb_to_linear(c);
-        fb.color[i] = c;
+        const int x = int(sx), y = int(sy);
+        tileStars[std::size_t(y / kTileSize) * tilesX + std::size_t(x / kTileSize)].push_back(
+            {std::uint32_t(std::size_t(y) * width + std::size_t(x)),
+             linear ? srgb_to_linear(set.color[s]) : set.color[s]});
     }
+}
+
+void draw_stars(const std::vector<PlacedStar>& stars, Framebuffer& fb) {
+    for (const PlacedStar& star : stars)
+        if (!(fb.depth[star.pixel] < 1.0f)) fb.color[star.pixel] = star.color;  // no surface there
 }
 
 }  // namespace stone

@@ -44,7 +44,7 @@ struct StageTimes {
     double vertexMs = 0.0;
     double setupMs = 0.0;   // culling, clipping, snapping, binning
     double rasterMs = 0.0;  // coverage, interpolation, shading, output merge
-    double starsMs = 0.0;
+    double starsMs = 0.0;   // placing the star field (beside setup; tiles draw their stars)
     double totalMs = 0.0;
 };
 

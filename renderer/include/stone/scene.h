@@ -41,6 +41,8 @@ struct StarField {
     int count = 3000;
     std::uint32_t seed = 1;
     float distance = 500.0f;
+
+    bool operator==(const StarField&) const = default;
 };
 
 // Values that replace every material's own (unset = keep the mesh's).
