@@ -330,6 +330,34 @@ TEST(Render, RandomTrianglesBitIdenticalForAnyThreadCount) {
     }
 }
 
+// A renderer keeps what it worked out from the mesh and the star field between frames; a new
+// mesh (here the same geometry with its materials swapped) or new star settings must be drawn as
+// a fresh renderer draws them.
+TEST(Render, OneRendererFollowsAChangedMeshAndStarField) {
+    Scene scene = builtin();
+    scene.shading = ShadingModel::Gouraud;  // per-vertex materials too
+    auto swapped = std::make_shared<Mesh>(*scene.mesh);
+    ASSERT_GE(swapped->groups.size(), 2u);
+    std::swap(swapped->groups.front().material, swapped->groups.back().material);
+    const RenderSettings settings{.width = 320, .height = 180};
+    Renderer kept;
+    Framebuffer first, fb, fresh;
+    kept.render(scene, settings, first);
+    for (int change = 0; change < 2; ++change) {
+        if (change == 0) scene.mesh = swapped;
+        if (change == 1) scene.stars.seed = 7;
+        kept.render(scene, settings, fb);
+        Renderer().render(scene, settings, fresh);
+        EXPECT_EQ(0, std::memcmp(fb.color.data(), fresh.color.data(),
+                                 fb.color.size() * sizeof(glm::vec3)))
+            << "change " << change;
+        EXPECT_NE(0, std::memcmp(fb.color.data(), first.color.data(),
+                                 fb.color.size() * sizeof(glm::vec3)))
+            << "change " << change << " changed nothing";
+        first = fb;
+    }
+}
+
 TEST(Render, StarsStayBehindTheScene) {
     Scene scene = builtin();
     RenderSettings settings{.width = 320, .height = 180, .debugBuffers = kBufferNormals};
