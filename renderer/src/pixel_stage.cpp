@@ -21,12 +21,28 @@ constexpr int kAnyModel = -1;
 
 // The fragments a batch shades: each lane's triangle and perspective-correct corner weights.
 // Lanes outside the mask repeat its first lane, so every lane reads a valid triangle and finite
-// weights.
+// weights. Most batches lie on one triangle (inside a large one) or two (along an edge between
+// them); those read each triangle's corners once instead of once per lane.
 struct FragmentBatch {
     const RasterTriangle* triangle[kLanes];
     Lanes b0, b1, b2;
-    bool one;  // every lane on one triangle (most batches inside a large triangle)
+    int distinct;                // 1, 2, or 3 for more
+    const RasterTriangle* low;   // with 1 or 2: the triangle of the lowest index
+    const RasterTriangle* high;  // with 2: the other one
+    LaneInts onHigh;             // with 2: lanes on `high`
 };
+
+// The lowest and the highest lane.
+inline std::int32_t lowest_lane(LaneInts v) {
+    std::int32_t m = v[0];
+    for (int i = 1; i < kLanes; ++i) m = v[i] < m ? v[i] : m;
+    return m;
+}
+inline std::int32_t highest_lane(LaneInts v) {
+    std::int32_t m = v[0];
+    for (int i = 1; i < kLanes; ++i) m = v[i] > m ? v[i] : m;
+    return m;
+}
 
 FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& group,
                        std::uint32_t mask) {
@@ -40,7 +56,11 @@ FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& 
     batch.b1 = in ? group.b1 : splat(group.b1[lead]);
     batch.b2 = in ? group.b2 : splat(group.b2[lead]);
     for (int i = 0; i < kLanes; ++i) batch.triangle[i] = tile.triangles[std::size_t(id[i])];
-    batch.one = !any_lane(id != id[lead]);
+    const std::int32_t low = lowest_lane(id), high = highest_lane(id);
+    batch.low = tile.triangles[std::size_t(low)];
+    batch.high = tile.triangles[std::size_t(high)];
+    batch.onHigh = id == high;
+    batch.distinct = low == high ? 1 : any_lane((id != low) & (id != high)) ? 3 : 2;
     return batch;
 }
 
@@ -74,23 +94,26 @@ Lanes texel_lod(const FragmentBatch& batch, Lanes u, Lanes v, const Texture& tex
 }
 
 // Attributes [first, first + count) of every lane's triangle, interpolated with the lane's
-// corner weights; a batch on one triangle reads its corners once.
+// corner weights.
 void interpolate(const FragmentBatch& batch, int first, int count, Lanes* out) {
     for (int k = first; k < first + count; ++k) {
-        Lanes c0, c1, c2;
-        if (batch.one) {
-            c0 = splat(batch.triangle[0]->attr[0][k]);
-            c1 = splat(batch.triangle[0]->attr[1][k]);
-            c2 = splat(batch.triangle[0]->attr[2][k]);
+        const auto at = [&](const RasterTriangle* t) {
+            return batch.b0 * t->attr[0][k] + batch.b1 * t->attr[1][k] + batch.b2 * t->attr[2][k];
+        };
+        if (batch.distinct == 1) {
+            out[k] = at(batch.low);
+        } else if (batch.distinct == 2) {
+            out[k] = batch.onHigh ? at(batch.high) : at(batch.low);
         } else {
+            Lanes c0, c1, c2;
             for (int i = 0; i < kLanes; ++i) {
                 const RasterTriangle& t = *batch.triangle[i];
                 c0[i] = t.attr[0][k];
                 c1[i] = t.attr[1][k];
                 c2[i] = t.attr[2][k];
             }
+            out[k] = batch.b0 * c0 + batch.b1 * c1 + batch.b2 * c2;
         }
-        out[k] = batch.b0 * c0 + batch.b1 * c1 + batch.b2 * c2;
     }
 }
 
