@@ -47,11 +47,9 @@ inline Lanes reduce(Lanes x, bool clamp) {
     return finite & small ? fraction : Lanes{};
 }
 
-// The texels at `index` per lane, decoded and times `weight`, added to `out`. Display values
-// decode by arithmetic (the table holds the same products), linear light by the table.
-inline void fetch_add(const Grid& g, LaneInts index, Lanes weight, bool linear, Vec3Packet& out) {
-    LaneInts t{};
-    for (int i = 0; i < kLanes; ++i) t[i] = std::int32_t(g.texels[index[i]]);
+// Texels per lane, decoded and times `weight`, added to `out`. Display values decode by
+// arithmetic (the table holds the same products), linear light by the table.
+inline void decode_add(LaneInts t, Lanes weight, bool linear, Vec3Packet& out) {
     const LaneInts r = t & 0xFF, gr = (t >> 8) & 0xFF, b = (t >> 16) & 0xFF;
     if (!linear) {
         const float unorm = 1.0f / 255.0f;
@@ -72,7 +70,27 @@ inline void fetch_add(const Grid& g, LaneInts index, Lanes weight, bool linear, 
     out.z += db * weight;
 }
 
+// The texels at `index` per lane, decoded and times `weight`, added to `out`.
+inline void fetch_add(const Grid& g, LaneInts index, Lanes weight, bool linear, Vec3Packet& out) {
+    LaneInts t{};
+    for (int i = 0; i < kLanes; ++i) t[i] = std::int32_t(g.texels[index[i]]);
+    decode_add(t, weight, linear, out);
+}
+
+// The texel at `index` and its right-hand neighbour in the same row per lane, as the low and the
+// high half of one 64-bit read, decoded and added as fetch_add does.
+inline void fetch_pair_add(const Grid& g, LaneInts index, Lanes leftWeight, Lanes rightWeight,
+                           bool linear, Vec3Packet& out) {
+    using Pairs = std::uint64_t __attribute__((vector_size(kLanes * sizeof(std::uint64_t))));
+    Pairs pairs{};
+    for (int i = 0; i < kLanes; ++i) __builtin_memcpy(&pairs[i], &g.texels[index[i]], 8);
+    decode_add(__builtin_convertvector(pairs & 0xFFFFFFFFu, LaneInts), leftWeight, linear, out);
+    decode_add(__builtin_convertvector(pairs >> 32, LaneInts), rightWeight, linear, out);
+}
+
 // Bilinear at reduced coordinates (rx, ry), each lane's result times `scale` added to `out`.
+// When no lane's right-hand texel wraps round (or is clamped) to another column, each row's two
+// texels are read at once.
 inline void bilinear_add(const Grid& g, Lanes rx, Lanes ry, bool clamp, bool linear, Lanes scale,
                          Vec3Packet& out) {
     const Lanes fx = rx * float(g.width) - 0.5f;
@@ -84,10 +102,17 @@ inline void bilinear_add(const Grid& g, Lanes rx, Lanes ry, bool clamp, bool lin
     const LaneInts ix0 = wrap_near(x0, g.width, clamp), ix1 = wrap_near(x0 + 1, g.width, clamp);
     const LaneInts row0 = wrap_near(y0, g.height, clamp) * g.width;
     const LaneInts row1 = wrap_near(y0 + 1, g.height, clamp) * g.width;
-    fetch_add(g, row0 + ix0, (1.0f - tx) * (1.0f - ty) * scale, linear, out);
-    fetch_add(g, row0 + ix1, tx * (1.0f - ty) * scale, linear, out);
-    fetch_add(g, row1 + ix0, (1.0f - tx) * ty * scale, linear, out);
-    fetch_add(g, row1 + ix1, tx * ty * scale, linear, out);
+    const Lanes w00 = (1.0f - tx) * (1.0f - ty) * scale, w10 = tx * (1.0f - ty) * scale;
+    const Lanes w01 = (1.0f - tx) * ty * scale, w11 = tx * ty * scale;
+    if (!any_lane(ix1 != ix0 + 1)) {
+        fetch_pair_add(g, row0 + ix0, w00, w10, linear, out);
+        fetch_pair_add(g, row1 + ix0, w01, w11, linear, out);
+        return;
+    }
+    fetch_add(g, row0 + ix0, w00, linear, out);
+    fetch_add(g, row0 + ix1, w10, linear, out);
+    fetch_add(g, row1 + ix0, w01, linear, out);
+    fetch_add(g, row1 + ix1, w11, linear, out);
 }
 
 inline Grid level_grid(const Texture& t, int level) {
@@ -114,14 +139,16 @@ inline Vec3Packet sample_lanes(const Texture& texture, Lanes u, Lanes v, Lanes l
         fetch_add(top, iy * top.width + ix, splat(1.0f), linear, out);
         return out;
     }
+    const int levels = int(texture.mips.size());
+    if (filter == TextureFilter::Bilinear || levels == 0) {
+        bilinear_add(top, rx, ry, clamp, linear, splat(1.0f), out);
+        return out;
+    }
     // Trilinear: each lane blends level l0 (weight 1 - t) and l0 + 1 (weight t); a lod at or
     // below 0, or not a number, samples level 0 as bilinear does. The lanes' levels differ, so
     // each level from the lowest l0 to the highest l0 + 1 is sampled for every lane with the
     // lane's weight for it (0 where the lane does not use it).
-    const int levels = int(texture.mips.size());
-    const bool trilinear = filter == TextureFilter::Trilinear && levels > 0;
-    const Lanes l =
-        trilinear ? (lod > 0.0f ? lanes_min(lod, splat(float(levels))) : Lanes{}) : Lanes{};
+    const Lanes l = lod > 0.0f ? lanes_min(lod, splat(float(levels))) : Lanes{};
     const LaneInts l0 = __builtin_convertvector(l, LaneInts);
     const Lanes t = l - __builtin_convertvector(l0, Lanes);
     int lowest = levels, highest = 0;
