@@ -214,6 +214,14 @@ Vec3Packet half_vectors(const Vec3Packet& v, const Vec3Packet& travel, const Vec
     return normalize_lanes({v.x - travel.x, v.y - travel.y, v.z - travel.z}, n);
 }
 
+// True when some lane's squared distance d2 may be inside `radius`: beyond it by a margin far
+// above the rounding of sqrt and d / r, every lane's attenuation is 0 (NaN, infinite or huge radii
+// answer true or false as attenuate then gives 0 anyway), and the light is skipped before its
+// square roots and divisions.
+bool may_reach(Lanes d2, float radius) {
+    return any_lane(d2 < radius * radius * 1.0001f);
+}
+
 // Calls f(IncidentPacket) for every light, in the order directional, point, spot; a point or spot
 // light that reaches no lane (weight 0 on all of them, beyond its radius or outside its cone) is
 // skipped: its terms would all be zero.
@@ -231,7 +239,9 @@ void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position
     const Vec3Packet down = broadcast({0.0f, -1.0f, 0.0f});
     for (const FramePoint& l : lights.point) {
         const Vec3Packet d = offsets_from(position, l.position);
-        const Lanes d2 = dot(d, d), distance = lanes_sqrt(d2);
+        const Lanes d2 = dot(d, d);
+        if (!may_reach(d2, l.radius)) continue;
+        const Lanes distance = lanes_sqrt(d2);
         in.weight = attenuate(distance, l.radius, l.falloff);
         if (!any_lane(in.weight > 0.0f)) continue;
         in.travel = normalize_lanes(d, d2, distance, down);
@@ -240,7 +250,9 @@ void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position
     }
     for (const FrameSpot& l : lights.spot) {
         const Vec3Packet d = offsets_from(position, l.position);
-        const Lanes d2 = dot(d, d), distance = lanes_sqrt(d2);
+        const Lanes d2 = dot(d, d);
+        if (!may_reach(d2, l.range)) continue;
+        const Lanes distance = lanes_sqrt(d2);
         const Vec3Packet direction = broadcast(l.direction);
         in.travel = normalize_lanes(d, d2, distance, direction);
         in.weight = attenuate(distance, l.range, l.falloff) *
