@@ -219,10 +219,16 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
         }
         const std::size_t first = std::size_t(c) * kTriangleChunk;
         const std::size_t last = std::min(first + kTriangleChunk, mesh.triangle_count());
-        std::vector<RasterTriangle>& tris = s.chunkTriangles[c];
+        // The chunk's containers and counts are worked on as locals and put back at the end:
+        // neighbouring chunks' vector and deque headers share cache lines, and two threads
+        // growing them in place fought over those lines on every triangle (setup on the 100k
+        // sphere ran no faster on 2 threads than on 1). Moving keeps the elements where they are.
+        std::vector<RasterTriangle> tris = std::move(s.chunkTriangles[c]);
+        SetupStorage storage = std::move(s.chunkStorage[c]);
+        SetupCounts counts;
         tris.clear();
-        run_primitive_setup(mesh, u, s.vertices, s.triangleMaterial, first, last, tris,
-                            s.chunkStorage[c], s.chunkCounts[c]);
+        run_primitive_setup(mesh, u, s.vertices, s.triangleMaterial, first, last, tris, storage,
+                            counts);
         std::vector<std::vector<const RasterTriangle*>>& bins = s.bins[c];
         bins.resize(tileCount);
         for (auto& bin : bins) bin.clear();
@@ -230,6 +236,9 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
             for (int ty = r.minY / kTileSize; ty <= r.maxY / kTileSize; ++ty)
                 for (int tx = r.minX / kTileSize; tx <= r.maxX / kTileSize; ++tx)
                     bins[std::size_t(ty) * tilesX + tx].push_back(&r);
+        s.chunkTriangles[c] = std::move(tris);
+        s.chunkStorage[c] = std::move(storage);
+        s.chunkCounts[c] = counts;
     });
     for (const SetupCounts& c : s.chunkCounts) {
         stats.trianglesCulled += c.culled;
