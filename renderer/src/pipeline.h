@@ -237,10 +237,11 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
 // group at a time, and the pixel stage shades one. Triangles are named by their index in
 // `triangles`, so a group's triangles are one vector of 32-bit lanes too.
 struct TileVisibility {
+    // Empty: depth 1, no triangle (the weights are then not read).
     struct alignas(32) Group {
-        Lanes depth;  // window z; 1 = nothing drawn
+        Lanes depth = Lanes{} + 1.0f;  // window z; 1 = nothing drawn
         Lanes b0, b1, b2;
-        LaneInts triangle;  // index in `triangles`; 0 = none
+        LaneInts triangle = {};  // index in `triangles`; 0 = none
     };
 
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the tile: [x0, x1) x [y0, y1)
@@ -248,6 +249,9 @@ struct TileVisibility {
     std::vector<Group> groups;
     std::vector<const RasterTriangle*> triangles;  // the tile's triangles in draw order, after null
 
+    // Makes it the visibility of the given tile, every group empty. Groups are empty but between
+    // rasterization and shade_tile, which empties each group it has shaded (it has it in cache),
+    // so reset only sizes them.
     void reset(int tileX0, int tileY0, int tileX1, int tileY1);
 
     // Index in `groups` of the group holding pixel (x, y) of the tile, x = x0 + a multiple of
@@ -263,8 +267,8 @@ void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, T
 
 // The pixel stage and output merge for every visible pixel of the tile, and the background for
 // every other pixel; writes every pixel's depth too (neither colour nor depth is cleared
-// beforehand). Returns pixels shaded.
-std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Framebuffer& fb);
+// beforehand), and leaves the tile's groups empty. Returns pixels shaded.
+std::uint64_t shade_tile(const FrameUniforms& u, TileVisibility& tile, Framebuffer& fb);
 
 // A star where it lands this frame: its pixel and its colour (linear for PBR, display values
 // otherwise).

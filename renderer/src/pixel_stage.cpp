@@ -232,14 +232,14 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
 // textured or untextured batch per group. kAnyModel with Debug is the general path (every batch
 // through the general stage).
 template <int Model, bool Debug>
-STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, const TileVisibility& tile,
+STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisibility& tile,
                                                 Framebuffer& fb) {
     std::uint64_t shaded = 0;
     glm::vec3 background[kLanes];
     std::fill(std::begin(background), std::end(background), u.background);
     for (int y = tile.y0; y < tile.y1; ++y)
         for (int gx = tile.x0; gx < tile.x1; gx += kLanes) {
-            const TileVisibility::Group& g = tile.groups[tile.group(gx, y)];
+            TileVisibility::Group& g = tile.groups[tile.group(gx, y)];
             const std::uint32_t first = std::uint32_t(std::size_t(y) * fb.width + gx);
             const int n = std::min(kLanes, tile.x1 - gx);
             if (n == kLanes)
@@ -278,12 +278,14 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, const Ti
                 shaded += std::uint64_t(__builtin_popcount(mask));
                 covered &= ~mask;
             }
+            g.depth = splat(1.0f);  // empty for the next tile
+            g.triangle = LaneInts{};
         }
     return shaded;
 }
 
 template <int Model>
-std::uint64_t shade_tile_for(bool debug, const FrameUniforms& u, const TileVisibility& tile,
+std::uint64_t shade_tile_for(bool debug, const FrameUniforms& u, TileVisibility& tile,
                              Framebuffer& fb) {
     return debug ? shade_tile_as<Model, true>(u, tile, fb)
                  : shade_tile_as<Model, false>(u, tile, fb);
@@ -291,7 +293,7 @@ std::uint64_t shade_tile_for(bool debug, const FrameUniforms& u, const TileVisib
 
 }  // namespace
 
-std::uint64_t shade_tile(const FrameUniforms& u, const TileVisibility& tile, Framebuffer& fb) {
+std::uint64_t shade_tile(const FrameUniforms& u, TileVisibility& tile, Framebuffer& fb) {
     // "Model only what a scene requires": the stage specialised for the frame's shading model,
     // whether the material has a texture and whether a debug buffer the pixel stage writes is
     // asked for (overdraw is counted by the rasterizer); the light types present and specular

@@ -177,10 +177,6 @@ void TileVisibility::reset(int tileX0, int tileY0, int tileX1, int tileY1) {
     groupsPerRow = (x1 - x0 + kLanes - 1) / kLanes;
     const std::size_t n = std::size_t(groupsPerRow) * std::size_t(y1 - y0);
     groups.resize(n);
-    for (Group& g : groups) {
-        g.depth = splat(1.0f);
-        g.triangle = LaneInts{};
-    }
     triangles.assign(1, nullptr);
 }
 
