@@ -55,12 +55,18 @@ FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& 
     batch.b0 = in ? group.b0 : splat(group.b0[lead]);
     batch.b1 = in ? group.b1 : splat(group.b1[lead]);
     batch.b2 = in ? group.b2 : splat(group.b2[lead]);
+    if (!any_lane(id != id[lead])) {  // one triangle: no per-lane lookups
+        batch.distinct = 1;
+        batch.low = batch.high = tile.triangles[std::size_t(id[lead])];
+        std::fill(std::begin(batch.triangle), std::end(batch.triangle), batch.low);
+        return batch;
+    }
     for (int i = 0; i < kLanes; ++i) batch.triangle[i] = tile.triangles[std::size_t(id[i])];
     const std::int32_t low = lowest_lane(id), high = highest_lane(id);
     batch.low = tile.triangles[std::size_t(low)];
     batch.high = tile.triangles[std::size_t(high)];
     batch.onHigh = id == high;
-    batch.distinct = low == high ? 1 : any_lane((id != low) & (id != high)) ? 3 : 2;
+    batch.distinct = any_lane((id != low) & (id != high)) ? 3 : 2;
     return batch;
 }
 
