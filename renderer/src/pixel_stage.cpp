@@ -253,13 +253,17 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
             else
                 __builtin_memcpy(&fb.depth[first], &g.depth, std::size_t(n) * sizeof(float));
             std::uint32_t covered = 0;
-            for (int i = 0; i < n; ++i) covered |= g.triangle[i] ? 1u << i : 0u;
-            if (covered == 0 && n == kLanes) {  // nothing drawn here
+            if (n == kLanes && !any_lane(g.triangle)) {  // nothing drawn here
                 __builtin_memcpy(&fb.color[first], background, sizeof background);
                 continue;
             }
-            for (int i = 0; i < n; ++i)
-                if (!(covered & (1u << i))) fb.color[first + i] = u.background;
+            if (n == kLanes && !any_lane(g.triangle == 0)) {  // all drawn
+                covered = (1u << kLanes) - 1;
+            } else {
+                for (int i = 0; i < n; ++i) covered |= g.triangle[i] ? 1u << i : 0u;
+                for (int i = 0; i < n; ++i)
+                    if (!(covered & (1u << i))) fb.color[first + i] = u.background;
+            }
             // One batch per material in the group (one batch when there is one material, or one
             // triangle under every covered lane).
             const auto material_of = [&](int lane) {
