@@ -139,23 +139,6 @@ Vec3Packet face_lanes(const FragmentBatch& batch, glm::vec3 FaceLight::*value) {
     return p;
 }
 
-// Eight colours from lanes to the framebuffer's interleaved x, y, z: three vector stores.
-void store_colors(const Vec3Packet& c, glm::vec3* out) {
-    using Index = LaneInts;
-    // [x0 y0 z0 x1 y1 z1 x2 y2] [z2 x3 y3 z3 x4 y4 z4 x5] [y5 z5 x6 y6 z6 x7 y7 z7]: pairs of
-    // inputs first (indices 8.. name the second), then the third input's lanes put in.
-    const Lanes xy0 = __builtin_shuffle(c.x, c.y, Index{0, 8, 0, 1, 9, 0, 2, 10});
-    const Lanes xz1 = __builtin_shuffle(c.x, c.z, Index{10, 3, 0, 11, 4, 0, 12, 5});
-    const Lanes yz2 = __builtin_shuffle(c.y, c.z, Index{5, 13, 0, 6, 14, 0, 7, 15});
-    const Lanes out0 = __builtin_shuffle(xy0, c.z, Index{0, 1, 8, 3, 4, 9, 6, 7});
-    const Lanes out1 = __builtin_shuffle(xz1, c.y, Index{0, 1, 11, 3, 4, 12, 6, 7});
-    const Lanes out2 = __builtin_shuffle(yz2, c.x, Index{0, 1, 14, 3, 4, 15, 6, 7});
-    static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
-    __builtin_memcpy(reinterpret_cast<float*>(out), &out0, sizeof out0);
-    __builtin_memcpy(reinterpret_cast<float*>(out) + kLanes, &out1, sizeof out1);
-    __builtin_memcpy(reinterpret_cast<float*>(out) + 2 * kLanes, &out2, sizeof out2);
-}
-
 template <int Model, bool Textured, bool Debug>
 void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
                  const TileVisibility::Group& group, std::uint32_t mask, std::uint32_t first,
@@ -218,7 +201,7 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
 
     // Output merge (the depth test already passed in the rasterizer).
     if (mask == (1u << kLanes) - 1) {
-        store_colors(color, &fb.color[first]);
+        store_interleaved(color, &fb.color[first]);
     } else {
         for (int i = 0; i < kLanes; ++i)
             if (mask & (1u << i)) fb.color[first + std::uint32_t(i)] = get_lane(color, i);

@@ -26,17 +26,21 @@ void put(Image8& image, std::size_t i, glm::vec3 c) {
 // once with no branches: the lab resolves its main view every frame, and put's saturation
 // compiled to branches that took 13 ns a pixel.
 void put_lanes(Image8& image, std::size_t k, const glm::vec3* c) {
-    Lanes r{}, g{}, b{};
-    for (int i = 0; i < kLanes; ++i) {
-        r[i] = c[i].x;
-        g[i] = c[i].y;
-        b[i] = c[i].z;
-    }
+    const Vec3Packet p = load_interleaved(c);
+    const Lanes r = p.x, g = p.y, b = p.z;
     const auto byte = [](Lanes v) {
         return __builtin_convertvector(saturate(v) * 255.0f + 0.5f, LaneInts);
     };
     const LaneInts rgba = byte(r) | byte(g) << 8 | byte(b) << 16 | std::int32_t(0xFF000000u);
     __builtin_memcpy(&image.rgba[4 * k], &rgba, sizeof rgba);
+}
+
+// The colour view at full size from display values: every pixel eight at a time.
+STONE_PACKET_CLONES void put_display_colors(Image8& image, const Framebuffer& fb) {
+    const std::size_t n = std::size_t(image.width) * image.height;
+    std::size_t k = 0;
+    for (; k + kLanes <= n; k += kLanes) put_lanes(image, k, &fb.color[k]);
+    for (; k < n; ++k) put(image, k, fb.color[k]);
 }
 
 // Calls f(k, i) for output pixel k and the framebuffer pixel i behind it (nearest, pixel
@@ -119,6 +123,11 @@ Image8 resolve(const Framebuffer& fb, View view, int width, int height) {
     image.height = height > 0 && height < fb.height ? height : fb.height;
     const std::size_t n = std::size_t(image.width) * image.height;
     image.rgba.resize(4 * n);
+    const bool fullSize = image.width == fb.width && image.height == fb.height;
+    if (view == View::Color && fullSize && !fb.linearColor) {  // writes every pixel
+        put_display_colors(image, fb);
+        return image;
+    }
     const std::uint32_t black = 0xFF000000u;
     for (std::size_t k = 0; k < n; ++k) __builtin_memcpy(&image.rgba[4 * k], &black, 4);
     const std::uint32_t needed = buffer_for_view(view);
@@ -130,10 +139,6 @@ Image8 resolve(const Framebuffer& fb, View view, int width, int height) {
                 for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
                     put(image, k, linear_to_srgb(fb.color[i]));
                 });
-            } else if (image.width == fb.width && image.height == fb.height) {
-                std::size_t k = 0;
-                for (; k + kLanes <= n; k += kLanes) put_lanes(image, k, &fb.color[k]);
-                for (; k < n; ++k) put(image, k, fb.color[k]);
             } else {
                 for_each_source(image, fb,
                                 [&](std::size_t k, std::size_t i) { put(image, k, fb.color[i]); });

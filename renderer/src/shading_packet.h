@@ -123,6 +123,38 @@ inline Vec3Packet broadcast(glm::vec3 v) {
     return {splat(v.x), splat(v.y), splat(v.z)};
 }
 
+// kLanes vec3s (x y z x y z ...) to and from a packet: three vector loads or stores and shuffles,
+// instead of a lane insert or extract per float.
+static_assert(sizeof(glm::vec3) == 3 * sizeof(float) && kLanes == 8);
+
+inline Vec3Packet load_interleaved(const glm::vec3* in) {
+    Lanes in0, in1, in2;  // [x0 y0 z0 x1 y1 z1 x2 y2] [z2 x3 y3 z3 x4 y4 z4 x5] [y5 ... z7]
+    __builtin_memcpy(&in0, reinterpret_cast<const float*>(in), sizeof in0);
+    __builtin_memcpy(&in1, reinterpret_cast<const float*>(in) + kLanes, sizeof in1);
+    __builtin_memcpy(&in2, reinterpret_cast<const float*>(in) + 2 * kLanes, sizeof in2);
+    // Lanes of the first two inputs (indices 8.. name the second), then the third's put in.
+    const Lanes x01 = __builtin_shuffle(in0, in1, LaneInts{0, 3, 6, 9, 12, 15, 0, 0});
+    const Lanes y01 = __builtin_shuffle(in0, in1, LaneInts{1, 4, 7, 10, 13, 0, 0, 0});
+    const Lanes z01 = __builtin_shuffle(in0, in1, LaneInts{2, 5, 8, 11, 14, 0, 0, 0});
+    return {__builtin_shuffle(x01, in2, LaneInts{0, 1, 2, 3, 4, 5, 10, 13}),
+            __builtin_shuffle(y01, in2, LaneInts{0, 1, 2, 3, 4, 8, 11, 14}),
+            __builtin_shuffle(z01, in2, LaneInts{0, 1, 2, 3, 4, 9, 12, 15})};
+}
+
+inline void store_interleaved(const Vec3Packet& c, glm::vec3* out) {
+    // [x0 y0 z0 x1 y1 z1 x2 y2] [z2 x3 y3 z3 x4 y4 z4 x5] [y5 z5 x6 y6 z6 x7 y7 z7]: pairs of
+    // inputs first (indices 8.. name the second), then the third input's lanes put in.
+    const Lanes xy0 = __builtin_shuffle(c.x, c.y, LaneInts{0, 8, 0, 1, 9, 0, 2, 10});
+    const Lanes xz1 = __builtin_shuffle(c.x, c.z, LaneInts{10, 3, 0, 11, 4, 0, 12, 5});
+    const Lanes yz2 = __builtin_shuffle(c.y, c.z, LaneInts{5, 13, 0, 6, 14, 0, 7, 15});
+    const Lanes out0 = __builtin_shuffle(xy0, c.z, LaneInts{0, 1, 8, 3, 4, 9, 6, 7});
+    const Lanes out1 = __builtin_shuffle(xz1, c.y, LaneInts{0, 1, 11, 3, 4, 12, 6, 7});
+    const Lanes out2 = __builtin_shuffle(yz2, c.x, LaneInts{0, 1, 14, 3, 4, 15, 6, 7});
+    __builtin_memcpy(reinterpret_cast<float*>(out), &out0, sizeof out0);
+    __builtin_memcpy(reinterpret_cast<float*>(out) + kLanes, &out1, sizeof out1);
+    __builtin_memcpy(reinterpret_cast<float*>(out) + 2 * kLanes, &out2, sizeof out2);
+}
+
 // Blinn-Phong light per lane, as LightSample: colour = diffuse * baseColor + specular.
 void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& surface,
                               glm::vec3 cameraPosition, Vec3Packet& diffuse, Vec3Packet& specular);
