@@ -226,9 +226,12 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
     std::uint64_t shaded = 0;
     glm::vec3 background[kLanes];
     std::fill(std::begin(background), std::end(background), u.background);
+    LaneInts bit{};
+    for (int i = 0; i < kLanes; ++i) bit[i] = 1 << i;
+    TileVisibility::Group* next = tile.groups.data();  // groups in order, row by row
     for (int y = tile.y0; y < tile.y1; ++y)
         for (int gx = tile.x0; gx < tile.x1; gx += kLanes) {
-            TileVisibility::Group& g = tile.groups[tile.group(gx, y)];
+            TileVisibility::Group& g = *next++;
             const std::uint32_t first = std::uint32_t(std::size_t(y) * fb.width + gx);
             const int n = std::min(kLanes, tile.x1 - gx);
             if (n == kLanes)
@@ -252,13 +255,10 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
             const auto material_of = [&](int lane) {
                 return tile.triangles[std::size_t(g.triangle[lane])]->material;
             };
-            const LaneInts sameTriangle = g.triangle == g.triangle[__builtin_ctz(covered)];
-            bool oneMaterial = u.materials.size() == 1;
-            if (!oneMaterial) {
-                oneMaterial = true;
-                for (int i = 0; i < n; ++i)
-                    oneMaterial &= !(covered & (1u << i)) || sameTriangle[i];
-            }
+            const LaneInts coveredLanes = ((LaneInts{} + std::int32_t(covered)) & bit) != 0;
+            const bool oneMaterial =
+                u.materials.size() == 1 ||
+                !any_lane(coveredLanes & (g.triangle != g.triangle[__builtin_ctz(covered)]));
             while (covered) {
                 const std::uint32_t material = material_of(__builtin_ctz(covered));
                 std::uint32_t mask = oneMaterial ? covered : 0;

@@ -83,7 +83,8 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
 
     // The fragments of row y of the group starting at column gx that are inside the triangle,
     // with the edge values f0..f2 there: kept when nearer than the group's depth.
-    auto merge = [&](int gx, int y, LaneInts inside, Lanes f0, Lanes f1, Lanes f2) {
+    auto merge = [&](TileVisibility::Group& g, int gx, int y, LaneInts inside, Lanes f0, Lanes f1,
+                     Lanes f2) {
         if (overdraw) {
             const std::size_t first = std::size_t(y) * width + gx;
             for (int i = 0; i < kLanes; ++i)
@@ -91,7 +92,6 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
         }
         const Lanes l0 = f0 * invArea, l1 = f1 * invArea, l2 = f2 * invArea;
         const Lanes z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
-        TileVisibility::Group& g = tile.groups[tile.group(gx, y)];
         const Lanes nearest = g.depth;
         const LaneInts pass = inside & (z < nearest);
         if (!any_lane(pass)) return;
@@ -111,31 +111,34 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
     // >= 0 (top-left rule).
     auto scan = [&](int gx, int by0, int by1, LaneInts columns, std::int64_t r0, std::int64_t r1,
                     std::int64_t r2) {
+        TileVisibility::Group* g = &tile.groups[tile.group(gx, by0)];  // row by0; next row + stride
+        const int stride = tile.groupsPerRow;
         if (narrow) {
             LaneInts i0 = narrowStep0 + std::int32_t(r0), i1 = narrowStep1 + std::int32_t(r1),
                      i2 = narrowStep2 + std::int32_t(r2);
             const std::int32_t down0 = std::int32_t(e0.stepY), down1 = std::int32_t(e1.stepY),
                                down2 = std::int32_t(e2.stepY);
-            for (int y = by0; y <= by1; ++y, i0 += down0, i1 += down1, i2 += down2) {
+            for (int y = by0; y <= by1; ++y, i0 += down0, i1 += down1, i2 += down2, g += stride) {
                 // Sign bits: negative when any biased value is.
                 const LaneInts inside =
                     (((i0 + std::int32_t(e0.bias)) | (i1 + std::int32_t(e1.bias)) |
                       (i2 + std::int32_t(e2.bias))) >= 0) &
                     columns;
                 if (!any_lane(inside)) continue;
-                merge(gx, y, inside, __builtin_convertvector(i0, Lanes),
+                merge(*g, gx, y, inside, __builtin_convertvector(i0, Lanes),
                       __builtin_convertvector(i1, Lanes), __builtin_convertvector(i2, Lanes));
             }
             return;
         }
-        for (int y = by0; y <= by1; ++y, r0 += e0.stepY, r1 += e1.stepY, r2 += e2.stepY) {
+        for (int y = by0; y <= by1;
+             ++y, r0 += e0.stepY, r1 += e1.stepY, r2 += e2.stepY, g += stride) {
             const Lanes f0 = __builtin_convertvector(double(r0) + step0, Lanes);
             const Lanes f1 = __builtin_convertvector(double(r1) + step1, Lanes);
             const Lanes f2 = __builtin_convertvector(double(r2) + step2, Lanes);
             const LaneInts inside = (f0 >= float(-e0.bias)) & (f1 >= float(-e1.bias)) &
                                     (f2 >= float(-e2.bias)) & columns;
             if (!any_lane(inside)) continue;
-            merge(gx, y, inside, f0, f1, f2);
+            merge(*g, gx, y, inside, f0, f1, f2);
         }
     };
 

@@ -44,13 +44,15 @@ inline Lanes lanes_max(Lanes a, Lanes b) {
     return a > b ? a : b;
 }
 
-// True when any lane of the mask is set (read as 64-bit words, two lanes each).
+// True when any lane of the mask is set: the mask's 64-bit words folded together by halves (two
+// shuffles and ors in registers, then one word out).
 inline bool any_lane(LaneInts mask) {
-    std::uint64_t words[kLanes / 2];
-    __builtin_memcpy(words, &mask, sizeof mask);
-    std::uint64_t any = 0;
-    for (std::uint64_t w : words) any |= w;
-    return any != 0;
+    using Words = std::uint64_t __attribute__((vector_size(sizeof(LaneInts))));
+    static_assert(kLanes == 8);
+    Words w = (Words)mask;
+    w |= __builtin_shuffle(w, Words{2, 3, 0, 1});
+    w |= __builtin_shuffle(w, Words{1, 0, 3, 2});
+    return w[0] != 0;
 }
 
 // Clamps to [0, 1] per lane; NaN maps to 0 (as stone::saturate).
