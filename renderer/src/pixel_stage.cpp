@@ -4,6 +4,10 @@
 // values; the shading models in shading.cpp turn surface values into light.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include "pipeline.h"
 #include "texture_packet.h"
@@ -18,6 +22,24 @@ namespace {
 // instantiations leave out what their combination cannot use (attributes, the texture, the
 // debug-buffer writes); they give the same image.
 constexpr int kAnyModel = -1;
+
+// Copies `bytes` (a multiple of 16) to `out` past the caches where the target has streaming
+// stores and `out` is 16-byte aligned: for the background's colour (most of a frame) and every
+// group's depth, which are written whole and not read again while the frame is drawn, fetching
+// their lines into the cache only to overwrite them was wasted traffic (built-in scene, 2
+// threads: 4.77 -> 4.49 ms, same process, paired). Streaming the shaded groups' colour too was
+// slower. shade_tile ends with a store fence.
+inline void store_streaming(void* out, const void* in, std::size_t bytes) {
+#if defined(__SSE2__)
+    if ((reinterpret_cast<std::uintptr_t>(out) & 15) == 0) {
+        for (std::size_t i = 0; i < bytes; i += 16)
+            _mm_stream_ps(static_cast<float*>(out) + i / 4,
+                          _mm_loadu_ps(static_cast<const float*>(in) + i / 4));
+        return;
+    }
+#endif
+    __builtin_memcpy(out, in, bytes);
+}
 
 // The fragments a batch shades: each lane's triangle and perspective-correct corner weights.
 // Lanes outside the mask repeat its first lane, so every lane reads a valid triangle and finite
@@ -235,12 +257,12 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
             const std::uint32_t first = std::uint32_t(std::size_t(y) * fb.width + gx);
             const int n = std::min(kLanes, tile.x1 - gx);
             if (n == kLanes)
-                __builtin_memcpy(&fb.depth[first], &g.depth, sizeof g.depth);
+                store_streaming(&fb.depth[first], &g.depth, sizeof g.depth);
             else
                 __builtin_memcpy(&fb.depth[first], &g.depth, std::size_t(n) * sizeof(float));
             std::uint32_t covered = 0;
             if (n == kLanes && !any_lane(g.triangle)) {  // nothing drawn here
-                __builtin_memcpy(&fb.color[first], background, sizeof background);
+                store_streaming(&fb.color[first], background, sizeof background);
                 continue;
             }
             if (n == kLanes && !any_lane(g.triangle == 0)) {  // all drawn
@@ -274,6 +296,9 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
             g.depth = splat(1.0f);  // empty for the next tile
             g.triangle = LaneInts{};
         }
+#if defined(__SSE2__)
+    _mm_sfence();  // the streamed stores are visible before the tile is reported done
+#endif
     return shaded;
 }
 
