@@ -43,27 +43,32 @@ inline void store_streaming(void* out, const void* in, std::size_t bytes) {
 
 // The fragments a batch shades: each lane's triangle and perspective-correct corner weights.
 // Lanes outside the mask repeat its first lane, so every lane reads a valid triangle and finite
-// weights. Most batches lie on one triangle (inside a large one) or two (along an edge between
-// them); those read each triangle's corners once instead of once per lane.
+// weights. Most batches lie on one triangle (inside a large one), two (along an edge between
+// them) or three (on small triangles); those read each triangle's corners once instead of once
+// per lane.
 struct FragmentBatch {
     const RasterTriangle* triangle[kLanes];
     Lanes b0, b1, b2;
-    int distinct;                // 1, 2, or 3 for more
-    const RasterTriangle* low;   // with 1 or 2: the triangle of the lowest index
-    const RasterTriangle* high;  // with 2: the other one
-    LaneInts onHigh;             // with 2: lanes on `high`
+    int distinct;                  // 1, 2, 3, or 4 for more
+    const RasterTriangle* low;     // with 1 to 3: the triangle of the lowest index,
+    const RasterTriangle* middle;  // with 3: the one between
+    const RasterTriangle* high;    // with 2 or 3: the one of the highest
+    LaneInts onMiddle, onHigh;     // lanes on `middle`, on `high`
 };
 
-// The lowest and the highest lane.
+// The lowest and the highest lane, by halves.
 inline std::int32_t lowest_lane(LaneInts v) {
-    std::int32_t m = v[0];
-    for (int i = 1; i < kLanes; ++i) m = v[i] < m ? v[i] : m;
-    return m;
+    static_assert(kLanes == 8);
+    const auto fold = [](LaneInts a, LaneInts b) { return a < b ? a : b; };
+    v = fold(v, __builtin_shuffle(v, LaneInts{4, 5, 6, 7, 0, 1, 2, 3}));
+    v = fold(v, __builtin_shuffle(v, LaneInts{2, 3, 0, 1, 6, 7, 4, 5}));
+    return fold(v, __builtin_shuffle(v, LaneInts{1, 0, 3, 2, 5, 4, 7, 6}))[0];
 }
 inline std::int32_t highest_lane(LaneInts v) {
-    std::int32_t m = v[0];
-    for (int i = 1; i < kLanes; ++i) m = v[i] > m ? v[i] : m;
-    return m;
+    const auto fold = [](LaneInts a, LaneInts b) { return a > b ? a : b; };
+    v = fold(v, __builtin_shuffle(v, LaneInts{4, 5, 6, 7, 0, 1, 2, 3}));
+    v = fold(v, __builtin_shuffle(v, LaneInts{2, 3, 0, 1, 6, 7, 4, 5}));
+    return fold(v, __builtin_shuffle(v, LaneInts{1, 0, 3, 2, 5, 4, 7, 6}))[0];
 }
 
 FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& group,
@@ -88,7 +93,15 @@ FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& 
     batch.low = tile.triangles[std::size_t(low)];
     batch.high = tile.triangles[std::size_t(high)];
     batch.onHigh = id == high;
-    batch.distinct = any_lane((id != low) & (id != high)) ? 3 : 2;
+    const LaneInts between = (id != low) & (id != high);
+    if (!any_lane(between)) {
+        batch.distinct = 2;
+        return batch;
+    }
+    const std::int32_t middle = highest_lane(between ? id : LaneInts{} + low);
+    batch.middle = tile.triangles[std::size_t(middle)];
+    batch.onMiddle = id == middle;
+    batch.distinct = any_lane(between & (id != middle)) ? 4 : 3;
     return batch;
 }
 
@@ -132,6 +145,10 @@ void interpolate(const FragmentBatch& batch, int first, int count, Lanes* out) {
             out[k] = at(batch.low);
         } else if (batch.distinct == 2) {
             out[k] = batch.onHigh ? at(batch.high) : at(batch.low);
+        } else if (batch.distinct == 3) {
+            out[k] = batch.onHigh     ? at(batch.high)
+                     : batch.onMiddle ? at(batch.middle)
+                                      : at(batch.low);
         } else {
             Lanes c0, c1, c2;
             for (int i = 0; i < kLanes; ++i) {
@@ -271,6 +288,7 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
                 for (int i = 0; i < n; ++i) covered |= g.triangle[i] ? 1u << i : 0u;
                 for (int i = 0; i < n; ++i)
                     if (!(covered & (1u << i))) fb.color[first + i] = u.background;
+                if (covered == 0) continue;  // a row's last, narrower group, nothing drawn
             }
             // One batch per material in the group (one batch when there is one material, or one
             // triangle under every covered lane).
