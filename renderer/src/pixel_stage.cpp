@@ -60,15 +60,15 @@ struct FragmentBatch {
 inline std::int32_t lowest_lane(LaneInts v) {
     static_assert(kLanes == 8);
     const auto fold = [](LaneInts a, LaneInts b) { return a < b ? a : b; };
-    v = fold(v, __builtin_shuffle(v, LaneInts{4, 5, 6, 7, 0, 1, 2, 3}));
-    v = fold(v, __builtin_shuffle(v, LaneInts{2, 3, 0, 1, 6, 7, 4, 5}));
-    return fold(v, __builtin_shuffle(v, LaneInts{1, 0, 3, 2, 5, 4, 7, 6}))[0];
+    v = fold(v, STONE_SHUFFLE(LaneInts, v, v, 4, 5, 6, 7, 0, 1, 2, 3));
+    v = fold(v, STONE_SHUFFLE(LaneInts, v, v, 2, 3, 0, 1, 6, 7, 4, 5));
+    return fold(v, STONE_SHUFFLE(LaneInts, v, v, 1, 0, 3, 2, 5, 4, 7, 6))[0];
 }
 inline std::int32_t highest_lane(LaneInts v) {
     const auto fold = [](LaneInts a, LaneInts b) { return a > b ? a : b; };
-    v = fold(v, __builtin_shuffle(v, LaneInts{4, 5, 6, 7, 0, 1, 2, 3}));
-    v = fold(v, __builtin_shuffle(v, LaneInts{2, 3, 0, 1, 6, 7, 4, 5}));
-    return fold(v, __builtin_shuffle(v, LaneInts{1, 0, 3, 2, 5, 4, 7, 6}))[0];
+    v = fold(v, STONE_SHUFFLE(LaneInts, v, v, 4, 5, 6, 7, 0, 1, 2, 3));
+    v = fold(v, STONE_SHUFFLE(LaneInts, v, v, 2, 3, 0, 1, 6, 7, 4, 5));
+    return fold(v, STONE_SHUFFLE(LaneInts, v, v, 1, 0, 3, 2, 5, 4, 7, 6))[0];
 }
 
 FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& group,

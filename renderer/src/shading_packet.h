@@ -21,6 +21,15 @@ constexpr int kLanes = 8;
 using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
 using LaneInts = std::int32_t __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
 
+// Lanes of a and b by constant indices (indices from kLanes name b's): GCC's __builtin_shuffle,
+// Clang's __builtin_shufflevector (the fuzz build). Mask is the index vector type GCC wants (as
+// many lanes of the same width as the inputs).
+#if defined(__clang__)
+#define STONE_SHUFFLE(Mask, a, b, ...) __builtin_shufflevector(a, b, __VA_ARGS__)
+#else
+#define STONE_SHUFFLE(Mask, a, b, ...) __builtin_shuffle(a, b, Mask{__VA_ARGS__})
+#endif
+
 inline Lanes splat(float v) {
     return Lanes{} + v;
 }
@@ -50,8 +59,8 @@ inline bool any_lane(LaneInts mask) {
     using Words = std::uint64_t __attribute__((vector_size(sizeof(LaneInts))));
     static_assert(kLanes == 8);
     Words w = (Words)mask;
-    w |= __builtin_shuffle(w, Words{2, 3, 0, 1});
-    w |= __builtin_shuffle(w, Words{1, 0, 3, 2});
+    w |= STONE_SHUFFLE(Words, w, w, 2, 3, 0, 1);
+    w |= STONE_SHUFFLE(Words, w, w, 1, 0, 3, 2);
     return w[0] != 0;
 }
 
@@ -135,23 +144,23 @@ inline Vec3Packet load_interleaved(const glm::vec3* in) {
     __builtin_memcpy(&in1, reinterpret_cast<const float*>(in) + kLanes, sizeof in1);
     __builtin_memcpy(&in2, reinterpret_cast<const float*>(in) + 2 * kLanes, sizeof in2);
     // Lanes of the first two inputs (indices 8.. name the second), then the third's put in.
-    const Lanes x01 = __builtin_shuffle(in0, in1, LaneInts{0, 3, 6, 9, 12, 15, 0, 0});
-    const Lanes y01 = __builtin_shuffle(in0, in1, LaneInts{1, 4, 7, 10, 13, 0, 0, 0});
-    const Lanes z01 = __builtin_shuffle(in0, in1, LaneInts{2, 5, 8, 11, 14, 0, 0, 0});
-    return {__builtin_shuffle(x01, in2, LaneInts{0, 1, 2, 3, 4, 5, 10, 13}),
-            __builtin_shuffle(y01, in2, LaneInts{0, 1, 2, 3, 4, 8, 11, 14}),
-            __builtin_shuffle(z01, in2, LaneInts{0, 1, 2, 3, 4, 9, 12, 15})};
+    const Lanes x01 = STONE_SHUFFLE(LaneInts, in0, in1, 0, 3, 6, 9, 12, 15, 0, 0);
+    const Lanes y01 = STONE_SHUFFLE(LaneInts, in0, in1, 1, 4, 7, 10, 13, 0, 0, 0);
+    const Lanes z01 = STONE_SHUFFLE(LaneInts, in0, in1, 2, 5, 8, 11, 14, 0, 0, 0);
+    return {STONE_SHUFFLE(LaneInts, x01, in2, 0, 1, 2, 3, 4, 5, 10, 13),
+            STONE_SHUFFLE(LaneInts, y01, in2, 0, 1, 2, 3, 4, 8, 11, 14),
+            STONE_SHUFFLE(LaneInts, z01, in2, 0, 1, 2, 3, 4, 9, 12, 15)};
 }
 
 inline void store_interleaved(const Vec3Packet& c, glm::vec3* out) {
     // [x0 y0 z0 x1 y1 z1 x2 y2] [z2 x3 y3 z3 x4 y4 z4 x5] [y5 z5 x6 y6 z6 x7 y7 z7]: pairs of
     // inputs first (indices 8.. name the second), then the third input's lanes put in.
-    const Lanes xy0 = __builtin_shuffle(c.x, c.y, LaneInts{0, 8, 0, 1, 9, 0, 2, 10});
-    const Lanes xz1 = __builtin_shuffle(c.x, c.z, LaneInts{10, 3, 0, 11, 4, 0, 12, 5});
-    const Lanes yz2 = __builtin_shuffle(c.y, c.z, LaneInts{5, 13, 0, 6, 14, 0, 7, 15});
-    const Lanes out0 = __builtin_shuffle(xy0, c.z, LaneInts{0, 1, 8, 3, 4, 9, 6, 7});
-    const Lanes out1 = __builtin_shuffle(xz1, c.y, LaneInts{0, 1, 11, 3, 4, 12, 6, 7});
-    const Lanes out2 = __builtin_shuffle(yz2, c.x, LaneInts{0, 1, 14, 3, 4, 15, 6, 7});
+    const Lanes xy0 = STONE_SHUFFLE(LaneInts, c.x, c.y, 0, 8, 0, 1, 9, 0, 2, 10);
+    const Lanes xz1 = STONE_SHUFFLE(LaneInts, c.x, c.z, 10, 3, 0, 11, 4, 0, 12, 5);
+    const Lanes yz2 = STONE_SHUFFLE(LaneInts, c.y, c.z, 5, 13, 0, 6, 14, 0, 7, 15);
+    const Lanes out0 = STONE_SHUFFLE(LaneInts, xy0, c.z, 0, 1, 8, 3, 4, 9, 6, 7);
+    const Lanes out1 = STONE_SHUFFLE(LaneInts, xz1, c.y, 0, 1, 11, 3, 4, 12, 6, 7);
+    const Lanes out2 = STONE_SHUFFLE(LaneInts, yz2, c.x, 0, 1, 14, 3, 4, 15, 6, 7);
     __builtin_memcpy(reinterpret_cast<float*>(out), &out0, sizeof out0);
     __builtin_memcpy(reinterpret_cast<float*>(out) + kLanes, &out1, sizeof out1);
     __builtin_memcpy(reinterpret_cast<float*>(out) + 2 * kLanes, &out2, sizeof out2);

@@ -83,7 +83,11 @@ inline void fetch_pair_add(const Grid& g, LaneInts index, Lanes leftWeight, Lane
                            bool linear, Vec3Packet& out) {
     using Pairs = std::uint64_t __attribute__((vector_size(kLanes * sizeof(std::uint64_t))));
     Pairs pairs{};
-    for (int i = 0; i < kLanes; ++i) __builtin_memcpy(&pairs[i], &g.texels[index[i]], 8);
+    for (int i = 0; i < kLanes; ++i) {
+        std::uint64_t pair;
+        __builtin_memcpy(&pair, &g.texels[index[i]], sizeof pair);
+        pairs[i] = pair;
+    }
     decode_add(__builtin_convertvector(pairs & 0xFFFFFFFFu, LaneInts), leftWeight, linear, out);
     decode_add(__builtin_convertvector(pairs >> 32, LaneInts), rightWeight, linear, out);
 }
