@@ -56,28 +56,26 @@ struct FragmentBatch {
     LaneInts onMiddle, onHigh;     // lanes on `middle`, on `high`
 };
 
-// The lowest and the highest lane, by halves.
-inline std::int32_t lowest_lane(LaneInts v) {
+// The lanes folded into one by `pick` (lane-wise), by halves.
+template <typename F>
+std::int32_t fold_lanes(LaneInts v, F pick) {
     static_assert(kLanes == 8);
-    const auto fold = [](LaneInts a, LaneInts b) { return a < b ? a : b; };
-    v = fold(v, STONE_SHUFFLE(LaneInts, v, v, 4, 5, 6, 7, 0, 1, 2, 3));
-    v = fold(v, STONE_SHUFFLE(LaneInts, v, v, 2, 3, 0, 1, 6, 7, 4, 5));
-    return fold(v, STONE_SHUFFLE(LaneInts, v, v, 1, 0, 3, 2, 5, 4, 7, 6))[0];
+    v = pick(v, STONE_SHUFFLE(LaneInts, v, v, 4, 5, 6, 7, 0, 1, 2, 3));
+    v = pick(v, STONE_SHUFFLE(LaneInts, v, v, 2, 3, 0, 1, 6, 7, 4, 5));
+    return pick(v, STONE_SHUFFLE(LaneInts, v, v, 1, 0, 3, 2, 5, 4, 7, 6))[0];
+}
+inline std::int32_t lowest_lane(LaneInts v) {
+    return fold_lanes(v, [](LaneInts a, LaneInts b) { return a < b ? a : b; });
 }
 inline std::int32_t highest_lane(LaneInts v) {
-    const auto fold = [](LaneInts a, LaneInts b) { return a > b ? a : b; };
-    v = fold(v, STONE_SHUFFLE(LaneInts, v, v, 4, 5, 6, 7, 0, 1, 2, 3));
-    v = fold(v, STONE_SHUFFLE(LaneInts, v, v, 2, 3, 0, 1, 6, 7, 4, 5));
-    return fold(v, STONE_SHUFFLE(LaneInts, v, v, 1, 0, 3, 2, 5, 4, 7, 6))[0];
+    return fold_lanes(v, [](LaneInts a, LaneInts b) { return a > b ? a : b; });
 }
 
 FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& group,
                        std::uint32_t mask) {
     FragmentBatch batch;
-    LaneInts bit{};
-    for (int i = 0; i < kLanes; ++i) bit[i] = 1 << i;
     const int lead = __builtin_ctz(mask);
-    const LaneInts in = ((LaneInts{} + std::int32_t(mask)) & bit) != 0;
+    const LaneInts in = lanes_of(mask);
     const LaneInts id = in ? group.triangle : LaneInts{} + group.triangle[lead];
     batch.b0 = in ? group.b0 : splat(group.b0[lead]);
     batch.b1 = in ? group.b1 : splat(group.b1[lead]);
@@ -265,8 +263,6 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
     std::uint64_t shaded = 0;
     glm::vec3 background[kLanes];
     std::fill(std::begin(background), std::end(background), u.background);
-    LaneInts bit{};
-    for (int i = 0; i < kLanes; ++i) bit[i] = 1 << i;
     TileVisibility::Group* next = tile.groups.data();  // groups in order, row by row
     for (int y = tile.y0; y < tile.y1; ++y)
         for (int gx = tile.x0; gx < tile.x1; gx += kLanes) {
@@ -295,10 +291,9 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
             const auto material_of = [&](int lane) {
                 return tile.triangles[std::size_t(g.triangle[lane])]->material;
             };
-            const LaneInts coveredLanes = ((LaneInts{} + std::int32_t(covered)) & bit) != 0;
             const bool oneMaterial =
                 u.materials.size() == 1 ||
-                !any_lane(coveredLanes & (g.triangle != g.triangle[__builtin_ctz(covered)]));
+                !any_lane(lanes_of(covered) & (g.triangle != g.triangle[__builtin_ctz(covered)]));
             while (covered) {
                 const std::uint32_t material = material_of(__builtin_ctz(covered));
                 std::uint32_t mask = oneMaterial ? covered : 0;

@@ -64,6 +64,13 @@ inline bool any_lane(LaneInts mask) {
     return w[0] != 0;
 }
 
+// The lanes whose bit is set in `bits` (bit i: lane i), as a mask.
+inline LaneInts lanes_of(std::uint32_t bits) {
+    LaneInts bit{};
+    for (int i = 0; i < kLanes; ++i) bit[i] = 1 << i;
+    return ((LaneInts{} + std::int32_t(bits)) & bit) != 0;
+}
+
 // Clamps to [0, 1] per lane; NaN maps to 0 (as stone::saturate).
 inline Lanes saturate(Lanes x) {
     return x > 0.0f ? (x < 1.0f ? x : splat(1.0f)) : splat(0.0f);
