@@ -90,6 +90,9 @@ target_compile_definitions(renderer PRIVATE STONE_ASSET_DIR="${CMAKE_SOURCE_DIR}
 # sqrt inlines instead of calling libm to set errno, and comparisons may be evaluated on every lane
 # (no floating-point traps): both let the per-lane loops vectorise. Nothing reads errno or traps.
 target_compile_options(renderer PRIVATE -fno-math-errno -fno-trapping-math)
+# The vertex stage's lanes round as glm's scalar maths and primitive setup's scalar snapping do
+# (see transform_vertices): no multiply-adds fused in its x86-64-v3 build.
+set_source_files_properties(renderer/src/vertex_stage.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(renderer
   PUBLIC glm::glm Threads::Threads stone_sanitizers
   PRIVATE stone_warnings OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json PkgConfig::STB)

@@ -11,6 +11,7 @@ add_executable(renderer_tests
   mesh_normals_test.cpp
   scene_io_test.cpp
   shading_test.cpp
+  vertex_stage_test.cpp
   primitive_setup_test.cpp
   rasterizer_test.cpp
   render_test.cpp

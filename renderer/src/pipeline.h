@@ -103,6 +103,17 @@ inline void set_material(SurfacePacket& s, const FrameMaterial& m, const RenderS
 constexpr int kPlaneCount = 6;
 constexpr int kMaxClipVertices = 3 + kPlaneCount;
 
+// `bit` where `test` holds, else 0: for a comparison of doubles and, lane by lane, for a lane
+// mask (all bits set = true) of lanes of doubles, so that the outcode formulas below are written
+// once for both (the vertex stage runs them on lanes).
+inline int bit_if(bool test, int bit) {
+    return test ? bit : 0;
+}
+template <typename Mask>
+Mask bit_if(Mask test, int bit) {
+    return test & bit;
+}
+
 // Signed distances to the clip planes (inside >= 0): near (w = near), far (z = w), then the
 // guard band left, right, bottom, top.
 struct ClipPlanes {
@@ -110,36 +121,43 @@ struct ClipPlanes {
     double gx;  // guard band half-width in NDC units
     double gy;
 
-    double distance(int plane, const glm::dvec4& c) const {
+    template <typename D>
+    D distance(int plane, D x, D y, D z, D w) const {
         switch (plane) {
             case 0:
-                return c.w - nearPlane;
+                return w - nearPlane;
             case 1:
-                return c.w - c.z;
+                return w - z;
             case 2:
-                return c.x + gx * c.w;
+                return x + gx * w;
             case 3:
-                return gx * c.w - c.x;
+                return gx * w - x;
             case 4:
-                return c.y + gy * c.w;
+                return y + gy * w;
             default:
-                return gy * c.w - c.y;
+                return gy * w - y;
         }
     }
 
-    unsigned outcode(const glm::dvec4& c) const {
-        unsigned code = 0;
-        for (int p = 0; p < kPlaneCount; ++p)
-            if (distance(p, c) < 0.0) code |= 1u << p;
-        return code;
+    double distance(int plane, const glm::dvec4& c) const {
+        return distance(plane, c.x, c.y, c.z, c.w);
+    }
+
+    // Bit p set where outside plane p.
+    template <typename D>
+    auto outcode(D x, D y, D z, D w) const {
+        return bit_if(distance(0, x, y, z, w) < 0.0, 1) | bit_if(distance(1, x, y, z, w) < 0.0, 2) |
+               bit_if(distance(2, x, y, z, w) < 0.0, 4) | bit_if(distance(3, x, y, z, w) < 0.0, 8) |
+               bit_if(distance(4, x, y, z, w) < 0.0, 16) |
+               bit_if(distance(5, x, y, z, w) < 0.0, 32);
     }
 };
 
 // Outside the viewport proper (not the guard band): a triangle wholly beyond one of these edges
 // covers no pixel.
-inline unsigned viewport_outcode(const glm::dvec4& c) {
-    return (c.x < -c.w ? 1u : 0u) | (c.x > c.w ? 2u : 0u) | (c.y < -c.w ? 4u : 0u) |
-           (c.y > c.w ? 8u : 0u);
+template <typename D>
+auto viewport_outcode(D x, D y, D w) {
+    return bit_if(x < -w, 1) | bit_if(x > w, 2) | bit_if(y < -w, 4) | bit_if(y > w, 8);
 }
 
 inline ClipPlanes clip_planes_for(const FrameUniforms& u) {
@@ -148,24 +166,40 @@ inline ClipPlanes clip_planes_for(const FrameUniforms& u) {
             (height * 0.5f + kGuardBandPixels) / (height * 0.5f)};
 }
 
-// `subpixelBits` 8 snaps to the 16.8 grid; 4 to every 16th point of it.
-inline ScreenVertex to_screen(const glm::dvec4& clip, int width, int height, int subpixelBits) {
-    const double invW = 1.0 / clip.w;
-    const double sx = (clip.x * invW * 0.5 + 0.5) * width;
-    const double sy = (0.5 - clip.y * invW * 0.5) * height;
-    const float z = saturate(float(clip.z * invW * 0.5 + 0.5));
+// A clip position inside every plane on the screen: x and y on the snapping grid, in subpixels
+// of that grid (integers held in doubles), window depth (not yet clamped to [0, 1]) and 1 / w;
+// for a double or lanes of doubles. `subpixelBits` 8 snaps to the 16.8 grid; 4 to every 16th
+// point of it.
+template <typename D>
+struct ScreenPoint {
+    D x, y, z, invW;
+};
+
+template <typename D>
+ScreenPoint<D> screen_point(D x, D y, D z, D w, int width, int height, int subpixelBits) {
+    const D invW = 1.0 / w;
     const double grid = double(1 << subpixelBits);
+    // Inside the guard band |v| < 2^24, far below 2^51: adding and subtracting 1.5 * 2^52 rounds
+    // to an integer, to even on ties (as lrint in the default rounding mode).
+    const auto round = [&](D v) { return (v * grid + 0x1.8p52) - 0x1.8p52; };
+    return {round((x * invW * 0.5 + 0.5) * double(width)),
+            round((0.5 - y * invW * 0.5) * double(height)), z * invW * 0.5 + 0.5, invW};
+}
+
+inline ScreenVertex to_screen(const glm::dvec4& clip, int width, int height, int subpixelBits) {
+    const ScreenPoint<double> p =
+        screen_point(clip.x, clip.y, clip.z, clip.w, width, height, subpixelBits);
     const std::int32_t step = kSubpixelOne >> subpixelBits;
-    return {std::int32_t(std::lrint(sx * grid)) * step, std::int32_t(std::lrint(sy * grid)) * step,
-            z, float(invW)};
+    return {std::int32_t(p.x) * step, std::int32_t(p.y) * step, saturate(float(p.z)),
+            float(p.invW)};
 }
 
 // Outcodes, finiteness and (inside every plane) the snapped screen position of v.clip.
 inline void finish_clip_vertex(const FrameUniforms& u, const ClipPlanes& planes, ClipVertex& v) {
     const glm::dvec4 c(v.clip);
     v.finite = std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
-    v.outcode = std::uint8_t(v.finite ? planes.outcode(c) : 0x3Fu);
-    v.viewportOut = std::uint8_t(v.finite ? viewport_outcode(c) : 0u);
+    v.outcode = std::uint8_t(v.finite ? planes.outcode(c.x, c.y, c.z, c.w) : 0x3F);
+    v.viewportOut = std::uint8_t(v.finite ? viewport_outcode(c.x, c.y, c.w) : 0);
     v.screen = v.outcode == 0
                    ? to_screen(c, u.settings.width, u.settings.height, u.settings.subpixelBits)
                    : ScreenVertex{0, 0, 0.0f, 0.0f};

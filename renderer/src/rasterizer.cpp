@@ -37,7 +37,6 @@ std::int64_t edge_at(std::int32_t ax, std::int32_t ay, std::int32_t bx, std::int
 // 32-bit lanes, else as doubles, which hold them exactly too. Rounded to float they keep their
 // sign, and w >= 1 still holds exactly when it held, so the inside test on the float values is
 // the integer test; the barycentrics round as the integers would, whichever lanes carried them.
-using Doubles = double __attribute__((vector_size(kLanes * sizeof(double))));
 
 constexpr std::int64_t kNarrowEdgeLimit = std::int64_t(1) << 30;
 

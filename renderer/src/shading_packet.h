@@ -20,6 +20,9 @@ constexpr int kLanes = 8;
 // the auto-vectoriser may or may not take. Lanes are read and written with [i].
 using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
 using LaneInts = std::int32_t __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
+// One double, or one 64-bit mask (a comparison of Doubles), per lane.
+using Doubles = double __attribute__((vector_size(kLanes * sizeof(double))));
+using LaneLongs = std::int64_t __attribute__((vector_size(kLanes * sizeof(std::int64_t))));
 
 // Lanes of a and b by constant indices (indices from kLanes name b's): GCC's __builtin_shuffle,
 // Clang's __builtin_shufflevector (the fuzz build). Mask is the index vector type GCC wants (as
