@@ -34,6 +34,9 @@ constexpr std::int32_t kSubpixelOne = 1 << kSubpixelBits;
 constexpr int kGuardBandPixels = 4096;
 constexpr int kMaxFramebufferSide = 16384;
 constexpr int kTileSize = 64;
+// A triangle whose corners lie at most this many pixels apart on each axis has edge values below
+// 2^30 wherever the rasterizer evaluates them (see rasterize_triangle).
+constexpr int kSmallTriangleSpan = 64;
 
 // ---- Attributes interpolated across a triangle -----------------------------------------------
 
@@ -224,6 +227,7 @@ struct RasterTriangle {
     const float* attr[3];                 // kAttrCount values per corner
     const FaceLight* face;                // flat shading's light of the whole face; else null
     std::uint32_t material;
+    bool small;  // corners at most kSmallTriangleSpan apart per axis (32-bit edge values suffice)
 };
 
 // What one setup chunk's triangles point into besides the vertex stage's output: attributes of

@@ -216,6 +216,8 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                 continue;
             }
             r.area2 = backFacing ? area2 : -area2;
+            r.small = maxX - minX <= kSmallTriangleSpan * kSubpixelOne &&
+                      maxY - minY <= kSmallTriangleSpan * kSubpixelOne;
             for (int k = 0; k < 3; ++k) {
                 const ScreenVertex& sv = s[idx[k]];
                 r.x[k] = sv.x;

@@ -33,11 +33,16 @@ std::int64_t edge_at(std::int32_t ax, std::int32_t ay, std::int32_t bx, std::int
 }
 
 // Edge values of a group's kLanes pixels are integers below 2^49 (see kGuardBandPixels). Where
-// every value the scan meets is below 2^30 (triangles a few tiles across or smaller) they run as
-// 32-bit lanes, else as doubles, which hold them exactly too. Rounded to float they keep their
-// sign, and w >= 1 still holds exactly when it held, so the inside test on the float values is
-// the integer test; the barycentrics round as the integers would, whichever lanes carried them.
-
+// every value the scan meets is below 2^30 they run as 32-bit lanes, else as doubles, which hold
+// them exactly too. Rounded to float they keep their sign, and w >= 1 still holds exactly when it
+// held, so the inside test on the float values is the integer test; the barycentrics round as
+// the integers would, whichever lanes carried them.
+//
+// A small triangle (RasterTriangle::small: corners at most s = kSmallTriangleSpan pixels apart
+// per axis, 2^14 subpixels) always fits: an edge value is dx (py - ay) - dy (px - ax) with |dx|,
+// |dy| <= s, and the points the scan meets are pixel centres of its bounds widened to whole
+// groups, within s + 8 pixels of a corner in x and s in y: |value| <= s (s + 8) + s s, below
+// 2^29.2 subpixels squared.
 constexpr std::int64_t kNarrowEdgeLimit = std::int64_t(1) << 30;
 
 STONE_PACKET_CLONES
@@ -55,15 +60,12 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
     const float invArea = float(1.0 / double(t.area2));
     const bool overdraw = fb.buffers & kBufferOverdraw;
     const int width = fb.width;
-    Doubles lane{};
     LaneInts laneIndex{};
-    for (int i = 0; i < kLanes; ++i) {
-        lane[i] = double(i);
-        laneIndex[i] = i;
-    }
+    for (int i = 0; i < kLanes; ++i) laneIndex[i] = i;
 
-    // The columns the groups cover, [firstGroup, lastColumn]; 32-bit lanes when every edge value
-    // there (largest at a corner of the rectangle: the functions are linear) is small enough.
+    // The columns the groups cover, [firstGroup, lastColumn]; 32-bit lanes for a small triangle,
+    // or when every edge value there (largest at a corner of the rectangle: the functions are
+    // linear) is small enough.
     const int firstGroup = tile.x0 + (x0 - tile.x0) / kLanes * kLanes;
     const int lastColumn = firstGroup + (x1 - firstGroup) / kLanes * kLanes + kLanes - 1;
     const auto fits = [&](std::int64_t r, const Edge& e) {
@@ -73,9 +75,7 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
         return std::max({std::abs(left), std::abs(right), std::abs(left + down),
                          std::abs(right + down)}) < kNarrowEdgeLimit;
     };
-    const bool narrow = fits(row0, e0) && fits(row1, e1) && fits(row2, e2);
-    const Doubles step0 = lane * double(e0.stepX), step1 = lane * double(e1.stepX),
-                  step2 = lane * double(e2.stepX);
+    const bool narrow = t.small || (fits(row0, e0) && fits(row1, e1) && fits(row2, e2));
     const LaneInts narrowStep0 = laneIndex * std::int32_t(narrow ? e0.stepX : 0);
     const LaneInts narrowStep1 = laneIndex * std::int32_t(narrow ? e1.stepX : 0);
     const LaneInts narrowStep2 = laneIndex * std::int32_t(narrow ? e2.stepX : 0);
@@ -129,6 +129,9 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
             }
             return;
         }
+        const Doubles lane = __builtin_convertvector(laneIndex, Doubles);
+        const Doubles step0 = lane * double(e0.stepX), step1 = lane * double(e1.stepX),
+                      step2 = lane * double(e2.stepX);
         for (int y = by0; y <= by1;
              ++y, r0 += e0.stepY, r1 += e1.stepY, r2 += e2.stepY, g += stride) {
             const Lanes f0 = __builtin_convertvector(double(r0) + step0, Lanes);
@@ -143,13 +146,15 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
 
     // Blocks of kLanes rows of one group. Hierarchical rejection: a block is skipped when one edge
     // is negative at all four of its corner pixels (edge functions are linear, so then it is
-    // negative on the whole block).
+    // negative on the whole block). Bounds inside one block skip the test: the scan finds the
+    // same pixels, and the test seldom rejects the one block of a triangle's bounds.
     auto outside = [](std::int64_t e00, const Edge& e, int w, int h) {
         const std::int64_t e10 = e00 + e.stepX * w, e01 = e00 + e.stepY * h;
         const std::int64_t e11 = e10 + e.stepY * h;
         return std::max(std::max(e00, e10), std::max(e01, e11)) + e.bias < 0;
     };
     constexpr int kBlock = kLanes;
+    const bool oneBlock = y1 - y0 < kBlock && x1 < firstGroup + kLanes;
     for (int by = y0; by <= y1; by += kBlock) {
         const int by1 = std::min(by + kBlock - 1, y1);
         const std::int64_t dy = by - y0;
@@ -160,8 +165,9 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
             const std::int64_t r1 = row1 + dx * e1.stepX + dy * e1.stepY;
             const std::int64_t r2 = row2 + dx * e2.stepX + dy * e2.stepY;
             const int skip = bx0 - gx, w = bx1 - bx0, h = by1 - by;
-            if (outside(r0 + skip * e0.stepX, e0, w, h) ||
-                outside(r1 + skip * e1.stepX, e1, w, h) || outside(r2 + skip * e2.stepX, e2, w, h))
+            if (!oneBlock && (outside(r0 + skip * e0.stepX, e0, w, h) ||
+                              outside(r1 + skip * e1.stepX, e1, w, h) ||
+                              outside(r2 + skip * e2.stepX, e2, w, h)))
                 continue;
             const LaneInts columns = (laneIndex >= skip) & (laneIndex <= bx1 - gx);
             scan(gx, by, by1, columns, r0, r1, r2);
