@@ -122,20 +122,15 @@ void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlan
         ClipVertex& v = out[i];
         const glm::vec2 uv = mesh.uvs[first + std::size_t(i)];
         v.clip = {clip[0][i], clip[1][i], clip[2][i], clip[3][i]};
-        v.attr = {world.x[i],
-                  world.y[i],
-                  world.z[i],
-                  worldNormal.x[i],
-                  worldNormal.y[i],
-                  worldNormal.z[i],
-                  uv.x,
-                  uv.y,
-                  0.0f,
-                  0.0f,
-                  0.0f,
-                  0.0f,
-                  0.0f,
-                  0.0f};
+        v.attr[kAttrWorldPos + 0] = world.x[i];
+        v.attr[kAttrWorldPos + 1] = world.y[i];
+        v.attr[kAttrWorldPos + 2] = world.z[i];
+        v.attr[kAttrNormal + 0] = worldNormal.x[i];
+        v.attr[kAttrNormal + 1] = worldNormal.y[i];
+        v.attr[kAttrNormal + 2] = worldNormal.z[i];
+        v.attr[kAttrUv + 0] = uv.x;
+        v.attr[kAttrUv + 1] = uv.y;
+        for (int k = 0; k < 3; ++k) v.attr[kAttrDiffuse + k] = v.attr[kAttrSpecular + k] = 0.0f;
         v.screen = screen[i];
         v.outcode = outcode[i];
         v.viewportOut = viewportOut[i];
