@@ -137,18 +137,25 @@ int run(const Options& options) {
         double waitedFrom = 0.0;
         double last = glfwGetTime();
         // The window draws no faster than the display refreshes. Where swapping does not wait for
-        // it (no vsync, as under Xvfb) the loop sleeps out the rest of the refresh interval, so
-        // the window does not take CPU time from the rasterizer for frames nobody sees.
+        // it (no vsync, as under Xvfb) the loop sleeps until the next refresh is due, so the
+        // window does not take CPU time from the rasterizer for frames nobody sees. Refreshes are
+        // due on a fixed beat (each one interval after the last one due, not after the last one
+        // drawn): a sleep that overshoots shortens the next, so the window keeps the display's
+        // rate (sleeping a whole interval after each frame ran it at 58 instead of 60 per second).
         const GLFWvidmode* mode = glfwGetVideoMode(glfwGetPrimaryMonitor());
         const double interval = 1.0 / (mode && mode->refreshRate > 0 ? mode->refreshRate : 60);
+        double due = glfwGetTime();
         while (!glfwWindowShouldClose(window)) {
             glfwPollEvents();
             const double now = glfwGetTime();
             lab.frame(float(now - last));
             last = now;
             glfwSwapBuffers(window);
-            const double spare = now + interval - glfwGetTime();
-            if (spare > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(spare));
+            due += interval;
+            const double after = glfwGetTime();
+            if (due < after - interval) due = after;  // a frame behind: keep the beat from here
+            if (due > after)
+                std::this_thread::sleep_for(std::chrono::duration<double>(due - after));
             ++frame;
             if (options.frames > 0 && frame == options.frames) {
                 lab.freeze_time();
