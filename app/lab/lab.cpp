@@ -278,8 +278,12 @@ void Lab::draw_view_image(const ViewTexture& t, const Rect& area, Rect& shown) {
         draw->AddText(ImVec2(area.x + 8, area.y + 8), IM_COL32(200, 200, 200, 255), "rendering...");
         return;
     }
+    // The image is opaque: drawn without blending, so a software OpenGL (llvmpipe under Xvfb,
+    // whose threads share the cores with the rasterizer) does not read back what lies under it.
+    draw->AddCallback([](const ImDrawList*, const ImDrawCmd*) { glDisable(GL_BLEND); }, nullptr);
     draw->AddImage(ImTextureID(std::uintptr_t(t.id())), ImVec2(shown.x, shown.y),
                    ImVec2(shown.x + shown.w, shown.y + shown.h));
+    draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
 }
 
 void Lab::draw_views(bool& changed) {
@@ -294,7 +298,7 @@ void Lab::draw_views(bool& changed) {
     ImGui::Begin("##views", nullptr,
                  ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
                      ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoSavedSettings |
-                     ImGuiWindowFlags_NoScrollWithMouse);
+                     ImGuiWindowFlags_NoScrollWithMouse | ImGuiWindowFlags_NoBackground);
     ImGui::PopStyleVar();
     ImDrawList* draw = ImGui::GetWindowDrawList();
 
