@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
@@ -353,6 +354,24 @@ TEST(Pow01, MatchesDoublePrecisionPowAcrossTheShadingRange) {
             EXPECT_LT(relative, 1e-6 * (1.0 + t)) << x << "^" << y;
         }
     RecordProperty("worst_relative_error_per_unit_exponent", std::to_string(worst));
+}
+
+// Whole specular powers go by squaring in double: the exact power rounded once to float.
+TEST(Pow01, WholePowersBySquaringAreTheExactPowerRoundedOnce) {
+    const float xs[] = {0.0f, 1e-30f, 1e-6f,  0.01f,    0.1f,       0.3f, 0.5f,  0.7071f,
+                        0.9f, 0.99f,  0.999f, 0.99999f, 0.9999999f, 1.0f, -2.0f, 3.0f};
+    for (unsigned n : {1u, 2u, 3u, 5u, 8u, 31u, 40u, 127u, 1000u, 1024u}) {
+        Lanes x{};
+        for (float v : xs) {
+            for (int i = 0; i < kLanes; ++i) x[i] = v * (1.0f - 0.01f * float(i));
+            const Lanes got = pow01_whole(x, n);
+            for (int i = 0; i < kLanes; ++i) {
+                const double c = std::clamp(double(x[i]), 0.0, 1.0);
+                const float exact = float(std::pow(c, double(n)));
+                EXPECT_NEAR(got[i], exact, std::abs(exact) * 1.2e-7f) << x[i] << "^" << n;
+            }
+        }
+    }
 }
 
 // Every lane of a packet gives what a one-lane evaluation of the same point gives.

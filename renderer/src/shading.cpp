@@ -274,6 +274,8 @@ void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
     const bool withSpecular = s.specularIntensity > 0.0f;
     const bool powered = s.specularPower > 0.0f;  // power <= 0: pow(x, 0) = 1
     const float power = std::fmin(s.specularPower, 1e30f);
+    // Whole powers (the usual Phong exponents) by squaring, others by pow01.
+    const bool whole = power >= 1.0f && power <= 1024.0f && power == std::floor(power);
     for_each_light_packet(lights, s.position, [&](const IncidentPacket& in) {
         const Lanes r = saturate(-dot(in.travel, n));
         const LaneInts lit = (r > 0.0f) & (in.weight > 0.0f);
@@ -285,6 +287,7 @@ void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
         const Lanes nh = saturate(dot(n, half_vectors(v, in.travel, n)));
         const Lanes highlight = !powered     ? splat(1.0f)
                                 : s.fastMath ? pow01_fast(nh, power)
+                                : whole      ? pow01_whole(nh, unsigned(power))
                                              : pow01(nh, power);
         const Lanes ws = lit ? in.weight * (s.specularIntensity * highlight) : splat(0.0f);
         spec.x += in.radiance.x * ws;

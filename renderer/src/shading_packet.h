@@ -20,9 +20,29 @@ constexpr int kLanes = 8;
 // the auto-vectoriser may or may not take. Lanes are read and written with [i].
 using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
 using LaneInts = std::int32_t __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
-// One double, or one 64-bit mask (a comparison of Doubles), per lane.
+// One double per lane (the rasterizer's wide edge values: arithmetic and conversions only).
 using Doubles = double __attribute__((vector_size(kLanes * sizeof(double))));
-using LaneLongs = std::int64_t __attribute__((vector_size(kLanes * sizeof(std::int64_t))));
+// Half a packet: four lanes. Doubles are worked on four at a time where comparisons or loops are
+// involved (one AVX register each): GCC compares wider vectors of doubles lane by lane and keeps
+// them in memory across loops.
+using Floats4 = float __attribute__((vector_size(4 * sizeof(float))));
+using Ints4 = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
+using Doubles4 = double __attribute__((vector_size(4 * sizeof(double))));
+using Longs4 = std::int64_t __attribute__((vector_size(4 * sizeof(std::int64_t))));
+
+// Lanes [4 half, 4 half + 4) of v.
+inline Floats4 half_of(Lanes v, int half) {
+    Floats4 h;
+    __builtin_memcpy(&h, reinterpret_cast<const float*>(&v) + 4 * half, sizeof h);
+    return h;
+}
+
+inline Lanes from_halves(Floats4 low, Floats4 high) {
+    Lanes v;
+    __builtin_memcpy(reinterpret_cast<float*>(&v), &low, sizeof low);
+    __builtin_memcpy(reinterpret_cast<float*>(&v) + 4, &high, sizeof high);
+    return v;
+}
 
 // Lanes of a and b by constant indices (indices from kLanes name b's): GCC's __builtin_shuffle,
 // Clang's __builtin_shufflevector (the fuzz build). Mask is the index vector type GCC wants (as
@@ -220,6 +240,25 @@ inline Lanes pow01(Lanes x, float y) {
     const LaneInts n2 = n - n1 > -126 ? n - n1 : -126;
     const Lanes f1 = (Lanes)((n1 + 127) << 23), f2 = (Lanes)((n2 + 127) << 23);
     return xc > 0.0f ? e * f1 * f2 : splat(0.0f);  // 0^y = 0
+}
+
+// x^n for x in [0, 1] (clamped) and a whole n in [1, 1024], by squaring in double: about log2 n
+// multiplies instead of pow01's log and exp series and division, and closer to the exact power
+// (each multiply rounds to double; one rounding to float at the end).
+inline Lanes pow01_whole(Lanes x, unsigned n) {
+    const Lanes xc = saturate(x);
+    Doubles4 square[2] = {__builtin_convertvector(half_of(xc, 0), Doubles4),
+                          __builtin_convertvector(half_of(xc, 1), Doubles4)};
+    Doubles4 result[2] = {Doubles4{} + 1.0, Doubles4{} + 1.0};
+    for (;;) {
+        if (n & 1)
+            for (int h = 0; h < 2; ++h) result[h] *= square[h];
+        n >>= 1;
+        if (!n) break;
+        for (int h = 0; h < 2; ++h) square[h] *= square[h];
+    }
+    return from_halves(__builtin_convertvector(result[0], Floats4),
+                       __builtin_convertvector(result[1], Floats4));
 }
 
 // One lane of pow01 (tests and scalar callers).

@@ -47,23 +47,15 @@ Vec3Packet load_vertices(const glm::vec3* in, int count) {
     return load_interleaved(padded);
 }
 
-// finish_clip_vertex for lanes [first, first + 4) of `clip`: its formulas (ClipPlanes::outcode,
-// viewport_outcode, screen_point) on four lanes of doubles, one AVX register (GCC compares wider
-// vectors of doubles lane by lane).
-using Floats4 = float __attribute__((vector_size(4 * sizeof(float))));
-using Doubles4 = double __attribute__((vector_size(4 * sizeof(double))));
-using Longs4 = std::int64_t __attribute__((vector_size(4 * sizeof(std::int64_t))));
-using Ints4 = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
-
+// finish_clip_vertex for half `half` of the packet `clip` (lanes 4 half to 4 half + 3): its
+// formulas (ClipPlanes::outcode, viewport_outcode, screen_point) on four lanes of doubles.
 void finish_clip_lanes(const FrameUniforms& u, const ClipPlanes& planes, const Lanes clip[4],
-                       int first, ScreenVertex* screen, std::uint8_t* outcodes,
+                       int half, ScreenVertex* screen, std::uint8_t* outcodes,
                        std::uint8_t* viewportOutcodes, bool* finiteOut) {
-    const auto half = [&](int row) {
-        Floats4 f;
-        __builtin_memcpy(&f, reinterpret_cast<const float*>(&clip[row]) + first, sizeof f);
-        return __builtin_convertvector(f, Doubles4);
+    const auto row = [&](int r) {
+        return __builtin_convertvector(half_of(clip[r], half), Doubles4);
     };
-    const Doubles4 x = half(0), y = half(1), z = half(2), w = half(3);
+    const Doubles4 x = row(0), y = row(1), z = row(2), w = row(3);
     const auto finite_lanes = [](Doubles4 v) {
         return (v >= -3.4028235e38) & (v <= 3.4028235e38);  // false for NaN too
     };
@@ -114,9 +106,9 @@ void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlan
     ScreenVertex screen[kLanes];
     std::uint8_t outcode[kLanes], viewportOut[kLanes];
     bool finite[kLanes];
-    for (int half = 0; half < kLanes; half += kLanes / 2)
-        finish_clip_lanes(u, planes, clip, half, screen + half, outcode + half, viewportOut + half,
-                          finite + half);
+    for (int half = 0; half < 2; ++half)
+        finish_clip_lanes(u, planes, clip, half, screen + 4 * half, outcode + 4 * half,
+                          viewportOut + 4 * half, finite + 4 * half);
 
     for (int i = 0; i < count; ++i) {
         ClipVertex& v = out[i];
