@@ -122,6 +122,57 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
     storage.faceLights.clear();
     if (flat) light_faces(mesh, u, vertices, triangleMaterial, first, last, storage.faceLights);
 
+    // One triangle of corners p[0..2] (snapped positions and where their attributes live):
+    // culled, dropped (no area, or no pixel centre covered) or appended to `out`.
+    enum class Outcome { Drawn, Culled, Dropped };
+    // Inlined into both callers: the unclipped one is the loop's common path.
+    const auto emit = [&](const ScreenVertex* const p[3], const float* const attr[3], std::size_t t,
+                          std::uint32_t material) __attribute__((always_inline)) {
+        const std::int64_t area2 = std::int64_t(p[1]->x - p[0]->x) * (p[2]->y - p[0]->y) -
+                                   std::int64_t(p[1]->y - p[0]->y) * (p[2]->x - p[0]->x);
+        if (area2 == 0) return Outcome::Dropped;
+        // Counter-clockwise in NDC (front) is clockwise on the y-down screen: negative here.
+        const bool backFacing = area2 > 0;
+        if (backFacing && u.settings.backfaceCulling) return Outcome::Culled;
+        // Bounds first: most triangles of a dense mesh cover no pixel centre at all, and those
+        // are dropped before anything is written.
+        const std::int32_t minX = std::min({p[0]->x, p[1]->x, p[2]->x});
+        const std::int32_t maxX = std::max({p[0]->x, p[1]->x, p[2]->x});
+        const std::int32_t minY = std::min({p[0]->y, p[1]->y, p[2]->y});
+        const std::int32_t maxY = std::max({p[0]->y, p[1]->y, p[2]->y});
+        const std::int32_t x0 = std::max(first_pixel(minX), 0);
+        const std::int32_t y0 = std::max(first_pixel(minY), 0);
+        const std::int32_t x1 = std::min(last_pixel(maxX), width - 1);
+        const std::int32_t y1 = std::min(last_pixel(maxY), height - 1);
+        if (x0 > x1 || y0 > y1) return Outcome::Dropped;  // covers no pixel centre
+        RasterTriangle& r = out.emplace_back();
+        r.minX = x0;
+        r.minY = y0;
+        r.maxX = x1;
+        r.maxY = y1;
+        r.area2 = backFacing ? area2 : -area2;
+        r.small = maxX - minX <= kSmallTriangleSpan * kSubpixelOne &&
+                  maxY - minY <= kSmallTriangleSpan * kSubpixelOne;
+        // Counter-clockwise on screen: a front face's corners 1 and 2 swap.
+        const int order[3] = {0, backFacing ? 1 : 2, backFacing ? 2 : 1};
+        for (int k = 0; k < 3; ++k) {
+            const ScreenVertex& sv = *p[order[k]];
+            r.x[k] = sv.x;
+            r.y[k] = sv.y;
+            r.z[k] = sv.z;
+            r.invW[k] = perspective ? sv.invW : 1.0f;
+            r.attr[k] = attr[order[k]];
+        }
+        r.face = flat ? &storage.faceLights[t - first] : nullptr;
+        r.material = material;
+        return Outcome::Drawn;
+    };
+    const auto count_outcome = [&](Outcome o) {
+        ++(o == Outcome::Drawn    ? counts.drawn
+           : o == Outcome::Culled ? counts.culled
+                                  : counts.dropped);
+    };
+
     for (std::size_t t = first; t < last; ++t) {
         const ClipVertex* corner[3];
         bool finite = true;
@@ -141,101 +192,51 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
             continue;
         }
         const std::uint32_t material = triangleMaterial[t];
-
-        int count = 3;
-        ScreenVertex s[kMaxClipVertices];
-        // Where each polygon corner's attributes live: the vertex stage's output when the corner
-        // is an original, unmodified vertex; else a copy kept with the chunk.
-        const float* cornerAttr[kMaxClipVertices];
         if (orCode == 0) {
             // Inside every plane: the corners' own snapped positions and attributes.
-            for (int i = 0; i < 3; ++i) {
-                s[i] = corner[i]->screen;
-                cornerAttr[i] = corner[i]->attr.data();
-            }
-        } else {
-            PolyVertex poly[kMaxClipVertices];
-            for (int i = 0; i < 3; ++i) poly[i] = {glm::dvec4(corner[i]->clip), corner[i]->attr};
-            ++counts.clipped;
-            count = clip_polygon(planes, orCode, poly, count);
-            // The guarantees the rasterizer relies on: every vertex in front of the near plane,
-            // and inside the guard band, so snapped coordinates fit their integers.
-            // Intersections of edges between points at 1e30 carry rounding errors of 1e14 even in
-            // double (found by fuzzing); they belong on the plane they were cut at, so they are
-            // put there.
-            bool behind = false;
-            for (int i = 0; i < count; ++i) {
-                glm::dvec4& c = poly[i].clip;
-                behind |= !(c.w >= planes.nearPlane * (1.0 - 1e-9));
-                c.x = std::clamp(c.x, -planes.gx * c.w, planes.gx * c.w);
-                c.y = std::clamp(c.y, -planes.gy * c.w, planes.gy * c.w);
-                c.z = std::clamp(c.z, -c.w, c.w);
-            }
-            if (behind) {
-                ++counts.dropped;
-                continue;
-            }
-            for (int i = 0; i < count; ++i) {
-                s[i] = to_screen(poly[i].clip, width, height, u.settings.subpixelBits);
-                cornerAttr[i] = storage.clipped.emplace_back(poly[i].attr).data();
-            }
+            const ScreenVertex* p[3] = {&corner[0]->screen, &corner[1]->screen, &corner[2]->screen};
+            const float* attr[3] = {corner[0]->attr.data(), corner[1]->attr.data(),
+                                    corner[2]->attr.data()};
+            count_outcome(emit(p, attr, t, material));
+            continue;
         }
 
-        bool anyDrawn = false;
-        bool anyCulled = false;
-        for (int i = 1; i + 1 < count; ++i) {
-            int idx[3] = {0, i, i + 1};
-            const std::int64_t area2 =
-                std::int64_t(s[idx[1]].x - s[idx[0]].x) * (s[idx[2]].y - s[idx[0]].y) -
-                std::int64_t(s[idx[1]].y - s[idx[0]].y) * (s[idx[2]].x - s[idx[0]].x);
-            if (area2 == 0) continue;
-            // Counter-clockwise in NDC (front) is clockwise on the y-down screen: negative here.
-            const bool backFacing = area2 > 0;
-            if (backFacing && u.settings.backfaceCulling) {
-                anyCulled = true;
-                continue;
-            }
-            if (!backFacing) std::swap(idx[1], idx[2]);
-
-            // Bounds first: most triangles of a dense mesh cover no pixel centre at all, and
-            // those are dropped before their attributes are copied.
-            std::int32_t minX = INT32_MAX, minY = INT32_MAX, maxX = INT32_MIN, maxY = INT32_MIN;
-            for (int k = 0; k < 3; ++k) {
-                minX = std::min(minX, s[idx[k]].x);
-                minY = std::min(minY, s[idx[k]].y);
-                maxX = std::max(maxX, s[idx[k]].x);
-                maxY = std::max(maxY, s[idx[k]].y);
-            }
-            RasterTriangle& r = out.emplace_back();
-            r.minX = std::max(first_pixel(minX), 0);
-            r.minY = std::max(first_pixel(minY), 0);
-            r.maxX = std::min(last_pixel(maxX), width - 1);
-            r.maxY = std::min(last_pixel(maxY), height - 1);
-            if (r.minX > r.maxX || r.minY > r.maxY) {  // covers no pixel centre
-                out.pop_back();
-                continue;
-            }
-            r.area2 = backFacing ? area2 : -area2;
-            r.small = maxX - minX <= kSmallTriangleSpan * kSubpixelOne &&
-                      maxY - minY <= kSmallTriangleSpan * kSubpixelOne;
-            for (int k = 0; k < 3; ++k) {
-                const ScreenVertex& sv = s[idx[k]];
-                r.x[k] = sv.x;
-                r.y[k] = sv.y;
-                r.z[k] = sv.z;
-                r.invW[k] = perspective ? sv.invW : 1.0f;
-                r.attr[k] = cornerAttr[idx[k]];
-            }
-            r.face = flat ? &storage.faceLights[t - first] : nullptr;
-            r.material = material;
-            anyDrawn = true;
+        PolyVertex poly[kMaxClipVertices];
+        for (int i = 0; i < 3; ++i) poly[i] = {glm::dvec4(corner[i]->clip), corner[i]->attr};
+        ++counts.clipped;
+        const int count = clip_polygon(planes, orCode, poly, 3);
+        // The guarantees the rasterizer relies on: every vertex in front of the near plane, and
+        // inside the guard band, so snapped coordinates fit their integers. Intersections of
+        // edges between points at 1e30 carry rounding errors of 1e14 even in double (found by
+        // fuzzing); they belong on the plane they were cut at, so they are put there.
+        bool behind = false;
+        for (int i = 0; i < count; ++i) {
+            glm::dvec4& c = poly[i].clip;
+            behind |= !(c.w >= planes.nearPlane * (1.0 - 1e-9));
+            c.x = std::clamp(c.x, -planes.gx * c.w, planes.gx * c.w);
+            c.y = std::clamp(c.y, -planes.gy * c.w, planes.gy * c.w);
+            c.z = std::clamp(c.z, -c.w, c.w);
         }
-        if (anyDrawn)
-            ++counts.drawn;
-        else if (anyCulled)
-            ++counts.culled;
-        else
+        if (behind) {
             ++counts.dropped;
+            continue;
+        }
+        // The clipped polygon's corners, their attributes kept with the chunk, drawn as a fan.
+        ScreenVertex s[kMaxClipVertices];
+        const float* cornerAttr[kMaxClipVertices];
+        for (int i = 0; i < count; ++i) {
+            s[i] = to_screen(poly[i].clip, width, height, u.settings.subpixelBits);
+            cornerAttr[i] = storage.clipped.emplace_back(poly[i].attr).data();
+        }
+        Outcome outcome = Outcome::Dropped;
+        for (int i = 1; i + 1 < count; ++i) {
+            const ScreenVertex* p[3] = {&s[0], &s[i], &s[i + 1]};
+            const float* attr[3] = {cornerAttr[0], cornerAttr[i], cornerAttr[i + 1]};
+            const Outcome o = emit(p, attr, t, material);
+            if (o == Outcome::Drawn || (o == Outcome::Culled && outcome == Outcome::Dropped))
+                outcome = o;
+        }
+        count_outcome(outcome);
     }
 }
 
