@@ -268,7 +268,8 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
                          SetupCounts& counts);
 
 // A tile's visibility buffer: for each pixel, the nearest fragment so far (its depth, its
-// triangle, and its perspective-correct corner weights). Rasterization fills it; the pixel stage
+// triangle, and its corner weights before the perspective division). Rasterization fills it; the
+// pixel stage
 // then shades each visible pixel once, so hidden fragments cost no shading. Pixels are kept in
 // groups of kLanes of a row, one vector each, groups starting at x0 + a multiple of kLanes (a
 // row's last group is padded past x1 and never covered): rasterization tests and merges a whole
@@ -278,7 +279,10 @@ struct TileVisibility {
     // Empty: depth 1, no triangle (the weights are then not read).
     struct alignas(32) Group {
         Lanes depth = Lanes{} + 1.0f;  // window z; 1 = nothing drawn
-        Lanes b0, b1, b2;
+        // l_k / w_k for the screen-space barycentrics l_k: the perspective-correct weights once
+        // divided by their sum, which the pixel stage does for the fragments that stay visible
+        // (not for every fragment merged).
+        Lanes q0, q1, q2;
         LaneInts triangle = {};  // index in `triangles`; 0 = none
     };
 

@@ -77,9 +77,13 @@ FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& 
     const int lead = __builtin_ctz(mask);
     const LaneInts in = lanes_of(mask);
     const LaneInts id = in ? group.triangle : LaneInts{} + group.triangle[lead];
-    batch.b0 = in ? group.b0 : splat(group.b0[lead]);
-    batch.b1 = in ? group.b1 : splat(group.b1[lead]);
-    batch.b2 = in ? group.b2 : splat(group.b2[lead]);
+    const Lanes q0 = in ? group.q0 : splat(group.q0[lead]);
+    const Lanes q1 = in ? group.q1 : splat(group.q1[lead]);
+    const Lanes q2 = in ? group.q2 : splat(group.q2[lead]);
+    const Lanes w = 1.0f / (q0 + q1 + q2);  // the perspective division
+    batch.b0 = q0 * w;
+    batch.b1 = q1 * w;
+    batch.b2 = q2 * w;
     if (!any_lane(id != id[lead])) {  // one triangle: no per-lane lookups
         batch.distinct = 1;
         batch.low = batch.high = tile.triangles[std::size_t(id[lead])];

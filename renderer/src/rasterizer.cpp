@@ -94,14 +94,12 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
         const Lanes nearest = g.depth;
         const LaneInts pass = inside & (z < nearest);
         if (!any_lane(pass)) return;
-        // Perspective-correct: interpolate a/w and 1/w linearly, divide.
+        // Perspective-correct: interpolate a/w and 1/w linearly, divide (in the pixel stage).
         // a = sum(l_k a_k / w_k) / sum(l_k / w_k): corner weights l_k / w_k / sum.
-        const Lanes q0 = l0 * t.invW[0], q1 = l1 * t.invW[1], q2 = l2 * t.invW[2];
-        const Lanes w = 1.0f / (q0 + q1 + q2);
         g.depth = pass ? z : nearest;
-        g.b0 = pass ? q0 * w : g.b0;
-        g.b1 = pass ? q1 * w : g.b1;
-        g.b2 = pass ? q2 * w : g.b2;
+        g.q0 = pass ? l0 * t.invW[0] : g.q0;
+        g.q1 = pass ? l1 * t.invW[1] : g.q1;
+        g.q2 = pass ? l2 * t.invW[2] : g.q2;
         g.triangle = pass ? id : g.triangle;
     };
 
