@@ -136,9 +136,55 @@ Lanes texel_lod(const FragmentBatch& batch, Lanes u, Lanes v, const Texture& tex
     return lod;
 }
 
+// Each lane's corner attributes [first, first + kLanes), one vector per corner and attribute, for
+// batches on four or more triangles (where every lane has its own corners): each lane's kLanes
+// floats of a corner are read at once and the rows transposed, instead of one read per lane and
+// attribute. first <= kAttrCount - kLanes.
+struct CornerColumns {
+    int first = 0;
+    Lanes corner[3][kLanes];
+};
+
+inline Lanes load_lanes(const float* p) {
+    using Unaligned = float __attribute__((vector_size(sizeof(Lanes)), aligned(4), may_alias));
+    return *reinterpret_cast<const Unaligned*>(p);
+}
+
+void load_corner_columns(const FragmentBatch& batch, int first, CornerColumns& out) {
+    static_assert(kLanes == 8 && kAttrCount >= kLanes);
+    out.first = first;
+    for (int k = 0; k < 3; ++k) {
+        // Rows: lane i's corner k. Pairs of rows interleaved, then pairs of pairs, then halves.
+        Lanes t[kLanes], q[kLanes];
+#pragma GCC unroll 4
+        for (int i = 0; i < kLanes; i += 2) {
+            const Lanes a = load_lanes(batch.triangle[i]->attr[k] + first);
+            const Lanes b = load_lanes(batch.triangle[i + 1]->attr[k] + first);
+            t[i] = STONE_SHUFFLE(LaneInts, a, b, 0, 8, 1, 9, 4, 12, 5, 13);
+            t[i + 1] = STONE_SHUFFLE(LaneInts, a, b, 2, 10, 3, 11, 6, 14, 7, 15);
+        }
+#pragma GCC unroll 4
+        for (int i = 0; i < kLanes; i += 4)
+#pragma GCC unroll 2
+            for (int j = 0; j < 2; ++j) {
+                q[i + 2 * j] =
+                    STONE_SHUFFLE(LaneInts, t[i + j], t[i + j + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+                q[i + 2 * j + 1] =
+                    STONE_SHUFFLE(LaneInts, t[i + j], t[i + j + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+            }
+#pragma GCC unroll 4
+        for (int a = 0; a < 4; ++a) {
+            out.corner[k][a] = STONE_SHUFFLE(LaneInts, q[a], q[a + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+            out.corner[k][a + 4] =
+                STONE_SHUFFLE(LaneInts, q[a], q[a + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+        }
+    }
+}
+
 // Attributes [first, first + count) of every lane's triangle, interpolated with the lane's
-// corner weights.
-void interpolate(const FragmentBatch& batch, int first, int count, Lanes* out) {
+// corner weights; batches on four or more triangles read `columns` (loaded for these attributes).
+void interpolate(const FragmentBatch& batch, const CornerColumns& columns, int first, int count,
+                 Lanes* out) {
     for (int k = first; k < first + count; ++k) {
         const auto at = [&](const RasterTriangle* t) {
             return batch.b0 * t->attr[0][k] + batch.b1 * t->attr[1][k] + batch.b2 * t->attr[2][k];
@@ -152,14 +198,9 @@ void interpolate(const FragmentBatch& batch, int first, int count, Lanes* out) {
                      : batch.onMiddle ? at(batch.middle)
                                       : at(batch.low);
         } else {
-            Lanes c0, c1, c2;
-            for (int i = 0; i < kLanes; ++i) {
-                const RasterTriangle& t = *batch.triangle[i];
-                c0[i] = t.attr[0][k];
-                c1[i] = t.attr[1][k];
-                c2[i] = t.attr[2][k];
-            }
-            out[k] = batch.b0 * c0 + batch.b1 * c1 + batch.b2 * c2;
+            const int c = k - columns.first;
+            out[k] = batch.b0 * columns.corner[0][c] + batch.b1 * columns.corner[1][c] +
+                     batch.b2 * columns.corner[2][c];
         }
     }
 }
@@ -191,12 +232,23 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
     const bool flat = model == ShadingModel::Flat;
     const bool general = Model == kAnyModel;
 
-    // Interpolation of the attributes this combination reads.
+    // Interpolation of the attributes this combination reads: world position, normal and uv
+    // lie in the first kLanes attributes, uv and the Gouraud light in the last kLanes.
     Lanes a[kAttrCount];
-    if (general || perPixel) interpolate(batch, kAttrWorldPos, 3, a);
-    if (general || perPixel || (Debug && !flat)) interpolate(batch, kAttrNormal, 3, a);
-    if (general || Textured || Debug) interpolate(batch, kAttrUv, 2, a);
-    if (general || model == ShadingModel::Gouraud) interpolate(batch, kAttrDiffuse, 6, a);
+    const bool position = general || perPixel;
+    const bool normal = general || perPixel || (Debug && !flat);
+    const bool uv = general || Textured || Debug;
+    const bool light = general || model == ShadingModel::Gouraud;
+    static_assert(kAttrUv + 2 <= kLanes && kAttrCount - kLanes <= kAttrUv);
+    CornerColumns front, back;
+    if (batch.distinct == 4) {
+        if (position || normal || (uv && !light)) load_corner_columns(batch, 0, front);
+        if (light) load_corner_columns(batch, kAttrCount - kLanes, back);
+    }
+    if (position) interpolate(batch, front, kAttrWorldPos, 3, a);
+    if (normal) interpolate(batch, front, kAttrNormal, 3, a);
+    if (uv) interpolate(batch, light ? back : front, kAttrUv, 2, a);
+    if (light) interpolate(batch, back, kAttrDiffuse, 6, a);
 
     // Material: base colour, times the texture where there is one.
     const FrameMaterial& m = u.materials[batch.triangle[0]->material];
