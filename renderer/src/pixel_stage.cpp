@@ -146,8 +146,9 @@ struct CornerColumns {
 };
 
 inline Lanes load_lanes(const float* p) {
-    using Unaligned = float __attribute__((vector_size(sizeof(Lanes)), aligned(4), may_alias));
-    return *reinterpret_cast<const Unaligned*>(p);
+    Lanes v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
 }
 
 void load_corner_columns(const FragmentBatch& batch, int first, CornerColumns& out) {

@@ -56,13 +56,14 @@ void finish_clip_lanes(const FrameUniforms& u, const ClipPlanes& planes, const L
         return __builtin_convertvector(half_of(clip[r], half), Doubles4);
     };
     const Doubles4 x = row(0), y = row(1), z = row(2), w = row(3);
+    // Comparisons of doubles give long lanes in GCC, long long lanes in Clang: cast to Longs4.
     const auto finite_lanes = [](Doubles4 v) {
-        return (v >= -3.4028235e38) & (v <= 3.4028235e38);  // false for NaN too
+        return Longs4((v >= -3.4028235e38) & (v <= 3.4028235e38));  // false for NaN too
     };
     const Longs4 finite = finite_lanes(x) & finite_lanes(y) & finite_lanes(z) & finite_lanes(w);
-    const Longs4 outcode = finite ? planes.outcode(x, y, z, w) : Longs4{} + 0x3F;
-    const Longs4 viewportOut = finite ? viewport_outcode(x, y, w) : Longs4{};
-    const Longs4 inside = outcode == 0;
+    const Longs4 outcode = finite ? Longs4(planes.outcode(x, y, z, w)) : Longs4{} + 0x3F;
+    const Longs4 viewportOut = finite ? Longs4(viewport_outcode(x, y, w)) : Longs4{};
+    const Longs4 inside = Longs4(outcode == 0);
     const ScreenPoint<Doubles4> p =
         screen_point(x, y, z, inside ? w : Doubles4{} + 1.0, u.settings.width, u.settings.height,
                      u.settings.subpixelBits);
