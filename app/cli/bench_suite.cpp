@@ -1,5 +1,6 @@
 #include "bench_suite.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -57,9 +58,20 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
     if (outDir.empty()) throw Error("bench-suite: --out DIR is required");
     std::filesystem::create_directories(outDir);
 
+    // The cases the targets read (built-in scene on 1 and on 2 threads, the 100k sphere) run three
+    // times, at the start, the middle and the end of the suite, and their targets take the median
+    // of the three: the host's speed drifts over minutes, and one 30-frame run can land in a slow
+    // spell.
+    const auto target_runs = [](int round) {
+        const std::string n = " #" + std::to_string(round);
+        return std::vector<Case>{
+            {"threads", "1" + n, "--size 1280x720 --threads 1"},
+            {"threads", "2" + n, "--size 1280x720 --threads 2"},
+            {"target sphere", "100k sphere" + n, "--sphere 100000 --size 1280x720"}};
+    };
     const char* models[] = {"flat", "gouraud", "phong", "pbr"};
     const char* sizes[] = {"640x360", "1280x720", "1920x1080", "3840x2160"};
-    std::vector<Case> cases;
+    std::vector<Case> cases = target_runs(1);
     for (const char* size : sizes)
         for (const char* model : models)
             cases.push_back({"builtin", std::string(size) + " " + model,
@@ -68,13 +80,13 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
     cases.push_back({"sphere", "100k sphere 1280x720 phong", "--sphere 100000 --size 1280x720"});
     cases.push_back(
         {"sphere", "1M sphere 1920x1080 phong", "--sphere 1000000 --size 1920x1080", true});
+    for (const Case& c : target_runs(2)) cases.push_back(c);
     for (std::size_t n : {1000, 4000, 16000, 64000, 256000, 1000000, 4000000})
         cases.push_back({"triangles", std::to_string(n),
                          "--sphere " + std::to_string(n) + " --size 1280x720", n >= 1000000});
     for (const char* size : {"320x180", "640x360", "1280x720", "2560x1440"})
         cases.push_back({"pixels", size, std::string("--size ") + size});
-    cases.push_back({"threads", "1", "--size 1280x720 --threads 1"});
-    cases.push_back({"threads", "2", "--size 1280x720 --threads 2"});
+    for (const Case& c : target_runs(3)) cases.push_back(c);
 
     json results = json::array();
     for (const Case& c : cases) results.push_back(run_case(self, c, quick));
@@ -88,7 +100,7 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
     md << "# Benchmark report\n\nEvery figure is the median of "
        << (quick ? "3 frames" : "30 frames (8 for the heavy cases: 4K, 1M and 4M triangles)")
        << " after warm-up, in ms per frame, on this machine ("
-       << find("threads", "2")["threads"].get<int>() << " threads unless stated).\n\n";
+       << find("builtin", "1280x720 phong")["threads"].get<int>() << " threads unless stated).\n\n";
     md << "## Built-in Stone Circle\n\n| size | flat | gouraud | phong | pbr | peak RSS MB "
           "|\n|---|---|---|---|---|---|\n";
     for (const char* size : sizes) {
@@ -135,11 +147,26 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
            << r["pixels_shaded"].get<std::size_t>() << " | " << app::fixed(r["median_ms"]) << " | "
            << app::fixed(r["median_ms"].get<double>() * 1e6 / pixels) << " |\n";
     }
-    const double one = find("threads", "1")["median_ms"], two = find("threads", "2")["median_ms"];
-    md << "\n## Threads (built-in scene, 1280x720, Phong)\n\n| threads | median ms |\n|---|---|\n| "
-          "1 | "
-       << app::fixed(one) << " |\n| 2 | " << app::fixed(two)
-       << " |\n\nSpeed-up: " << app::fixed(one / two) << "x\n";
+    // The median of a target case's three runs, and the runs as "a / b / c".
+    const auto of_runs = [&](const std::string& group, const std::string& name) {
+        std::vector<double> v;
+        std::string runs;
+        for (int round = 1; round <= 3; ++round) {
+            v.push_back(find(group, name + " #" + std::to_string(round))["median_ms"]);
+            runs += (round > 1 ? " / " : "") + app::fixed(v.back());
+        }
+        std::sort(v.begin(), v.end());
+        return std::make_pair(v[1], runs);
+    };
+    const auto [one, oneRuns] = of_runs("threads", "1");
+    const auto [two, twoRuns] = of_runs("threads", "2");
+    const auto [sphere, sphereRuns] = of_runs("target sphere", "100k sphere");
+    md << "\n## Targets' cases, three runs each (start, middle and end of the suite)\n\n"
+          "| case | median of the runs, ms | runs, ms |\n|---|---|---|\n"
+       << "| built-in 1280x720 Phong, 1 thread | " << app::fixed(one) << " | " << oneRuns << " |\n"
+       << "| built-in 1280x720 Phong, 2 threads | " << app::fixed(two) << " | " << twoRuns << " |\n"
+       << "| 100k sphere 1280x720 Phong | " << app::fixed(sphere) << " | " << sphereRuns << " |\n"
+       << "\nSpeed-up of 2 threads over 1: " << app::fixed(one / two) << "x\n";
 
     struct Target {
         std::string what;
@@ -150,8 +177,7 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
     };
     const std::vector<Target> targets = {
         {"built-in 1280x720 Phong, 2 threads", two, 4.0, false, "ms"},
-        {"100k sphere 1280x720 Phong", find("sphere", "100k sphere 1280x720 phong")["median_ms"],
-         5.0, false, "ms"},
+        {"100k sphere 1280x720 Phong", sphere, 5.0, false, "ms"},
         {"1M triangles 1920x1080", find("sphere", "1M sphere 1920x1080 phong")["median_ms"], 40.0,
          false, "ms"},
         {"1M triangles peak RSS", find("sphere", "1M sphere 1920x1080 phong")["peak_rss_mb"], 400.0,
