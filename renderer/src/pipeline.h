@@ -269,11 +269,10 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
 
 // A tile's visibility buffer: for each pixel, the nearest fragment so far (its depth, its
 // triangle, and its corner weights before the perspective division). Rasterization fills it; the
-// pixel stage
-// then shades each visible pixel once, so hidden fragments cost no shading. Pixels are kept in
-// groups of kLanes of a row, one vector each, groups starting at x0 + a multiple of kLanes (a
-// row's last group is padded past x1 and never covered): rasterization tests and merges a whole
-// group at a time, and the pixel stage shades one. Triangles are named by their index in
+// pixel stage then shades each visible pixel once, so hidden fragments cost no shading. Pixels
+// are kept in groups of kLanes of a row, one vector each, groups starting at x0 + a multiple of
+// kLanes (a row's last group is padded past x1 and never covered): rasterization tests and merges
+// a whole group at a time, and the pixel stage shades one. Triangles are named by their index in
 // `triangles`, so a group's triangles are one vector of 32-bit lanes too.
 struct TileVisibility {
     // Empty: depth 1, no triangle (the weights are then not read).
