@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "render_helpers.h"
 #include "stone/error.h"
 #include "stone/flip.h"
 #include "stone/image_metrics.h"
@@ -108,9 +109,7 @@ Scene builtin_without_stars() {
 
 Image8 render_image(const Scene& scene, const RenderSettings& settings) {
     Renderer renderer;
-    Framebuffer fb;
-    renderer.render(scene, settings, fb);
-    return resolve(fb, View::Color);
+    return test::render_color(renderer, scene, settings);
 }
 
 // The fast renderer at its most accurate rung and the double-precision reference agree to the
@@ -165,16 +164,15 @@ TEST(ReferenceRender, RefusesOtherSampleCounts) {
 TEST(Quality, SettingsOutsideTheirRangesAreRefused) {
     const Scene scene = builtin_without_stars();
     Renderer renderer;
-    Framebuffer fb;
     RenderSettings s{.width = 16, .height = 16};
     s.subpixelBits = 6;
-    EXPECT_THROW(renderer.render(scene, s, fb), Error);
+    EXPECT_THROW(test::render_color(renderer, scene, s), Error);
     s.subpixelBits = 8;
     s.supersample = 3;
-    EXPECT_THROW(renderer.render(scene, s, fb), Error);
+    EXPECT_THROW(test::render_color(renderer, scene, s), Error);
     s.supersample = 4;
     s.width = 8000;
-    EXPECT_THROW(renderer.render(scene, s, fb), Error);  // 32000 pixels wide
+    EXPECT_THROW(test::render_color(renderer, scene, s), Error);  // 32000 pixels wide
 }
 
 // Supersampling returns a frame of the asked size whose colour is the block average of the large
@@ -182,11 +180,11 @@ TEST(Quality, SettingsOutsideTheirRangesAreRefused) {
 TEST(Quality, SupersamplingAveragesTheLargeFrame) {
     const Scene scene = builtin_without_stars();
     Renderer renderer;
-    Framebuffer big, small;
-    renderer.render(scene, RenderSettings{.width = 160, .height = 90}, big);
+    const Framebuffer big =
+        test::render_floats(renderer, scene, RenderSettings{.width = 160, .height = 90});
     RenderSettings s{.width = 80, .height = 45};
     s.supersample = 2;
-    renderer.render(scene, s, small);
+    const Framebuffer small = test::render_floats(renderer, scene, s);
     ASSERT_EQ(small.width, 80);
     ASSERT_EQ(small.height, 45);
     for (int y = 0; y < 45; y += 7)

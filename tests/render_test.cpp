@@ -10,6 +10,7 @@
 #include <glm/ext/matrix_transform.hpp>
 #include <random>
 
+#include "render_helpers.h"
 #include "stone/color.h"
 #include "stone/error.h"
 #include "stone/image_metrics.h"
@@ -45,13 +46,9 @@ double max_uv_error(bool perspectiveCorrect, double nearPlane = 0.1, double farP
     scene.camera.nearPlane = float(nearPlane);
     scene.camera.farPlane = float(farPlane);
     scene.stars.enabled = false;
-    RenderSettings settings{.width = 160,
-                            .height = 120,
-                            .perspectiveCorrect = perspectiveCorrect,
-                            .debugBuffers = kBufferUv};
+    RenderSettings settings{.width = 160, .height = 120, .perspectiveCorrect = perspectiveCorrect};
     Renderer renderer;
-    Framebuffer fb;
-    renderer.render(scene, settings, fb);
+    const Framebuffer fb = test::render_floats(renderer, scene, settings, view_bit(View::Uv));
 
     const glm::dmat4 view =
         glm::lookAt(glm::dvec3(0, 1, 0), glm::dvec3(0, 0, -6), glm::dvec3(0, 1, 0));
@@ -127,9 +124,7 @@ TEST(Render, SmallTriangleFarFromTheOriginInterpolatesToFloatResolution) {
     scene.lights.ambient.strength = 0.0f;
     const RenderSettings settings{.width = 96, .height = 96};
     Renderer renderer;
-    Framebuffer fb;
-    renderer.render(scene, settings, fb);
-    const Image8 fast = resolve(fb, View::Color);
+    const Image8 fast = test::render_color(renderer, scene, settings);
     const Image8 exact = render_reference(scene, settings, 1);
     const ImageError e = compare_images(exact, fast);
     EXPECT_GT(e.psnrDb, 40.0);
@@ -175,8 +170,8 @@ TEST(Render, SmallestSeparableDepthMatchesTheAnalyticStep) {
             scene.stars.enabled = false;
             scene.lights.ambient = {{1, 1, 1}, 1.0f};
             Renderer renderer;
-            Framebuffer fb;
-            renderer.render(scene, RenderSettings{.width = 64, .height = 64}, fb);
+            const Framebuffer fb =
+                test::render_floats(renderer, scene, RenderSettings{.width = 64, .height = 64});
             bool nearEverywhere = true;
             for (const glm::vec3& c : fb.color) nearEverywhere &= c.x > 0.5f && c.y < 0.5f;
             if (nearEverywhere) smallest = delta;
@@ -199,16 +194,12 @@ TEST(Render, SameImageForAnyThreadCount) {
     std::vector<std::uint8_t> reference;
     for (int threads : {1, 2, 7}) {
         Renderer renderer;
-        Framebuffer fb;
-        RenderSettings settings{
-            .width = 320, .height = 180, .threads = threads, .debugBuffers = kBufferAll};
-        renderer.render(scene, settings, fb);
+        Frame frame;
+        const RenderSettings settings{.width = 320, .height = 180, .threads = threads};
+        renderer.render(scene, settings, {.views = kAllViews}, frame);
         std::vector<std::uint8_t> bytes;
-        for (View v :
-             {View::Color, View::Normals, View::Depth, View::Overdraw, View::Lighting, View::Uv}) {
-            const Image8 image = resolve(fb, v);
+        for (const Image8& image : frame.views)
             bytes.insert(bytes.end(), image.rgba.begin(), image.rgba.end());
-        }
         if (reference.empty())
             reference = bytes;
         else
@@ -229,9 +220,8 @@ TEST(Render, EveryShadingModelLooksDifferentOnTheBuiltinScene) {
     for (ShadingModel model : models) {
         scene.shading = model;
         Renderer renderer;
-        Framebuffer fb;
-        renderer.render(scene, RenderSettings{.width = 640, .height = 360}, fb);
-        images.push_back(resolve(fb, View::Color));
+        images.push_back(
+            test::render_color(renderer, scene, RenderSettings{.width = 640, .height = 360}));
     }
     for (std::size_t a = 0; a < images.size(); ++a)
         for (std::size_t b = a + 1; b < images.size(); ++b) {
@@ -256,24 +246,21 @@ TEST(Render, SpecialisedPixelStagesMatchTheGeneralOne) {
     for (ShadingModel model :
          {ShadingModel::Flat, ShadingModel::Gouraud, ShadingModel::Phong, ShadingModel::Pbr})
         for (bool textures : {true, false})
-            for (std::uint32_t buffers : {0u, std::uint32_t(kBufferAll)}) {
+            for (std::uint32_t views : {view_bit(View::Color), kAllViews}) {
                 scene.shading = model;
                 std::vector<std::uint8_t> images[2];
                 for (int general = 0; general < 2; ++general) {
-                    RenderSettings settings{
-                        .width = 200, .height = 120, .textures = textures, .debugBuffers = buffers};
+                    RenderSettings settings{.width = 200, .height = 120, .textures = textures};
                     settings.specialisePixelStage = general == 0;
                     Renderer renderer;
-                    Framebuffer fb;
-                    renderer.render(scene, settings, fb);
-                    for (View v : {View::Color, View::Normals, View::Lighting, View::Uv}) {
-                        const Image8 im = resolve(fb, v);
+                    Frame frame;
+                    renderer.render(scene, settings, {.views = views}, frame);
+                    for (const Image8& im : frame.views)
                         images[general].insert(images[general].end(), im.rgba.begin(),
                                                im.rgba.end());
-                    }
                 }
                 EXPECT_EQ(images[0], images[1])
-                    << to_string(model) << " textures " << textures << " buffers " << buffers;
+                    << to_string(model) << " textures " << textures << " views " << views;
             }
 }
 
@@ -307,13 +294,9 @@ TEST(Render, RandomTrianglesBitIdenticalForAnyThreadCount) {
         Framebuffer reference;
         for (int threads : {1, 2, 7}) {
             Renderer renderer;
-            Framebuffer fb;
-            const RenderSettings settings{.width = 300,
-                                          .height = 200,
-                                          .backfaceCulling = false,
-                                          .threads = threads,
-                                          .debugBuffers = kBufferAll};
-            renderer.render(scene, settings, fb);
+            const RenderSettings settings{
+                .width = 300, .height = 200, .backfaceCulling = false, .threads = threads};
+            const Framebuffer fb = test::render_floats(renderer, scene, settings, kAllViews);
             if (threads == 1) {
                 reference = fb;
                 continue;
@@ -341,13 +324,13 @@ TEST(Render, OneRendererFollowsAChangedMeshAndStarField) {
     std::swap(swapped->groups.front().material, swapped->groups.back().material);
     const RenderSettings settings{.width = 320, .height = 180};
     Renderer kept;
-    Framebuffer first, fb, fresh;
-    kept.render(scene, settings, first);
+    Framebuffer first = test::render_floats(kept, scene, settings);
     for (int change = 0; change < 2; ++change) {
         if (change == 0) scene.mesh = swapped;
         if (change == 1) scene.stars.seed = 7;
-        kept.render(scene, settings, fb);
-        Renderer().render(scene, settings, fresh);
+        const Framebuffer fb = test::render_floats(kept, scene, settings);
+        Renderer other;
+        const Framebuffer fresh = test::render_floats(other, scene, settings);
         EXPECT_EQ(0, std::memcmp(fb.color.data(), fresh.color.data(),
                                  fb.color.size() * sizeof(glm::vec3)))
             << "change " << change;
@@ -358,14 +341,53 @@ TEST(Render, OneRendererFollowsAChangedMeshAndStarField) {
     }
 }
 
+// Each tile resolves its own pixels into the images asked for, skipping the rows and groups no
+// triangle or star touched; resolving the frame's float values afterwards (every pixel held) gives
+// the same bytes: every view at full size and as a thumbnail, the colour view alone (its fastest
+// path), each kind of model, supersampled, at sizes that are not whole tiles.
+TEST(Render, TilesResolveTheSameBytesAsTheWholeFrame) {
+    Scene scene = builtin();
+    for (ShadingModel model : {ShadingModel::Flat, ShadingModel::Phong, ShadingModel::Pbr})
+        for (int k : {1, 2})
+            for (glm::ivec2 size : {glm::ivec2(333, 77), glm::ivec2(130, 190)}) {
+                scene.shading = model;
+                const RenderSettings settings{.width = size.x, .height = size.y, .supersample = k};
+                Renderer renderer;
+                const Framebuffer floats =
+                    test::render_floats(renderer, scene, settings, kAllViews);
+                ASSERT_EQ(floats.width, size.x);
+                Frame all, colour;
+                renderer.render(scene, settings,
+                                {.views = kAllViews,
+                                 .thumbnails = kAllViews,
+                                 .thumbnailWidth = 61,
+                                 .thumbnailHeight = 29},
+                                all);
+                renderer.render(scene, settings, {}, colour);
+                const std::string what = std::string(to_string(model)) + " " +
+                                         std::to_string(size.x) + "x" + std::to_string(size.y) +
+                                         " supersample " + std::to_string(k);
+                EXPECT_TRUE(colour.floats.color.empty()) << "floats kept unasked";
+                EXPECT_TRUE(colour.views[int(View::Normals)].rgba.empty());
+                EXPECT_EQ(colour.view(View::Color).rgba, resolve(floats, View::Color).rgba) << what;
+                for (int v = 0; v < kViewCount; ++v) {
+                    EXPECT_EQ(all.views[v].rgba, resolve(floats, View(v)).rgba)
+                        << what << " " << to_string(View(v));
+                    EXPECT_EQ(all.thumbnails[v].rgba, resolve(floats, View(v), 61, 29).rgba)
+                        << what << " thumbnail " << to_string(View(v));
+                }
+            }
+}
+
 TEST(Render, StarsStayBehindTheScene) {
     Scene scene = builtin();
-    RenderSettings settings{.width = 320, .height = 180, .debugBuffers = kBufferNormals};
+    const RenderSettings settings{.width = 320, .height = 180};
     Renderer renderer;
-    Framebuffer withStars, without;
-    renderer.render(scene, settings, withStars);
+    const Framebuffer withStars =
+        test::render_floats(renderer, scene, settings, view_bit(View::Normals));
     scene.stars.enabled = false;
-    renderer.render(scene, settings, without);
+    const Framebuffer without =
+        test::render_floats(renderer, scene, settings, view_bit(View::Normals));
     int starPixels = 0;
     for (std::size_t i = 0; i < withStars.color.size(); ++i) {
         if (withStars.color[i] == without.color[i]) continue;
@@ -378,12 +400,12 @@ TEST(Render, StarsStayBehindTheScene) {
 TEST(Render, CullingCanBeSwitchedOff) {
     const Scene scene = builtin();
     Renderer renderer;
-    Framebuffer fb;
+    Frame frame;
     RenderSettings on{.width = 320, .height = 180};
     RenderSettings off = on;
     off.backfaceCulling = false;
-    const RenderStats a = renderer.render(scene, on, fb);
-    const RenderStats b = renderer.render(scene, off, fb);
+    const RenderStats a = renderer.render(scene, on, {}, frame);
+    const RenderStats b = renderer.render(scene, off, {}, frame);
     EXPECT_GT(a.trianglesCulled, 0u);
     EXPECT_EQ(b.trianglesCulled, 0u);
     EXPECT_GT(b.trianglesDrawn, a.trianglesDrawn);
@@ -392,15 +414,17 @@ TEST(Render, CullingCanBeSwitchedOff) {
 TEST(Render, RejectsAbsurdSettings) {
     const Scene scene = builtin();
     Renderer renderer;
-    Framebuffer fb;
-    EXPECT_THROW(renderer.render(scene, RenderSettings{.width = 0, .height = 10}, fb), Error);
-    EXPECT_THROW(renderer.render(scene, RenderSettings{.width = 100000, .height = 10}, fb), Error);
+    Frame frame;
+    EXPECT_THROW(renderer.render(scene, RenderSettings{.width = 0, .height = 10}, {}, frame),
+                 Error);
+    EXPECT_THROW(renderer.render(scene, RenderSettings{.width = 100000, .height = 10}, {}, frame),
+                 Error);
     Scene bad = scene;
     bad.camera.nearPlane = 0.0f;
-    EXPECT_THROW(renderer.render(bad, RenderSettings{.width = 64, .height = 64}, fb), Error);
+    EXPECT_THROW(renderer.render(bad, RenderSettings{.width = 64, .height = 64}, {}, frame), Error);
     bad = scene;
     bad.camera.fovYDegrees = NAN;
-    EXPECT_THROW(renderer.render(bad, RenderSettings{.width = 64, .height = 64}, fb), Error);
+    EXPECT_THROW(renderer.render(bad, RenderSettings{.width = 64, .height = 64}, {}, frame), Error);
 }
 
 TEST(Resolve, OverdrawPaletteIsTheDocumentedOne) {

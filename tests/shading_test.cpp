@@ -10,6 +10,7 @@
 #include <glm/trigonometric.hpp>
 #include <set>
 
+#include "render_helpers.h"
 #include "shading_packet.h"
 #include "stone/math.h"
 #include "stone/render.h"
@@ -259,9 +260,10 @@ Scene quad_scene(ShadingModel model) {
 TEST(ShadingModels, PhongPeaksUnderThePointLightGouraudDoesNot) {
     RenderSettings settings{.width = 101, .height = 101};
     Renderer renderer;
-    Framebuffer phong, gouraud;
-    renderer.render(quad_scene(ShadingModel::Phong), settings, phong);
-    renderer.render(quad_scene(ShadingModel::Gouraud), settings, gouraud);
+    const Framebuffer phong =
+        test::render_floats(renderer, quad_scene(ShadingModel::Phong), settings);
+    const Framebuffer gouraud =
+        test::render_floats(renderer, quad_scene(ShadingModel::Gouraud), settings);
     auto brightest = [](const Framebuffer& fb) {
         std::size_t best = 0;
         for (std::size_t i = 0; i < fb.color.size(); ++i)
@@ -312,9 +314,8 @@ TEST(ShadingModels, FlatShowsOneColourPerFaceUnderADirectionalLight) {
         s.camera.target = {0, 0, 0};
         s.lights.directional.push_back({true, {-0.577f, -0.577f, 0.577f}, {1, 1, 1}, 1.0f});
         Renderer renderer;
-        Framebuffer fb;
-        renderer.render(s, RenderSettings{.width = 200, .height = 120}, fb);
-        const Image8 image = resolve(fb, View::Color);
+        const Image8 image =
+            test::render_color(renderer, s, RenderSettings{.width = 200, .height = 120});
         std::set<std::uint32_t> colours;
         for (std::size_t i = 0; i < image.rgba.size(); i += 4)
             colours.insert(image.rgba[i] << 16 | image.rgba[i + 1] << 8 | image.rgba[i + 2]);

@@ -73,14 +73,24 @@ inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, 
     std::vector<std::uint32_t> triMaterial(mesh.triangle_count(), 0);
     run_primitive_setup(mesh, u, vertices, triMaterial, 0, mesh.triangle_count(), r.triangles,
                         r.storage, r.counts);
-    r.fb.resize(w, h, kBufferOverdraw | kBufferUv);
-    std::fill(r.fb.depth.begin(), r.fb.depth.end(), 1.0f);
     std::vector<const RasterTriangle*> list;
     for (const RasterTriangle& t : r.triangles) list.push_back(&t);
     TileVisibility tile;
     tile.reset(0, 0, w, h);
-    rasterize_into(list.data(), list.size(), tile, r.fb);
-    shade_tile(u, tile, r.fb);
+    tile.cover_all();  // every pixel of the tile's storage written, for the copy below
+    TileBuffers buffers;
+    buffers.prepare(tile, kBufferOverdraw | kBufferUv);
+    rasterize_into(list.data(), list.size(), tile, buffers);
+    shade_tile(u, tile, buffers);
+    r.fb.resize(w, h, kBufferOverdraw | kBufferUv);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = std::size_t(y) * w + x, p = tile.pixel(x, y);
+            r.fb.color[i] = buffers.color[p];
+            r.fb.depth[i] = buffers.depth[p];
+            r.fb.overdraw[i] = buffers.overdraw[p];
+            r.fb.uv[i] = buffers.uv[p];
+        }
     return r;
 }
 

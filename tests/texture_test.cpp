@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "render_helpers.h"
 #include "stone/render.h"
 #include "stone/resolve.h"
 
@@ -130,8 +131,7 @@ TEST(Texture, TrilinearReadsTheLevelOfThePixelFootprint) {
         RenderSettings settings{.width = 64, .height = 64};
         settings.filter = TextureFilter::Trilinear;
         Renderer renderer;
-        Framebuffer fb;
-        renderer.render(scene, settings, fb);
+        const Framebuffer fb = test::render_floats(renderer, scene, settings);
         const glm::vec3 expected[] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
         const glm::vec3 c = fb.color[32 * 64 + 32];
         for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(c[ch], expected[k][ch], 0.02f) << k;

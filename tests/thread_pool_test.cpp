@@ -19,7 +19,7 @@ TEST(ThreadPool, RunsEveryItemExactlyOnce) {
         for (int count : {0, 1, 2, 5, 7, 64, 241, 1000}) {
             ThreadPool pool(threads);
             std::vector<std::atomic<int>> runs(static_cast<std::size_t>(count));
-            pool.parallel_for(count, [&](int i) { runs[std::size_t(i)]++; });
+            pool.parallel_for(count, [&](int i, int) { runs[std::size_t(i)]++; });
             for (int i = 0; i < count; ++i)
                 ASSERT_EQ(runs[std::size_t(i)].load(), 1)
                     << "item " << i << " of " << count << ", " << threads << " threads";
@@ -41,7 +41,7 @@ TEST(ThreadPool, RunsEveryItemExactlyOnceWhateverTheCosts) {
             for (const std::vector<float>& cost : costs) {
                 std::vector<std::atomic<int>> runs(static_cast<std::size_t>(count));
                 pool.parallel_for(
-                    count, [&](int i) { runs[std::size_t(i)]++; }, &cost);
+                    count, [&](int i, int) { runs[std::size_t(i)]++; }, &cost);
                 for (int i = 0; i < count; ++i)
                     ASSERT_EQ(runs[std::size_t(i)].load(), 1)
                         << "item " << i << " of " << count << ", " << threads << " threads";
@@ -55,7 +55,7 @@ TEST(ThreadPool, BackToBackLoopsStayApart) {
     ThreadPool pool(4);
     for (int loop = 0; loop < 2000; ++loop) {
         std::vector<int> owner(37, -1);
-        pool.parallel_for(37, [&](int i) { owner[std::size_t(i)] = loop; });
+        pool.parallel_for(37, [&](int i, int) { owner[std::size_t(i)] = loop; });
         for (int v : owner) ASSERT_EQ(v, loop);
     }
 }
@@ -67,7 +67,7 @@ TEST(ThreadPool, IdleThreadsTakeOverTheRestOfAStuckRun) {
     ThreadPool pool(2);
     std::atomic<int> done{0};
     bool othersFinished = false;
-    pool.parallel_for(20, [&](int i) {
+    pool.parallel_for(20, [&](int i, int) {
         if (i == 0) {
             const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(10);
             while (done.load() < 19 && std::chrono::steady_clock::now() < giveUp)

@@ -278,12 +278,11 @@ int command_render(Args& args) {
     }
     if (out.empty()) throw Error("render: --out FILE.png is required");
     const stone::Scene scene = options.build();
-    stone::RenderSettings settings = options.settings;
-    settings.debugBuffers = stone::buffer_for_view(view);
     stone::Renderer renderer;
-    stone::Framebuffer fb;
-    const stone::RenderStats stats = renderer.render(scene, settings, fb);
-    stone::write_png(out, stone::resolve(fb, view));
+    stone::Frame frame;
+    const stone::RenderStats stats =
+        renderer.render(scene, options.settings, {.views = stone::view_bit(view)}, frame);
+    stone::write_png(out, frame.view(view));
     std::printf("triangles in %llu / culled %llu / clipped %llu / drawn %llu, %.2f ms -> %s\n",
                 (unsigned long long)stats.trianglesIn, (unsigned long long)stats.trianglesCulled,
                 (unsigned long long)stats.trianglesClipped,
@@ -327,15 +326,15 @@ int command_bench(Args& args) {
             throw Error("bench: unknown option '" + flag + "'");
     }
     const stone::Scene scene = options.build();
-    stone::RenderSettings settings = options.settings;
-    settings.debugBuffers = stone::buffer_for_view(view);
+    const stone::RenderSettings& settings = options.settings;
+    const stone::FrameRequest request{.views = stone::view_bit(view)};
     stone::Renderer renderer;
-    stone::Framebuffer fb;
+    stone::Frame frame;
     stone::RenderStats stats;
-    for (int i = 0; i < warmup; ++i) renderer.render(scene, settings, fb);
+    for (int i = 0; i < warmup; ++i) renderer.render(scene, settings, request, frame);
     std::vector<double> total, vertex, setup, raster, stars;
     for (int i = 0; i < frames; ++i) {
-        stats = renderer.render(scene, settings, fb);
+        stats = renderer.render(scene, settings, request, frame);
         total.push_back(stats.times.totalMs);
         vertex.push_back(stats.times.vertexMs);
         setup.push_back(stats.times.setupMs);

@@ -1,5 +1,6 @@
 #include "soak.h"
 
+#include <malloc.h>
 #include <unistd.h>
 #include <cmath>
 #include <cstdio>
@@ -53,7 +54,7 @@ class Dice {
 constexpr float kHuge = 1e30f;
 
 void randomize(Dice& d, const stone::Scene& base, stone::Scene& s, stone::RenderSettings& r,
-               int maxWidth, int maxHeight) {
+               stone::FrameRequest& q, int maxWidth, int maxHeight) {
     s = base;
     s.shading = stone::ShadingModel(d.integer(0, 3));
     const float distance = d.pick({1e-3f, 0.0f, 1e4f}, 0.2f, 20.0f);
@@ -110,7 +111,11 @@ void randomize(Dice& d, const stone::Scene& base, stone::Scene& s, stone::Render
     r.wrap = stone::TextureWrap(d.integer(0, 1));
     r.perspectiveCorrect = d.chance(0.8);
     r.timeSeconds = d.pick({0.0f, 1e9f, -5.0f}, 0.0f, 100.0f);
-    r.debugBuffers = std::uint32_t(d.integer(0, int(stone::kBufferAll)));
+    q.views = std::uint32_t(d.integer(0, int(stone::kAllViews)));
+    q.thumbnails = std::uint32_t(d.integer(0, int(stone::kAllViews)));
+    q.thumbnailWidth = d.integer(1, maxWidth);
+    q.thumbnailHeight = d.integer(1, maxHeight);
+    q.floats = true;  // the values checked below
 }
 
 template <typename T>
@@ -143,9 +148,15 @@ int run_soak(const std::vector<std::string>& args) {
                 "soak: unknown or malformed option '" + a +
                 "' (options: --frames N, --size WxH (largest frame), --seed S, --no-memory-check)");
     }
+    // One malloc arena: the random thread counts make a new pool of threads for most frames, and
+    // glibc gives threads arenas of their own, whose freed memory stays resident spread over
+    // them (bounded: +4 to +6% over 10,000 frames, +4% over 20,000) and would hide a leak's
+    // growth in that noise; with one arena, memory one pool frees is what the next one reuses.
+    mallopt(M_ARENA_MAX, 1);
     const stone::Scene base = stone::load_scene(stone::builtin_scene_path()).scene;
     stone::Renderer renderer;
-    stone::Framebuffer fb;
+    stone::Frame frame;
+    const stone::Framebuffer& fb = frame.floats;
     Dice dice(seed);
     const int warmup = std::max(1, frames / 10);
     double warmRss = 0.0, peakAfterWarmup = 0.0;
@@ -153,14 +164,19 @@ int run_soak(const std::vector<std::string>& args) {
     for (int f = 0; f < frames; ++f) {
         stone::Scene scene;
         stone::RenderSettings settings;
-        randomize(dice, base, scene, settings, maxWidth, maxHeight);
-        if (f == 0) {  // the largest frame first, so buffers reach their final capacity early
+        stone::FrameRequest request;
+        randomize(dice, base, scene, settings, request, maxWidth, maxHeight);
+        if (f < 4) {  // the largest frame first, on 1 to 4 threads (every pool size below), so
+                      // buffers reach their final capacity early
             settings.width = maxWidth;
             settings.height = maxHeight;
-            settings.debugBuffers = stone::kBufferAll;
+            settings.threads = f + 1;
+            request.views = request.thumbnails = stone::kAllViews;
+            request.thumbnailWidth = maxWidth - 1;
+            request.thumbnailHeight = maxHeight - 1;
         }
         try {
-            renderer.render(scene, settings, fb);
+            renderer.render(scene, settings, request, frame);
         } catch (const Error&) {
             ++refused;  // an invalid camera (e.g. near >= far after rounding) is refused, not drawn
             continue;

@@ -23,7 +23,6 @@ AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float
             r.width = w;
             r.height = h;
             r.timeSeconds = timeSeconds;
-            r.debugBuffers = 0;
             const stone::RungMeasurement m =
                 stone::measure_rung(renderer, s, r, 3, stone::reference_for(s, r));
             result.rows.push_back({name, m.medianMs, std::min(m.error.psnrDb, 999.0), m.flip.mean});

@@ -634,7 +634,6 @@ void Lab::write_screenshot() {
     state["status_is_error"] = statusIsError_;
     state["frame_version"] = shown_.version;
     state["frame_ms"] = shown_.stats.times.totalMs;
-    state["resolve_ms"] = shown_.resolveMs;
     state["thumbnails_version"] = shownThumbnailsVersion_;
     state["shown_fps"] = shownFps_;
     state["window_fps"] = windowFps_;

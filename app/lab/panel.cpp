@@ -412,7 +412,8 @@ bool Lab::panel_views() {
         "lighting: light arriving, without texture. uv: texture coordinates.");
     changed |= ImGui::Checkbox("debug thumbnails", &showThumbnails_);
     tip("Every view of the same frame along the bottom; click one to enlarge it. Each visible view "
-        "costs its debug buffer in the pixel stage and a resolve pass.");
+        "costs its debug values in the pixel stage and its image, which each tile resolves while "
+        "it is in cache.");
     ImGui::Checkbox("light gizmos", &showGizmos_);
     tip("Point and spot positions, the current point radius, directional and spot directions.");
     return changed;
@@ -486,8 +487,8 @@ void Lab::panel_stats() {
     tip("Rasterizer time per frame (last 120 frames), on its own thread.");
     ImGui::Text("vertex %.2f  setup %.2f  raster %.2f", s.times.vertexMs, s.times.setupMs,
                 s.times.rasterMs);
-    ImGui::Text("stars %.2f  resolve %.2f  total %.2f ms", s.times.starsMs, shown_.resolveMs,
-                s.times.totalMs);
+    tip("raster: the tiles (coverage, shading, stars, and each tile's resolve into the views).");
+    ImGui::Text("stars %.2f  total %.2f ms", s.times.starsMs, s.times.totalMs);
     ImGui::Text("triangles in %llu  culled %llu", (unsigned long long)s.trianglesIn,
                 (unsigned long long)s.trianglesCulled);
     ImGui::Text("clipped %llu  dropped %llu  drawn %llu", (unsigned long long)s.trianglesClipped,

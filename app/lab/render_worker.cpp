@@ -1,7 +1,5 @@
 #include "render_worker.h"
 
-#include <chrono>
-
 #include "stone/error.h"
 
 namespace lab {
@@ -47,7 +45,7 @@ bool RenderWorker::busy() const {
 
 void RenderWorker::run() {
     stone::Renderer renderer;
-    stone::Framebuffer framebuffer;
+    stone::Frame drawn;
     for (;;) {
         RenderJob job;
         {
@@ -64,22 +62,15 @@ void RenderWorker::run() {
         frame.width = job.settings.width;
         frame.height = job.settings.height;
         try {
-            for (int v = 0; v < kViewCount; ++v)
-                if ((job.views | job.thumbnails) & (1u << v))
-                    job.settings.debugBuffers |= stone::buffer_for_view(stone::View(v));
-            frame.stats = renderer.render(job.scene, job.settings, framebuffer);
-            const auto start = std::chrono::steady_clock::now();
-            for (int v = 0; v < kViewCount; ++v) {
-                if (job.views & (1u << v))
-                    frame.views[v] = stone::resolve(framebuffer, stone::View(v));
-                if (job.thumbnails & (1u << v))
-                    frame.thumbnails[v] = stone::resolve(framebuffer, stone::View(v),
-                                                         job.thumbnailWidth, job.thumbnailHeight);
-            }
+            frame.stats = renderer.render(job.scene, job.settings,
+                                          {.views = job.views,
+                                           .thumbnails = job.thumbnails,
+                                           .thumbnailWidth = job.thumbnailWidth,
+                                           .thumbnailHeight = job.thumbnailHeight},
+                                          drawn);
+            frame.views = std::move(drawn.views);
+            frame.thumbnails = std::move(drawn.thumbnails);
             if (job.thumbnails) frame.thumbnailsVersion = job.version;
-            frame.resolveMs =
-                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                    .count();
         } catch (const std::exception& e) {
             frame.error = e.what();
         }

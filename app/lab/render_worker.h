@@ -14,12 +14,12 @@
 
 namespace lab {
 
-constexpr int kViewCount = 6;  // stone::View values, in enum order
+using stone::kViewCount;
 
 struct RenderJob {
     stone::Scene scene;
     stone::RenderSettings settings;
-    std::uint32_t views = 0;       // bit (1 << int(View)) for every view to resolve at full size
+    std::uint32_t views = 0;       // stone::view_bit of every view to resolve at full size
     std::uint32_t thumbnails = 0;  // the same, for views resolved at thumbnail size
     int thumbnailWidth = 0;
     int thumbnailHeight = 0;
@@ -34,7 +34,6 @@ struct RenderedFrame {
     // Version of the job whose thumbnails these are (an older one when this job asked for none
     // and replaced an untaken frame that had them); 0 = none.
     std::uint64_t thumbnailsVersion = 0;
-    double resolveMs = 0.0;
     stone::Camera camera;  // as drawn, for gizmos and the wireframe overlay
     int width = 0;
     int height = 0;

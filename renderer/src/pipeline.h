@@ -4,13 +4,16 @@
 //   rasterizer.cpp       tiles, edge functions, top-left rule, barycentrics, early depth test
 //   pixel_stage.cpp      interpolation, materials, shading per visible pixel, output merge
 //   star_field.cpp       depth-tested points behind the scene, drawn per tile
+//   resolve.cpp          each tile's values into the frame's 8-bit images (resolve_rect.h)
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <deque>
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 #include <vector>
@@ -289,32 +292,71 @@ struct TileVisibility {
     int groupsPerRow = 0;
     std::vector<Group> groups;
     std::vector<const RasterTriangle*> triangles;  // the tile's triangles in draw order, after null
+    // Per row (index y - y0), the columns [spanBegin, spanEnd) of the groups that may hold
+    // something (a triangle's bounds or a star touched them), whole groups clipped to x1: only
+    // these are shaded and resolved from the tile's storage; every other pixel is background.
+    std::vector<std::int32_t> spanBegin, spanEnd;
 
-    // Makes it the visibility of the given tile, every group empty. Groups are empty but between
-    // rasterization and shade_tile, which empties each group it has shaded (it has it in cache),
-    // so reset only sizes them.
+    // Makes it the visibility of the given tile, every group empty, no span. Groups are empty but
+    // between rasterization and shade_tile, which empties each group it has shaded (it has it in
+    // cache), so reset only sizes them.
     void reset(int tileX0, int tileY0, int tileX1, int tileY1);
+
+    // Widens the spans of rows [ya, yb] to the groups holding columns [xa, xb] (inclusive, inside
+    // the tile); cover_all spans every row whole.
+    void cover(int xa, int ya, int xb, int yb) {
+        const std::int32_t begin = x0 + (xa - x0) / kLanes * kLanes;
+        const std::int32_t end = std::min(x1, x0 + ((xb - x0) / kLanes + 1) * kLanes);
+        for (int y = ya; y <= yb; ++y) {
+            const std::size_t r = std::size_t(y - y0);
+            spanBegin[r] = std::min(spanBegin[r], begin);
+            spanEnd[r] = std::max(spanEnd[r], end);
+        }
+    }
+    void cover_all() { cover(x0, y0, x1 - 1, y1 - 1); }
 
     // Index in `groups` of the group holding pixel (x, y) of the tile, x = x0 + a multiple of
     // kLanes.
     std::size_t group(int x, int y) const {
         return std::size_t(y - y0) * std::size_t(groupsPerRow) + std::size_t((x - x0) / kLanes);
     }
+    // Index of pixel (x, y) in the tile's storage (TileBuffers), rows of whole groups.
+    std::size_t pixel(int x, int y) const {
+        return std::size_t(y - y0) * std::size_t(groupsPerRow * kLanes) + std::size_t(x - x0);
+    }
 };
 
-// Rasterizes `triangles` (in order) into the tile: coverage, early depth test, overdraw count.
-void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, TileVisibility& tile,
-                    Framebuffer& fb);
+// A tile's own colour, depth and debug values while it is drawn, indexed by
+// TileVisibility::pixel (rows padded to whole groups): the pixel stage and the stars write them
+// inside the tile's spans, and the tile's resolve reads them into the frame's images. Debug
+// buffers exist when asked for and are zero outside what the pixel stage wrote.
+struct TileBuffers {
+    std::uint32_t buffers = 0;  // DebugBuffer bits
+    std::vector<glm::vec3> color;
+    std::vector<float> depth;
+    std::vector<glm::vec3> normal;
+    std::vector<std::uint16_t> overdraw;
+    std::vector<glm::vec3> lighting;
+    std::vector<glm::vec2> uv;
 
-// The pixel stage and output merge for every visible pixel of the tile, and the background for
-// every other pixel; writes every pixel's depth too (neither colour nor depth is cleared
-// beforehand), and leaves the tile's groups empty. Returns pixels shaded.
-std::uint64_t shade_tile(const FrameUniforms& u, TileVisibility& tile, Framebuffer& fb);
+    // Sized for `tile` with the given debug buffers, those cleared.
+    void prepare(const TileVisibility& tile, std::uint32_t wanted);
+};
+
+// Rasterizes `triangles` (in order) into the tile: coverage, early depth test, overdraw count;
+// widens the tile's spans by each triangle's bounds.
+void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, TileVisibility& tile,
+                    TileBuffers& out);
+
+// The pixel stage and output merge for every visible pixel in the tile's spans, and the
+// background for every other pixel there; writes those pixels' depth too (the storage is not
+// cleared beforehand), and leaves the tile's groups empty. Returns pixels shaded.
+std::uint64_t shade_tile(const FrameUniforms& u, TileVisibility& tile, TileBuffers& out);
 
 // A star where it lands this frame: its pixel and its colour (linear for PBR, display values
 // otherwise).
 struct PlacedStar {
-    std::uint32_t pixel;
+    std::int32_t x, y;
     glm::vec3 color;
 };
 
@@ -332,7 +374,8 @@ struct StarSet {
 void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, StarSet& set,
                       std::vector<std::vector<PlacedStar>>& tileStars);
 
-// Draws stars where no surface is (depth still 1), after their tile is shaded.
-void draw_stars(const std::vector<PlacedStar>& stars, Framebuffer& fb);
+// Draws stars where no surface is (depth still 1), after their tile is shaded; their pixels must
+// lie in the tile's spans (cover them before shading).
+void draw_stars(const std::vector<PlacedStar>& stars, const TileVisibility& tile, TileBuffers& out);
 
 }  // namespace stone

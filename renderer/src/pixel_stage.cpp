@@ -5,9 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
+#include <type_traits>
 
 #include "pipeline.h"
 #include "texture_packet.h"
@@ -22,24 +20,6 @@ namespace {
 // instantiations leave out what their combination cannot use (attributes, the texture, the
 // debug-buffer writes); they give the same image.
 constexpr int kAnyModel = -1;
-
-// Copies `bytes` (a multiple of 16) to `out` past the caches where the target has streaming
-// stores and `out` is 16-byte aligned: for the background's colour (most of a frame) and every
-// group's depth, which are written whole and not read again while the frame is drawn, fetching
-// their lines into the cache only to overwrite them was wasted traffic (built-in scene, 2
-// threads: 4.77 -> 4.49 ms, same process, paired). Streaming the shaded groups' colour too was
-// slower. shade_tile ends with a store fence.
-inline void store_streaming(void* out, const void* in, std::size_t bytes) {
-#if defined(__SSE2__)
-    if ((reinterpret_cast<std::uintptr_t>(out) & 15) == 0) {
-        for (std::size_t i = 0; i < bytes; i += 16)
-            _mm_stream_ps(static_cast<float*>(out) + i / 4,
-                          _mm_loadu_ps(static_cast<const float*>(in) + i / 4));
-        return;
-    }
-#endif
-    __builtin_memcpy(out, in, bytes);
-}
 
 // The fragments a batch shades: each lane's triangle and perspective-correct corner weights.
 // Lanes outside the mask repeat its first lane, so every lane reads a valid triangle and finite
@@ -224,8 +204,8 @@ Vec3Packet face_lanes(const FragmentBatch& batch, glm::vec3 FaceLight::*value) {
 
 template <int Model, bool Textured, bool Debug>
 void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
-                 const TileVisibility::Group& group, std::uint32_t mask, std::uint32_t first,
-                 Framebuffer& fb) {
+                 const TileVisibility::Group& group, std::uint32_t mask, std::size_t first,
+                 TileBuffers& out) {
     const FragmentBatch batch = batch_of(tile, group, mask);
     const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
     const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
@@ -295,53 +275,50 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
 
     // Output merge (the depth test already passed in the rasterizer).
     if (mask == (1u << kLanes) - 1) {
-        store_interleaved(color, &fb.color[first]);
+        store_interleaved(color, &out.color[first]);
     } else {
         for (int i = 0; i < kLanes; ++i)
-            if (mask & (1u << i)) fb.color[first + std::uint32_t(i)] = get_lane(color, i);
+            if (mask & (1u << i)) out.color[first + std::size_t(i)] = get_lane(color, i);
     }
     if (!Debug) return;
-    const std::uint32_t buffers = fb.buffers;
+    const std::uint32_t buffers = out.buffers;
     for (int i = 0; i < kLanes; ++i) {
         if (!(mask & (1u << i))) continue;
-        const std::uint32_t p = first + std::uint32_t(i);
-        if (buffers & kBufferNormals) fb.normal[p] = get_lane(s.normal, i);
-        if (buffers & kBufferLighting) fb.lighting[p] = get_lane(lighting, i);
-        if (buffers & kBufferUv) fb.uv[p] = {a[kAttrUv][i], a[kAttrUv + 1][i]};
+        const std::size_t p = first + std::size_t(i);
+        if (buffers & kBufferNormals) out.normal[p] = get_lane(s.normal, i);
+        if (buffers & kBufferLighting) out.lighting[p] = get_lane(lighting, i);
+        if (buffers & kBufferUv) out.uv[p] = {a[kAttrUv][i], a[kAttrUv + 1][i]};
     }
 }
 
-// The tile loop for one shading model and debug choice; the material's texture picks the
-// textured or untextured batch per group. kAnyModel with Debug is the general path (every batch
-// through the general stage).
+// The tile loop for one shading model and debug choice, over the groups in the tile's spans; the
+// material's texture picks the textured or untextured batch per group. kAnyModel with Debug is
+// the general path (every batch through the general stage).
 template <int Model, bool Debug>
 STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisibility& tile,
-                                                Framebuffer& fb) {
+                                                TileBuffers& out) {
     std::uint64_t shaded = 0;
     glm::vec3 background[kLanes];
     std::fill(std::begin(background), std::end(background), u.background);
-    TileVisibility::Group* next = tile.groups.data();  // groups in order, row by row
-    for (int y = tile.y0; y < tile.y1; ++y)
-        for (int gx = tile.x0; gx < tile.x1; gx += kLanes) {
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        const int begin = tile.spanBegin[std::size_t(y - tile.y0)];
+        const int end = tile.spanEnd[std::size_t(y - tile.y0)];
+        TileVisibility::Group* next = begin < end ? &tile.groups[tile.group(begin, y)] : nullptr;
+        for (int gx = begin; gx < end; gx += kLanes) {
             TileVisibility::Group& g = *next++;
-            const std::uint32_t first = std::uint32_t(std::size_t(y) * fb.width + gx);
-            const int n = std::min(kLanes, tile.x1 - gx);
-            if (n == kLanes)
-                store_streaming(&fb.depth[first], &g.depth, sizeof g.depth);
-            else
-                __builtin_memcpy(&fb.depth[first], &g.depth, std::size_t(n) * sizeof(float));
-            std::uint32_t covered = 0;
-            if (n == kLanes && !any_lane(g.triangle)) {  // nothing drawn here
-                store_streaming(&fb.color[first], background, sizeof background);
+            const std::size_t first = tile.pixel(gx, y);  // rows are whole groups: kLanes fit
+            __builtin_memcpy(&out.depth[first], &g.depth, sizeof g.depth);
+            if (!any_lane(g.triangle)) {  // nothing drawn here
+                __builtin_memcpy(&out.color[first], background, sizeof background);
                 continue;
             }
-            if (n == kLanes && !any_lane(g.triangle == 0)) {  // all drawn
+            std::uint32_t covered = 0;
+            if (!any_lane(g.triangle == 0)) {  // all drawn
                 covered = (1u << kLanes) - 1;
             } else {
-                for (int i = 0; i < n; ++i) covered |= g.triangle[i] ? 1u << i : 0u;
-                for (int i = 0; i < n; ++i)
-                    if (!(covered & (1u << i))) fb.color[first + i] = u.background;
-                if (covered == 0) continue;  // a row's last, narrower group, nothing drawn
+                for (int i = 0; i < kLanes; ++i) covered |= g.triangle[i] ? 1u << i : 0u;
+                for (int i = 0; i < kLanes; ++i)
+                    if (!(covered & (1u << i))) out.color[first + std::size_t(i)] = u.background;
             }
             // One batch per material in the group (one batch when there is one material, or one
             // triangle under every covered lane).
@@ -354,52 +331,73 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
             while (covered) {
                 const std::uint32_t material = material_of(__builtin_ctz(covered));
                 std::uint32_t mask = oneMaterial ? covered : 0;
-                for (int i = 0; i < n && !oneMaterial; ++i)
+                for (int i = 0; i < kLanes && !oneMaterial; ++i)
                     if ((covered & (1u << i)) && material_of(i) == material) mask |= 1u << i;
                 if (Model == kAnyModel || u.materials[material].texture)
-                    shade_batch<Model, true, Debug>(u, tile, g, mask, first, fb);
+                    shade_batch<Model, true, Debug>(u, tile, g, mask, first, out);
                 else
-                    shade_batch<Model, false, Debug>(u, tile, g, mask, first, fb);
+                    shade_batch<Model, false, Debug>(u, tile, g, mask, first, out);
                 shaded += std::uint64_t(__builtin_popcount(mask));
                 covered &= ~mask;
             }
             g.depth = splat(1.0f);  // empty for the next tile
             g.triangle = LaneInts{};
         }
-#if defined(__SSE2__)
-    _mm_sfence();  // the streamed stores are visible before the tile is reported done
-#endif
+    }
     return shaded;
 }
 
 template <int Model>
 std::uint64_t shade_tile_for(bool debug, const FrameUniforms& u, TileVisibility& tile,
-                             Framebuffer& fb) {
-    return debug ? shade_tile_as<Model, true>(u, tile, fb)
-                 : shade_tile_as<Model, false>(u, tile, fb);
+                             TileBuffers& out) {
+    return debug ? shade_tile_as<Model, true>(u, tile, out)
+                 : shade_tile_as<Model, false>(u, tile, out);
 }
 
 }  // namespace
 
-std::uint64_t shade_tile(const FrameUniforms& u, TileVisibility& tile, Framebuffer& fb) {
+void TileBuffers::prepare(const TileVisibility& tile, std::uint32_t wanted) {
+    buffers = wanted;
+    // Sized for a whole tile whatever this one's shape, so a worker's storage stops growing after
+    // its first tile (and the tiles at the frame's edge do not make the next one clear its colour
+    // and depth again: those are written before they are read).
+    const std::size_t n =
+        std::max(std::size_t(kTileSize) * kTileSize,
+                 std::size_t(tile.groupsPerRow * kLanes) * std::size_t(tile.y1 - tile.y0));
+    if (color.size() < n) color.resize(n);
+    if (depth.size() < n) depth.resize(n);
+    const auto clear = [n](auto& v, bool on) {
+        using T = typename std::decay_t<decltype(v)>::value_type;
+        if (on)
+            v.assign(n, T{});
+        else
+            v.clear();
+    };
+    clear(normal, wanted & kBufferNormals);
+    clear(overdraw, wanted & kBufferOverdraw);
+    clear(lighting, wanted & kBufferLighting);
+    clear(uv, wanted & kBufferUv);
+}
+
+std::uint64_t shade_tile(const FrameUniforms& u, TileVisibility& tile, TileBuffers& out) {
     // "Model only what a scene requires": the stage specialised for the frame's shading model,
     // whether the material has a texture and whether a debug buffer the pixel stage writes is
     // asked for (overdraw is counted by the rasterizer); the light types present and specular
     // on/off are hoisted inside the shading models. With RenderSettings::specialisePixelStage off,
     // the general stage.
-    if (!u.settings.specialisePixelStage) return shade_tile_as<kAnyModel, true>(u, tile, fb);
-    const bool debug = (u.settings.debugBuffers & (kBufferNormals | kBufferLighting | kBufferUv));
+    if (!u.settings.specialisePixelStage) return shade_tile_as<kAnyModel, true>(u, tile, out);
+    const bool debug = out.buffers & (kBufferNormals | kBufferLighting | kBufferUv);
     switch (u.shading) {
         case ShadingModel::Flat:
-            return shade_tile_for<int(ShadingModel::Flat)>(debug, u, tile, fb);
+            return shade_tile_for<int(ShadingModel::Flat)>(debug, u, tile, out);
         case ShadingModel::Gouraud:
-            return shade_tile_for<int(ShadingModel::Gouraud)>(debug, u, tile, fb);
+            return shade_tile_for<int(ShadingModel::Gouraud)>(debug, u, tile, out);
         case ShadingModel::Phong:
-            return shade_tile_for<int(ShadingModel::Phong)>(debug, u, tile, fb);
+            return shade_tile_for<int(ShadingModel::Phong)>(debug, u, tile, out);
         case ShadingModel::Pbr:
-            return shade_tile_for<int(ShadingModel::Pbr)>(debug, u, tile, fb);
+            return shade_tile_for<int(ShadingModel::Pbr)>(debug, u, tile, out);
     }
-    return shade_tile_as<kAnyModel, true>(u, tile, fb);
+    return shade_tile_as<kAnyModel, true>(u, tile, out);
 }
 
 }  // namespace stone

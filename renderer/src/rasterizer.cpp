@@ -47,7 +47,7 @@ constexpr std::int64_t kNarrowEdgeLimit = std::int64_t(1) << 30;
 
 STONE_PACKET_CLONES
 void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0, int x1, int y1,
-                        TileVisibility& tile, Framebuffer& fb) {
+                        TileVisibility& tile, TileBuffers& out) {
     const Edge e0 = make_edge(t.x[1], t.y[1], t.x[2], t.y[2]);
     const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
     const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
@@ -58,8 +58,7 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
     const std::int64_t row2 = edge_at(t.x[0], t.y[0], t.x[1], t.y[1], px, py);
 
     const float invArea = float(1.0 / double(t.area2));
-    const bool overdraw = fb.buffers & kBufferOverdraw;
-    const int width = fb.width;
+    const bool overdraw = out.buffers & kBufferOverdraw;
     LaneInts laneIndex{};
     for (int i = 0; i < kLanes; ++i) laneIndex[i] = i;
 
@@ -85,9 +84,9 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
     auto merge = [&](TileVisibility::Group& g, int gx, int y, LaneInts inside, Lanes f0, Lanes f1,
                      Lanes f2) {
         if (overdraw) {
-            const std::size_t first = std::size_t(y) * width + gx;
+            std::uint16_t* count = &out.overdraw[tile.pixel(gx, y)];
             for (int i = 0; i < kLanes; ++i)
-                if (inside[i]) ++fb.overdraw[first + i];
+                if (inside[i]) ++count[i];
         }
         const Lanes l0 = f0 * invArea, l1 = f1 * invArea, l2 = f2 * invArea;
         const Lanes z = l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2];
@@ -181,13 +180,19 @@ void TileVisibility::reset(int tileX0, int tileY0, int tileX1, int tileY1) {
     x1 = tileX1;
     y1 = tileY1;
     groupsPerRow = (x1 - x0 + kLanes - 1) / kLanes;
-    const std::size_t n = std::size_t(groupsPerRow) * std::size_t(y1 - y0);
-    groups.resize(n);
+    // Sized for a whole tile whatever this one's shape and never shrunk: every group is empty
+    // whatever the tile's shape, and growing back after a smaller tile at the frame's edge would
+    // construct (write) them all again.
+    const std::size_t n = std::max(std::size_t(kTileSize / kLanes) * kTileSize,
+                                   std::size_t(groupsPerRow) * std::size_t(y1 - y0));
+    if (groups.size() < n) groups.resize(n);
     triangles.assign(1, nullptr);
+    spanBegin.assign(std::size_t(y1 - y0), x1);
+    spanEnd.assign(std::size_t(y1 - y0), x0);
 }
 
 void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, TileVisibility& tile,
-                    Framebuffer& fb) {
+                    TileBuffers& out) {
     for (std::size_t i = 0; i < count; ++i) {
         const RasterTriangle& t = *triangles[i];
         const int x0 = std::max(t.minX, tile.x0);
@@ -196,7 +201,8 @@ void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, T
         const int y1 = std::min(t.maxY, tile.y1 - 1);
         if (x0 > x1 || y0 > y1) continue;
         tile.triangles.push_back(&t);
-        rasterize_triangle(t, std::int32_t(tile.triangles.size() - 1), x0, y0, x1, y1, tile, fb);
+        tile.cover(x0, y0, x1, y1);
+        rasterize_triangle(t, std::int32_t(tile.triangles.size() - 1), x0, y0, x1, y1, tile, out);
     }
 }
 

@@ -1,6 +1,7 @@
 // The draw function. It reads like the pipeline in DESIGN.md:
 //   vertex stage -> primitive setup + binning (and the star field's placing) -> per tile, in
-//   parallel: clear, rasterization, pixel stage, output merge, the tile's stars.
+//   parallel, in the tile's own storage: rasterization, pixel stage, output merge, the tile's
+//   stars, and the resolve into each image the frame asks for -> the depth view's grey levels.
 // Triangles are set up in fixed-size chunks whose results are kept in chunk order, and each tile
 // draws its triangles in that order, so the image is the same for any thread count.
 #include "stone/render.h"
@@ -11,6 +12,7 @@
 #include <memory>
 
 #include "pipeline.h"
+#include "resolve_rect.h"
 #include "stone/color.h"
 #include "stone/error.h"
 #include "thread_pool.h"
@@ -50,43 +52,95 @@ FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) 
     return u;
 }
 
-// Clears one tile's rows of the debug buffers (shade_tile writes every colour and depth); run by
-// the tile's own job, so the clear is parallel and the tile is in cache when it is drawn.
-void clear_tile(Framebuffer& fb, int x0, int y0, int x1, int y1) {
-    for (int y = y0; y < y1; ++y) {
-        const std::size_t a = std::size_t(y) * fb.width + x0, b = std::size_t(y) * fb.width + x1;
-        if (!fb.normal.empty())
-            std::fill(fb.normal.begin() + a, fb.normal.begin() + b, glm::vec3(0.0f));
-        if (!fb.overdraw.empty())
-            std::fill(fb.overdraw.begin() + a, fb.overdraw.begin() + b, std::uint16_t(0));
-        if (!fb.lighting.empty())
-            std::fill(fb.lighting.begin() + a, fb.lighting.begin() + b, glm::vec3(0.0f));
-        if (!fb.uv.empty()) std::fill(fb.uv.begin() + a, fb.uv.begin() + b, glm::vec2(0.0f));
+// What one worker draws a tile in, reused tile after tile: its visibility, its own storage, and
+// (when supersampling) that storage reduced to output pixels.
+struct TileScratch {
+    TileVisibility visibility;
+    TileBuffers drawn;
+    TileBuffers reduced;
+};
+
+// The tile's pixels as its storage holds them.
+PixelRect pixels_of(const TileVisibility& tile, const TileBuffers& b, glm::vec3 background) {
+    const auto data = [](const auto& v) { return v.empty() ? nullptr : v.data(); };
+    return {.x0 = tile.x0,
+            .y0 = tile.y0,
+            .x1 = tile.x1,
+            .y1 = tile.y1,
+            .stride = std::size_t(tile.groupsPerRow * kLanes),
+            .color = b.color.data(),
+            .depth = b.depth.data(),
+            .normal = data(b.normal),
+            .overdraw = data(b.overdraw),
+            .lighting = data(b.lighting),
+            .uv = data(b.uv),
+            .spanBegin = tile.spanBegin.data(),
+            .spanEnd = tile.spanEnd.data(),
+            .background = background};
+}
+
+// `big` (every row held whole) reduced by `k` per axis into `small`: colour averaged over each
+// k x k block, every other value taken from the block's first sample. Returns the reduced pixels,
+// in output coordinates.
+PixelRect downsample(const PixelRect& big, int k, TileBuffers& small) {
+    const int w = (big.x1 - big.x0) / k, h = (big.y1 - big.y0) / k;
+    const std::size_t n = std::size_t(w) * std::size_t(h);
+    small.color.resize(n);
+    small.depth.resize(n);
+    small.normal.resize(big.normal ? n : 0);
+    small.overdraw.resize(big.overdraw ? n : 0);
+    small.lighting.resize(big.lighting ? n : 0);
+    small.uv.resize(big.uv ? n : 0);
+    const float norm = 1.0f / float(k * k);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = std::size_t(y) * w + x;
+            const std::size_t first = std::size_t(y) * k * big.stride + std::size_t(x) * k;
+            glm::vec3 sum(0.0f);
+            for (int dy = 0; dy < k; ++dy)
+                for (int dx = 0; dx < k; ++dx) sum += big.color[first + dy * big.stride + dx];
+            small.color[i] = sum * norm;
+            small.depth[i] = big.depth[first];
+            if (big.normal) small.normal[i] = big.normal[first];
+            if (big.overdraw) small.overdraw[i] = big.overdraw[first];
+            if (big.lighting) small.lighting[i] = big.lighting[first];
+            if (big.uv) small.uv[i] = big.uv[first];
+        }
+    const auto data = [](const auto& v) { return v.empty() ? nullptr : v.data(); };
+    return {.x0 = big.x0 / k,
+            .y0 = big.y0 / k,
+            .x1 = big.x1 / k,
+            .y1 = big.y1 / k,
+            .stride = std::size_t(w),
+            .color = small.color.data(),
+            .depth = small.depth.data(),
+            .normal = data(small.normal),
+            .overdraw = data(small.overdraw),
+            .lighting = data(small.lighting),
+            .uv = data(small.uv),
+            .background = big.background};
+}
+
+// The rectangle's values (every row held whole) copied into the frame's float buffers.
+void copy_floats(const PixelRect& r, Framebuffer& fb) {
+    for (int y = r.y0; y < r.y1; ++y) {
+        const std::size_t from = std::size_t(y - r.y0) * r.stride, n = std::size_t(r.x1 - r.x0);
+        const std::size_t to = std::size_t(y) * fb.width + r.x0;
+        std::copy_n(r.color + from, n, fb.color.begin() + to);
+        std::copy_n(r.depth + from, n, fb.depth.begin() + to);
+        if (!fb.normal.empty()) std::copy_n(r.normal + from, n, fb.normal.begin() + to);
+        if (!fb.overdraw.empty()) std::copy_n(r.overdraw + from, n, fb.overdraw.begin() + to);
+        if (!fb.lighting.empty()) std::copy_n(r.lighting + from, n, fb.lighting.begin() + to);
+        if (!fb.uv.empty()) std::copy_n(r.uv + from, n, fb.uv.begin() + to);
     }
 }
 
-// `big` reduced by `k` per axis into `fb`: colour averaged over each k x k block, every other
-// buffer taken from the block's first sample.
-void downsample(const Framebuffer& big, int k, Framebuffer& fb) {
-    fb.resize(big.width / k, big.height / k, big.buffers);
-    fb.linearColor = big.linearColor;
-    fb.nearPlane = big.nearPlane;
-    fb.farPlane = big.farPlane;
-    const float norm = 1.0f / float(k * k);
-    for (int y = 0; y < fb.height; ++y)
-        for (int x = 0; x < fb.width; ++x) {
-            const std::size_t i = std::size_t(y) * fb.width + x;
-            const std::size_t first = std::size_t(y) * k * big.width + std::size_t(x) * k;
-            glm::vec3 sum(0.0f);
-            for (int dy = 0; dy < k; ++dy)
-                for (int dx = 0; dx < k; ++dx) sum += big.color[first + dy * big.width + dx];
-            fb.color[i] = sum * norm;
-            fb.depth[i] = big.depth[first];
-            if (!fb.normal.empty()) fb.normal[i] = big.normal[first];
-            if (!fb.overdraw.empty()) fb.overdraw[i] = big.overdraw[first];
-            if (!fb.lighting.empty()) fb.lighting[i] = big.lighting[first];
-            if (!fb.uv.empty()) fb.uv[i] = big.uv[first];
-        }
+// `image` sized for a view that is asked for, empty when it is not (its memory kept for the
+// next frame that asks: freeing and allocating images as views come and go fragments the heap).
+void size_image(Image8& image, bool wanted, int width, int height) {
+    image.width = wanted ? width : 0;
+    image.height = wanted ? height : 0;
+    image.rgba.resize(4 * std::size_t(image.width) * std::size_t(image.height));
 }
 
 }  // namespace
@@ -129,13 +183,18 @@ struct Renderer::Impl {
     std::vector<std::vector<PlacedStar>> tileStars;  // [tile]: the stars landing in it, in order
     std::vector<std::uint64_t> tileShaded;
     std::vector<float> jobCost, nextJobCost;  // ms per job of the tile loop, last frame and this
-    Framebuffer supersampled;                 // the large frame of a supersampled render
+    // [tile]: the eye distances of the depth view's and the depth thumbnail's pixels in the tile.
+    std::vector<DepthRange> tileDepth, tileThumbnailDepth;
+    // [thread of the pool]: where it draws its tiles, reused tile after tile and frame after frame
+    // (kept when the pool is remade, so its memory is not allocated again).
+    std::vector<TileScratch> scratch;
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 Renderer::~Renderer() = default;
 
-RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings, Framebuffer& fb) {
+RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
+                             const FrameRequest& request, Frame& frame) {
     const Clock::time_point frameStart = Clock::now();
     check_frame_size(settings.width, settings.height);
     if (!scene.mesh) throw Error("scene has no mesh");
@@ -145,40 +204,54 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     if (settings.supersample != 1 && settings.supersample != 2 && settings.supersample != 4)
         throw Error("supersampling must be 1, 2 or 4 samples per axis (got " +
                     std::to_string(settings.supersample) + ")");
+    const int k = settings.supersample;
+    if (settings.width * k > kMaxFramebufferSide || settings.height * k > kMaxFramebufferSide)
+        throw Error(std::to_string(k) + "x" + std::to_string(k) + " supersampling of " +
+                    std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+                    " exceeds the largest frame (" + std::to_string(kMaxFramebufferSide) +
+                    " per side)");
+    // Supersampling draws a frame k times the size; each tile reduces its own pixels (tiles are
+    // a multiple of k pixels wide and high, and so is the frame drawn).
+    RenderSettings drawn = settings;
+    drawn.width *= k;
+    drawn.height *= k;
+    drawn.supersample = 1;
     Impl& s = *impl_;
-    if (settings.supersample > 1) {
-        const int k = settings.supersample;
-        if (settings.width * k > kMaxFramebufferSide || settings.height * k > kMaxFramebufferSide)
-            throw Error(std::to_string(k) + "x" + std::to_string(k) + " supersampling of " +
-                        std::to_string(settings.width) + "x" + std::to_string(settings.height) +
-                        " exceeds the largest frame (" + std::to_string(kMaxFramebufferSide) +
-                        " per side)");
-        RenderSettings big = settings;
-        big.width *= k;
-        big.height *= k;
-        big.supersample = 1;
-        RenderStats stats = render(scene, big, s.supersampled);
-        const Clock::time_point t = Clock::now();
-        downsample(s.supersampled, k, fb);
-        stats.times.totalMs += ms_since(t);
-        return stats;
-    }
     const Mesh& mesh = *scene.mesh;
     if (!s.pool || s.poolThreads != settings.threads) {
         s.pool = std::make_unique<ThreadPool>(settings.threads);
         s.poolThreads = settings.threads;
     }
     ThreadPool& pool = *s.pool;
-    const FrameUniforms u = make_uniforms(scene, settings);
+    if (s.scratch.size() < std::size_t(pool.size())) s.scratch.resize(std::size_t(pool.size()));
+    const FrameUniforms u = make_uniforms(scene, drawn);
 
     RenderStats stats;
     stats.trianglesIn = mesh.triangle_count();
 
-    // ---- Framebuffer (each tile clears its own part when it is drawn)
-    fb.resize(settings.width, settings.height, settings.debugBuffers);
-    fb.linearColor = scene.shading == ShadingModel::Pbr;
-    fb.nearPlane = scene.camera.nearPlane;
-    fb.farPlane = scene.camera.farPlane;
+    // ---- The frame's outputs (the tiles write every pixel of each)
+    const std::uint32_t buffers = buffers_for_views(request.views | request.thumbnails);
+    const FrameFormat format{settings.width, settings.height, scene.shading == ShadingModel::Pbr,
+                             scene.camera.nearPlane, scene.camera.farPlane};
+    int thumbnailWidth = 0, thumbnailHeight = 0;
+    view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
+              thumbnailWidth, thumbnailHeight);
+    for (int v = 0; v < kViewCount; ++v) {
+        size_image(frame.views[v], request.views & view_bit(View(v)), settings.width,
+                   settings.height);
+        size_image(frame.thumbnails[v], request.thumbnails & view_bit(View(v)), thumbnailWidth,
+                   thumbnailHeight);
+    }
+    if (request.floats) {
+        frame.floats.resize(settings.width, settings.height, buffers);
+        frame.floats.linearColor = format.linearColor;
+        frame.floats.nearPlane = format.nearPlane;
+        frame.floats.farPlane = format.farPlane;
+    } else {
+        frame.floats.resize(0, 0, 0);
+    }
+    // Supersampled tiles and float copies want every pixel of the tile in its storage.
+    const bool wholeTiles = k > 1 || request.floats;
 
     // ---- Vertex stage
     Clock::time_point t = Clock::now();
@@ -191,7 +264,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
         s.materialsOf = scene.mesh;
     }
     s.vertices.resize(mesh.positions.size());
-    pool.parallel_for(chunk_count(mesh.positions.size(), kVertexChunk), [&](int c) {
+    pool.parallel_for(chunk_count(mesh.positions.size(), kVertexChunk), [&](int c, int) {
         const std::size_t first = std::size_t(c) * kVertexChunk;
         const std::size_t last = std::min(first + kVertexChunk, mesh.positions.size());
         run_vertex_stage(mesh, u, s.vertexMaterial, first, last, s.vertices.data() + first);
@@ -200,8 +273,8 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
 
     // ---- Primitive setup and binning
     t = Clock::now();
-    const int tilesX = (settings.width + kTileSize - 1) / kTileSize;
-    const int tilesY = (settings.height + kTileSize - 1) / kTileSize;
+    const int tilesX = (drawn.width + kTileSize - 1) / kTileSize;
+    const int tilesY = (drawn.height + kTileSize - 1) / kTileSize;
     const int tileCount = tilesX * tilesY;
     const int chunks = chunk_count(mesh.triangle_count(), kTriangleChunk);
     s.chunkTriangles.resize(chunks);
@@ -210,7 +283,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     s.bins.resize(chunks);
     s.tileStars.resize(std::size_t(tileCount));
     // One more job than chunks: the star field's, placing each star in its tile.
-    pool.parallel_for(chunks + 1, [&](int c) {
+    pool.parallel_for(chunks + 1, [&](int c, int) {
         if (c == chunks) {
             const Clock::time_point starsStart = Clock::now();
             place_star_field(scene.stars, u, tilesX, s.stars, s.tileStars);
@@ -248,41 +321,71 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     }
     stats.times.setupMs = ms_since(t);
 
-    // ---- Rasterization, pixel stage, output merge
+    // ---- Rasterization, pixel stage, output merge, resolve
     t = Clock::now();
     s.tileShaded.assign(tileCount, 0);
+    s.tileDepth.assign(tileCount, DepthRange{});
+    s.tileThumbnailDepth.assign(tileCount, DepthRange{});
     // Jobs number the tiles column by column. The pool gives each thread a run of consecutive
-    // jobs, so a thread draws a band of columns, mostly the same band every frame (its tiles'
-    // colour and depth stay in its core's cache instead of moving between cores), and threads
-    // helping each other draw tiles one above the other, never side by side (side-by-side tiles
-    // share a cache line at their border in every row). Row-major order with items handed out one
-    // by one ran 2 threads only 1.35x faster than 1 on the built-in scene, Gouraud 1.05x.
+    // jobs, so a thread draws a band of columns, mostly the same band every frame (its part of
+    // the images stays in its core's cache instead of moving between cores), and threads helping
+    // each other draw tiles one above the other, never side by side (side-by-side tiles share a
+    // cache line at their border in every row). Row-major order with items handed out one by one
+    // ran 2 threads only 1.35x faster than 1 on the built-in scene, Gouraud 1.05x.
     // Each job's time this frame splits the jobs between the threads next frame.
     const bool costKnown = s.jobCost.size() == std::size_t(tileCount);
     s.nextJobCost.assign(std::size_t(tileCount), 0.0f);
     pool.parallel_for(
         tileCount,
-        [&](int job) {
+        [&](int job, int thread) {
             const Clock::time_point jobStart = Clock::now();
             const int tile = (job % tilesY) * tilesX + job / tilesY;
             const int x0 = (tile % tilesX) * kTileSize;
             const int y0 = (tile / tilesX) * kTileSize;
-            const int x1 = std::min(x0 + kTileSize, settings.width);
-            const int y1 = std::min(y0 + kTileSize, settings.height);
-            clear_tile(fb, x0, y0, x1, y1);
-            thread_local TileVisibility visibility;  // one per worker, reused tile after tile
+            const int x1 = std::min(x0 + kTileSize, drawn.width);
+            const int y1 = std::min(y0 + kTileSize, drawn.height);
+            TileScratch& scratch = s.scratch[std::size_t(thread)];
+            TileVisibility& visibility = scratch.visibility;
             visibility.reset(x0, y0, x1, y1);
+            scratch.drawn.prepare(visibility, buffers);
+            if (wholeTiles) visibility.cover_all();
             for (int c = 0; c < chunks; ++c) {
                 const auto& bin = s.bins[c][tile];
-                rasterize_into(bin.data(), bin.size(), visibility, fb);
+                rasterize_into(bin.data(), bin.size(), visibility, scratch.drawn);
             }
-            s.tileShaded[tile] = shade_tile(u, visibility, fb);
-            draw_stars(s.tileStars[std::size_t(tile)], fb);
+            const std::vector<PlacedStar>& stars = s.tileStars[std::size_t(tile)];
+            for (const PlacedStar& star : stars) visibility.cover(star.x, star.y, star.x, star.y);
+            s.tileShaded[tile] = shade_tile(u, visibility, scratch.drawn);
+            draw_stars(stars, visibility, scratch.drawn);
+
+            // Resolve: the tile's pixels into every image asked for, while they are in cache.
+            PixelRect pixels = pixels_of(visibility, scratch.drawn, u.background);
+            if (k > 1) pixels = downsample(pixels, k, scratch.reduced);
+            if (request.floats) copy_floats(pixels, frame.floats);
+            for (int v = 0; v < kViewCount; ++v) {
+                if (request.views & view_bit(View(v)))
+                    resolve_rect(pixels, format, View(v), frame.views[v], s.tileDepth[tile]);
+                if (request.thumbnails & view_bit(View(v)))
+                    resolve_rect(pixels, format, View(v), frame.thumbnails[v],
+                                 s.tileThumbnailDepth[tile]);
+            }
             s.nextJobCost[std::size_t(job)] = float(ms_since(jobStart));
         },
         costKnown ? &s.jobCost : nullptr);
     std::swap(s.jobCost, s.nextJobCost);
     for (std::uint64_t n : s.tileShaded) stats.pixelsShaded += n;
+    // The depth view's grey levels, once the tiles' ranges are known.
+    const auto finish = [&](Image8& image, const std::vector<DepthRange>& ranges) {
+        DepthRange range;
+        for (const DepthRange& r : ranges) range.add(r);
+        constexpr int kRows = 64;
+        pool.parallel_for(chunk_count(std::size_t(image.height), kRows), [&](int c, int) {
+            finish_depth(image, range, c * kRows, std::min(image.height, (c + 1) * kRows));
+        });
+    };
+    if (request.views & view_bit(View::Depth)) finish(frame.views[int(View::Depth)], s.tileDepth);
+    if (request.thumbnails & view_bit(View::Depth))
+        finish(frame.thumbnails[int(View::Depth)], s.tileThumbnailDepth);
     stats.times.rasterMs = ms_since(t);
 
     stats.times.totalMs = ms_since(frameStart);

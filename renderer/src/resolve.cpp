@@ -1,9 +1,13 @@
-// Resolve: float buffers to 8-bit RGBA, one image per view.
+// Resolve: float values to 8-bit RGBA, one image per view, a rectangle at a time (a tile of a
+// frame, or a whole Framebuffer).
 #include "stone/resolve.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
+#include "resolve_rect.h"
 #include "shading_packet.h"
 #include "stone/color.h"
 #include "stone/math.h"
@@ -15,52 +19,30 @@ namespace {
 constexpr View kViews[] = {View::Color,    View::Normals,  View::Depth,
                            View::Overdraw, View::Lighting, View::Uv};
 
-// Pixel i of the image as opaque 8-bit RGBA (bytes R, G, B, A), one 32-bit store.
-void put(Image8& image, std::size_t i, glm::vec3 c) {
+constexpr std::uint32_t kBlack = 0xFF000000u;  // opaque black as bytes R, G, B, A
+// The depth view's mark for "nothing drawn" between resolve_rect and finish_depth: a signalling
+// NaN payload, which no arithmetic produces.
+constexpr std::uint32_t kNoDepth = 0x7FA0D0D0u;
+
+// A colour as opaque 8-bit RGBA (bytes R, G, B, A) in one 32-bit word.
+std::uint32_t rgba(glm::vec3 c) {
     const PackedColor p = pack_color(c);  // 0xAARRGGBB
-    const std::uint32_t rgba = (p & 0xFF00FF00u) | (p >> 16 & 0xFFu) | (p & 0xFFu) << 16;
-    __builtin_memcpy(&image.rgba[4 * i], &rgba, 4);
+    return (p & 0xFF00FF00u) | (p >> 16 & 0xFFu) | (p & 0xFFu) << 16;
 }
 
-// Pixels [k, k + kLanes) of the image from colours c[0..kLanes), as put() writes them, eight at
-// once with no branches: the lab resolves its main view every frame, and put's saturation
-// compiled to branches that took 13 ns a pixel.
-void put_lanes(Image8& image, std::size_t k, const glm::vec3* c) {
+void put(std::uint8_t* out, std::uint32_t word) {
+    std::memcpy(out, &word, 4);
+}
+
+// Eight colours c[0..kLanes) as rgba() packs them, with no branches: the main view is resolved
+// every frame, and rgba's saturation compiled to branches that took 13 ns a pixel.
+void put_lanes(std::uint32_t* out, const glm::vec3* c) {
     const Vec3Packet p = load_interleaved(c);
-    const Lanes r = p.x, g = p.y, b = p.z;
     const auto byte = [](Lanes v) {
         return __builtin_convertvector(saturate(v) * 255.0f + 0.5f, LaneInts);
     };
-    const LaneInts rgba = byte(r) | byte(g) << 8 | byte(b) << 16 | std::int32_t(0xFF000000u);
-    __builtin_memcpy(&image.rgba[4 * k], &rgba, sizeof rgba);
-}
-
-// The colour view at full size from display values: every pixel eight at a time.
-STONE_PACKET_CLONES void put_display_colors(Image8& image, const Framebuffer& fb) {
-    const std::size_t n = std::size_t(image.width) * image.height;
-    std::size_t k = 0;
-    for (; k + kLanes <= n; k += kLanes) put_lanes(image, k, &fb.color[k]);
-    for (; k < n; ++k) put(image, k, fb.color[k]);
-}
-
-// Calls f(k, i) for output pixel k and the framebuffer pixel i behind it (nearest, pixel
-// centres); at full size i = k.
-template <typename F>
-void for_each_source(const Image8& image, const Framebuffer& fb, F&& f) {
-    if (image.width == fb.width && image.height == fb.height) {
-        const std::size_t n = std::size_t(fb.width) * fb.height;
-        for (std::size_t k = 0; k < n; ++k) f(k, k);
-        return;
-    }
-    std::vector<std::size_t> column(std::size_t(image.width));
-    for (int x = 0; x < image.width; ++x)
-        column[std::size_t(x)] = std::size_t((2 * x + 1) * fb.width / (2 * image.width));
-    for (int y = 0; y < image.height; ++y) {
-        const std::size_t row =
-            std::size_t((2 * y + 1) * fb.height / (2 * image.height)) * fb.width;
-        const std::size_t first = std::size_t(y) * image.width;
-        for (int x = 0; x < image.width; ++x) f(first + x, row + column[std::size_t(x)]);
-    }
+    const LaneInts words = byte(p.x) | byte(p.y) << 8 | byte(p.z) << 16 | std::int32_t(0xFF000000u);
+    std::memcpy(out, &words, sizeof words);
 }
 
 // Eye distance from window depth for the GL projection: z_ndc = 2 d - 1,
@@ -68,6 +50,42 @@ void for_each_source(const Image8& image, const Framebuffer& fb, F&& f) {
 float linear_depth(float d, float n, float f) {
     const float zNdc = 2.0f * d - 1.0f;
     return 2.0f * n * f / (f + n - zNdc * (f - n));
+}
+
+// Source column (or row) of output pixel `o` of an image `out` wide sampling a frame `frame`
+// wide: the frame pixel under the output pixel's centre.
+int sample_of(int o, int frame, int out) {
+    return int((2 * std::int64_t(o) + 1) * frame / (2 * std::int64_t(out)));
+}
+
+// The first output pixel whose sample is at or past frame pixel `p` (samples grow with o).
+int first_sampling(int p, int frame, int out) {
+    int o = int(std::max<std::int64_t>(0, std::int64_t(p) * out / frame - 1));
+    while (o < out && sample_of(o, frame, out) < p) ++o;
+    return o;
+}
+
+void fill(std::uint32_t* out, int count, std::uint32_t word) {
+    std::fill(out, out + count, word);
+}
+
+// The full-size colour view of display values: rows packed eight pixels at a time where they
+// hold values, background elsewhere. (Streaming stores past the caches were tried here: no
+// faster on the scenes, and slower on an empty frame, whose image stays in the cache.)
+STONE_PACKET_CLONES void resolve_display_colors(const PixelRect& r, Image8& image) {
+    const std::uint32_t background = rgba(r.background);
+    for (int y = r.y0; y < r.y1; ++y) {
+        std::uint32_t* row = reinterpret_cast<std::uint32_t*>(
+            &image.rgba[4 * (std::size_t(y) * std::size_t(image.width))]);
+        const glm::vec3* color = &r.color[std::size_t(y - r.y0) * r.stride];
+        const int begin = r.spanBegin ? std::clamp(r.spanBegin[y - r.y0], r.x0, r.x1) : r.x0;
+        const int end = r.spanBegin ? std::clamp(r.spanEnd[y - r.y0], begin, r.x1) : r.x1;
+        fill(row + r.x0, begin - r.x0, background);
+        int x = begin;
+        for (; x + kLanes <= end; x += kLanes) put_lanes(row + x, &color[x - r.x0]);
+        for (; x < end; ++x) row[x] = rgba(color[x - r.x0]);
+        fill(row + end, r.x1 - end, background);
+    }
 }
 
 }  // namespace
@@ -111,83 +129,121 @@ std::uint32_t buffer_for_view(View view) {
     }
 }
 
+std::uint32_t buffers_for_views(std::uint32_t views) {
+    std::uint32_t buffers = 0;
+    for (View v : kViews)
+        if (views & view_bit(v)) buffers |= buffer_for_view(v);
+    return buffers;
+}
+
 std::uint32_t overdraw_color(std::uint16_t count) {
     static constexpr std::uint32_t kPalette[] = {0xFF000000u, 0xFF0000FFu, 0xFF00FF00u, 0xFFFFFF00u,
                                                  0xFFFF0000u};
     return kPalette[count < 4 ? count : 4];
 }
 
+void view_size(int frameWidth, int frameHeight, int width, int height, int& outWidth,
+               int& outHeight) {
+    outWidth = width > 0 && width < frameWidth ? width : frameWidth;
+    outHeight = height > 0 && height < frameHeight ? height : frameHeight;
+}
+
+void resolve_rect(const PixelRect& r, const FrameFormat& frame, View view, Image8& image,
+                  DepthRange& range) {
+    const bool fullSize = image.width == frame.width && image.height == frame.height;
+    if (view == View::Color && fullSize && !frame.linearColor) {
+        resolve_display_colors(r, image);
+        return;
+    }
+    const bool written = view == View::Color || view == View::Depth ||
+                         (view == View::Normals && r.normal) ||
+                         (view == View::Overdraw && r.overdraw) ||
+                         (view == View::Lighting && r.lighting) || (view == View::Uv && r.uv);
+    const auto encode = [&](glm::vec3 c) {
+        return rgba(frame.linearColor ? linear_to_srgb(c) : c);
+    };
+    // The word for frame pixel (x, y) of the rectangle.
+    const auto word = [&](int x, int y) -> std::uint32_t {
+        if (!written) return kBlack;
+        const std::size_t i = std::size_t(y - r.y0) * r.stride + std::size_t(x - r.x0);
+        const bool held = !r.spanBegin || (x >= r.spanBegin[y - r.y0] && x < r.spanEnd[y - r.y0]);
+        const float depth = held ? r.depth[i] : 1.0f;
+        switch (view) {
+            case View::Color:
+                return encode(held ? r.color[i] : r.background);
+            case View::Normals:
+                return depth < 1.0f ? rgba(r.normal[i] * 0.5f + 0.5f) : kBlack;
+            case View::Depth: {
+                if (!(depth < 1.0f)) return kNoDepth;
+                const float d = linear_depth(depth, frame.nearPlane, frame.farPlane);
+                range.add(d);
+                std::uint32_t bits;
+                std::memcpy(&bits, &d, 4);
+                return bits;
+            }
+            case View::Overdraw:
+                return rgba(unpack_color(overdraw_color(held ? r.overdraw[i] : 0)));
+            case View::Lighting:
+                return held ? encode(r.lighting[i]) : encode(glm::vec3(0.0f));
+            case View::Uv: {
+                if (!(depth < 1.0f)) return kBlack;
+                const glm::vec2 uv = r.uv[i];
+                return rgba({uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), 0.0f});
+            }
+        }
+        return kBlack;
+    };
+    if (fullSize) {
+        for (int y = r.y0; y < r.y1; ++y) {
+            std::uint8_t* row = &image.rgba[4 * (std::size_t(y) * std::size_t(image.width))];
+            for (int x = r.x0; x < r.x1; ++x) put(row + 4 * x, word(x, y));
+        }
+        return;
+    }
+    const int ox0 = first_sampling(r.x0, frame.width, image.width);
+    const int ox1 = first_sampling(r.x1, frame.width, image.width);
+    const int oy1 = first_sampling(r.y1, frame.height, image.height);
+    for (int oy = first_sampling(r.y0, frame.height, image.height); oy < oy1; ++oy) {
+        const int y = sample_of(oy, frame.height, image.height);
+        std::uint8_t* row = &image.rgba[4 * (std::size_t(oy) * std::size_t(image.width))];
+        for (int ox = ox0; ox < ox1; ++ox)
+            put(row + 4 * ox, word(sample_of(ox, frame.width, image.width), y));
+    }
+}
+
+void finish_depth(Image8& image, const DepthRange& range, int y0, int y1) {
+    const float lo = range.lo;
+    const float span = range.hi > range.lo ? range.hi - range.lo : 1.0f;
+    for (std::size_t i = std::size_t(y0) * image.width; i < std::size_t(y1) * image.width; ++i) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &image.rgba[4 * i], 4);
+        float d;
+        std::memcpy(&d, &bits, 4);
+        // Near is white, far is dark grey; the background stays black.
+        put(&image.rgba[4 * i],
+            bits == kNoDepth ? kBlack : rgba(glm::vec3(1.0f - 0.85f * (d - lo) / span)));
+    }
+}
+
 Image8 resolve(const Framebuffer& fb, View view, int width, int height) {
     Image8 image;
-    image.width = width > 0 && width < fb.width ? width : fb.width;
-    image.height = height > 0 && height < fb.height ? height : fb.height;
-    const std::size_t n = std::size_t(image.width) * image.height;
-    image.rgba.resize(4 * n);
-    const bool fullSize = image.width == fb.width && image.height == fb.height;
-    if (view == View::Color && fullSize && !fb.linearColor) {  // writes every pixel
-        put_display_colors(image, fb);
-        return image;
-    }
-    const std::uint32_t black = 0xFF000000u;
-    for (std::size_t k = 0; k < n; ++k) __builtin_memcpy(&image.rgba[4 * k], &black, 4);
-    const std::uint32_t needed = buffer_for_view(view);
-    if (needed != 0 && !(fb.buffers & needed)) return image;
-
-    switch (view) {
-        case View::Color:
-            if (fb.linearColor) {
-                for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
-                    put(image, k, linear_to_srgb(fb.color[i]));
-                });
-            } else {
-                for_each_source(image, fb,
-                                [&](std::size_t k, std::size_t i) { put(image, k, fb.color[i]); });
-            }
-            break;
-        case View::Normals:
-            for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
-                if (fb.depth[i] < 1.0f) put(image, k, fb.normal[i] * 0.5f + 0.5f);
-            });
-            break;
-        case View::Depth: {
-            float lo = INFINITY, hi = -INFINITY;
-            for_each_source(image, fb, [&](std::size_t, std::size_t i) {
-                if (const float z = fb.depth[i]; z < 1.0f) {
-                    const float d = linear_depth(z, fb.nearPlane, fb.farPlane);
-                    lo = std::fmin(lo, d);
-                    hi = std::fmax(hi, d);
-                }
-            });
-            const float range = hi > lo ? hi - lo : 1.0f;
-            for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
-                if (const float z = fb.depth[i]; z < 1.0f) {
-                    const float d = linear_depth(z, fb.nearPlane, fb.farPlane);
-                    // Near is white, far is dark grey; the background stays black.
-                    put(image, k, glm::vec3(1.0f - 0.85f * (d - lo) / range));
-                }
-            });
-            break;
-        }
-        case View::Overdraw:
-            for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
-                put(image, k, unpack_color(overdraw_color(fb.overdraw[i])));
-            });
-            break;
-        case View::Lighting:
-            for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
-                const glm::vec3 l = fb.lighting[i];
-                put(image, k, fb.linearColor ? linear_to_srgb(l) : l);
-            });
-            break;
-        case View::Uv:
-            for_each_source(image, fb, [&](std::size_t k, std::size_t i) {
-                if (fb.depth[i] < 1.0f) {
-                    const glm::vec2 uv = fb.uv[i];
-                    put(image, k, {uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), 0.0f});
-                }
-            });
-            break;
-    }
+    view_size(fb.width, fb.height, width, height, image.width, image.height);
+    image.rgba.resize(4 * std::size_t(image.width) * std::size_t(image.height));
+    const PixelRect rect{.x0 = 0,
+                         .y0 = 0,
+                         .x1 = fb.width,
+                         .y1 = fb.height,
+                         .stride = std::size_t(fb.width),
+                         .color = fb.color.data(),
+                         .depth = fb.depth.data(),
+                         .normal = fb.normal.empty() ? nullptr : fb.normal.data(),
+                         .overdraw = fb.overdraw.empty() ? nullptr : fb.overdraw.data(),
+                         .lighting = fb.lighting.empty() ? nullptr : fb.lighting.data(),
+                         .uv = fb.uv.empty() ? nullptr : fb.uv.data()};
+    const FrameFormat format{fb.width, fb.height, fb.linearColor, fb.nearPlane, fb.farPlane};
+    DepthRange range;
+    resolve_rect(rect, format, view, image, range);
+    if (view == View::Depth) finish_depth(image, range, 0, image.height);
     return image;
 }
 

@@ -64,14 +64,16 @@ void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX
         if (!(sx >= 0.0f && sx < w && sy >= 0.0f && sy < h)) continue;
         const int x = int(sx), y = int(sy);
         tileStars[std::size_t(y / kTileSize) * tilesX + std::size_t(x / kTileSize)].push_back(
-            {std::uint32_t(std::size_t(y) * width + std::size_t(x)),
-             linear ? srgb_to_linear(set.color[s]) : set.color[s]});
+            {x, y, linear ? srgb_to_linear(set.color[s]) : set.color[s]});
     }
 }
 
-void draw_stars(const std::vector<PlacedStar>& stars, Framebuffer& fb) {
-    for (const PlacedStar& star : stars)
-        if (!(fb.depth[star.pixel] < 1.0f)) fb.color[star.pixel] = star.color;  // no surface there
+void draw_stars(const std::vector<PlacedStar>& stars, const TileVisibility& tile,
+                TileBuffers& out) {
+    for (const PlacedStar& star : stars) {
+        const std::size_t i = tile.pixel(star.x, star.y);
+        if (!(out.depth[i] < 1.0f)) out.color[i] = star.color;  // no surface there
+    }
 }
 
 }  // namespace stone

@@ -32,10 +32,10 @@ void ThreadPool::run_items(int self, unsigned generation, std::unique_lock<std::
             if (r.next < r.end) i = k == 0 ? r.next++ : --r.end;
         }
         if (i < 0) break;
-        const std::function<void(int)>* body = body_;
+        const std::function<void(int, int)>* body = body_;
         ++active_;
         lock.unlock();
-        (*body)(i);
+        (*body)(i, self);
         lock.lock();
         --active_;
     }
@@ -53,11 +53,11 @@ void ThreadPool::worker_loop(int self) {
     }
 }
 
-void ThreadPool::parallel_for(int count, const std::function<void(int)>& body,
+void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& body,
                               const std::vector<float>* cost) {
     if (count <= 0) return;
     if (workers_.empty() || count == 1) {
-        for (int i = 0; i < count; ++i) body(i);
+        for (int i = 0; i < count; ++i) body(i, 0);
         return;
     }
     std::unique_lock<std::mutex> lock(mutex_);

@@ -20,7 +20,8 @@ class ThreadPool {
 
     int size() const { return int(workers_.size()) + 1; }
 
-    // Calls body(i) for every i in [0, count); returns when all are done. body must not throw.
+    // Calls body(i, thread) for every i in [0, count), `thread` in [0, size()) naming the pool's
+    // thread that runs it (for per-thread scratch); returns when all are done. body must not throw.
     // Thread k of the pool takes the k-th of `size()` equal runs of items first, in order, then
     // helps with what is left of the others' runs, from their ends: the same thread gets mostly
     // the same items frame after frame (so their data stays in its core's cache), and no thread
@@ -28,7 +29,7 @@ class ThreadPool {
     // With `cost` (count values >= 0, e.g. each item's time in the previous frame), the runs are
     // cut at equal shares of the total cost instead of equal numbers of items, so that little
     // needs taking over and each thread keeps its own items.
-    void parallel_for(int count, const std::function<void(int)>& body,
+    void parallel_for(int count, const std::function<void(int item, int thread)>& body,
                       const std::vector<float>* cost = nullptr);
 
   private:
@@ -49,7 +50,7 @@ class ThreadPool {
     // Guarded by mutex_ (loops here have tens to hundreds of coarse items, so claiming under the
     // lock costs nothing measurable):
     std::vector<Run> runs_;  // one per thread, the caller's first
-    const std::function<void(int)>* body_ = nullptr;
+    const std::function<void(int, int)>* body_ = nullptr;
     int active_ = 0;  // items being run
     unsigned generation_ = 0;
     bool stopping_ = false;

@@ -38,13 +38,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     settings.height = 32;
     settings.threads = 1;
     settings.backfaceCulling = size % 2 == 0;
-    settings.debugBuffers = stone::kBufferAll;
     stone::Renderer renderer;
-    stone::Framebuffer fb;
+    stone::Frame frame;
+    const stone::Framebuffer& fb = frame.floats;
     for (stone::ShadingModel model : {stone::ShadingModel::Flat, stone::ShadingModel::Gouraud,
                                       stone::ShadingModel::Phong, stone::ShadingModel::Pbr}) {
         scene.shading = model;
-        renderer.render(scene, settings, fb);
+        renderer.render(scene, settings, {.views = stone::kAllViews, .floats = true}, frame);
         for (std::size_t i = 0; i < fb.color.size(); ++i) {
             const glm::vec3 c = fb.color[i];
             if (std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z)) continue;

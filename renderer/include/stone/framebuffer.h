@@ -1,4 +1,5 @@
-// The buffers one frame writes: colour and depth always, the debug buffers when asked for.
+// A frame's float values at full size: colour and depth always, the debug buffers when asked
+// for. The reference renderer writes one; a render keeps one only when asked (FrameRequest).
 #pragma once
 
 #include <cstdint>
@@ -8,7 +9,7 @@
 
 namespace stone {
 
-// Debug buffers written by the same pass as the colour; a buffer nobody looks at is not written.
+// Debug values written by the same pass as the colour; a value no view shows is not computed.
 enum DebugBuffer : std::uint32_t {
     kBufferNormals = 1u << 0,   // world normal of the visible surface
     kBufferOverdraw = 1u << 1,  // fragments that passed coverage (before the depth test)

@@ -1,12 +1,14 @@
-// The renderer: draws a Scene into a Framebuffer. The stages run in DESIGN.md's order:
-// vertex -> primitive setup (cull, clip) -> rasterization -> pixel -> output merge; resolve.h turns
-// the float buffers into 8-bit images.
+// The renderer: draws a Scene into a Frame's 8-bit images. The stages run in DESIGN.md's order:
+// vertex -> primitive setup (cull, clip) -> rasterization -> pixel -> output merge -> resolve,
+// the last four per tile in the tile's own storage.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 
 #include "stone/framebuffer.h"
+#include "stone/resolve.h"
 #include "stone/scene.h"
 #include "stone/texture.h"
 
@@ -25,8 +27,9 @@ struct RenderSettings {
     // lower-accuracy rung; coverage is still evaluated on the 16.8 grid).
     int subpixelBits = 8;
     // Samples per pixel per axis (1, 2 or 4): the frame is drawn at that many times the size and
-    // each block of colour averaged (in the colour buffer's space); depth and the debug buffers
-    // keep each block's first sample. Costs about supersample^2 times the pixel work.
+    // each block of colour averaged (in the colour's working space: linear for PBR); depth and
+    // the debug values keep each block's first sample. Costs about supersample^2 times the pixel
+    // work.
     int supersample = 1;
     // Fast maths: the Blinn-Phong highlight uses Schlick's rational x / (n - n x + x) instead of
     // the accurate power (a wider lobe, cheaper). The lower-accuracy rung; the reference ignores
@@ -36,14 +39,36 @@ struct RenderSettings {
     // buffers); false runs the general one (every attribute, every feature), which gives the same
     // image more slowly: for comparison and benchmarks.
     bool specialisePixelStage = true;
-    float timeSeconds = 0.0f;        // animation time (the point-light pulse)
-    std::uint32_t debugBuffers = 0;  // DebugBuffer bits
+    float timeSeconds = 0.0f;  // animation time (the point-light pulse)
+};
+
+// What a frame delivers. Each tile keeps its colour, depth and debug values in its own storage
+// while it is drawn and resolves them into these images before it is released, so a frame writes
+// 4 bytes a pixel per image and reads nothing back; a debug value no requested view shows is not
+// computed.
+struct FrameRequest {
+    std::uint32_t views = view_bit(View::Color);  // views resolved at full size
+    std::uint32_t thumbnails = 0;                 // views resolved at thumbnail size
+    int thumbnailWidth = 0;                       // as view_size takes them
+    int thumbnailHeight = 0;
+    // Also keep every pixel's float values, for callers that need them (reference comparisons,
+    // tests): colour, depth and the debug buffers of the requested views, at full size. Costs
+    // 16 bytes a pixel and more written, and the tiles' fast path for empty pixels.
+    bool floats = false;
+};
+
+struct Frame {
+    std::array<Image8, kViewCount> views;       // by View; empty where not asked for
+    std::array<Image8, kViewCount> thumbnails;  // the same, at thumbnail size
+    Framebuffer floats;                         // with FrameRequest::floats; else empty
+
+    const Image8& view(View v) const { return views[std::size_t(v)]; }
 };
 
 struct StageTimes {
     double vertexMs = 0.0;
     double setupMs = 0.0;   // culling, clipping, snapping, binning
-    double rasterMs = 0.0;  // coverage, interpolation, shading, output merge
+    double rasterMs = 0.0;  // the tiles (coverage, shading, stars, resolve) and the depth view
     double starsMs = 0.0;   // placing the star field (beside setup; tiles draw their stars)
     double totalMs = 0.0;
 };
@@ -68,10 +93,11 @@ class Renderer {
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
-    // Throws stone::Error for settings outside their documented ranges (size, subpixel bits,
-    // supersampling) and for a scene without a mesh.
+    // Draws the frame `request` asks for into `frame`, whose memory is reused frame after frame
+    // (an image not asked for is left empty). Throws stone::Error for settings outside their
+    // documented ranges (size, subpixel bits, supersampling) and for a scene without a mesh.
     RenderStats render(const Scene& scene, const RenderSettings& settings,
-                       Framebuffer& framebuffer);
+                       const FrameRequest& request, Frame& frame);
 
   private:
     struct Impl;

@@ -1,4 +1,6 @@
-// Resolve: float buffers -> 8-bit RGBA images, one per view.
+// Resolve: float values -> 8-bit RGBA images, one per view. The renderer resolves each tile into
+// the images a frame asks for before the tile is released (render.h); resolve() below does the
+// same for a whole Framebuffer of float values (the reference renderer, tests).
 #pragma once
 
 #include <cstdint>
@@ -11,11 +13,20 @@
 namespace stone {
 
 enum class View { Color, Normals, Depth, Overdraw, Lighting, Uv };
+constexpr int kViewCount = 6;
+
+// A set of views is a mask of view_bit(view).
+constexpr std::uint32_t view_bit(View view) {
+    return 1u << int(view);
+}
+constexpr std::uint32_t kAllViews = (1u << kViewCount) - 1;
 
 const char* to_string(View view);
 std::optional<View> parse_view(const std::string& name);
-// The debug buffer a view needs (0 for colour and depth, which are always written).
+// The debug buffer a view needs (0 for colour and depth, which are always written), and the
+// buffers a set of views needs.
 std::uint32_t buffer_for_view(View view);
+std::uint32_t buffers_for_views(std::uint32_t views);
 
 // Overdraw palette: 0 -> (0,0,0), 1 -> (0,0,255), 2 -> (0,255,0), 3 -> (255,255,0), 4+ ->
 // (255,0,0).
@@ -27,11 +38,15 @@ struct Image8 {
     std::vector<std::uint8_t> rgba;  // row 0 = top
 };
 
+// The size of an image of a frame, each side the asked one where it is > 0 and smaller than the
+// frame's, else the frame's: smaller images (thumbnails) are nearest-sampled at pixel centres.
+void view_size(int frameWidth, int frameHeight, int width, int height, int& outWidth,
+               int& outHeight);
+
 // Colour: sRGB-encoded if the buffer is linear. Normals: n * 0.5 + 0.5. Depth: linearised with the
 // frame's near/far and auto-ranged over the drawn pixels (near = white). Lighting: saturated.
 // UV: (u, v, 0) wrapped to [0, 1). A view whose buffer was not written is black.
-// width/height > 0 (and smaller than the frame) resolve a nearest-sampled smaller image, e.g. a
-// thumbnail; depth is then auto-ranged over the sampled pixels.
+// width/height as view_size takes them; a thumbnail's depth is auto-ranged over its own samples.
 Image8 resolve(const Framebuffer& framebuffer, View view, int width = 0, int height = 0);
 
 }  // namespace stone
