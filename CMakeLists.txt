@@ -99,7 +99,7 @@ target_link_libraries(renderer
 
 # ---- Front ends --------------------------------------------------------------------------------
 add_executable(stonelab-cli app/cli/main.cpp app/cli/accuracy.cpp app/cli/bench_suite.cpp
-                            app/cli/soak.cpp)
+                            app/cli/host.cpp app/cli/soak.cpp)
 target_include_directories(stonelab-cli PRIVATE app/common)
 target_link_libraries(stonelab-cli PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json
                                            PkgConfig::STB)

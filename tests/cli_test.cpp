@@ -116,9 +116,15 @@ TEST(Cli, BenchPrintsTheDocumentedJson) {
     const CliResult r = run("bench --size 160x90 --frames 3 --warmup 1 --threads 2 --json");
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    for (const char* key : {"median_ms", "min_ms", "max_ms", "frames", "threads", "triangles",
-                            "size", "stages_median_ms", "peak_rss_mb"})
+    for (const char* key :
+         {"median_ms", "min_ms", "max_ms", "frames", "threads", "triangles", "size",
+          "stages_median_ms", "peak_rss_mb", "cpu", "vendor", "compiler", "memset_ms"})
         EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_NE(j["cpu"].get<std::string>().find("family"), std::string::npos) << j["cpu"];
+    EXPECT_NE(j["compiler"].get<std::string>(), "unknown");
+    // The floor is timed: 16 bytes a pixel cost more than the 4 of the 8-bit image.
+    EXPECT_GT(j["memset_ms"]["image"].get<double>(), 0.0);
+    EXPECT_GT(j["memset_ms"]["floats"].get<double>(), j["memset_ms"]["image"].get<double>());
     EXPECT_EQ(j["frames"], 3);
     EXPECT_EQ(j["threads"], 2);
     EXPECT_EQ(j["triangles"], 1132);

@@ -15,6 +15,10 @@ namespace {
 using nlohmann::json;
 using stone::Error;
 
+// A frame in which nothing is drawn: the camera looks away from the scene, nothing else on.
+constexpr const char* kEmpty =
+    "--eye 0,100,0 --target 0,0,0.01 --no-stars --no-texture --shading flat";
+
 struct Case {
     std::string group;
     std::string name;
@@ -58,13 +62,15 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
     if (outDir.empty()) throw Error("bench-suite: --out DIR is required");
     std::filesystem::create_directories(outDir);
 
-    // The cases the targets read (built-in scene on 1 and on 2 threads, the 100k sphere) run three
-    // times, at the start, the middle and the end of the suite, and their targets take the median
-    // of the three: the host's speed drifts over minutes, and one 30-frame run can land in a slow
-    // spell.
+    // The cases the targets read (an empty frame, the built-in scene on 1 and on 2 threads, the
+    // 100k sphere) run three times, at the start, the middle and the end of the suite, and their
+    // targets take the median of the three: the host's speed drifts over minutes, and one 30-frame
+    // run can land in a slow spell.
     const auto target_runs = [](int round) {
         const std::string n = " #" + std::to_string(round);
         return std::vector<Case>{
+            {"empty", "1280x720, 1 thread" + n,
+             std::string(kEmpty) + " --size 1280x720 --threads 1"},
             {"threads", "1" + n, "--size 1280x720 --threads 1"},
             {"threads", "2" + n, "--size 1280x720 --threads 2"},
             {"target sphere", "100k sphere" + n, "--sphere 100000 --size 1280x720"}};
@@ -80,6 +86,12 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
     cases.push_back({"sphere", "100k sphere 1280x720 phong", "--sphere 100000 --size 1280x720"});
     cases.push_back(
         {"sphere", "1M sphere 1920x1080 phong", "--sphere 1000000 --size 1920x1080", true});
+    cases.push_back({"sphere", "1M sphere 1920x1080 phong, 1 thread",
+                     "--sphere 1000000 --size 1920x1080 --threads 1", true});
+    for (const char* size : {"1280x720", "1920x1080"})
+        for (const char* threads : {"1", "2"})
+            cases.push_back({"floor", std::string(size) + ", " + threads + " thread(s)",
+                             std::string(kEmpty) + " --size " + size + " --threads " + threads});
     for (const Case& c : target_runs(2)) cases.push_back(c);
     for (std::size_t n : {1000, 4000, 16000, 64000, 256000, 1000000, 4000000})
         cases.push_back({"triangles", std::to_string(n),
@@ -97,10 +109,24 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
     };
 
     std::ostringstream md;
-    md << "# Benchmark report\n\nEvery figure is the median of "
+    const json& first = results.front();
+    md << "# Benchmark report\n\nCPU: " << first["cpu"].get<std::string>() << " ("
+       << first["vendor"].get<std::string>() << "). Built by "
+       << first["compiler"].get<std::string>() << ".\n\nEvery figure is the median of "
        << (quick ? "3 frames" : "30 frames (8 for the heavy cases: 4K, 1M and 4M triangles)")
-       << " after warm-up, in ms per frame, on this machine ("
+       << " after warm-up, in ms per whole frame (up to the 8-bit image), on this machine ("
        << find("builtin", "1280x720 phong")["threads"].get<int>() << " threads unless stated).\n\n";
+    md << "## The floor: a frame in which nothing is drawn, and memset in the same process\n\n"
+          "| case | empty frame | memset of its 8-bit image | memset of 16 B/px | frame / image "
+          "memset |\n|---|---|---|---|---|\n";
+    for (const json& r : results) {
+        if (r["group"] != "floor") continue;
+        const double image = r["memset_ms"]["image"], floats = r["memset_ms"]["floats"];
+        md << "| " << r["name"].get<std::string>() << " | " << app::fixed(r["median_ms"], 3)
+           << " | " << app::fixed(image, 3) << " | " << app::fixed(floats, 3) << " | "
+           << app::fixed(r["median_ms"].get<double>() / image, 1) << "x |\n";
+    }
+    md << "\n";
     md << "## Built-in Stone Circle\n\n| size | flat | gouraud | phong | pbr | peak RSS MB "
           "|\n|---|---|---|---|---|---|\n";
     for (const char* size : sizes) {
@@ -158,11 +184,20 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
         std::sort(v.begin(), v.end());
         return std::make_pair(v[1], runs);
     };
+    const auto [empty, emptyRuns] = of_runs("empty", "1280x720, 1 thread");
+    // The empty frame against its own process's memset, median of the three runs.
+    std::vector<double> emptyRatios;
+    for (int round = 1; round <= 3; ++round) {
+        const json& r = find("empty", "1280x720, 1 thread #" + std::to_string(round));
+        emptyRatios.push_back(r["median_ms"].get<double>() / r["memset_ms"]["image"].get<double>());
+    }
+    std::sort(emptyRatios.begin(), emptyRatios.end());
     const auto [one, oneRuns] = of_runs("threads", "1");
     const auto [two, twoRuns] = of_runs("threads", "2");
     const auto [sphere, sphereRuns] = of_runs("target sphere", "100k sphere");
     md << "\n## Targets' cases, three runs each (start, middle and end of the suite)\n\n"
           "| case | median of the runs, ms | runs, ms |\n|---|---|---|\n"
+       << "| empty 1280x720, 1 thread | " << app::fixed(empty, 3) << " | " << emptyRuns << " |\n"
        << "| built-in 1280x720 Phong, 1 thread | " << app::fixed(one) << " | " << oneRuns << " |\n"
        << "| built-in 1280x720 Phong, 2 threads | " << app::fixed(two) << " | " << twoRuns << " |\n"
        << "| 100k sphere 1280x720 Phong | " << app::fixed(sphere) << " | " << sphereRuns << " |\n"
@@ -175,14 +210,24 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
         bool atLeast;  // measured must be >= limit (else <=)
         std::string unit;
     };
+    const json& million = find("sphere", "1M sphere 1920x1080 phong");
+    const double millionOne =
+        find("sphere", "1M sphere 1920x1080 phong, 1 thread")["median_ms"].get<double>();
+    // The sphere's limit is the vendor's: the target was set where each host stood against
+    // llvmpipe (Intel's host has much less memory bandwidth).
+    const bool intel = first["vendor"] == "GenuineIntel";
     const std::vector<Target> targets = {
+        {"empty 1280x720 frame, 1 thread, against the memset of its image", emptyRatios[1], 3.0,
+         false, "x"},
         {"built-in 1280x720 Phong, 2 threads", two, 4.0, false, "ms"},
-        {"100k sphere 1280x720 Phong", sphere, 5.0, false, "ms"},
-        {"1M triangles 1920x1080", find("sphere", "1M sphere 1920x1080 phong")["median_ms"], 40.0,
-         false, "ms"},
-        {"1M triangles peak RSS", find("sphere", "1M sphere 1920x1080 phong")["peak_rss_mb"], 400.0,
-         false, "MB"},
-        {"2 threads vs 1 speed-up", one / two, 1.8, true, "x"},
+        {std::string("100k sphere 1280x720 Phong, 2 threads (") + (intel ? "Intel" : "other") +
+             " host)",
+         sphere, intel ? 6.0 : 4.5, false, "ms"},
+        {"1M triangles 1920x1080", million["median_ms"], 40.0, false, "ms"},
+        {"1M triangles peak RSS", million["peak_rss_mb"], 400.0, false, "MB"},
+        {"1M triangles, 2 threads vs 1 speed-up", millionOne / million["median_ms"].get<double>(),
+         1.8, true, "x"},
+        {"built-in, 2 threads vs 1 speed-up", one / two, 1.8, true, "x"},
     };
     md << "\n## Targets\n\n| target | limit | measured | met |\n|---|---|---|---|\n";
     json targetJson = json::array();
@@ -200,7 +245,13 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
 
     const std::string mdPath = outDir + "/report.md", jsonPath = outDir + "/report.json";
     std::ofstream(mdPath) << md.str();
-    std::ofstream(jsonPath) << json{{"cases", results}, {"targets", targetJson}}.dump(2) << "\n";
+    std::ofstream(jsonPath) << json{{"cpu", first["cpu"]},
+                                    {"vendor", first["vendor"]},
+                                    {"compiler", first["compiler"]},
+                                    {"cases", results},
+                                    {"targets", targetJson}}
+                                   .dump(2)
+                            << "\n";
     std::fputs(md.str().c_str(), stdout);
     std::printf("\nwrote %s and %s\n", mdPath.c_str(), jsonPath.c_str());
     return 0;

@@ -20,6 +20,7 @@
 #include "accuracy.h"
 #include "arguments.h"
 #include "bench_suite.h"
+#include "host.h"
 #include "soak.h"
 #include "stone/error.h"
 #include "stone/flip.h"
@@ -346,8 +347,18 @@ int command_bench(Args& args) {
                             : int(std::max(1u, std::thread::hardware_concurrency()));
     const double minMs = *std::min_element(total.begin(), total.end());
     const double maxMs = *std::max_element(total.begin(), total.end());
+    // The floor: writing the frame's 8-bit image once, and 16 bytes a pixel (float colour and
+    // depth), in this process.
+    const app::Host host = app::host();
+    const std::size_t pixels = std::size_t(settings.width) * std::size_t(settings.height);
+    const double memsetImage = app::memset_ms(4 * pixels),
+                 memsetFloats = app::memset_ms(16 * pixels);
     if (asJson) {
         const nlohmann::json j = {{"median_ms", median(total)},
+                                  {"cpu", host.cpu},
+                                  {"vendor", host.vendor},
+                                  {"compiler", host.compiler},
+                                  {"memset_ms", {{"image", memsetImage}, {"floats", memsetFloats}}},
                                   {"min_ms", minMs},
                                   {"max_ms", maxMs},
                                   {"frames", frames},
@@ -372,6 +383,12 @@ int command_bench(Args& args) {
                 (unsigned long long)stats.trianglesIn, (unsigned long long)stats.trianglesDrawn,
                 threads, frames, warmup);
     std::printf("median %.3f ms  min %.3f  max %.3f\n", median(total), minMs, maxMs);
+    std::printf("host: %s (%s)\n", host.cpu.c_str(), host.compiler.c_str());
+    std::printf(
+        "memset of the 8-bit image (%.1f MB) %.3f ms, of 16 B/px (%.1f MB) %.3f ms; "
+        "frame / image memset %.1fx\n",
+        4e-6 * double(pixels), memsetImage, 16e-6 * double(pixels), memsetFloats,
+        median(total) / memsetImage);
     std::printf("stages (median ms): vertex %.3f  setup %.3f  raster %.3f  stars %.3f\n",
                 median(vertex), median(setup), median(raster), median(stars));
     std::printf("peak RSS %.0f MB\n", peak_rss_mb());
