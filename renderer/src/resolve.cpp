@@ -30,6 +30,13 @@ std::uint32_t rgba(glm::vec3 c) {
     return (p & 0xFF00FF00u) | (p >> 16 & 0xFFu) | (p & 0xFFu) << 16;
 }
 
+// A linear colour sRGB-encoded, as rgba(linear_to_srgb(c)) gives it (exactly: by table).
+std::uint32_t srgb_rgba(glm::vec3 c) {
+    return 0xFF000000u | std::uint32_t(linear_to_srgb_byte(c.x)) |
+           std::uint32_t(linear_to_srgb_byte(c.y)) << 8 |
+           std::uint32_t(linear_to_srgb_byte(c.z)) << 16;
+}
+
 void put(std::uint8_t* out, std::uint32_t word) {
     std::memcpy(out, &word, 4);
 }
@@ -69,11 +76,12 @@ void fill(std::uint32_t* out, int count, std::uint32_t word) {
     std::fill(out, out + count, word);
 }
 
-// The full-size colour view of display values: rows packed eight pixels at a time where they
-// hold values, background elsewhere. (Streaming stores past the caches were tried here: no
-// faster on the scenes, and slower on an empty frame, whose image stays in the cache.)
-STONE_PACKET_CLONES void resolve_display_colors(const PixelRect& r, Image8& image) {
-    const std::uint32_t background = rgba(r.background);
+// The full-size colour view: where rows hold values, display values packed eight pixels at a
+// time or linear ones sRGB-encoded; the background elsewhere. (Streaming stores past the caches
+// were tried here: no faster on the scenes, and slower on an empty frame, whose image stays in
+// the cache.)
+STONE_PACKET_CLONES void resolve_colors(const PixelRect& r, bool linear, Image8& image) {
+    const std::uint32_t background = linear ? srgb_rgba(r.background) : rgba(r.background);
     for (int y = r.y0; y < r.y1; ++y) {
         std::uint32_t* row = reinterpret_cast<std::uint32_t*>(
             &image.rgba[4 * (std::size_t(y) * std::size_t(image.width))]);
@@ -82,8 +90,12 @@ STONE_PACKET_CLONES void resolve_display_colors(const PixelRect& r, Image8& imag
         const int end = r.spanBegin ? std::clamp(r.spanEnd[y - r.y0], begin, r.x1) : r.x1;
         fill(row + r.x0, begin - r.x0, background);
         int x = begin;
-        for (; x + kLanes <= end; x += kLanes) put_lanes(row + x, &color[x - r.x0]);
-        for (; x < end; ++x) row[x] = rgba(color[x - r.x0]);
+        if (linear) {
+            for (; x < end; ++x) row[x] = srgb_rgba(color[x - r.x0]);
+        } else {
+            for (; x + kLanes <= end; x += kLanes) put_lanes(row + x, &color[x - r.x0]);
+            for (; x < end; ++x) row[x] = rgba(color[x - r.x0]);
+        }
         fill(row + end, r.x1 - end, background);
     }
 }
@@ -151,17 +163,15 @@ void view_size(int frameWidth, int frameHeight, int width, int height, int& outW
 void resolve_rect(const PixelRect& r, const FrameFormat& frame, View view, Image8& image,
                   DepthRange& range) {
     const bool fullSize = image.width == frame.width && image.height == frame.height;
-    if (view == View::Color && fullSize && !frame.linearColor) {
-        resolve_display_colors(r, image);
+    if (view == View::Color && fullSize) {
+        resolve_colors(r, frame.linearColor, image);
         return;
     }
     const bool written = view == View::Color || view == View::Depth ||
                          (view == View::Normals && r.normal) ||
                          (view == View::Overdraw && r.overdraw) ||
                          (view == View::Lighting && r.lighting) || (view == View::Uv && r.uv);
-    const auto encode = [&](glm::vec3 c) {
-        return rgba(frame.linearColor ? linear_to_srgb(c) : c);
-    };
+    const auto encode = [&](glm::vec3 c) { return frame.linearColor ? srgb_rgba(c) : rgba(c); };
     // The word for frame pixel (x, y) of the rectangle.
     const auto word = [&](int x, int y) -> std::uint32_t {
         if (!written) return kBlack;

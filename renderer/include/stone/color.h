@@ -35,4 +35,9 @@ float linear_to_srgb(float linear);
 glm::vec3 srgb_to_linear(glm::vec3 encoded);
 glm::vec3 linear_to_srgb(glm::vec3 linear);
 
+// The 8-bit sRGB encoding of a linear value: exactly the channel pack_color(linear_to_srgb(x))
+// gives (NaN and below 0 -> 0, above 1 -> 255), by two table reads instead of a power: the
+// physically based model's every pixel is encoded on resolve.
+std::uint8_t linear_to_srgb_byte(float linear);
+
 }  // namespace stone
