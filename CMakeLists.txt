@@ -63,6 +63,7 @@ add_library(renderer STATIC
   renderer/src/ply_check.cpp
   renderer/src/mesh_io.cpp
   renderer/src/texture.cpp
+  renderer/src/file_io.cpp
   renderer/src/image_io.cpp
   renderer/src/scene.cpp
   renderer/src/scene_io.cpp

@@ -10,6 +10,7 @@ add_executable(renderer_tests
   mesh_openmesh_test.cpp
   mesh_normals_test.cpp
   scene_io_test.cpp
+  file_io_test.cpp
   shading_test.cpp
   vertex_stage_test.cpp
   primitive_setup_test.cpp

@@ -112,6 +112,25 @@ TEST(StoneCircleGenerator, CommittedAssetsAreItsOutput) {
 
 }  // namespace
 
+// Nothing lost on write: an output that cannot be written whole is an error, and an existing
+// file is left as it was (a file size limit stands in for a full disk).
+TEST(Cli, AFailedWriteIsAnErrorAndKeepsTheOldImage) {
+    stone::test::TempDir dir;
+    const std::string png = dir.file("old.png");
+    ASSERT_EQ(run("render --size 32x32 --out " + png).status, 0);
+    const std::string before = stone::test::read_file(png);
+    const CliResult full = run("render --size 32x32 --out /dev/full");
+    EXPECT_EQ(full.status, 1);
+    EXPECT_EQ(full.err, "error: cannot write /dev/full: not a regular file\n");
+    const std::string cmd = "sh -c 'ulimit -f 4; exec " + std::string(STONE_CLI) +
+                            " render --size 640x360 --out " + png + "' 2>" + dir.file("err");
+    const int raw = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 1) << raw;
+    EXPECT_NE(stone::test::read_file(dir.file("err")).find("error: cannot write " + png),
+              std::string::npos);
+    EXPECT_EQ(stone::test::read_file(png), before);
+}
+
 TEST(Cli, BenchPrintsTheDocumentedJson) {
     const CliResult r = run("bench --size 160x90 --frames 3 --warmup 1 --threads 2 --json");
     ASSERT_EQ(r.status, 0) << r.err;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -22,6 +21,7 @@
 #include "format.h"
 #include "stone/accuracy.h"
 #include "stone/error.h"
+#include "stone/file_io.h"
 #include "stone/flip.h"
 #include "stone/image_io.h"
 #include "stone/image_metrics.h"
@@ -384,8 +384,8 @@ int run_accuracy(const std::vector<std::string>& args) {
             j["rungs"].push_back(row);
         }
     }
-    std::ofstream(outDir + "/accuracy.md") << md.str();
-    std::ofstream(outDir + "/accuracy.json") << j.dump(2) << "\n";
+    stone::write_file(outDir + "/accuracy.md", md.str());
+    stone::write_file(outDir + "/accuracy.json", j.dump(2) + "\n");
     if (asJson)
         std::cout << j.dump(2) << "\n";
     else

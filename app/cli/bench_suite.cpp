@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "format.h"
 #include "stone/error.h"
+#include "stone/file_io.h"
 
 namespace {
 
@@ -244,14 +244,14 @@ int run_bench_suite(const std::string& self, const std::vector<std::string>& arg
     }
 
     const std::string mdPath = outDir + "/report.md", jsonPath = outDir + "/report.json";
-    std::ofstream(mdPath) << md.str();
-    std::ofstream(jsonPath) << json{{"cpu", first["cpu"]},
-                                    {"vendor", first["vendor"]},
-                                    {"compiler", first["compiler"]},
-                                    {"cases", results},
-                                    {"targets", targetJson}}
-                                   .dump(2)
-                            << "\n";
+    stone::write_file(mdPath, md.str());
+    stone::write_file(jsonPath, json{{"cpu", first["cpu"]},
+                                     {"vendor", first["vendor"]},
+                                     {"compiler", first["compiler"]},
+                                     {"cases", results},
+                                     {"targets", targetJson}}
+                                        .dump(2) +
+                                    "\n");
     std::fputs(md.str().c_str(), stdout);
     std::printf("\nwrote %s and %s\n", mdPath.c_str(), jsonPath.c_str());
     return 0;

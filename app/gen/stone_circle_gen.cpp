@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "stone/color.h"
+#include "stone/file_io.h"
 #include "stone/image_io.h"
 
 namespace {
@@ -277,13 +278,6 @@ stone::Image8 stone_texture(int size) {
 
 // ---- Output ------------------------------------------------------------------------------------
 
-bool write_text(const std::string& path, const std::string& text) {
-    FILE* f = std::fopen(path.c_str(), "wb");
-    if (!f) return false;
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    return std::fclose(f) == 0 && ok;
-}
-
 std::string obj_text(const Builder& b) {
     std::string s =
         "# Stone Circle, written by stone-circle-gen (app/gen). Do not edit by hand.\n"
@@ -382,14 +376,11 @@ int main(int argc, char** argv) {
     build_circle(b);
     try {
         stone::write_png(dir + "/stone.png", stone_texture(512));
+        stone::write_file(dir + "/stone_circle.obj", obj_text(b));
+        stone::write_file(dir + "/stone_circle.mtl", kMtl);
+        stone::write_file(dir + "/stone_circle.json", kScene);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
-        return 1;
-    }
-    if (!write_text(dir + "/stone_circle.obj", obj_text(b)) ||
-        !write_text(dir + "/stone_circle.mtl", kMtl) ||
-        !write_text(dir + "/stone_circle.json", kScene)) {
-        std::fprintf(stderr, "error: cannot write into %s\n", dir.c_str());
         return 1;
     }
     std::printf("wrote %s/stone_circle.{obj,mtl,json} and stone.png (%zu vertices, %zu faces)\n",

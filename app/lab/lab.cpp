@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "stone/error.h"
+#include "stone/file_io.h"
 #include "stone/image_io.h"
 #include "stone/math.h"
 #include "stone/scene_io.h"
@@ -85,8 +86,14 @@ void Lab::add_recent(const std::string& path) {
     if (file.empty()) return;
     std::error_code ec;
     fs::create_directories(fs::path(file).parent_path(), ec);
-    std::ofstream out(file);
-    for (const std::string& p : recent_) out << p << "\n";
+    std::string text;
+    for (const std::string& p : recent_) text += p + "\n";
+    try {
+        stone::write_file(file, text);
+    } catch (const std::exception& e) {
+        status_ = std::string("recent files not saved: ") + e.what();
+        statusIsError_ = true;
+    }
 }
 
 bool Lab::animated() const {
@@ -648,14 +655,10 @@ void Lab::write_screenshot() {
     state["subpixel_bits"] = settings_.subpixelBits;
     state["supersample"] = settings_.supersample;
     try {
-        const std::string tmpPng = screenshotPath_ + ".tmp.png";
-        stone::write_png(tmpPng, image);
-        {
-            std::ofstream out(screenshotPath_ + ".json.tmp");
-            out << state.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-        }
-        fs::rename(screenshotPath_ + ".json.tmp", screenshotPath_ + ".json");
-        fs::rename(tmpPng, screenshotPath_);  // last: its appearance means both are complete
+        stone::write_file(
+            screenshotPath_ + ".json",
+            state.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+        stone::write_png(screenshotPath_, image);  // last: its appearance means both are complete
         ++screenshotsWritten_;
         status_ = "screenshot " + screenshotPath_;
         statusIsError_ = false;

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "stone/error.h"
+#include "stone/file_io.h"
 
 namespace stone {
 
@@ -38,9 +39,16 @@ Texture load_texture(const std::string& path) {
 }
 
 void write_png(const std::string& path, const Image8& image) {
-    if (!stbi_write_png(path.c_str(), image.width, image.height, 4, image.rgba.data(),
-                        image.width * 4))
-        throw Error(path + ": cannot write PNG");
+    // Encoded in memory, then written whole (stb's own file writer does not report short writes).
+    std::string png;
+    const auto append = [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                                   std::size_t(size));
+    };
+    if (!stbi_write_png_to_func(append, &png, image.width, image.height, 4, image.rgba.data(),
+                                image.width * 4))
+        throw Error("cannot write " + path + ": PNG encoding failed");
+    write_file(path, png);
 }
 
 }  // namespace stone

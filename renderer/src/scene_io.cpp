@@ -11,6 +11,7 @@
 
 #include "stone/color.h"
 #include "stone/error.h"
+#include "stone/file_io.h"
 #include "stone/mesh_io.h"
 
 #ifndef STONE_ASSET_DIR
@@ -434,10 +435,7 @@ std::string serialize_scene(const Scene& scene) {
 }
 
 void save_scene(const std::string& path, const Scene& scene) {
-    std::ofstream out(path, std::ios::binary);
-    if (!out) throw Error(path + ": cannot write scene file");
-    out << serialize_scene(scene);
-    if (!out) throw Error(path + ": write failed");
+    write_file(path, serialize_scene(scene));
 }
 
 std::string builtin_scene_path() {

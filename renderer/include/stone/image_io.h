@@ -14,7 +14,7 @@ constexpr int kMaxTextureSide = 16384;
 // PNG, JPG, TGA, BMP. Throws stone::Error naming the file and the problem.
 Texture load_texture(const std::string& path);
 
-// Throws stone::Error when the file cannot be written.
+// Written as write_file writes (complete or not at all); throws stone::Error when it cannot be.
 void write_png(const std::string& path, const Image8& image);
 
 }  // namespace stone

@@ -21,7 +21,8 @@ LoadedScene load_scene(const std::string& path, LoadProgress* progress = nullptr
 LoadedScene parse_scene(const std::string& jsonText, const std::string& baseDir,
                         const std::string& nameForMessages, LoadProgress* progress = nullptr);
 
-// Writes the scene; the mesh path is stored as given in scene.meshPath.
+// Writes the scene (as write_file writes: complete or not at all); the mesh path is stored as
+// given in scene.meshPath.
 std::string serialize_scene(const Scene& scene);
 void save_scene(const std::string& path, const Scene& scene);
 

@@ -1,0 +1,57 @@
+// Complete-or-nothing file writes: a temporary file in the target's folder, renamed over it.
+#include "stone/file_io.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "stone/error.h"
+
+namespace stone {
+
+namespace {
+
+std::string reason(int error) {
+    return std::strerror(error);
+}
+
+// A name beside `path` that no other writer (thread or process) picks.
+std::string temporary_name(const std::string& path) {
+    static std::atomic<unsigned> counter{0};
+    return path + ".tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++);
+}
+
+}  // namespace
+
+void write_file(const std::string& path, std::string_view bytes) {
+    struct stat st {};
+    if (stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+        throw Error("cannot write " + path + ": not a regular file");
+    const std::string tmp = temporary_name(path);
+    const int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) throw Error("cannot write " + path + ": " + reason(errno));
+    int error = 0;
+    for (std::size_t done = 0; done < bytes.size() && !error;) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0)
+            error = n < 0 ? errno : ENOSPC;
+        else
+            done += std::size_t(n);
+    }
+    // A full disk may only show when the data reaches it.
+    if (!error && fsync(fd) != 0 && errno != EINVAL) error = errno;
+    if (close(fd) != 0 && !error) error = errno;
+    if (!error && std::rename(tmp.c_str(), path.c_str()) != 0) error = errno;
+    if (error) {
+        unlink(tmp.c_str());
+        throw Error("cannot write " + path + ": " + reason(error));
+    }
+}
+
+}  // namespace stone

@@ -1,0 +1,83 @@
+// Complete-or-nothing writes: the new content whole, or the old file untouched and a clear error.
+#include "stone/file_io.h"
+
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <csignal>
+#include <filesystem>
+#include <functional>
+
+#include "stone/error.h"
+#include "stone/image_io.h"
+#include "temp_dir.h"
+
+namespace stone {
+namespace {
+
+// Nothing but the named files is left in the folder (no temporary file).
+std::vector<std::string> names_in(const test::TempDir& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+        names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+std::string message_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(FileWrite, WritesTheWholeContentAndReplacesTheOldFile) {
+    test::TempDir dir;
+    const std::string path = dir.file("a.txt");
+    write_file(path, "first");
+    EXPECT_EQ(test::read_file(path), "first");
+    const std::string big(3 << 20, 'x');
+    write_file(path, big);
+    EXPECT_EQ(test::read_file(path), big);
+    EXPECT_EQ(names_in(dir), std::vector<std::string>{"a.txt"});
+}
+
+// A file size limit stands in for a full disk: the write fails part-way.
+TEST(FileWrite, AFailedWriteLeavesTheOldFileAndNoTemporary) {
+    test::TempDir dir;
+    const std::string path = dir.file("image.png");
+    write_file(path, "the old image");
+    rlimit old{};
+    ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+    const auto oldHandler = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit small = old;
+    small.rlim_cur = 4096;
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+    const std::string message = message_of([&] { write_file(path, std::string(100000, 'y')); });
+    setrlimit(RLIMIT_FSIZE, &old);
+    std::signal(SIGXFSZ, oldHandler);
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find("too large"), std::string::npos) << message;
+    EXPECT_EQ(test::read_file(path), "the old image");
+    EXPECT_EQ(names_in(dir), std::vector<std::string>{"image.png"});
+}
+
+TEST(FileWrite, RefusesWhatIsNotARegularFileAndAMissingFolder) {
+    EXPECT_NE(message_of([] { write_file("/dev/full", "x"); }).find("not a regular file"),
+              std::string::npos);
+    EXPECT_NE(message_of([] {
+                  write_png("/dev/full", Image8{1, 1, {0, 0, 0, 255}});
+              }).find("/dev/full: not a regular file"),
+              std::string::npos);
+    test::TempDir dir;
+    EXPECT_NE(message_of([&] { write_file(dir.path(), "x"); }).find("not a regular file"),
+              std::string::npos);
+    const std::string missing = dir.file("no/such/folder/a.png");
+    EXPECT_NE(message_of([&] { write_file(missing, "x"); }).find(missing), std::string::npos);
+}
+
+}  // namespace
+}  // namespace stone
