@@ -379,6 +379,61 @@ TEST(Render, TilesResolveTheSameBytesAsTheWholeFrame) {
             }
 }
 
+// A mesh wholly beyond one plane of the view volume is skipped before the vertex stage; one that
+// reaches a pixel past any plane is drawn. A small square (0.2 wide, facing the camera) is moved
+// across each side, the far plane and the near plane (its size grows with its distance): just
+// inside it shades pixels, just outside it is dropped, and then the image is the background.
+TEST(Render, AMeshBeyondTheViewIsSkippedAndOneReachingItIsDrawn) {
+    Scene scene;
+    scene.camera.eye = {0, 0, 0};
+    scene.camera.target = {0, 0, -1};
+    scene.camera.fovYDegrees = 90.0f;
+    scene.camera.nearPlane = 0.5f;
+    scene.camera.farPlane = 10.0f;
+    scene.stars.enabled = false;
+    const RenderSettings settings{.width = 64, .height = 64, .backfaceCulling = false};
+    // At depth 2 the frame's edges are at x, y = +-2 (fov 90) and the square spans +-0.1.
+    struct Case {
+        glm::vec3 centre;
+        bool visible;
+    };
+    const Case cases[] = {{{2.05f, 0, -2}, true},  {{2.2f, 0, -2}, false},  {{-2.05f, 0, -2}, true},
+                          {{-2.2f, 0, -2}, false}, {{0, 2.05f, -2}, true},  {{0, 2.2f, -2}, false},
+                          {{0, -2.05f, -2}, true}, {{0, -2.2f, -2}, false}, {{0, 0, -9.9f}, true},
+                          {{0, 0, -10.6f}, false}, {{0, 0, -0.6f}, true},   {{0, 0, -0.4f}, false},
+                          {{0, 0, 0.5f}, false}};
+    Renderer renderer;
+    for (const Case& c : cases) {
+        auto mesh = std::make_shared<Mesh>();
+        for (glm::vec2 d : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)})
+            mesh->positions.push_back(c.centre +
+                                      glm::vec3(d * 0.05f * std::fabs(c.centre.z), 0.0f));
+        mesh->normals.assign(4, {0, 0, 1});
+        mesh->uvs.assign(4, {0, 0});
+        mesh->indices = {0, 1, 2, 0, 2, 3};
+        mesh->materials.push_back(Material{});
+        mesh->groups.push_back({0, 2, 0});
+        scene.mesh = mesh;
+        Frame frame;
+        const RenderStats stats = renderer.render(scene, settings, {}, frame);
+        const std::string at = std::to_string(c.centre.x) + "," + std::to_string(c.centre.y) + "," +
+                               std::to_string(c.centre.z);
+        if (c.visible) {
+            EXPECT_GT(stats.pixelsShaded, 0u) << at;
+        } else {
+            EXPECT_EQ(stats.trianglesDropped, 2u) << at;
+            EXPECT_EQ(stats.pixelsShaded, 0u) << at;
+            const Image8& image = frame.view(View::Color);
+            const PackedColor background = pack_color(scene.background);
+            for (std::size_t i = 0; i < image.rgba.size(); i += 4)
+                ASSERT_EQ(PackedColor(0xFF000000u | image.rgba[i] << 16 | image.rgba[i + 1] << 8 |
+                                      image.rgba[i + 2]),
+                          background)
+                    << at;
+        }
+    }
+}
+
 TEST(Render, StarsStayBehindTheScene) {
     Scene scene = builtin();
     const RenderSettings settings{.width = 320, .height = 180};

@@ -52,6 +52,29 @@ FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) 
     return u;
 }
 
+// A mesh whose bounding box lies wholly beyond one plane of the view volume (the sides, the far
+// plane, or behind the near plane) has nothing to draw: the vertex stage and primitive setup are
+// skipped. The planes are linear in clip space, so the box's corners beyond one put every point
+// of the mesh beyond it; the margin covers the rounding of the vertex stage's float transforms.
+bool outside_view(const Bounds& b, const glm::mat4& clipFromObject, float nearPlane) {
+    bool beyond[6] = {true, true, true, true, true, true};
+    const glm::dmat4 m(clipFromObject);
+    for (int corner = 0; corner < 8; ++corner) {
+        const glm::dvec4 c =
+            m * glm::dvec4(corner & 1 ? b.max.x : b.min.x, corner & 2 ? b.max.y : b.min.y,
+                           corner & 4 ? b.max.z : b.min.z, 1.0);
+        const double margin = 1e-5 * (std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z) +
+                                      std::fabs(c.w) + double(nearPlane));
+        beyond[0] &= c.x + c.w < -margin;
+        beyond[1] &= c.w - c.x < -margin;
+        beyond[2] &= c.y + c.w < -margin;
+        beyond[3] &= c.w - c.y < -margin;
+        beyond[4] &= c.w - c.z < -margin;  // past the far plane
+        beyond[5] &= c.w - double(nearPlane) < -margin;
+    }
+    return std::find(std::begin(beyond), std::end(beyond), true) != std::end(beyond);
+}
+
 // What one worker draws a tile in, reused tile after tile: its visibility, its own storage, and
 // (when supersampling) that storage reduced to output pixels.
 struct TileScratch {
@@ -172,6 +195,7 @@ struct Renderer::Impl {
     // only when the mesh changes: for a dense mesh it is a serial pass as long as a thread's share
     // of the vertex stage).
     std::weak_ptr<const Mesh> materialsOf;
+    Bounds meshBounds;  // of `materialsOf`
     std::vector<std::uint32_t> vertexMaterial;
     std::vector<std::uint32_t> triangleMaterial;
     std::vector<std::vector<RasterTriangle>> chunkTriangles;
@@ -204,17 +228,18 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     if (settings.supersample != 1 && settings.supersample != 2 && settings.supersample != 4)
         throw Error("supersampling must be 1, 2 or 4 samples per axis (got " +
                     std::to_string(settings.supersample) + ")");
-    const int k = settings.supersample;
-    if (settings.width * k > kMaxFramebufferSide || settings.height * k > kMaxFramebufferSide)
-        throw Error(std::to_string(k) + "x" + std::to_string(k) + " supersampling of " +
+    const int samples = settings.supersample;
+    if (settings.width * samples > kMaxFramebufferSide ||
+        settings.height * samples > kMaxFramebufferSide)
+        throw Error(std::to_string(samples) + "x" + std::to_string(samples) + " supersampling of " +
                     std::to_string(settings.width) + "x" + std::to_string(settings.height) +
                     " exceeds the largest frame (" + std::to_string(kMaxFramebufferSide) +
                     " per side)");
-    // Supersampling draws a frame k times the size; each tile reduces its own pixels (tiles are
-    // a multiple of k pixels wide and high, and so is the frame drawn).
+    // Supersampling draws a frame `samples` times the size; each tile reduces its own pixels
+    // (tiles are a multiple of `samples` pixels wide and high, and so is the frame drawn).
     RenderSettings drawn = settings;
-    drawn.width *= k;
-    drawn.height *= k;
+    drawn.width *= samples;
+    drawn.height *= samples;
     drawn.supersample = 1;
     Impl& s = *impl_;
     const Mesh& mesh = *scene.mesh;
@@ -251,7 +276,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
         frame.floats.resize(0, 0, 0);
     }
     // Supersampled tiles and float copies want every pixel of the tile in its storage.
-    const bool wholeTiles = k > 1 || request.floats;
+    const bool wholeTiles = samples > 1 || request.floats;
 
     // ---- Vertex stage
     Clock::time_point t = Clock::now();
@@ -261,14 +286,18 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
         for (std::size_t i = 0; i < mesh.triangle_count(); ++i)
             for (int k = 0; k < 3; ++k)
                 s.vertexMaterial[mesh.indices[3 * i + k]] = s.triangleMaterial[i];
+        s.meshBounds = compute_bounds(mesh);
         s.materialsOf = scene.mesh;
     }
+    const bool nothingInView =
+        outside_view(s.meshBounds, u.clipFromWorld * u.worldFromObject, u.nearPlane);
     s.vertices.resize(mesh.positions.size());
-    pool.parallel_for(chunk_count(mesh.positions.size(), kVertexChunk), [&](int c, int) {
-        const std::size_t first = std::size_t(c) * kVertexChunk;
-        const std::size_t last = std::min(first + kVertexChunk, mesh.positions.size());
-        run_vertex_stage(mesh, u, s.vertexMaterial, first, last, s.vertices.data() + first);
-    });
+    pool.parallel_for(
+        nothingInView ? 0 : chunk_count(mesh.positions.size(), kVertexChunk), [&](int c, int) {
+            const std::size_t first = std::size_t(c) * kVertexChunk;
+            const std::size_t last = std::min(first + kVertexChunk, mesh.positions.size());
+            run_vertex_stage(mesh, u, s.vertexMaterial, first, last, s.vertices.data() + first);
+        });
     stats.times.vertexMs = ms_since(t);
 
     // ---- Primitive setup and binning
@@ -276,7 +305,8 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     const int tilesX = (drawn.width + kTileSize - 1) / kTileSize;
     const int tilesY = (drawn.height + kTileSize - 1) / kTileSize;
     const int tileCount = tilesX * tilesY;
-    const int chunks = chunk_count(mesh.triangle_count(), kTriangleChunk);
+    const int chunks = nothingInView ? 0 : chunk_count(mesh.triangle_count(), kTriangleChunk);
+    if (nothingInView) stats.trianglesDropped = mesh.triangle_count();
     s.chunkTriangles.resize(chunks);
     s.chunkStorage.resize(chunks);
     s.chunkCounts.assign(chunks, SetupCounts{});
@@ -347,20 +377,25 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
             TileScratch& scratch = s.scratch[std::size_t(thread)];
             TileVisibility& visibility = scratch.visibility;
             visibility.reset(x0, y0, x1, y1);
-            scratch.drawn.prepare(visibility, buffers);
-            if (wholeTiles) visibility.cover_all();
-            for (int c = 0; c < chunks; ++c) {
-                const auto& bin = s.bins[c][tile];
-                rasterize_into(bin.data(), bin.size(), visibility, scratch.drawn);
-            }
             const std::vector<PlacedStar>& stars = s.tileStars[std::size_t(tile)];
-            for (const PlacedStar& star : stars) visibility.cover(star.x, star.y, star.x, star.y);
-            s.tileShaded[tile] = shade_tile(u, visibility, scratch.drawn);
-            draw_stars(stars, visibility, scratch.drawn);
+            bool empty = stars.empty() && !wholeTiles;  // background only: no span to draw
+            for (int c = 0; c < chunks && empty; ++c) empty = s.bins[c][tile].empty();
+            if (!empty) {
+                scratch.drawn.prepare(visibility, buffers);
+                if (wholeTiles) visibility.cover_all();
+                for (int c = 0; c < chunks; ++c) {
+                    const auto& bin = s.bins[c][tile];
+                    rasterize_into(bin.data(), bin.size(), visibility, scratch.drawn);
+                }
+                for (const PlacedStar& star : stars)
+                    visibility.cover(star.x, star.y, star.x, star.y);
+                s.tileShaded[tile] = shade_tile(u, visibility, scratch.drawn);
+                draw_stars(stars, visibility, scratch.drawn);
+            }
 
             // Resolve: the tile's pixels into every image asked for, while they are in cache.
             PixelRect pixels = pixels_of(visibility, scratch.drawn, u.background);
-            if (k > 1) pixels = downsample(pixels, k, scratch.reduced);
+            if (samples > 1) pixels = downsample(pixels, samples, scratch.reduced);
             if (request.floats) copy_floats(pixels, frame.floats);
             for (int v = 0; v < kViewCount; ++v) {
                 if (request.views & view_bit(View(v)))
