@@ -434,6 +434,64 @@ TEST(Render, AMeshBeyondTheViewIsSkippedAndOneReachingItIsDrawn) {
     }
 }
 
+// Render scale draws a smaller frame and upscales its images: the same bytes as drawing that
+// frame and upscaling it, every view and the thumbnails at their asked size.
+TEST(Render, RenderScaleIsTheSmallerFrameUpscaled) {
+    const Scene scene = builtin();
+    RenderSettings settings{.width = 333, .height = 190};
+    settings.renderScale = 0.5f;
+    Renderer renderer;
+    Frame scaled, small;
+    const FrameRequest request{
+        .views = kAllViews, .thumbnails = kAllViews, .thumbnailWidth = 120, .thumbnailHeight = 60};
+    renderer.render(scene, settings, request, scaled);
+    const RenderSettings half{.width = 167, .height = 95};  // 333 * 0.5 and 190 * 0.5, rounded
+    renderer.render(scene, half, request, small);
+    for (int v = 0; v < kViewCount; ++v) {
+        const Image8& image = scaled.views[v];
+        ASSERT_EQ(image.width, 333);
+        ASSERT_EQ(image.height, 190);
+        Image8 expected{333, 190, std::vector<std::uint8_t>(image.rgba.size())};
+        upscale_bilinear(small.views[v], expected, 0, 190);
+        EXPECT_EQ(image.rgba, expected.rgba) << to_string(View(v));
+        const Image8& thumbnail = scaled.thumbnails[v];
+        ASSERT_EQ(thumbnail.width, 120);
+        ASSERT_EQ(thumbnail.height, 60);
+        Image8 expectedThumbnail{120, 60, std::vector<std::uint8_t>(thumbnail.rgba.size())};
+        upscale_bilinear(small.thumbnails[v], expectedThumbnail, 0, 60);
+        EXPECT_EQ(thumbnail.rgba, expectedThumbnail.rgba) << to_string(View(v));
+    }
+    for (float bad : {0.0f, 0.05f, 1.5f, NAN}) {
+        settings.renderScale = bad;
+        EXPECT_THROW(renderer.render(scene, settings, {}, scaled), Error) << bad;
+    }
+}
+
+// Bilinear upscaling: the identity at the same size, a flat image stays flat, and a black and a
+// white pixel become a ramp between pixel centres, flat beyond them (edges clamped).
+TEST(Resolve, UpscalingInterpolatesBetweenPixelCentres) {
+    const auto grey = [](const Image8& im, int x, int y) {
+        return int(im.rgba[4 * (std::size_t(y) * im.width + x)]);
+    };
+    Image8 two{2, 1, {0, 0, 0, 255, 255, 255, 255, 255}};
+    Image8 same{2, 1, std::vector<std::uint8_t>(8)};
+    upscale_bilinear(two, same, 0, 1);
+    EXPECT_EQ(same.rgba, two.rgba);
+    Image8 wide{8, 2, std::vector<std::uint8_t>(8 * 2 * 4)};
+    upscale_bilinear(two, wide, 0, 2);
+    // Output centres at source x = (o + 0.5) / 4 - 0.5: -0.375, -0.125, 0.125, ... 1.375.
+    const int expected[8] = {0, 0, 32, 96, 159, 223, 255, 255};
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 8; ++x) {
+            EXPECT_NEAR(grey(wide, x, y), expected[x], 1) << x;
+            EXPECT_EQ(wide.rgba[4 * (std::size_t(y) * 8 + x) + 3], 255);
+        }
+    Image8 flat{3, 3, std::vector<std::uint8_t>(36, 77)};
+    Image8 big{10, 7, std::vector<std::uint8_t>(280)};
+    upscale_bilinear(flat, big, 0, 7);
+    for (std::uint8_t c : big.rgba) EXPECT_EQ(c, 77);
+}
+
 TEST(Render, StarsStayBehindTheScene) {
     Scene scene = builtin();
     const RenderSettings settings{.width = 320, .height = 180};

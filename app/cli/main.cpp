@@ -72,6 +72,7 @@ const char* kUsage =
     "  --preset fast|balanced|exact   the ladder's presets (later options override them)\n"
     "  --subpixel-bits 4|8   vertex snapping grid (default 8: 16.8 fixed point)\n"
     "  --supersample 1|2|4   samples per pixel per axis\n"
+    "  --render-scale S      draw at S (1/16 to 1) of the size per axis, upscaled bilinearly\n"
     "  --fast-math           approximate specular power (Schlick's rational)\n"
     "  --general-pixel-stage the unspecialised pixel stage (same image, for comparison)\n"
     "\n"
@@ -188,6 +189,11 @@ struct SceneOptions {
             settings.subpixelBits = parse_int(flag, args.value(flag), 4, 8);
             if (settings.subpixelBits != 4 && settings.subpixelBits != 8)
                 throw Error("--subpixel-bits must be 4 or 8");
+        } else if (flag == "--render-scale") {
+            settings.renderScale = parse_number(flag, args.value(flag));
+            if (!(settings.renderScale >= 1.0f / 16.0f && settings.renderScale <= 1.0f))
+                throw Error("--render-scale must be between 0.0625 and 1 (got " +
+                            std::to_string(settings.renderScale) + ")");
         } else if (flag == "--supersample") {
             settings.supersample = parse_int(flag, args.value(flag), 1, 4);
             if (settings.supersample == 3) throw Error("--supersample must be 1, 2 or 4 (got 3)");

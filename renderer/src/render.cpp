@@ -212,9 +212,42 @@ struct Renderer::Impl {
     // [thread of the pool]: where it draws its tiles, reused tile after tile and frame after frame
     // (kept when the pool is remade, so its memory is not allocated again).
     std::vector<TileScratch> scratch;
+    Frame scaled;  // the frame drawn at the render scale, before its images are upscaled
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+
+RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& settings,
+                                    const FrameRequest& request, Frame& frame) {
+    Impl& s = *impl_;
+    RenderSettings drawn = settings;
+    drawn.renderScale = 1.0f;
+    drawn.width = std::max(1, int(std::lround(double(settings.width) * settings.renderScale)));
+    drawn.height = std::max(1, int(std::lround(double(settings.height) * settings.renderScale)));
+    RenderStats stats = render(scene, drawn, request, s.scaled);
+    const Clock::time_point t = Clock::now();
+    int thumbnailWidth = 0, thumbnailHeight = 0;
+    view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
+              thumbnailWidth, thumbnailHeight);
+    // Each requested image at its size from the drawn one, in bands of rows over the pool.
+    const auto upscale = [&](const Image8& from, Image8& to, bool wanted, int w, int h) {
+        size_image(to, wanted, w, h);
+        if (!wanted) return;
+        constexpr int kRows = 32;
+        s.pool->parallel_for(chunk_count(std::size_t(h), kRows), [&](int c, int) {
+            upscale_bilinear(from, to, c * kRows, std::min(h, (c + 1) * kRows));
+        });
+    };
+    for (int v = 0; v < kViewCount; ++v) {
+        upscale(s.scaled.views[v], frame.views[v], request.views & view_bit(View(v)),
+                settings.width, settings.height);
+        upscale(s.scaled.thumbnails[v], frame.thumbnails[v],
+                request.thumbnails & view_bit(View(v)), thumbnailWidth, thumbnailHeight);
+    }
+    std::swap(frame.floats, s.scaled.floats);
+    stats.times.totalMs += ms_since(t);
+    return stats;
+}
 Renderer::~Renderer() = default;
 
 RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
@@ -228,6 +261,11 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     if (settings.supersample != 1 && settings.supersample != 2 && settings.supersample != 4)
         throw Error("supersampling must be 1, 2 or 4 samples per axis (got " +
                     std::to_string(settings.supersample) + ")");
+    if (!(settings.renderScale >= 1.0f / 16.0f && settings.renderScale <= 1.0f))
+        throw Error("render scale must be between 1/16 and 1 (got " +
+                    std::to_string(settings.renderScale) + ")");
+    Impl& s = *impl_;
+    if (settings.renderScale < 1.0f) return render_scaled(scene, settings, request, frame);
     const int samples = settings.supersample;
     if (settings.width * samples > kMaxFramebufferSide ||
         settings.height * samples > kMaxFramebufferSide)
@@ -241,7 +279,6 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     drawn.width *= samples;
     drawn.height *= samples;
     drawn.supersample = 1;
-    Impl& s = *impl_;
     const Mesh& mesh = *scene.mesh;
     if (!s.pool || s.poolThreads != settings.threads) {
         s.pool = std::make_unique<ThreadPool>(settings.threads);

@@ -235,6 +235,62 @@ void finish_depth(Image8& image, const DepthRange& range, int y0, int y1) {
     }
 }
 
+STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0, int y1) {
+    // Source position of output pixel o's centre: (o + 0.5) * from / to - 0.5, as a pair of
+    // neighbouring source pixels and the weight of the second in 1/256.
+    struct Tap {
+        int a, b, weight;
+    };
+    const auto taps = [](int o, int fromSize, int toSize) {
+        const double p = (double(o) + 0.5) * fromSize / toSize - 0.5;
+        const int a = std::clamp(int(std::floor(p)), 0, fromSize - 1);
+        const int b = std::min(a + 1, fromSize - 1);
+        const int weight = p <= 0.0 ? 0 : std::clamp(int(std::lround((p - a) * 256.0)), 0, 256);
+        return Tap{a, b, weight};
+    };
+    std::vector<Tap> columns(std::size_t(to.width));
+    for (int x = 0; x < to.width; ++x) columns[std::size_t(x)] = taps(x, from.width, to.width);
+    // Separable: a source row interpolated across (rounded to 8 bits), kept while consecutive
+    // output rows read it; then each output row between two such rows, in 16-bit lanes.
+    const std::size_t n = 4 * std::size_t(to.width);
+    std::vector<std::uint8_t> across[2] = {std::vector<std::uint8_t>(n),
+                                           std::vector<std::uint8_t>(n)};
+    int held[2] = {-1, -1};  // the source row each holds
+    const auto row_across = [&](int sourceRow, int slot) {
+        if (held[slot] == sourceRow) return;
+        held[slot] = sourceRow;
+        const std::uint8_t* in = &from.rgba[4 * std::size_t(sourceRow) * std::size_t(from.width)];
+        std::uint8_t* out = across[slot].data();
+        // A pixel's four channels at once, two to a 32-bit word in 16-bit halves (each sum is at
+        // most 255 * 256 + 128, so the halves never carry into each other).
+        const auto lerp = [](std::uint32_t p, std::uint32_t q, std::uint32_t w, int shift) {
+            const std::uint32_t a = (p >> shift) & 0x00FF00FFu, b = (q >> shift) & 0x00FF00FFu;
+            return ((a * (256 - w) + b * w + 0x00800080u) >> 8 & 0x00FF00FFu) << shift;
+        };
+        for (int x = 0; x < to.width; ++x) {
+            const Tap& c = columns[std::size_t(x)];
+            std::uint32_t p, q;
+            std::memcpy(&p, in + 4 * c.a, 4);
+            std::memcpy(&q, in + 4 * c.b, 4);
+            const std::uint32_t w = std::uint32_t(c.weight);
+            const std::uint32_t v = lerp(p, q, w, 0) | lerp(p, q, w, 8);
+            std::memcpy(out + 4 * x, &v, 4);
+        }
+    };
+    for (int y = y0; y < y1; ++y) {
+        const Tap row = taps(y, from.height, to.height);
+        // Slots by source row parity, so that the next output row finds its rows held.
+        row_across(row.a, row.a & 1);
+        row_across(row.b, row.b & 1);
+        const std::uint8_t* top = across[row.a & 1].data();
+        const std::uint8_t* bottom = across[row.b & 1].data();
+        const std::uint16_t wt = std::uint16_t(256 - row.weight), wb = std::uint16_t(row.weight);
+        std::uint8_t* out = &to.rgba[4 * std::size_t(y) * std::size_t(to.width)];
+        for (std::size_t i = 0; i < n; ++i)  // at most 255 * 256 + 128: 16 bits suffice
+            out[i] = std::uint8_t(std::uint16_t(top[i] * wt + bottom[i] * wb + 128) >> 8);
+    }
+}
+
 Image8 resolve(const Framebuffer& fb, View view, int width, int height) {
     Image8 image;
     view_size(fb.width, fb.height, width, height, image.width, image.height);

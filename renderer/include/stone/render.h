@@ -31,6 +31,12 @@ struct RenderSettings {
     // the debug values keep each block's first sample. Costs about supersample^2 times the pixel
     // work.
     int supersample = 1;
+    // Render scale (1/16 to 1): the frame is drawn at that share of the size on each axis (at
+    // least one pixel) and its images upscaled bilinearly to the size: the lever users reach for
+    // first, costing about scale^2 of the pixel work plus the upscale. Thumbnails are sampled from
+    // the drawn frame (and upscaled where they are larger than it); Frame::floats holds the drawn
+    // frame's values.
+    float renderScale = 1.0f;
     // Fast maths: the Blinn-Phong highlight uses Schlick's rational x / (n - n x + x) instead of
     // the accurate power (a wider lobe, cheaper). The lower-accuracy rung; the reference ignores
     // it.
@@ -100,6 +106,9 @@ class Renderer {
                        const FrameRequest& request, Frame& frame);
 
   private:
+    RenderStats render_scaled(const Scene& scene, const RenderSettings& settings,
+                              const FrameRequest& request, Frame& frame);
+
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -49,4 +49,9 @@ void view_size(int frameWidth, int frameHeight, int width, int height, int& outW
 // width/height as view_size takes them; a thumbnail's depth is auto-ranged over its own samples.
 Image8 resolve(const Framebuffer& framebuffer, View view, int width = 0, int height = 0);
 
+// Rows [y0, y1) of `to` (its size set, its pixels allocated) from `from` by bilinear
+// interpolation between pixel centres (edges clamped), with 8-bit weights: across, then down,
+// each step rounded to 8 bits.
+void upscale_bilinear(const Image8& from, Image8& to, int y0, int y1);
+
 }  // namespace stone
