@@ -1,8 +1,32 @@
-// Thread pool: workers sleep on a condition variable between loops; items are claimed under the
-// mutex, each thread from its own run first.
+// Thread pool: workers spin briefly, then sleep on a condition variable between loops; items are
+// claimed under the mutex, each thread from its own run first.
 #include "thread_pool.h"
 
+#include <chrono>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 namespace stone {
+
+namespace {
+
+constexpr int kSpinMicroseconds = 50;
+
+}  // namespace
+
+template <typename Done>
+void ThreadPool::spin_until(Done done) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 1; !done(); ++i) {
+#if defined(__SSE2__)
+        _mm_pause();
+#endif
+        if (i % 64 == 0 &&
+            std::chrono::steady_clock::now() - start > std::chrono::microseconds(kSpinMicroseconds))
+            return;
+    }
+}
 
 ThreadPool::ThreadPool(int threads) {
     if (threads <= 0) threads = int(std::thread::hardware_concurrency());
@@ -15,6 +39,7 @@ ThreadPool::~ThreadPool() {
     {
         std::lock_guard<std::mutex> lock(mutex_);
         stopping_ = true;
+        published_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
     for (std::thread& t : workers_) t.join();
@@ -33,11 +58,11 @@ void ThreadPool::run_items(int self, unsigned generation, std::unique_lock<std::
         }
         if (i < 0) break;
         const std::function<void(int, int)>* body = body_;
-        ++active_;
+        activeNow_.store(++active_, std::memory_order_relaxed);
         lock.unlock();
         (*body)(i, self);
         lock.lock();
-        --active_;
+        activeNow_.store(--active_, std::memory_order_release);
     }
     if (active_ == 0) done_.notify_all();
 }
@@ -46,6 +71,9 @@ void ThreadPool::worker_loop(int self) {
     unsigned seen = 0;
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
+        lock.unlock();
+        spin_until([&] { return published_.load(std::memory_order_acquire) != seen; });
+        lock.lock();
         wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
         if (stopping_) return;
         seen = generation_;
@@ -88,8 +116,12 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
     }
     body_ = &body;
     const unsigned generation = ++generation_;
+    published_.store(generation_, std::memory_order_release);
     wake_.notify_all();
     run_items(0, generation, lock);
+    lock.unlock();
+    spin_until([&] { return activeNow_.load(std::memory_order_acquire) == 0; });
+    lock.lock();
     done_.wait(lock, [&] { return active_ == 0; });
     body_ = nullptr;
 }

@@ -1,6 +1,7 @@
 // A fixed set of worker threads that run one parallel loop at a time. Internal to the renderer.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -39,6 +40,10 @@ class ThreadPool {
     };
 
     void worker_loop(int self);
+    // Spins until `done` holds or about kSpinMicroseconds pass: frames come back to back, and a
+    // thread asleep on a condition variable takes longer to wake than a small frame's loop runs.
+    template <typename Done>
+    static void spin_until(Done done);
     // Claims and runs items of loop `generation` until none is left; called and returns with
     // `lock` held.
     void run_items(int self, unsigned generation, std::unique_lock<std::mutex>& lock);
@@ -54,6 +59,10 @@ class ThreadPool {
     int active_ = 0;  // items being run
     unsigned generation_ = 0;
     bool stopping_ = false;
+    // Mirrors read without the mutex while spinning: generation_ (bumped on stopping too) and
+    // active_.
+    std::atomic<unsigned> published_{0};
+    std::atomic<int> activeNow_{0};
 };
 
 }  // namespace stone
