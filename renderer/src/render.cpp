@@ -229,13 +229,15 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
     int thumbnailWidth = 0, thumbnailHeight = 0;
     view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
               thumbnailWidth, thumbnailHeight);
-    // Each requested image at its size from the drawn one, in bands of rows over the pool.
+    // Each requested image at its size from the drawn one, in two bands of rows per thread (a
+    // band works out its column weights and the source rows it reads once).
     const auto upscale = [&](const Image8& from, Image8& to, bool wanted, int w, int h) {
         size_image(to, wanted, w, h);
         if (!wanted) return;
-        constexpr int kRows = 32;
-        s.pool->parallel_for(chunk_count(std::size_t(h), kRows), [&](int c, int) {
-            upscale_bilinear(from, to, c * kRows, std::min(h, (c + 1) * kRows));
+        const int bands = std::min(h, 2 * s.pool->size());
+        s.pool->parallel_for(bands, [&](int c, int) {
+            upscale_bilinear(from, to, int(std::int64_t(h) * c / bands),
+                             int(std::int64_t(h) * (c + 1) / bands));
         });
     };
     for (int v = 0; v < kViewCount; ++v) {

@@ -262,12 +262,29 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         const std::uint8_t* in = &from.rgba[4 * std::size_t(sourceRow) * std::size_t(from.width)];
         std::uint8_t* out = across[slot].data();
         // A pixel's four channels at once, two to a 32-bit word in 16-bit halves (each sum is at
-        // most 255 * 256 + 128, so the halves never carry into each other).
-        const auto lerp = [](std::uint32_t p, std::uint32_t q, std::uint32_t w, int shift) {
-            const std::uint32_t a = (p >> shift) & 0x00FF00FFu, b = (q >> shift) & 0x00FF00FFu;
-            return ((a * (256 - w) + b * w + 0x00800080u) >> 8 & 0x00FF00FFu) << shift;
+        // most 255 * 256 + 128, so the halves never carry into each other), eight pixels to a
+        // vector.
+        const auto lerp = [](auto p, auto q, auto w, int shift) {
+            const auto a = (p >> shift) & 0x00FF00FFu, b = (q >> shift) & 0x00FF00FFu;
+            return ((a * (256u - w) + b * w + 0x00800080u) >> 8 & 0x00FF00FFu) << shift;
         };
-        for (int x = 0; x < to.width; ++x) {
+        using Words = std::uint32_t __attribute__((vector_size(kLanes * 4)));
+        int x = 0;
+        for (; x + kLanes <= to.width; x += kLanes) {
+            Words p, q, w;
+            for (int i = 0; i < kLanes; ++i) {
+                const Tap& c = columns[std::size_t(x + i)];
+                std::uint32_t pa, pb;
+                std::memcpy(&pa, in + 4 * c.a, 4);
+                std::memcpy(&pb, in + 4 * c.b, 4);
+                p[i] = pa;
+                q[i] = pb;
+                w[i] = std::uint32_t(c.weight);
+            }
+            const Words v = lerp(p, q, w, 0) | lerp(p, q, w, 8);
+            std::memcpy(out + 4 * x, &v, sizeof v);
+        }
+        for (; x < to.width; ++x) {
             const Tap& c = columns[std::size_t(x)];
             std::uint32_t p, q;
             std::memcpy(&p, in + 4 * c.a, 4);
