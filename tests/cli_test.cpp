@@ -209,14 +209,20 @@ TEST(Cli, CompareScoresTwoRendersAndRefusesMismatchedSizes) {
 // documented keys, the exact preset within its bar, and the plot and heatmaps on disk.
 TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
     stone::test::TempDir dir;
-    const CliResult r = run("accuracy --json --size 128x72 --frames 1 --out " + dir.path());
+    const CliResult r =
+        run("accuracy --json --size 128x72 --frames 1 --rounds 3 --out " + dir.path());
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    ASSERT_EQ(j["rungs"].size(), 39u);
+    ASSERT_EQ(j["rungs"].size(), 45u);  // 15 rungs on 3 scenes
+    EXPECT_EQ(j["rounds"], 3);
     int exact = 0;
     for (const nlohmann::json& rung : j["rungs"]) {
-        for (const char* key : {"name", "median_ms", "psnr_db", "max_abs_error", "flip_mean"})
+        for (const char* key : {"name", "median_ms", "p25_ms", "p75_ms", "psnr_db", "max_abs_error",
+                                "flip_mean", "within_noise_of"})
             EXPECT_TRUE(rung.contains(key)) << key;
+        // The interval holds the median.
+        EXPECT_LE(rung["p25_ms"].get<double>(), rung["median_ms"].get<double>());
+        EXPECT_LE(rung["median_ms"].get<double>(), rung["p75_ms"].get<double>());
         const std::string stem =
             dir.file(rung["scene"].get<std::string>() + "-" + rung["name"].get<std::string>());
         EXPECT_TRUE(std::filesystem::exists(stem + "-flip.png")) << stem;
@@ -227,8 +233,30 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
         }
     }
     EXPECT_EQ(exact, 3);
+    // A rung is dominated only by a more accurate one faster beyond both intervals; "within
+    // noise" names a more accurate one whose interval reaches its own.
+    const auto find = [&](const nlohmann::json& of, const nlohmann::json& name) {
+        for (const nlohmann::json& rung : j["rungs"])
+            if (rung["scene"] == of["scene"] && rung["name"] == name) return rung;
+        ADD_FAILURE() << "no rung " << name;
+        return nlohmann::json{};
+    };
+    for (const nlohmann::json& a : j["rungs"]) {
+        if (!a["dominated_by"].is_null()) {
+            const nlohmann::json b = find(a, a["dominated_by"]);
+            EXPECT_LT(b["flip_mean_vs_supersampled"].get<double>(),
+                      a["flip_mean_vs_supersampled"].get<double>());
+            EXPECT_LT(b["p75_ms"].get<double>(), a["p25_ms"].get<double>());
+        }
+        if (!a["within_noise_of"].is_null()) {
+            const nlohmann::json b = find(a, a["within_noise_of"]);
+            EXPECT_LT(b["flip_mean_vs_supersampled"].get<double>(),
+                      a["flip_mean_vs_supersampled"].get<double>());
+            EXPECT_GE(b["p75_ms"].get<double>(), a["p25_ms"].get<double>());
+        }
+    }
     for (const char* scene : {"stone-circle", "sphere-close-light", "textured-model"})
-        EXPECT_EQ(stone::load_texture(dir.file(std::string(scene) + "-pareto.png")).width, 640);
+        EXPECT_EQ(stone::load_texture(dir.file(std::string(scene) + "-pareto.png")).width, 720);
     const std::string md = [&] {
         std::ifstream in(dir.file("accuracy.md"));
         std::stringstream s;
@@ -236,6 +264,7 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
         return s.str();
     }();
     EXPECT_NE(md.find("| gouraud |"), std::string::npos);
+    EXPECT_NE(md.find("| scale-25% |"), std::string::npos);
 }
 
 TEST(Cli, PresetsAndLadderOptionsRender) {

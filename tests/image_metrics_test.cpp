@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 
 #include "stone/error.h"
@@ -50,19 +52,23 @@ TEST(ImageMetrics, OneWrongChannelAndSymmetry) {
     EXPECT_TRUE(std::isinf(compare_images(a, b).psnrDb));
 }
 
-TEST(ImageMetrics, HeatmapIsBlackWhereEqualAndWhiteAtTheFullRange) {
-    const Image8 a = flat_image(3, 1, 0);
+// Magma: near-black where equal, light yellow at the full range, a dark purple for a one-level
+// error (the square root keeps it visible), brighter with the error.
+TEST(ImageMetrics, HeatmapIsMagmaFromEqualToTheFullRange) {
+    const Image8 a = flat_image(4, 1, 0);
     Image8 b = a;
-    b.rgba[4 * 1 + 0] = 1;    // pixel 1: a one-level error, dark red
-    b.rgba[4 * 2 + 2] = 255;  // pixel 2: the full range, white
+    b.rgba[4 * 1 + 0] = 1;    // pixel 1: a one-level error
+    b.rgba[4 * 2 + 1] = 64;   // pixel 2: a quarter of the range
+    b.rgba[4 * 3 + 2] = 255;  // pixel 3: the full range
     const Image8 h = error_heatmap(a, b);
-    EXPECT_EQ(h.rgba[0], 0);
-    EXPECT_EQ(h.rgba[1], 0);
-    EXPECT_GT(h.rgba[4], 0);
-    EXPECT_EQ(h.rgba[6], 0);
-    EXPECT_EQ(h.rgba[8], 255);
-    EXPECT_EQ(h.rgba[9], 255);
-    EXPECT_EQ(h.rgba[10], 255);
+    const auto rgb = [&](int p) {
+        return std::array<int, 3>{h.rgba[4 * p], h.rgba[4 * p + 1], h.rgba[4 * p + 2]};
+    };
+    EXPECT_EQ(rgb(0), (std::array<int, 3>{0, 0, 4}));
+    EXPECT_EQ(rgb(3), (std::array<int, 3>{252, 253, 191}));
+    EXPECT_GT(rgb(1)[2], rgb(1)[1]);  // purple: more blue than green
+    EXPECT_GT(rgb(2)[0], rgb(1)[0]);
+    EXPECT_GT(rgb(3)[1], rgb(2)[1]);
 }
 
 TEST(ImageMetrics, RefusesDifferentSizes) {

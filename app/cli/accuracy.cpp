@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -134,20 +135,57 @@ std::vector<Rung> ladder() {
              s.mesh = std::make_shared<const stone::Mesh>(stone::decimate_mesh(*s.mesh, 0.25f));
          })},
         {"ss-2x2", balancedWith([](S&, R& r) { r.supersample = 2; })},
+        {"scale-50%", balancedWith([](S&, R& r) { r.renderScale = 0.5f; })},
+        {"scale-25%", balancedWith([](S&, R& r) { r.renderScale = 0.25f; })},
         {"pbr", balancedWith([](S& s, R&) { s.shading = stone::ShadingModel::Pbr; })},
     };
 }
 
 struct Result {
     std::string scene, rung;
-    double medianMs = 0.0;
+    double medianMs = 0.0;  // of the rounds' medians
+    double p25Ms = 0.0;     // the rounds' 25th and 75th percentiles: the interval
+    double p75Ms = 0.0;
+    std::vector<double> roundMs;
     stone::ImageError error;
     double flipMean = 0.0;
     double flipVsSupersampled = -1.0;  // < 0: not comparable (another shading model)
     std::string reference;
     bool pareto = false;
     std::string dominatedBy;
+    std::string withinNoiseOf;  // a more accurate rung, no slower beyond the intervals
 };
+
+// The q-quantile (0..1) of `v`, linear between order statistics.
+double quantile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    const double at = q * double(v.size() - 1);
+    const std::size_t i = std::size_t(at);
+    return i + 1 < v.size() ? v[i] + (v[i + 1] - v[i]) * (at - double(i)) : v[i];
+}
+
+// A rung is dominated when another is more accurate and faster beyond both intervals (its 75th
+// percentile below this one's 25th); a more accurate rung with a lower median inside the
+// intervals leaves it "within noise" of that rung. The rest make the Pareto front.
+void judge(std::vector<Result>& results, std::size_t first) {
+    constexpr double kSameFlip = 1e-6;
+    for (std::size_t a = first; a < results.size(); ++a) {
+        Result& A = results[a];
+        if (A.flipVsSupersampled < 0) continue;
+        A.pareto = true;
+        for (std::size_t b = first; b < results.size(); ++b) {
+            const Result& B = results[b];
+            if (a == b || B.flipVsSupersampled < 0) continue;
+            if (!(B.flipVsSupersampled < A.flipVsSupersampled - kSameFlip)) continue;
+            if (B.p75Ms < A.p25Ms) {
+                A.pareto = false;
+                if (A.dominatedBy.empty()) A.dominatedBy = B.rung;
+            } else if (B.medianMs <= A.medianMs && A.withinNoiseOf.empty()) {
+                A.withinNoiseOf = B.rung;
+            }
+        }
+    }
+}
 
 // ---- The plot: median ms (x) against mean FLIP versus the 4x4 reference (y) -------------------
 
@@ -185,30 +223,41 @@ void text(stone::Image8& im, float x, float y, const std::string& s, std::uint32
     }
 }
 
-// Axes from the origin, grid lines at each tenth, the Pareto front joined in green, its points
-// green, dominated rungs red, the others white.
+// Time on a logarithmic axis (grid at 1, 2 and 5 of each decade), FLIP linear from 0; each rung
+// a point with its interval as a bar, its label beside it moved down or to the left until it
+// overlaps no other; the Pareto front joined in green, its points green, dominated rungs red, the
+// others white.
 stone::Image8 plot(const std::vector<const Result*>& rows) {
-    constexpr int W = 640, H = 400, left = 40, right = 20, top = 20, bottom = 40;
+    constexpr int W = 720, H = 440, left = 44, right = 24, top = 24, bottom = 44;
     stone::Image8 im{W, H, std::vector<std::uint8_t>(std::size_t(W) * H * 4, 0)};
     fill_rect(im, 0, 0, W - 1, H - 1, 0x101018);
-    double maxMs = 1e-9, maxFlip = 1e-9;
+    double lo = 1e30, hi = 1e-30, maxFlip = 1e-9;
     for (const Result* r : rows) {
-        maxMs = std::max(maxMs, r->medianMs);
+        lo = std::min(lo, std::max(r->p25Ms, 1e-3));
+        hi = std::max(hi, r->p75Ms);
         maxFlip = std::max(maxFlip, r->flipVsSupersampled);
     }
-    maxMs *= 1.1;
+    const double logLo = std::floor(std::log10(lo) * 4.0) / 4.0;
+    const double logHi = std::max(logLo + 0.25, std::ceil(std::log10(hi) * 4.0) / 4.0);
     maxFlip *= 1.1;
-    const auto px = [&](double ms) { return left + ms / maxMs * (W - left - right); };
+    const auto px = [&](double ms) {
+        return left +
+               (std::log10(std::max(ms, 1e-3)) - logLo) / (logHi - logLo) * (W - left - right);
+    };
     const auto py = [&](double f) { return H - bottom - f / maxFlip * (H - top - bottom); };
-    for (int i = 1; i <= 10; ++i) {
-        line(im, px(maxMs * i / 10), top, px(maxMs * i / 10), H - bottom, 0x262633);
+    for (int decade = int(std::floor(logLo)); decade <= int(std::ceil(logHi)); ++decade)
+        for (double m : {1.0, 2.0, 5.0}) {
+            const double ms = m * std::pow(10.0, decade);
+            if (std::log10(ms) < logLo - 1e-9 || std::log10(ms) > logHi + 1e-9) continue;
+            line(im, px(ms), top, px(ms), H - bottom, 0x262633);
+            text(im, float(px(ms)) - 8, H - bottom + 6, app::fixed(ms, ms < 1.0 ? 2 : 0), 0xA0A0A0);
+        }
+    for (int i = 1; i <= 10; ++i)
         line(im, left, py(maxFlip * i / 10), W - right, py(maxFlip * i / 10), 0x262633);
-    }
     line(im, left, H - bottom, W - right, H - bottom, 0xA0A0A0);
     line(im, left, top, left, H - bottom, 0xA0A0A0);
-    text(im, left - 4, H - bottom + 6, "0", 0xA0A0A0);
-    text(im, W - right - 60, H - bottom + 6, app::fixed(maxMs, 2) + " ms", 0xA0A0A0);
-    text(im, W / 2 - 70, H - bottom + 22, "median frame time (ms)", 0xC0C0C0);
+    text(im, W / 2 - 150, H - bottom + 22,
+         "median frame time, ms (log scale; bars: 25th-75th percentile of rounds)", 0xC0C0C0);
     text(im, 4, 6,
          "mean FLIP against the 4x4 reference (top of the axis: " + app::fixed(maxFlip, 4) + ")",
          0xC0C0C0);
@@ -221,15 +270,61 @@ stone::Image8 plot(const std::vector<const Result*>& rows) {
     for (std::size_t i = 1; i < front.size(); ++i)
         line(im, px(front[i - 1]->medianMs), py(front[i - 1]->flipVsSupersampled),
              px(front[i]->medianMs), py(front[i]->flipVsSupersampled), 0x30C050);
+    struct Box {
+        int x0, y0, x1, y1;
+    };
+    std::vector<Box> placed;
+    const auto free = [&](const Box& b) {
+        for (const Box& o : placed)
+            if (b.x0 <= o.x1 && o.x0 <= b.x1 && b.y0 <= o.y1 && o.y0 <= b.y1) return false;
+        return b.x0 >= 0 && b.x1 < W && b.y0 >= 0 && b.y1 < H;
+    };
     for (const Result* r : rows) {
         const std::uint32_t c =
             r->pareto ? 0x40F060 : (r->dominatedBy.empty() ? 0xE0E0E0 : 0xF04040);
         const int x = int(std::lround(px(r->medianMs))),
                   y = int(std::lround(py(r->flipVsSupersampled)));
+        line(im, px(r->p25Ms), y, px(r->p75Ms), y, c);
         fill_rect(im, x - 3, y - 3, x + 3, y + 3, c);
-        text(im, float(x + 6), float(y - 4), r->rung, c);
+        placed.push_back({x - 3, y - 3, x + 3, y + 3});
+    }
+    for (const Result* r : rows) {
+        const std::uint32_t c =
+            r->pareto ? 0x40F060 : (r->dominatedBy.empty() ? 0xE0E0E0 : 0xF04040);
+        const int x = int(std::lround(px(r->medianMs))),
+                  y = int(std::lround(py(r->flipVsSupersampled)));
+        const int w = stb_easy_font_width(const_cast<char*>(r->rung.c_str()));
+        Box label{x + 6, y - 4, x + 6 + w, y + 5};
+        for (int step = 0; step < 24 && !free(label); ++step) {
+            const int dy = (step / 2 + 1) * 10 * (step % 2 ? -1 : 1);
+            label = step < 12 ? Box{x + 6, y - 4 + dy, x + 6 + w, y + 5 + dy}
+                              : Box{x - 6 - w, y - 4 + dy / 2, x - 6, y + 5 + dy / 2};
+        }
+        placed.push_back(label);
+        text(im, float(label.x0), float(label.y0), r->rung, c);
     }
     return im;
+}
+
+// A FLIP heatmap with its colour bar below: magma from 0 to 1, labelled.
+stone::Image8 with_color_bar(const stone::Image8& heatmap) {
+    constexpr int kBar = 30;
+    stone::Image8 out{heatmap.width, heatmap.height + kBar,
+                      std::vector<std::uint8_t>(4 * std::size_t(heatmap.width) *
+                                                std::size_t(heatmap.height + kBar))};
+    std::copy(heatmap.rgba.begin(), heatmap.rgba.end(), out.rgba.begin());
+    fill_rect(out, 0, heatmap.height, out.width - 1, out.height - 1, 0x101018);
+    const int x0 = 20, x1 = std::max(x0 + 1, heatmap.width - 20);
+    std::vector<float> ramp(std::size_t(x1 - x0));
+    for (int x = x0; x < x1; ++x) ramp[std::size_t(x - x0)] = float(x - x0) / float(x1 - x0 - 1);
+    const stone::Image8 bar = stone::heatmap_image(ramp, x1 - x0, 1);
+    for (int y = heatmap.height + 3; y < heatmap.height + 13; ++y)
+        std::copy_n(bar.rgba.begin(), bar.rgba.size(),
+                    out.rgba.begin() + 4 * (std::size_t(y) * out.width + x0));
+    text(out, float(x0) - 2, float(heatmap.height + 16), "0", 0xC0C0C0);
+    text(out, float(x1) - 4, float(heatmap.height + 16), "1", 0xC0C0C0);
+    text(out, float((x0 + x1) / 2 - 14), float(heatmap.height + 16), "FLIP", 0xC0C0C0);
+    return out;
 }
 
 }  // namespace
@@ -238,7 +333,7 @@ int run_accuracy(const std::vector<std::string>& args) {
     std::string outDir = "accuracy";
     std::string modelPath = "/usr/share/assimp/models/OBJ/spider.obj";
     bool asJson = false;
-    int width = 640, height = 360, frames = 5, threads = 0;
+    int width = 640, height = 360, frames = 3, rounds = 7, threads = 0;
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
         const auto value = [&]() -> const std::string& {
@@ -255,12 +350,15 @@ int run_accuracy(const std::vector<std::string>& args) {
             app::parse_size(a, value(), width, height, 4096);
         else if (a == "--frames")
             frames = app::parse_int(a, value(), 1, 1000);
+        else if (a == "--rounds")
+            rounds = app::parse_int(a, value(), 1, 1000);
         else if (a == "--threads")
             threads = app::parse_int(a, value(), 0, 256);
         else
-            throw Error("accuracy: unknown option '" + a +
-                        "' (options: --out DIR, --json, --model FILE, --size WxH, --frames N, "
-                        "--threads N)");
+            throw Error(
+                "accuracy: unknown option '" + a +
+                "' (options: --out DIR, --json, --model FILE, --size WxH, --frames N, --rounds N, "
+                "--threads N)");
     }
     std::filesystem::create_directories(outDir);
 
@@ -268,7 +366,6 @@ int run_accuracy(const std::vector<std::string>& args) {
                                       model_scene(modelPath, float(width) / float(height))};
     const std::vector<Rung> rungs = ladder();
     std::vector<Result> results;
-    stone::Renderer renderer;
     for (const NamedScene& named : scenes) {
         stone::RenderSettings base;
         base.width = width;
@@ -287,20 +384,25 @@ int run_accuracy(const std::vector<std::string>& args) {
         stone::write_png(outDir + "/" + named.name + "-reference-4x4.png", ref4);
 
         const std::size_t first = results.size();
+        // Each rung's own renderer (its caches stay warm between rounds), scene and settings.
+        struct Prepared {
+            stone::Scene scene;
+            stone::RenderSettings settings;
+            std::unique_ptr<stone::Renderer> renderer;
+        };
+        std::vector<Prepared> prepared;
         for (const Rung& rung : rungs) {
             std::fprintf(stderr, "accuracy: %s %s\n", named.name.c_str(), rung.name.c_str());
-            stone::Scene scene = named.scene;
-            stone::RenderSettings settings = base;
-            rung.apply(scene, settings);
-            const bool isPbr = scene.shading == stone::ShadingModel::Pbr;
-            const bool super = settings.supersample > 1;
+            Prepared p{named.scene, base, std::make_unique<stone::Renderer>()};
+            rung.apply(p.scene, p.settings);
+            const bool isPbr = p.scene.shading == stone::ShadingModel::Pbr;
+            const bool super = p.settings.supersample > 1;
             const stone::Image8& ref = isPbr ? refPbr : (super ? ref4 : ref1);
             const stone::RungMeasurement m =
-                stone::measure_rung(renderer, scene, settings, frames, ref);
+                stone::measure_rung(*p.renderer, p.scene, p.settings, 1, ref);
             Result r;
             r.scene = named.name;
             r.rung = rung.name;
-            r.medianMs = m.medianMs;
             r.error = m.error;
             r.flipMean = m.flip.mean;
             r.reference = isPbr ? "pbr 1x" : (super ? "4x4" : "1x");
@@ -308,30 +410,29 @@ int run_accuracy(const std::vector<std::string>& args) {
                 r.flipVsSupersampled = super ? m.flip.mean : stone::flip(ref4, m.image).mean;
             const std::string stem = outDir + "/" + named.name + "-" + rung.name;
             stone::write_png(stem + ".png", m.image);
-            stone::write_png(stem + "-flip.png", stone::flip_heatmap(m.flip));
+            stone::write_png(stem + "-flip.png", with_color_bar(stone::flip_heatmap(m.flip)));
             results.push_back(r);
+            prepared.push_back(std::move(p));
         }
-        // Pareto front and dominated rungs on (time, FLIP against the 4x4 reference): a rung is
-        // dominated when another is no slower and more accurate, or faster and no less accurate.
-        for (std::size_t a = first; a < results.size(); ++a) {
-            Result& A = results[a];
-            if (A.flipVsSupersampled < 0) continue;
-            A.pareto = true;
-            for (std::size_t b = first; b < results.size(); ++b) {
-                const Result& B = results[b];
-                if (a == b || B.flipVsSupersampled < 0) continue;
-                // Times within 5% count as equal (timing noise), FLIP within 1e-6 too.
-                const bool noSlower = B.medianMs <= A.medianMs * 1.05;
-                const bool faster = B.medianMs < A.medianMs * 0.95;
-                const bool moreAccurate = B.flipVsSupersampled < A.flipVsSupersampled - 1e-6;
-                const bool noLessAccurate = B.flipVsSupersampled <= A.flipVsSupersampled + 1e-6;
-                const bool dominates = (noSlower && moreAccurate) || (faster && noLessAccurate);
-                if (dominates) {
-                    A.pareto = false;
-                    if (A.dominatedBy.empty()) A.dominatedBy = B.rung;
-                }
+        // Timing, interleaved: every round runs each rung for `frames` frames in turn, so a slow
+        // spell of the host falls on every rung alike; a round's figure is its frames' median.
+        std::fprintf(stderr, "accuracy: %s timing, %d rounds\n", named.name.c_str(), rounds);
+        for (int round = 0; round < rounds; ++round)
+            for (std::size_t i = 0; i < prepared.size(); ++i) {
+                Prepared& p = prepared[i];
+                std::vector<double> ms;
+                stone::Frame frame;
+                for (int f = 0; f < frames; ++f)
+                    ms.push_back(p.renderer->render(p.scene, p.settings, {}, frame).times.totalMs);
+                results[first + i].roundMs.push_back(quantile(ms, 0.5));
             }
+        for (std::size_t i = first; i < results.size(); ++i) {
+            Result& r = results[i];
+            r.medianMs = quantile(r.roundMs, 0.5);
+            r.p25Ms = quantile(r.roundMs, 0.25);
+            r.p75Ms = quantile(r.roundMs, 0.75);
         }
+        judge(results, first);
         std::vector<const Result*> rows;
         for (std::size_t i = first; i < results.size(); ++i)
             if (results[i].flipVsSupersampled >= 0) rows.push_back(&results[i]);
@@ -341,30 +442,39 @@ int run_accuracy(const std::vector<std::string>& args) {
     // ---- Report
     std::ostringstream md;
     md << "# Accuracy ladder\n\n"
-       << width << "x" << height << ", median of " << frames
-       << " frames per rung. Errors against the reference renderer (double precision; `1x` one "
-          "sample per pixel centre, `4x4` supersampled, `pbr 1x` the physically based model). "
-          "\"FLIP vs 4x4\" scores every Blinn-Phong rung against the supersampled reference, so "
-          "aliasing counts; the Pareto front and dominated rungs are judged on it and time. Plots: "
-          "`<scene>-pareto.png` (x: median ms, y: FLIP vs 4x4; green = Pareto front, red = "
-          "dominated). Heatmaps: `<scene>-<rung>-flip.png`.\n";
+       << width << "x" << height << ". Timing interleaved: " << rounds
+       << " rounds, each running every rung for " << frames
+       << " frames in turn; a rung's time is the median of its rounds' medians, its interval "
+          "the 25th to 75th percentile of the rounds. Errors against the reference renderer "
+          "(double precision; `1x` one sample per pixel centre, `4x4` supersampled, `pbr 1x` the "
+          "physically based model). \"FLIP vs 4x4\" scores every Blinn-Phong rung against the "
+          "supersampled reference, so aliasing counts. A rung is dominated when another is "
+          "faster beyond both intervals and no less accurate; a more accurate rung within the "
+          "intervals leaves it \"within noise\". Plots: `<scene>-pareto.png` (x: median ms, log "
+          "scale, with the intervals; y: FLIP vs 4x4; green = Pareto front, red = dominated). "
+          "Heatmaps: `<scene>-<rung>-flip.png` (magma, with its colour bar).\n";
     json j;
     j["size"] = {width, height};
     j["frames"] = frames;
+    j["rounds"] = rounds;
     j["rungs"] = json::array();
     for (const NamedScene& named : scenes) {
         md << "\n## " << named.name << "\n\n"
-           << "| rung | median ms | PSNR dB | max error | mean FLIP | FLIP vs 4x4 | reference | "
-              "note |\n|---|---:|---:|---:|---:|---:|---|---|\n";
+           << "| rung | median ms | interval ms | PSNR dB | max error | mean FLIP | FLIP vs 4x4 | "
+              "reference | note |\n|---|---:|---:|---:|---:|---:|---:|---|---|\n";
         for (const Result& r : results) {
             if (r.scene != named.name) continue;
             const std::string psnr =
                 std::isinf(r.error.psnrDb) ? "inf" : app::fixed(r.error.psnrDb, 2);
-            const std::string note = r.pareto ? "Pareto front"
-                                     : !r.dominatedBy.empty()
-                                         ? "slower and less accurate than " + r.dominatedBy
-                                         : "";
-            md << "| " << r.rung << " | " << app::fixed(r.medianMs, 2) << " | " << psnr << " | "
+            std::string note = r.pareto ? "Pareto front"
+                               : !r.dominatedBy.empty()
+                                   ? "slower and less accurate than " + r.dominatedBy
+                                   : "";
+            if (!r.withinNoiseOf.empty())
+                note +=
+                    (note.empty() ? "" : "; ") + std::string("within noise of ") + r.withinNoiseOf;
+            md << "| " << r.rung << " | " << app::fixed(r.medianMs, 2) << " | "
+               << app::fixed(r.p25Ms, 2) << "-" << app::fixed(r.p75Ms, 2) << " | " << psnr << " | "
                << app::fixed(r.error.maxAbsError, 4) << " | " << app::fixed(r.flipMean, 5) << " | "
                << (r.flipVsSupersampled < 0 ? "-" : app::fixed(r.flipVsSupersampled, 5)) << " | "
                << r.reference << " | " << note << " |\n";
@@ -372,12 +482,16 @@ int run_accuracy(const std::vector<std::string>& args) {
                 {"scene", r.scene},
                 {"name", r.rung},
                 {"median_ms", r.medianMs},
+                {"p25_ms", r.p25Ms},
+                {"p75_ms", r.p75Ms},
                 {"max_abs_error", r.error.maxAbsError},
                 {"mean_abs_error", r.error.meanAbsError},
                 {"flip_mean", r.flipMean},
                 {"reference", r.reference},
                 {"pareto", r.pareto},
-                {"dominated_by", r.dominatedBy.empty() ? json(nullptr) : json(r.dominatedBy)}};
+                {"dominated_by", r.dominatedBy.empty() ? json(nullptr) : json(r.dominatedBy)},
+                {"within_noise_of",
+                 r.withinNoiseOf.empty() ? json(nullptr) : json(r.withinNoiseOf)}};
             row["psnr_db"] = std::isinf(r.error.psnrDb) ? json(nullptr) : json(r.error.psnrDb);
             row["flip_mean_vs_supersampled"] =
                 r.flipVsSupersampled < 0 ? json(nullptr) : json(r.flipVsSupersampled);

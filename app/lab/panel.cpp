@@ -451,6 +451,11 @@ bool Lab::panel_accuracy() {
     }
     tip("Samples per pixel: the frame is drawn 4 or 16 times larger and averaged. Costs about "
         "that many times the pixel work; removes jagged edges.");
+    changed |= ImGui::SliderFloat("drawn at", &settings_.renderScale, 0.0625f, 1.0f, "%.2f");
+    settings_.renderScale = std::clamp(settings_.renderScale, 0.0625f, 1.0f);  // typed values
+    tip("The rasterizer draws this share of the view's pixels on each axis and upscales the image "
+        "bilinearly: about that share squared of the pixel work, plus the upscale; blurrier edges "
+        "and texture. The fast preset draws at 0.5.");
     changed |= ImGui::Checkbox("fast maths", &settings_.fastMath);
     tip("Schlick's rational x / (n - n x + x) in place of the specular power: one division "
         "instead of a log and an exp; a wider, brighter highlight.");

@@ -60,14 +60,20 @@ Image8 heatmap_image(const std::vector<float>& values, int width, int height) {
     out.width = width;
     out.height = height;
     out.rgba.resize(4 * values.size());
+    // Magma (van der Walt and Smith's perceptually uniform map for matplotlib, the one the FLIP
+    // paper draws its error maps in), by linear interpolation between eleven of its colours.
+    static constexpr std::uint8_t kMagma[11][3] = {{0, 0, 4},       {20, 14, 54},   {59, 15, 112},
+                                                   {101, 26, 128},  {140, 41, 129}, {183, 55, 121},
+                                                   {222, 73, 104},  {246, 110, 92}, {254, 159, 109},
+                                                   {254, 207, 146}, {252, 253, 191}};
     for (std::size_t p = 0; p < values.size(); ++p) {
-        const double t = std::isfinite(values[p]) ? values[p] : 1.0;
-        const auto ramp = [&](double lo) {
-            return std::uint8_t(std::lround(255.0 * std::clamp((t - lo) * 3.0, 0.0, 1.0)));
-        };
-        out.rgba[4 * p + 0] = ramp(0.0);
-        out.rgba[4 * p + 1] = ramp(1.0 / 3.0);
-        out.rgba[4 * p + 2] = ramp(2.0 / 3.0);
+        const double t = std::clamp(std::isfinite(values[p]) ? double(values[p]) : 1.0, 0.0, 1.0);
+        const double at = t * 10.0;
+        const int i = std::min(int(at), 9);
+        const double f = at - i;
+        for (int c = 0; c < 3; ++c)
+            out.rgba[4 * p + c] = std::uint8_t(
+                std::lround(kMagma[i][c] + (double(kMagma[i + 1][c]) - kMagma[i][c]) * f));
         out.rgba[4 * p + 3] = 255;
     }
     return out;

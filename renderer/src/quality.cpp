@@ -4,12 +4,12 @@ namespace stone {
 
 const std::vector<QualityPreset>& quality_presets() {
     static const std::vector<QualityPreset> presets = {
-        {"fast", "Gouraud, nearest texels, affine, 4 subpixel bits, fast maths",
-         ShadingModel::Gouraud, TextureFilter::Nearest, false, 4, 1, true},
+        {"fast", "Gouraud, nearest texels, affine, 4 subpixel bits, fast maths, render scale 1/2",
+         ShadingModel::Gouraud, TextureFilter::Nearest, false, 4, 1, true, 0.5f},
         {"balanced", "Phong, bilinear, perspective-correct, 8 subpixel bits", ShadingModel::Phong,
-         TextureFilter::Bilinear, true, 8, 1, false},
+         TextureFilter::Bilinear, true, 8, 1, false, 1.0f},
         {"exact", "balanced with 4x4 supersampling", ShadingModel::Phong, TextureFilter::Bilinear,
-         true, 8, 4, false},
+         true, 8, 4, false, 1.0f},
     };
     return presets;
 }
@@ -27,6 +27,7 @@ void apply_quality_preset(const QualityPreset& preset, Scene& scene, RenderSetti
     settings.subpixelBits = preset.subpixelBits;
     settings.supersample = preset.supersample;
     settings.fastMath = preset.fastMath;
+    settings.renderScale = preset.renderScale;
 }
 
 }  // namespace stone

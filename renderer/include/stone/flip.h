@@ -34,7 +34,7 @@ struct FlipResult {
 FlipResult flip(const Image8& reference, const Image8& test,
                 double pixelsPerDegree = kFlipDefaultPixelsPerDegree);
 
-// The FLIP map as a heatmap image (the ramp of error_heatmap: black, red, yellow, white).
+// The FLIP map as a heatmap image (magma, as error_heatmap).
 Image8 flip_heatmap(const FlipResult& result);
 
 }  // namespace stone

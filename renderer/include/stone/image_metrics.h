@@ -24,7 +24,8 @@ ImageError compare_images(const Image8& a, const Image8& b);
 // heatmap_image, so small errors stay visible.
 Image8 error_heatmap(const Image8& a, const Image8& b);
 
-// Values in [0, 1] (row 0 = top) on a black -> red -> yellow -> white ramp.
+// Values in [0, 1] (row 0 = top; outside clamped, NaN as 1) in the magma colour map: near-black
+// through purple and orange to light yellow.
 Image8 heatmap_image(const std::vector<float>& values, int width, int height);
 
 }  // namespace stone

@@ -1,5 +1,5 @@
 // The speed/accuracy ladder's named presets: each fixes every setting that trades time for error
-// (shading model, texture filter, interpolation, vertex snapping, supersampling).
+// (shading model, texture filter, interpolation, vertex snapping, supersampling, render scale).
 // `stonelab-cli accuracy` measures what each costs and how wrong it is.
 #pragma once
 
@@ -20,9 +20,11 @@ struct QualityPreset {
     int subpixelBits;
     int supersample;
     bool fastMath;
+    float renderScale;
 };
 
-// fast:     Gouraud, nearest texels, affine interpolation, 4 subpixel bits, 1 sample, fast maths
+// fast:     Gouraud, nearest texels, affine interpolation, 4 subpixel bits, 1 sample, fast maths,
+//           half the pixels on each axis (render scale 0.5)
 // balanced: Phong, bilinear, perspective-correct, 8 subpixel bits, 1 sample
 // exact:    balanced with 4x4 supersampling
 const std::vector<QualityPreset>& quality_presets();
