@@ -325,6 +325,7 @@ TEST_F(LabGui, AccuracyPanelMeasuresThePresetsAndShowsTheHeatmap) {
     const Shot fast = lab.shot();
     EXPECT_EQ(fast.state["shading"], "gouraud");
     EXPECT_EQ(fast.state["subpixel_bits"], 4);
+    EXPECT_EQ(fast.state["drawn_at"], 0.5);
 }
 
 TEST_F(LabGui, KeyboardMouseAndFileDialogChangeWhatIsDrawn) {
@@ -387,6 +388,12 @@ TEST_F(LabGui, KeyboardMouseAndFileDialogChangeWhatIsDrawn) {
     EXPECT_LT(
         mean_abs_difference(region(loaded, "viewport_image"), region(refused, "viewport_image")),
         0.002f);
+
+    // A tap whose press and release reach the window between two frames (one xdotool call, no
+    // pause: both land in one poll of events) still counts: G cycles physically based -> flat.
+    ASSERT_EQ(refused.state["shading"], "pbr");
+    lab.xdo("keydown --delay 0 g keyup --delay 0 g sleep 0.3");
+    EXPECT_EQ(lab.shot().state["shading"], "flat");
 }
 
 // Resizing to 1x1 and to 8K neither crashes the lab nor stops it drawing.

@@ -192,24 +192,29 @@ void Lab::frame(float dtSeconds) {
 
 void Lab::handle_hotkeys(bool& changed) {
     const ImGuiIO& io = ImGui::GetIO();
-    if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) {  // not a text key: works in the dialog too
-        if (screenshotPath_.empty()) screenshotPath_ = "stonelab-screenshot.png";
-        request_screenshot();
-    }
-    if (io.WantTextInput) return;
-    const bool ctrl = io.KeyCtrl;
-    if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) {
-        open_file_dialog();
-    } else if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) {
-        save_scene_dialog();
-    } else if (dialog_.visible()) {
-        return;  // the dialog has the keyboard
-    } else if (ImGui::IsKeyPressed(GLFW_KEY_G, false)) {
-        scene_.shading = stone::ShadingModel((int(scene_.shading) + 1) % 4);
-        changed = true;
-    } else if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) {
-        frame_mesh();
-        changed = true;
+    std::vector<KeyPress> presses;
+    presses.swap(keyPresses_);
+    for (const KeyPress& press : presses) {
+        if (press.key == GLFW_KEY_F12) {  // not a text key: works in the dialog too
+            if (screenshotPath_.empty()) screenshotPath_ = "stonelab-screenshot.png";
+            request_screenshot();
+            continue;
+        }
+        if (io.WantTextInput) continue;
+        const bool ctrl = press.mods & GLFW_MOD_CONTROL;
+        if (ctrl && press.key == GLFW_KEY_O) {
+            open_file_dialog();
+        } else if (ctrl && press.key == GLFW_KEY_S) {
+            save_scene_dialog();
+        } else if (dialog_.visible() || ctrl) {
+            continue;  // the dialog has the keyboard
+        } else if (press.key == GLFW_KEY_G) {
+            scene_.shading = stone::ShadingModel((int(scene_.shading) + 1) % 4);
+            changed = true;
+        } else if (press.key == GLFW_KEY_F) {
+            frame_mesh();
+            changed = true;
+        }
     }
 }
 
@@ -654,6 +659,7 @@ void Lab::write_screenshot() {
     state["showing_accuracy"] = showAccuracy_;
     state["subpixel_bits"] = settings_.subpixelBits;
     state["supersample"] = settings_.supersample;
+    state["drawn_at"] = settings_.renderScale;
     try {
         stone::write_file(
             screenshotPath_ + ".json",

@@ -39,6 +39,10 @@ class Lab {
     void frame(float dtSeconds);
     // Opens a mesh (.obj .ply .off .stl) or scene (.json) off the UI thread.
     void open_path(const std::string& path);
+    // A key press from GLFW's key callback, kept for the next frame's hotkeys: ImGui 1.86 keeps
+    // only each key's state, so a key pressed and released between two frames (a quick tap at a
+    // low frame rate, or xdotool's `key`) never showed as pressed.
+    void queue_key(int key, int mods) { keyPresses_.push_back({key, mods}); }
     // The next frame that shows the current settings writes the window to the screenshot path
     // (atomically: a temporary file renamed into place) plus a .json of layout and state.
     void request_screenshot() { screenshotRequested_ = true; }
@@ -61,6 +65,10 @@ class Lab {
 
     // lab.cpp
     void handle_hotkeys(bool& changed);
+    struct KeyPress {
+        int key, mods;
+    };
+    std::vector<KeyPress> keyPresses_;  // since the last frame, in order
     void draw_views(bool& changed);
     void draw_view_image(const ViewTexture& texture, const Rect& area, Rect& shown);
     void draw_overlays(const Rect& shown);

@@ -97,6 +97,15 @@ void on_glfw_error(int code, const char* message) {
     std::fprintf(stderr, "glfw error %d: %s\n", code, message);
 }
 
+// ImGui's key callback, which on_key passes every event on to.
+GLFWkeyfun imguiKeyCallback = nullptr;
+
+void on_key(GLFWwindow* window, int key, int scancode, int action, int mods) {
+    auto* lab = static_cast<lab::Lab*>(glfwGetWindowUserPointer(window));
+    if (lab && action == GLFW_PRESS) lab->queue_key(key, mods);
+    if (imguiKeyCallback) imguiKeyCallback(window, key, scancode, action, mods);
+}
+
 void on_drop(GLFWwindow* window, int count, const char** paths) {
     auto* lab = static_cast<lab::Lab*>(glfwGetWindowUserPointer(window));
     if (lab && count > 0) lab->open_path(paths[0]);
@@ -134,6 +143,7 @@ int run(const Options& options) {
         lab::Lab lab(window, std::move(scene), options.screenshotPath, options.paused);
         glfwSetWindowUserPointer(window, &lab);
         glfwSetDropCallback(window, on_drop);
+        imguiKeyCallback = glfwSetKeyCallback(window, on_key);
         int frame = 0;
         double waitedFrom = 0.0;
         double last = glfwGetTime();
