@@ -447,19 +447,17 @@ TEST(Render, RenderScaleIsTheSmallerFrameUpscaled) {
     renderer.render(scene, settings, request, scaled);
     const RenderSettings half{.width = 167, .height = 95};  // 333 * 0.5 and 190 * 0.5, rounded
     renderer.render(scene, half, request, small);
+    // `image` is `from` upscaled to w x h.
+    const auto expect_upscaled = [](const Image8& image, const Image8& from, int w, int h, View v) {
+        ASSERT_EQ(image.width, w);
+        ASSERT_EQ(image.height, h);
+        Image8 expected{w, h, std::vector<std::uint8_t>(image.rgba.size())};
+        upscale_bilinear(from, expected, 0, h);
+        EXPECT_EQ(image.rgba, expected.rgba) << to_string(v) << " at " << w << "x" << h;
+    };
     for (int v = 0; v < kViewCount; ++v) {
-        const Image8& image = scaled.views[v];
-        ASSERT_EQ(image.width, 333);
-        ASSERT_EQ(image.height, 190);
-        Image8 expected{333, 190, std::vector<std::uint8_t>(image.rgba.size())};
-        upscale_bilinear(small.views[v], expected, 0, 190);
-        EXPECT_EQ(image.rgba, expected.rgba) << to_string(View(v));
-        const Image8& thumbnail = scaled.thumbnails[v];
-        ASSERT_EQ(thumbnail.width, 120);
-        ASSERT_EQ(thumbnail.height, 60);
-        Image8 expectedThumbnail{120, 60, std::vector<std::uint8_t>(thumbnail.rgba.size())};
-        upscale_bilinear(small.thumbnails[v], expectedThumbnail, 0, 60);
-        EXPECT_EQ(thumbnail.rgba, expectedThumbnail.rgba) << to_string(View(v));
+        expect_upscaled(scaled.views[v], small.views[v], 333, 190, View(v));
+        expect_upscaled(scaled.thumbnails[v], small.thumbnails[v], 120, 60, View(v));
     }
     for (float bad : {0.0f, 0.05f, 1.5f, NAN}) {
         settings.renderScale = bad;

@@ -83,22 +83,24 @@ struct TileScratch {
     TileBuffers reduced;
 };
 
-// The tile's pixels as its storage holds them.
-PixelRect pixels_of(const TileVisibility& tile, const TileBuffers& b, glm::vec3 background) {
+// Pixels [x0, x1) x [y0, y1) as `b` holds them, rows `stride` apart; with `spans`, only in the
+// tile's spans.
+PixelRect pixels_of(const TileBuffers& b, int x0, int y0, int x1, int y1, std::size_t stride,
+                    glm::vec3 background, const TileVisibility* spans) {
     const auto data = [](const auto& v) { return v.empty() ? nullptr : v.data(); };
-    return {.x0 = tile.x0,
-            .y0 = tile.y0,
-            .x1 = tile.x1,
-            .y1 = tile.y1,
-            .stride = std::size_t(tile.groupsPerRow * kLanes),
+    return {.x0 = x0,
+            .y0 = y0,
+            .x1 = x1,
+            .y1 = y1,
+            .stride = stride,
             .color = b.color.data(),
             .depth = b.depth.data(),
             .normal = data(b.normal),
             .overdraw = data(b.overdraw),
             .lighting = data(b.lighting),
             .uv = data(b.uv),
-            .spanBegin = tile.spanBegin.data(),
-            .spanEnd = tile.spanEnd.data(),
+            .spanBegin = spans ? spans->spanBegin.data() : nullptr,
+            .spanEnd = spans ? spans->spanEnd.data() : nullptr,
             .background = background};
 }
 
@@ -129,19 +131,8 @@ PixelRect downsample(const PixelRect& big, int k, TileBuffers& small) {
             if (big.lighting) small.lighting[i] = big.lighting[first];
             if (big.uv) small.uv[i] = big.uv[first];
         }
-    const auto data = [](const auto& v) { return v.empty() ? nullptr : v.data(); };
-    return {.x0 = big.x0 / k,
-            .y0 = big.y0 / k,
-            .x1 = big.x1 / k,
-            .y1 = big.y1 / k,
-            .stride = std::size_t(w),
-            .color = small.color.data(),
-            .depth = small.depth.data(),
-            .normal = data(small.normal),
-            .overdraw = data(small.overdraw),
-            .lighting = data(small.lighting),
-            .uv = data(small.uv),
-            .background = big.background};
+    return pixels_of(small, big.x0 / k, big.y0 / k, big.x1 / k, big.y1 / k, std::size_t(w),
+                     big.background, nullptr);
 }
 
 // The rectangle's values (every row held whole) copied into the frame's float buffers.
@@ -243,8 +234,8 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
     for (int v = 0; v < kViewCount; ++v) {
         upscale(s.scaled.views[v], frame.views[v], request.views & view_bit(View(v)),
                 settings.width, settings.height);
-        upscale(s.scaled.thumbnails[v], frame.thumbnails[v],
-                request.thumbnails & view_bit(View(v)), thumbnailWidth, thumbnailHeight);
+        upscale(s.scaled.thumbnails[v], frame.thumbnails[v], request.thumbnails & view_bit(View(v)),
+                thumbnailWidth, thumbnailHeight);
     }
     std::swap(frame.floats, s.scaled.floats);
     stats.times.totalMs += ms_since(t);
@@ -433,7 +424,9 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
             }
 
             // Resolve: the tile's pixels into every image asked for, while they are in cache.
-            PixelRect pixels = pixels_of(visibility, scratch.drawn, u.background);
+            PixelRect pixels =
+                pixels_of(scratch.drawn, x0, y0, x1, y1,
+                          std::size_t(visibility.groupsPerRow * kLanes), u.background, &visibility);
             if (samples > 1) pixels = downsample(pixels, samples, scratch.reduced);
             if (request.floats) copy_floats(pixels, frame.floats);
             for (int v = 0; v < kViewCount; ++v) {
