@@ -231,8 +231,11 @@ TEST_F(LabGui, RefusesBadArgumentsAndABadStartingFileWithOneErrorLine) {
 // A running lab driven by xdotool: F12 writes a screenshot once the shown frame is current.
 class RunningLab {
   public:
-    RunningLab(const stone::test::TempDir& dir) : png_(dir.file("live.png")) {
-        pid_ = spawn({STONE_LAB, "--size", "1280x800", "--paused", "--screenshot", png_});
+    explicit RunningLab(const stone::test::TempDir& dir, bool paused = true) : dir_(dir.path()) {
+        std::vector<std::string> args = {STONE_LAB, "--size", "1280x800", "--screenshot",
+                                         dir.file("live.png")};
+        if (paused) args.push_back("--paused");
+        pid_ = spawn(args);
         window_ =
             output("timeout 30 xdotool search --sync --onlyvisible --name '^stonelab$' | head -1");
         xdo("windowfocus " + window_);
@@ -274,16 +277,32 @@ class RunningLab {
     void type(const std::string& text) { xdo("type --delay 30 '" + text + "'"); }
     void xdo(const std::string& args) { std::system(("xdotool " + args).c_str()); }
 
+    // The PNGs F12 has written so far (live-<time>.png beside the --screenshot path).
+    std::set<std::string> snapshots() const {
+        std::set<std::string> names;
+        for (const auto& e : std::filesystem::directory_iterator(dir_)) {
+            const std::string name = e.path().filename().string();
+            if (name.rfind("live-", 0) == 0 && e.path().extension() == ".png")
+                names.insert(e.path().string());
+        }
+        return names;
+    }
+
+    // F12, and the new file it writes.
     Shot shot() {
-        std::filesystem::remove(png_);
+        const std::set<std::string> before = snapshots();
         key("F12");
-        for (int i = 0; i < 300 && !std::filesystem::exists(png_); ++i)
+        for (int i = 0; i < 300; ++i) {
+            for (const std::string& png : snapshots())
+                if (!before.count(png)) return read_shot(png);
             std::this_thread::sleep_for(100ms);
-        return read_shot(png_);
+        }
+        ADD_FAILURE() << "F12 wrote no new screenshot within 30 s";
+        return {};
     }
 
   private:
-    std::string png_;
+    std::string dir_;
     pid_t pid_ = -1;
     std::string window_;
 };
@@ -397,6 +416,18 @@ TEST_F(LabGui, KeyboardMouseAndFileDialogChangeWhatIsDrawn) {
 }
 
 // Resizing to 1x1 and to 8K neither crashes the lab nor stops it drawing.
+// F12 while the pulse animates (the settings change every frame) takes the next finished frame,
+// into a new timestamped file each time, each with its state beside it.
+TEST_F(LabGui, F12WritesANewScreenshotEachTimeWhileTheSceneAnimates) {
+    RunningLab lab(dir_, false);
+    ASSERT_TRUE(lab.ok());
+    const Shot first = lab.shot();
+    const Shot second = lab.shot();
+    ASSERT_EQ(lab.snapshots().size(), 2u);
+    EXPECT_GT(second.state["frame_version"].get<int>(), first.state["frame_version"].get<int>());
+    EXPECT_GT(distinct_colors(region(second, "viewport_image")), 2000u);
+}
+
 TEST_F(LabGui, SurvivesResizingTo1x1AndTo8K) {
     RunningLab lab(dir_);
     ASSERT_TRUE(lab.ok());

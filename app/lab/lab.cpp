@@ -13,9 +13,11 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <glm/geometric.hpp>
@@ -186,7 +188,16 @@ void Lab::frame(float dtSeconds) {
     glClearColor(0.08f, 0.08f, 0.09f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    if (screenshotRequested_ && settled()) write_screenshot();
+    if (screenshotRequested_ && settled()) {
+        screenshotRequested_ = false;
+        write_screenshot(screenshotPath_);
+    }
+    // While the scene animates its settings change every frame and never settle: the next
+    // finished frame drawn from the settings of the key press or later is the one.
+    if (snapshotRequested_ && (animated() ? shown_.version >= snapshotVersion_ : settled())) {
+        snapshotRequested_ = false;
+        write_screenshot(snapshot_path());
+    }
     push_history(uiMs_, dtSeconds * 1000.0f);
 }
 
@@ -196,8 +207,7 @@ void Lab::handle_hotkeys(bool& changed) {
     presses.swap(keyPresses_);
     for (const KeyPress& press : presses) {
         if (press.key == GLFW_KEY_F12) {  // not a text key: works in the dialog too
-            if (screenshotPath_.empty()) screenshotPath_ = "stonelab-screenshot.png";
-            request_screenshot();
+            request_snapshot();
             continue;
         }
         if (io.WantTextInput) continue;
@@ -615,8 +625,27 @@ void Lab::frame_mesh() {
 
 // ---- 5. Screenshots ----------------------------------------------------------------------------
 
-void Lab::write_screenshot() {
-    screenshotRequested_ = false;
+void Lab::request_snapshot() {
+    snapshotRequested_ = true;
+    snapshotVersion_ = version_;
+}
+
+std::string Lab::snapshot_path() const {
+    const fs::path base = fs::path(screenshotPath_.empty() ? "stonelab.png" : screenshotPath_);
+    const auto now = std::chrono::system_clock::now();
+    const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
+    const int ms =
+        int(std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() %
+            1000);
+    std::tm local{};
+    localtime_r(&seconds, &local);
+    char stamp[64];
+    std::snprintf(stamp, sizeof stamp, "-%04d%02d%02d-%02d%02d%02d-%03d", local.tm_year + 1900,
+                  local.tm_mon + 1, local.tm_mday, local.tm_hour, local.tm_min, local.tm_sec, ms);
+    return (base.parent_path() / (base.stem().string() + stamp + ".png")).string();
+}
+
+void Lab::write_screenshot(const std::string& path) {
     int w = 0, h = 0;
     glfwGetFramebufferSize(window_, &w, &h);
     stone::Image8 image;
@@ -662,11 +691,12 @@ void Lab::write_screenshot() {
     state["drawn_at"] = settings_.renderScale;
     try {
         stone::write_file(
-            screenshotPath_ + ".json",
+            path + ".json",
             state.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-        stone::write_png(screenshotPath_, image);  // last: its appearance means both are complete
+        stone::write_png(path, image);  // last: its appearance means both are complete
         ++screenshotsWritten_;
-        status_ = "screenshot " + screenshotPath_;
+        // The file name alone keeps the status on one line, so the panel below does not move.
+        status_ = "screenshot " + fs::path(path).filename().string();
         statusIsError_ = false;
     } catch (const std::exception& e) {
         status_ = std::string("screenshot failed: ") + e.what();

@@ -46,6 +46,10 @@ class Lab {
     // The next frame that shows the current settings writes the window to the screenshot path
     // (atomically: a temporary file renamed into place) plus a .json of layout and state.
     void request_screenshot() { screenshotRequested_ = true; }
+    // F12: a new timestamped PNG (and its .json) next to the screenshot path, or in the current
+    // folder, of the next finished frame drawn from the settings as they are now; while nothing
+    // animates, of the frame that shows them (as request_screenshot).
+    void request_snapshot();
     bool screenshot_written() const { return screenshotsWritten_ > 0; }
     // True when the shown frame was rendered from the current settings and nothing is loading.
     bool settled() const;
@@ -82,7 +86,9 @@ class Lab {
     void adopt_scene(stone::Scene scene);
     void frame_mesh();
     void poll_accuracy();
-    void write_screenshot();
+    void write_screenshot(const std::string& path);
+    // The file F12 writes next: the screenshot path's stem (or "stonelab") and the local time.
+    std::string snapshot_path() const;
     void remember(const std::string& name);
     void add_recent(const std::string& path);
     std::uint32_t full_size_views() const;
@@ -155,6 +161,8 @@ class Lab {
     std::vector<std::string> recent_;
     std::string screenshotPath_;
     bool screenshotRequested_ = false;
+    bool snapshotRequested_ = false;
+    std::uint64_t snapshotVersion_ = 0;  // the settings' version when F12 was pressed
     int screenshotsWritten_ = 0;
     std::map<std::string, Rect> layoutRects_;
 };
