@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "stone/image_io.h"
+#include "stone/scene_io.h"
 #include "temp_dir.h"
 
 extern char** environ;
@@ -426,6 +427,32 @@ TEST_F(LabGui, F12WritesANewScreenshotEachTimeWhileTheSceneAnimates) {
     ASSERT_EQ(lab.snapshots().size(), 2u);
     EXPECT_GT(second.state["frame_version"].get<int>(), first.state["frame_version"].get<int>());
     EXPECT_GT(distinct_colors(region(second, "viewport_image")), 2000u);
+}
+
+// Save scene writes the view as the user orbited it, not the camera the scene was opened with.
+TEST_F(LabGui, SaveSceneWritesTheOrbitedCamera) {
+    RunningLab lab(dir_);
+    ASSERT_TRUE(lab.ok());
+    const Shot start = lab.shot();
+    const std::vector<float> v = start.rect("viewport_image");
+    const int x = int(v[0] + v[2] / 2), y = int(v[1] + v[3] / 2);
+    lab.xdo("mousemove " + std::to_string(x) + " " + std::to_string(y) +
+            " sleep 0.1 mousedown 1 sleep 0.1 mousemove " + std::to_string(x + 200) + " " +
+            std::to_string(y) + " sleep 0.2 mouseup 1 sleep 0.2");
+    const std::string saved = dir_.file("saved.json");
+    lab.key("ctrl+s");
+    lab.key("ctrl+a");
+    lab.type(saved);
+    lab.key("Return");
+    lab.shot();  // the save happened before this frame was drawn
+    const nlohmann::json written = nlohmann::json::parse(stone::test::read_file(saved));
+    const nlohmann::json original =
+        nlohmann::json::parse(stone::test::read_file(stone::builtin_scene_path()));
+    const auto eye = written.at("camera").at("eye").get<std::vector<float>>();
+    const auto before = original.at("camera").at("eye").get<std::vector<float>>();
+    float moved = 0.0f;
+    for (int i = 0; i < 3; ++i) moved += std::fabs(eye[std::size_t(i)] - before[std::size_t(i)]);
+    EXPECT_GT(moved, 0.1f) << written.at("camera").dump();
 }
 
 TEST_F(LabGui, SurvivesResizingTo1x1AndTo8K) {

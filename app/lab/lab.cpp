@@ -154,6 +154,7 @@ void Lab::frame(float dtSeconds) {
                     break;
                 case DialogPurpose::SaveScene: {
                     stone::Scene copy = scene_;
+                    copy.camera = camera_from_orbit(scene_.camera, orbit_);  // the view shown
                     std::error_code ec;
                     const fs::path rel =
                         fs::relative(scene_.meshPath, fs::path(*chosen).parent_path(), ec);

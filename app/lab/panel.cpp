@@ -130,9 +130,9 @@ bool Lab::panel_file() {
         "window opens it too.");
     ImGui::SameLine();
     if (ImGui::Button("Save scene...")) save_scene_dialog();
-    tip("Save lights, camera, material overrides and settings as scene JSON "
-        "(docs/scene-format.md). "
-        "Ctrl+S.");
+    tip("Save the mesh path, lights, the camera as you see it, material overrides, shading model, "
+        "background and star field as scene JSON (docs/scene-format.md). Render settings (filter, "
+        "threads, quality) are not part of a scene. Ctrl+S.");
     ImGui::SameLine();
     if (ImGui::Button("Save PNG...")) {
         dialogPurpose_ = DialogPurpose::SavePng;
@@ -209,6 +209,7 @@ bool Lab::panel_lights() {
         ImGui::PushID(1000 + int(i));
         changed |= light_header("Point", i, l.enabled, nullptr, remove);
         changed |= ImGui::DragFloat3("position", &l.position.x, 0.02f);
+        tip("World position of the light; drag a field or double-click to type.");
         changed |= ImGui::ColorEdit3("colour", &l.color.x, ImGuiColorEditFlags_Float);
         changed |= ImGui::SliderFloat("intensity", &l.intensity, 0.0f, 4.0f);
         changed |= ImGui::SliderFloat("radius", &l.radius, 0.0f, 20.0f);
@@ -219,8 +220,11 @@ bool Lab::panel_lights() {
             "with the period. Needs a new frame every display refresh while on.");
         if (l.pulse.enabled) {
             changed |= ImGui::SliderFloat("min radius", &l.pulse.minRadius, 0.0f, 20.0f);
+            tip("The smallest radius of the pulse.");
             changed |= ImGui::SliderFloat("max radius", &l.pulse.maxRadius, 0.0f, 20.0f);
+            tip("The largest radius of the pulse.");
             changed |= ImGui::SliderFloat("period s", &l.pulse.periodSeconds, 0.1f, 30.0f);
+            tip("Seconds from one smallest radius to the next.");
         }
         ImGui::PopID();
     }
@@ -231,6 +235,7 @@ bool Lab::panel_lights() {
         ImGui::PushID(2000 + int(i));
         changed |= light_header("Spot", i, l.enabled, nullptr, remove);
         changed |= ImGui::DragFloat3("position", &l.position.x, 0.02f);
+        tip("World position of the spot's apex.");
         changed |= direction_widget("direction", l.direction);
         changed |= ImGui::ColorEdit3("colour", &l.color.x, ImGuiColorEditFlags_Float);
         changed |= ImGui::SliderFloat("intensity", &l.intensity, 0.0f, 4.0f);
@@ -239,6 +244,8 @@ bool Lab::panel_lights() {
         changed |= ImGui::SliderFloat("outer deg", &l.outerAngleDegrees, 0.0f, 90.0f);
         tip("Zero outside this angle; soft edge between inner and outer, a hard cut when equal.");
         changed |= ImGui::SliderFloat("range", &l.range, 0.0f, 30.0f);
+        tip("Distance where the spot reaches zero (its falloff's radius); groups of pixels wholly "
+            "beyond it skip the light's square roots and divisions.");
         changed |= falloff_combo(l.falloff);
         ImGui::PopID();
     }
@@ -284,13 +291,15 @@ bool Lab::panel_material() {
         o.specularPower = power;
         changed = true;
     }
-    tip("Blinn-Phong exponent: higher = smaller, sharper highlight. Same cost at any value.");
+    tip("Blinn-Phong exponent: higher = smaller, sharper highlight. Whole powers from 1 to 1024 "
+        "are raised by squaring (about log2 n multiplies); other values by a log and an exp, "
+        "a little dearer. 0: the highlight is 1 wherever the light reaches.");
     float intensity = o.specularIntensity.value_or(base.specularIntensity);
     if (ImGui::SliderFloat("specular", &intensity, 0.0f, 2.0f)) {
         o.specularIntensity = intensity;
         changed = true;
     }
-    tip("Blinn-Phong specular intensity. 0 skips nothing: the highlight is still evaluated.");
+    tip("Blinn-Phong specular intensity. 0 skips the highlight: no half vector, no power.");
     float metallic = o.metallic.value_or(base.metallic);
     if (ImGui::SliderFloat("metallic", &metallic, 0.0f, 1.0f)) {
         o.metallic = metallic;
@@ -336,9 +345,12 @@ bool Lab::panel_material() {
         settings_.wrap = stone::TextureWrap(wrap);
         changed = true;
     }
+    tip("Texture coordinates outside 0..1: repeat tiles the texture, clamp stretches its edge "
+        "texels. The same cost.");
     changed |= ImGui::Checkbox("perspective-correct", &settings_.perspectiveCorrect);
-    tip("Off: affine interpolation (textures swim and bend on big, slanted triangles); saves one "
-        "divide per pixel.");
+    tip("Off: affine interpolation (textures swim and bend on big, slanted triangles). The same "
+        "cost here: the pixel stage divides by the weights' sum either way. An accuracy rung to "
+        "compare, not a speed-up.");
     return changed;
 }
 
@@ -350,6 +362,8 @@ bool Lab::panel_pipeline() {
     changed |= ImGui::Checkbox("star field", &scene_.stars.enabled);
     tip("Depth-tested points behind the scene; cost grows with the count.");
     changed |= ImGui::SliderInt("stars", &scene_.stars.count, 0, 20000);
+    tip("How many stars: each is projected once a frame and drawn by its tile; the cost grows "
+        "with the count.");
     ImGui::Checkbox("wireframe overlay", &wireframe_);
     tip("Draws the edges of front-facing triangles over the output (UI only, not depth tested; "
         "off above 60k triangles).");
@@ -360,6 +374,8 @@ bool Lab::panel_pipeline() {
     changed |= ImGui::SliderFloat("render scale", &renderScale_, 0.25f, 2.0f, "%.2fx");
     tip("Render resolution relative to the viewport. Cost grows with the square of it.");
     changed |= ImGui::ColorEdit3("background", &scene_.background.x, ImGuiColorEditFlags_Float);
+    tip("Colour where no surface is (display values; linearised for the physically based model). "
+        "Free: the tiles write it straight into the image.");
     return changed;
 }
 
@@ -376,6 +392,8 @@ bool Lab::panel_camera() {
         "precision.");
     changed |= ImGui::SliderFloat("far", &scene_.camera.farPlane, scene_.camera.nearPlane * 2.0f,
                                   1e5f, "%.1f", ImGuiSliderFlags_Logarithmic);
+    tip("Far clip plane: geometry beyond is clipped away (a mesh wholly beyond costs nothing). "
+        "Depth precision depends on far / near.");
     if (ImGui::Button("frame mesh (F)")) {
         frame_mesh();
         changed = true;
