@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <csignal>
@@ -11,6 +12,9 @@
 
 #include "stone/error.h"
 #include "stone/image_io.h"
+#include "stone/mesh_io.h"
+#include "stone/scene_io.h"
+#include "stone/texture.h"
 #include "temp_dir.h"
 
 namespace stone {
@@ -77,6 +81,35 @@ TEST(FileWrite, RefusesWhatIsNotARegularFileAndAMissingFolder) {
               std::string::npos);
     const std::string missing = dir.file("no/such/folder/a.png");
     EXPECT_NE(message_of([&] { write_file(missing, "x"); }).find(missing), std::string::npos);
+}
+
+// Inputs that are not files are refused at once, naming the path and what is there, where a
+// reader would block (a FIFO waits for a writer) or read forever (a device).
+TEST(FileRead, RefusesFifosDevicesAndFoldersAtOnce) {
+    test::TempDir dir;
+    const std::string fifo = dir.file("pipe");
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    for (const char* ext : {".obj", ".off", ".ply", ".png", ".json"}) {
+        const std::string path = fifo + ext;
+        ASSERT_EQ(mkfifo(path.c_str(), 0600), 0);
+        const std::string message = message_of([&] {
+            if (std::string(ext) == ".png")
+                load_texture(path);
+            else if (std::string(ext) == ".json")
+                load_scene(path);
+            else
+                load_mesh(path);
+        });
+        EXPECT_NE(message.find(path + ": is a FIFO"), std::string::npos) << message;
+    }
+    EXPECT_NE(message_of([] { load_texture("/dev/zero"); }).find("/dev/zero: is a device"),
+              std::string::npos);
+    EXPECT_NE(message_of([] { load_scene("/dev/null"); }).find("/dev/null: is a device"),
+              std::string::npos);
+    EXPECT_NE(message_of([&] { load_texture(dir.path()); }).find("is a folder"), std::string::npos);
+    EXPECT_EQ(regular_file_size(dir.file("none")), std::nullopt);
+    write_file(dir.file("five"), "12345");
+    EXPECT_EQ(regular_file_size(dir.file("five")), 5u);
 }
 
 }  // namespace

@@ -20,6 +20,14 @@ std::string reason(int error) {
     return std::strerror(error);
 }
 
+const char* kind_of(mode_t mode) {
+    if (S_ISDIR(mode)) return "a folder";
+    if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+    if (S_ISSOCK(mode)) return "a socket";
+    if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+    return "not a regular file";
+}
+
 // A name beside `path` that no other writer (thread or process) picks.
 std::string temporary_name(const std::string& path) {
     static std::atomic<unsigned> counter{0};
@@ -27,6 +35,15 @@ std::string temporary_name(const std::string& path) {
 }
 
 }  // namespace
+
+std::optional<std::uint64_t> regular_file_size(const std::string& path) {
+    struct stat st {};
+    if (stat(path.c_str(), &st) != 0) return std::nullopt;
+    if (!S_ISREG(st.st_mode))
+        throw Error(path + ": is " + std::string(kind_of(st.st_mode)) +
+                    ", not a regular file; refused");
+    return std::uint64_t(st.st_size);
+}
 
 void write_file(const std::string& path, std::string_view bytes) {
     struct stat st {};

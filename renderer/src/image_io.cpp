@@ -4,7 +4,6 @@
 #include <stb_image.h>
 #include <stb_image_write.h>
 
-#include <sys/stat.h>
 #include <memory>
 
 #include "stone/error.h"
@@ -13,9 +12,7 @@
 namespace stone {
 
 Texture load_texture(const std::string& path) {
-    struct stat st {};
-    if (stat(path.c_str(), &st) != 0) throw Error(path + ": texture not found");
-    if (S_ISDIR(st.st_mode)) throw Error(path + ": is a directory, not an image");
+    if (!regular_file_size(path)) throw Error(path + ": texture not found");
     int w = 0, h = 0, channels = 0;
     if (!stbi_info(path.c_str(), &w, &h, &channels))
         throw Error(path + ": not a readable image (" + stbi_failure_reason() + ")");

@@ -1,25 +1,24 @@
 // load_mesh: picks the reader by extension, reads the file within the size limit.
 #include "stone/mesh_io.h"
 
-#include <sys/stat.h>
 #include <algorithm>
 #include <fstream>
 
 #include "mesh_loading.h"
 #include "stone/error.h"
+#include "stone/file_io.h"
 
 namespace stone {
 
 bool read_text_file(const std::string& path, std::string& out) {
-    struct stat st {};
-    if (stat(path.c_str(), &st) != 0) return false;
-    if (S_ISDIR(st.st_mode)) throw Error(path + ": is a directory, not a file");
-    if (std::size_t(st.st_size) > kMaxMeshFileBytes)
-        throw Error(path + ": file is " + std::to_string(st.st_size) + " bytes, above the " +
+    const std::optional<std::uint64_t> size = regular_file_size(path);
+    if (!size) return false;
+    if (*size > kMaxMeshFileBytes)
+        throw Error(path + ": file is " + std::to_string(*size) + " bytes, above the " +
                     std::to_string(kMaxMeshFileBytes) + "-byte limit");
     std::ifstream in(path, std::ios::binary);
     if (!in) return false;
-    out.assign(std::size_t(st.st_size), '\0');
+    out.assign(std::size_t(*size), '\0');
     in.read(out.data(), std::streamsize(out.size()));
     out.resize(std::size_t(in.gcount()));
     return true;

@@ -364,10 +364,9 @@ LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
 }
 
 LoadedScene load_scene(const std::string& path, LoadProgress* progress) {
-    struct stat st {};
-    if (stat(path.c_str(), &st) != 0) throw Error(path + ": scene file not found");
-    if (S_ISDIR(st.st_mode)) throw Error(path + ": is a directory, not a scene file");
-    if (std::size_t(st.st_size) > kMaxSceneFileBytes)
+    const std::optional<std::uint64_t> size = regular_file_size(path);
+    if (!size) throw Error(path + ": scene file not found");
+    if (*size > kMaxSceneFileBytes)
         throw Error(path + ": scene file is larger than " + std::to_string(kMaxSceneFileBytes) +
                     " bytes");
     std::ifstream in(path, std::ios::binary);
