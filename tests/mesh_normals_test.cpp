@@ -41,6 +41,34 @@ TEST(ComputeNormals, ShallowEdgeIsSmoothEvenAcrossAUvSeam) {
     EXPECT_NEAR(glm::degrees(std::acos(left.y)), 10.0f, 0.1f);
 }
 
+// A cone of 5,000 slices meets at its apex with 5,000 distinct face normals: past the limit for
+// the crease there, the apex's corners share the weighted sum of all (the axis), in time linear
+// in the slices; the rim keeps the crease rule.
+TEST(ComputeNormals, AVertexOfThousandsOfFacesStaysLinear) {
+    constexpr int n = 5000;
+    Mesh m;
+    m.positions.push_back({0, 1, 0});
+    for (int i = 0; i < n; ++i) {
+        const float a = 6.2831853f * float(i) / n;
+        m.positions.push_back({std::cos(a), 0, std::sin(a)});
+    }
+    for (int i = 0; i < n; ++i)
+        m.indices.insert(m.indices.end(),
+                         {0u, std::uint32_t(1 + (i + 1) % n), std::uint32_t(1 + i)});
+    m.uvs.assign(m.positions.size(), {0, 0});
+    m.normals.assign(m.positions.size(), glm::vec3(0.0f));
+    m.materials.push_back(Material{});
+    m.groups.push_back({0, std::uint32_t(n), 0});
+    compute_normals(m, 60.0f);
+    for (std::size_t c = 0; c < m.indices.size(); c += 3) {
+        const glm::vec3 apex = m.normals[m.indices[c]];
+        ASSERT_NEAR(apex.y, 1.0f, 1e-4f);
+        const glm::vec3 rim = m.normals[m.indices[c + 1]];
+        ASSERT_GT(rim.y, 0.5f);  // the slope's own normal leans up at 45 degrees
+        ASSERT_LT(rim.y, 0.8f);
+    }
+}
+
 TEST(ComputeNormals, CreaseStaysHard) {
     Mesh m = strip(80.0f, false);
     compute_normals(m, 60.0f);

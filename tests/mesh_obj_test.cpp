@@ -1,6 +1,7 @@
 // The OBJ + MTL reader: every failure DESIGN.md lists for OpenMesh and tinyobjloader, as fixtures.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <glm/geometric.hpp>
 
 #include "stone/error.h"
@@ -65,6 +66,32 @@ TEST(ObjReader, ConcavePolygonIsEarClipped) {
     ASSERT_EQ(m.mesh.triangle_count(), 4u);
     EXPECT_NEAR(total_area(m.mesh), 3.0f, 1e-5f);
     for (const auto& [p, uv] : corners(m.mesh)) EXPECT_EQ(uv, glm::vec2(p.x, p.y));
+}
+
+// Work bounded by the input: a face of 4,000 corners (a circle) is made a fan at once, with a
+// warning, instead of ear clipping's cube of the corner count; all its area is kept.
+TEST(ObjReader, AHugeFaceIsAFanWithAWarning) {
+    constexpr int n = 4000;
+    std::string text;
+    for (int i = 0; i < n; ++i) {
+        const double a = 6.283185307179586 * i / n;
+        char line[96];
+        std::snprintf(line, sizeof line, "v %.9g %.9g 0\n", std::cos(a), std::sin(a));
+        text += line;
+    }
+    text += "f";
+    for (int i = 1; i <= n; ++i) {
+        text += ' ';
+        text += std::to_string(i);
+    }
+    text += "\n";
+    const LoadedMesh m = obj(text);
+    EXPECT_GT(m.mesh.triangle_count(), std::size_t(n - 40));  // a few slivers round to no area
+    EXPECT_NEAR(total_area(m.mesh), 3.14159f, 1e-3f);
+    EXPECT_TRUE(has_warning(m, "1 faces of more than 256 corners triangulated as fans"));
+    // Below the limit a concave face is still ear clipped (see ConcavePolygonIsEarClipped), with
+    // no such warning.
+    EXPECT_FALSE(has_warning(obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"), "fans"));
 }
 
 TEST(ObjReader, ConvexNgonAndNegativeIndices) {

@@ -27,8 +27,12 @@ void check_declared_counts(std::size_t vertices, std::size_t faces, std::size_t 
 
 // Triangulates a simple polygon (corners in order) by ear clipping in the plane of its Newell
 // normal; returns corner-index triples. Convex and concave polygons alike; a polygon with no ear
-// left (self-intersecting or degenerate) is finished as a fan.
-std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<glm::vec3>& polygon);
+// left (self-intersecting or degenerate) is finished as a fan. Ear clipping takes up to the cube
+// of the corner count: a polygon of more than kEarClippingCorners corners is made a fan at once
+// (linear; right for convex polygons) and `fanned` set, for the loader's warning.
+constexpr std::size_t kEarClippingCorners = 256;
+std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<glm::vec3>& polygon,
+                                                    bool& fanned);
 
 // PLY and STL through OpenMesh's readers; `data` is the file's bytes (already read, used to
 // check the header against the format and its counts against what the reader returned).

@@ -68,15 +68,43 @@ void compute_normals(Mesh& mesh, float creaseDegrees) {
 
     const float cosCrease = std::cos(creaseDegrees * 3.14159265f / 180.0f);
     std::vector<glm::vec3> cornerNormal(3 * triangles);
-    for (const auto& [key, corners] : cornersAt)
+    // Per position, the corners' face normals merged by value (a flat fan's are all one), each
+    // with its summed angle weight; each distinct normal then sums the ones within the crease.
+    // That is quadratic in the distinct normals: past kMaxDistinct at one position (the centre of
+    // a huge fan of a curved face, say) the crease is not applied there and every corner takes the
+    // weighted sum of all.
+    constexpr std::size_t kMaxDistinct = 256;
+    std::vector<glm::vec3> distinct, weighted;
+    std::vector<std::uint32_t> distinctOf;
+    for (const auto& [key, corners] : cornersAt) {
+        distinct.clear();
+        weighted.clear();
+        distinctOf.clear();
+        std::unordered_map<PositionKey, std::uint32_t, PositionHash> indexOf;
         for (std::uint32_t c : corners) {
-            const glm::vec3 own = faceNormal[c / 3];
-            glm::vec3 sum(0.0f);
-            for (std::uint32_t other : corners)
-                if (glm::dot(faceNormal[other / 3], own) >= cosCrease)
-                    sum += faceNormal[other / 3] * angle[other];
-            cornerNormal[c] = safe_normalize(sum, own);
+            const glm::vec3 n = faceNormal[c / 3];
+            const auto [it, added] = indexOf.emplace(key_of(n), std::uint32_t(distinct.size()));
+            if (added) {
+                distinct.push_back(n);
+                weighted.push_back(glm::vec3(0.0f));
+            }
+            weighted[it->second] += n * angle[c];
+            distinctOf.push_back(it->second);
         }
+        if (distinct.size() > kMaxDistinct) {
+            glm::vec3 all(0.0f);
+            for (const glm::vec3& w : weighted) all += w;
+            for (std::uint32_t c : corners)
+                cornerNormal[c] = safe_normalize(all, faceNormal[c / 3]);
+            continue;
+        }
+        std::vector<glm::vec3> sum(distinct.size(), glm::vec3(0.0f));
+        for (std::size_t i = 0; i < distinct.size(); ++i)
+            for (std::size_t j = 0; j < distinct.size(); ++j)
+                if (glm::dot(distinct[j], distinct[i]) >= cosCrease) sum[i] += weighted[j];
+        for (std::size_t k = 0; k < corners.size(); ++k)
+            cornerNormal[corners[k]] = safe_normalize(sum[distinctOf[k]], distinct[distinctOf[k]]);
+    }
 
     // A vertex keeps one normal; corners of the same vertex with different normals get copies.
     std::vector<glm::vec3> positions, normals;

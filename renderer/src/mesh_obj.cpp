@@ -325,7 +325,7 @@ LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const 
     std::vector<Face> triangles;
     std::uint32_t currentMaterial = UINT32_MAX;  // UINT32_MAX = the default material
     Tally badVertex, badUv, badNormal, zeroIndex, outOfRange, malformedIndex, tooFewCorners,
-        badCornerVertex, degenerate, unknownMaterial, badUvRef, badNormalRef;
+        badCornerVertex, degenerate, unknownMaterial, badUvRef, badNormalRef, fannedFaces;
     std::size_t unknownStatements = 0;
     std::vector<std::string> missingMtl;
 
@@ -412,7 +412,10 @@ LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const 
             }
             std::vector<glm::vec3> polygon;
             for (const Corner& c : corners) polygon.push_back(positions[c.position]);
-            for (const auto& tri : triangulate_polygon(polygon)) {
+            bool fanned = false;
+            const std::vector<std::array<int, 3>> tris = triangulate_polygon(polygon, fanned);
+            if (fanned) fannedFaces.add(lineNumber);
+            for (const auto& tri : tris) {
                 const glm::vec3 a = polygon[tri[0]], b = polygon[tri[1]], c = polygon[tri[2]];
                 const glm::vec3 n = glm::cross(b - a, c - a);
                 if (!(glm::dot(n, n) > 0.0f)) {
@@ -481,6 +484,8 @@ LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const 
     warn(badCornerVertex, "faces skipped: they use an unusable vertex");
     warn(tooFewCorners, "faces skipped: fewer than 3 corners");
     warn(degenerate, "degenerate triangles dropped (zero area)");
+    warn(fannedFaces, "faces of more than " + std::to_string(kEarClippingCorners) +
+                          " corners triangulated as fans (right for convex faces only)");
     warn(badUvRef, "corners use an unusable texture coordinate (set to 0, 0)");
     warn(badNormalRef, "corners use an unusable normal (recomputed)");
     warn(unknownMaterial, "usemtl of a material no MTL defines (default material used)");

@@ -19,7 +19,7 @@ void build_mesh_from_polygons(const std::vector<glm::vec3>& positions,
         finite[i] = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
         nonFinite += !finite[i];
     }
-    std::size_t skipped = 0, degenerate = 0;
+    std::size_t skipped = 0, degenerate = 0, fannedFaces = 0;
     std::vector<std::uint32_t> vertexOf(positions.size(), UINT32_MAX);
     std::vector<glm::vec3> polygon;
     for (const std::vector<std::uint32_t>& ids : faces) {
@@ -31,7 +31,10 @@ void build_mesh_from_polygons(const std::vector<glm::vec3>& positions,
         }
         polygon.clear();
         for (std::uint32_t id : ids) polygon.push_back(positions[id]);
-        for (const auto& tri : triangulate_polygon(polygon)) {
+        bool fanned = false;
+        const std::vector<std::array<int, 3>> tris = triangulate_polygon(polygon, fanned);
+        fannedFaces += fanned;
+        for (const auto& tri : tris) {
             const glm::vec3 e1 = polygon[tri[1]] - polygon[tri[0]];
             const glm::vec3 e2 = polygon[tri[2]] - polygon[tri[0]];
             const glm::vec3 n(e1.y * e2.z - e1.z * e2.y, e1.z * e2.x - e1.x * e2.z,
@@ -61,6 +64,10 @@ void build_mesh_from_polygons(const std::vector<glm::vec3>& positions,
     if (degenerate)
         result.warnings.push_back(path + ": " + std::to_string(degenerate) +
                                   " degenerate triangles dropped (zero area)");
+    if (fannedFaces)
+        result.warnings.push_back(path + ": " + std::to_string(fannedFaces) +
+                                  " faces of more than " + std::to_string(kEarClippingCorners) +
+                                  " corners triangulated as fans (right for convex faces only)");
     if (mesh.indices.empty()) throw Error(path + ": no drawable faces");
     if (mesh.triangle_count() > kMaxMeshTriangles)
         throw Error(path + ": more than " + std::to_string(kMaxMeshTriangles) + " triangles");

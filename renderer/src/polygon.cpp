@@ -5,11 +5,13 @@
 
 namespace stone {
 
-std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<glm::vec3>& p) {
+std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<glm::vec3>& p, bool& fanned) {
     const int n = int(p.size());
     std::vector<std::array<int, 3>> out;
-    if (n == 3) {
-        out.push_back({0, 1, 2});
+    fanned = p.size() > kEarClippingCorners;
+    if (n == 3 || fanned) {
+        out.reserve(p.size() - 2);
+        for (int i = 1; i + 1 < n; ++i) out.push_back({0, i, i + 1});
         return out;
     }
     glm::vec3 normal(0.0f);
