@@ -112,5 +112,39 @@ TEST(FileRead, RefusesFifosDevicesAndFoldersAtOnce) {
     EXPECT_EQ(regular_file_size(dir.file("five")), 5u);
 }
 
+// The texture budget is checked from the header: a PNG that declares a huge image (and holds no
+// pixels at all) is refused by its size, not by failing to decode; at the budget the decoder is
+// reached (and fails: there is no image data).
+TEST(FileRead, ATextureAboveTheBudgetIsRefusedBeforeDecoding) {
+    test::TempDir dir;
+    const auto header_only_png = [&](std::uint32_t w, std::uint32_t h) {
+        std::string png = "\x89PNG\r\n\x1a\n";
+        const auto be32 = [&](std::uint32_t v) {
+            for (int shift = 24; shift >= 0; shift -= 8) png += char((v >> shift) & 0xFF);
+        };
+        be32(13);
+        png += "IHDR";
+        be32(w);
+        be32(h);
+        png += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB
+        be32(0);                                        // CRC (not checked by the reader)
+        be32(0);
+        png += "IEND";
+        be32(0);
+        const std::string path = dir.file(std::to_string(w) + "x" + std::to_string(h) + ".png");
+        write_file(path, png);
+        return path;
+    };
+    const std::string huge = header_only_png(16384, 16384);
+    EXPECT_NE(message_of([&] { load_texture(huge); }).find("above the texture budget"),
+              std::string::npos);
+    const std::string over = header_only_png(8192, 8193);
+    EXPECT_NE(message_of([&] { load_texture(over); }).find("above the texture budget"),
+              std::string::npos);
+    const std::string at = message_of([&] { load_texture(header_only_png(8192, 8192)); });
+    EXPECT_EQ(at.find("budget"), std::string::npos) << at;
+    EXPECT_NE(at.find("cannot decode"), std::string::npos) << at;
+}
+
 }  // namespace
 }  // namespace stone

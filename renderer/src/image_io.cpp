@@ -20,6 +20,10 @@ Texture load_texture(const std::string& path) {
         throw Error(path + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
                     ", larger than the " + std::to_string(kMaxTextureSide) + "x" +
                     std::to_string(kMaxTextureSide) + " limit");
+    if (std::uint64_t(w) * std::uint64_t(h) > kMaxTextureTexels)
+        throw Error(path + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
+                    ", above the texture budget of " + std::to_string(kMaxTextureTexels) +
+                    " texels (8192x8192)");
     std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load(path.c_str(), &w, &h, &channels, 3),
                                                    stbi_image_free);
     if (!data) throw Error(path + ": cannot decode image (" + stbi_failure_reason() + ")");

@@ -1,6 +1,7 @@
 // Image files: the one place that touches stb_image / stb_image_write.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "stone/resolve.h"
@@ -10,6 +11,10 @@ namespace stone {
 
 // Largest texture accepted (either side), checked from the header before decoding.
 constexpr int kMaxTextureSide = 16384;
+// The texture memory budget: at most this many texels (8192 x 8192: 256 MB as 8-bit RGBA, 341 MB
+// with its mip levels), checked from the header before decoding, so a small file that declares a
+// huge image is refused at once instead of costing gigabytes.
+constexpr std::uint64_t kMaxTextureTexels = std::uint64_t(8192) * 8192;
 
 // PNG, JPG, TGA, BMP. Throws stone::Error naming the file and the problem.
 Texture load_texture(const std::string& path);
