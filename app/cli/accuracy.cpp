@@ -279,20 +279,22 @@ stone::Image8 plot(const std::vector<const Result*>& rows) {
             if (b.x0 <= o.x1 && o.x0 <= b.x1 && b.y0 <= o.y1 && o.y0 <= b.y1) return false;
         return b.x0 >= 0 && b.x1 < W && b.y0 >= 0 && b.y1 < H;
     };
+    const auto color_of = [](const Result* r) -> std::uint32_t {
+        return r->pareto ? 0x40F060 : (r->dominatedBy.empty() ? 0xE0E0E0 : 0xF04040);
+    };
+    const auto point_of = [&](const Result* r) {
+        return std::pair{int(std::lround(px(r->medianMs))),
+                         int(std::lround(py(r->flipVsSupersampled)))};
+    };
     for (const Result* r : rows) {
-        const std::uint32_t c =
-            r->pareto ? 0x40F060 : (r->dominatedBy.empty() ? 0xE0E0E0 : 0xF04040);
-        const int x = int(std::lround(px(r->medianMs))),
-                  y = int(std::lround(py(r->flipVsSupersampled)));
+        const std::uint32_t c = color_of(r);
+        const auto [x, y] = point_of(r);
         line(im, px(r->p25Ms), y, px(r->p75Ms), y, c);
         fill_rect(im, x - 3, y - 3, x + 3, y + 3, c);
         placed.push_back({x - 3, y - 3, x + 3, y + 3});
     }
     for (const Result* r : rows) {
-        const std::uint32_t c =
-            r->pareto ? 0x40F060 : (r->dominatedBy.empty() ? 0xE0E0E0 : 0xF04040);
-        const int x = int(std::lround(px(r->medianMs))),
-                  y = int(std::lround(py(r->flipVsSupersampled)));
+        const auto [x, y] = point_of(r);
         const int w = stb_easy_font_width(const_cast<char*>(r->rung.c_str()));
         Box label{x + 6, y - 4, x + 6 + w, y + 5};
         for (int step = 0; step < 24 && !free(label); ++step) {
@@ -301,7 +303,7 @@ stone::Image8 plot(const std::vector<const Result*>& rows) {
                               : Box{x - 6 - w, y - 4 + dy / 2, x - 6, y + 5 + dy / 2};
         }
         placed.push_back(label);
-        text(im, float(label.x0), float(label.y0), r->rung, c);
+        text(im, float(label.x0), float(label.y0), r->rung, color_of(r));
     }
     return im;
 }

@@ -320,9 +320,11 @@ struct TileVisibility {
     std::size_t group(int x, int y) const {
         return std::size_t(y - y0) * std::size_t(groupsPerRow) + std::size_t((x - x0) / kLanes);
     }
-    // Index of pixel (x, y) in the tile's storage (TileBuffers), rows of whole groups.
+    // Pixels between rows of the tile's storage (TileBuffers): rows are whole groups.
+    std::size_t row_stride() const { return std::size_t(groupsPerRow * kLanes); }
+    // Index of pixel (x, y) in the tile's storage.
     std::size_t pixel(int x, int y) const {
-        return std::size_t(y - y0) * std::size_t(groupsPerRow * kLanes) + std::size_t(x - x0);
+        return std::size_t(y - y0) * row_stride() + std::size_t(x - x0);
     }
 };
 

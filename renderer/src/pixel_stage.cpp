@@ -361,9 +361,8 @@ void TileBuffers::prepare(const TileVisibility& tile, std::uint32_t wanted) {
     // Sized for a whole tile whatever this one's shape, so a worker's storage stops growing after
     // its first tile (and the tiles at the frame's edge do not make the next one clear its colour
     // and depth again: those are written before they are read).
-    const std::size_t n =
-        std::max(std::size_t(kTileSize) * kTileSize,
-                 std::size_t(tile.groupsPerRow * kLanes) * std::size_t(tile.y1 - tile.y0));
+    const std::size_t n = std::max(std::size_t(kTileSize) * kTileSize,
+                                   tile.row_stride() * std::size_t(tile.y1 - tile.y0));
     if (color.size() < n) color.resize(n);
     if (depth.size() < n) depth.resize(n);
     const auto clear = [n](auto& v, bool on) {

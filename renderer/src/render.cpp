@@ -208,6 +208,8 @@ struct Renderer::Impl {
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 
+Renderer::~Renderer() = default;
+
 RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& settings,
                                     const FrameRequest& request, Frame& frame) {
     Impl& s = *impl_;
@@ -241,7 +243,6 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
     stats.times.totalMs += ms_since(t);
     return stats;
 }
-Renderer::~Renderer() = default;
 
 RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
                              const FrameRequest& request, Frame& frame) {
@@ -424,9 +425,8 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
             }
 
             // Resolve: the tile's pixels into every image asked for, while they are in cache.
-            PixelRect pixels =
-                pixels_of(scratch.drawn, x0, y0, x1, y1,
-                          std::size_t(visibility.groupsPerRow * kLanes), u.background, &visibility);
+            PixelRect pixels = pixels_of(scratch.drawn, x0, y0, x1, y1, visibility.row_stride(),
+                                         u.background, &visibility);
             if (samples > 1) pixels = downsample(pixels, samples, scratch.reduced);
             if (request.floats) copy_floats(pixels, frame.floats);
             for (int v = 0; v < kViewCount; ++v) {

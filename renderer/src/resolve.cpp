@@ -72,10 +72,6 @@ int first_sampling(int p, int frame, int out) {
     return o;
 }
 
-void fill(std::uint32_t* out, int count, std::uint32_t word) {
-    std::fill(out, out + count, word);
-}
-
 // The full-size colour view: where rows hold values, display values packed eight pixels at a
 // time or linear ones sRGB-encoded; the background elsewhere. (Streaming stores past the caches
 // were tried here: no faster on the scenes, and slower on an empty frame, whose image stays in
@@ -88,7 +84,7 @@ STONE_PACKET_CLONES void resolve_colors(const PixelRect& r, bool linear, Image8&
         const glm::vec3* color = &r.color[std::size_t(y - r.y0) * r.stride];
         const int begin = r.spanBegin ? std::clamp(r.spanBegin[y - r.y0], r.x0, r.x1) : r.x0;
         const int end = r.spanBegin ? std::clamp(r.spanEnd[y - r.y0], begin, r.x1) : r.x1;
-        fill(row + r.x0, begin - r.x0, background);
+        std::fill(row + r.x0, row + begin, background);
         int x = begin;
         if (linear) {
             for (; x < end; ++x) row[x] = srgb_rgba(color[x - r.x0]);
@@ -96,7 +92,7 @@ STONE_PACKET_CLONES void resolve_colors(const PixelRect& r, bool linear, Image8&
             for (; x + kLanes <= end; x += kLanes) put_lanes(row + x, &color[x - r.x0]);
             for (; x < end; ++x) row[x] = rgba(color[x - r.x0]);
         }
-        fill(row + end, r.x1 - end, background);
+        std::fill(row + end, row + r.x1, background);
     }
 }
 
