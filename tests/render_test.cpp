@@ -208,10 +208,9 @@ TEST(Render, SameImageForAnyThreadCount) {
 }
 
 // The built-in scene is the lab's first picture: each shading model must look different in it,
-// Gouraud included (its point-light hotspots on the big stone faces fall between vertices). A
-// pixel counts as different when a channel moves by more than 24/255 (plainly visible); each
-// pair must differ in more than 0.2% of the frame (the old camera and material gave 0.014% for
-// Gouraud against Phong).
+// Gouraud included (the point light's falloff and the highlights fall between vertices). A pixel
+// counts as different when a channel moves by more than 8/255; each pair must differ in more than
+// 0.5% of the frame (Gouraud against Phong differs in about 1%).
 TEST(Render, EveryShadingModelLooksDifferentOnTheBuiltinScene) {
     Scene scene = builtin();
     std::vector<Image8> images;
@@ -228,12 +227,12 @@ TEST(Render, EveryShadingModelLooksDifferentOnTheBuiltinScene) {
             int differing = 0;
             for (std::size_t i = 0; i < images[a].rgba.size(); i += 4)
                 for (int c = 0; c < 3; ++c)
-                    if (std::abs(images[a].rgba[i + c] - images[b].rgba[i + c]) > 24) {
+                    if (std::abs(images[a].rgba[i + c] - images[b].rgba[i + c]) > 8) {
                         ++differing;
                         break;
                     }
             const double percent = 100.0 * differing / (640.0 * 360.0);
-            EXPECT_GT(percent, 0.2) << to_string(models[a]) << " vs " << to_string(models[b]);
+            EXPECT_GT(percent, 0.5) << to_string(models[a]) << " vs " << to_string(models[b]);
             RecordProperty(std::string(to_string(models[a])) + "_vs_" + to_string(models[b]),
                            std::to_string(percent));
         }

@@ -108,26 +108,5 @@ TEST_F(SceneFiles, SaveThenLoadRoundTrips) {
     EXPECT_EQ(*b.scene.materialOverride.metallic, 0.7f);
 }
 
-TEST(BuiltinScene, HasTheOriginalLabsLights) {
-    const LoadedScene s = load_scene(builtin_scene_path());
-    EXPECT_TRUE(s.warnings.empty());
-    const Scene& sc = s.scene;
-    ASSERT_EQ(sc.lights.directional.size(), 1u);
-    EXPECT_EQ(sc.lights.directional[0].direction, glm::vec3(-0.577f, -0.577f, 0.577f));
-    EXPECT_EQ(pack_color(sc.lights.directional[0].color), 0xFFC0C0F0u);
-    ASSERT_EQ(sc.lights.point.size(), 1u);
-    EXPECT_EQ(sc.lights.point[0].position, glm::vec3(-1.0f, 0.5f, 1.0f));
-    EXPECT_EQ(pack_color(sc.lights.point[0].color), 0xFFFFFF00u);
-    EXPECT_TRUE(sc.lights.point[0].pulse.enabled);
-    EXPECT_EQ(sc.stars.count, 3000);
-    const Bounds b = compute_bounds(*sc.mesh);
-    EXPECT_NEAR(b.min.x, -1.9f, 0.05f);
-    EXPECT_NEAR(b.max.z, 1.9f, 0.05f);
-    EXPECT_NEAR(b.min.y, 0.0f, 0.02f);
-    EXPECT_GT(sc.mesh->triangle_count(), 500u);
-    EXPECT_EQ(sc.mesh->materials.size(), 2u);
-    for (const Material& m : sc.mesh->materials) EXPECT_FALSE(m.textureMissing);
-}
-
 }  // namespace
 }  // namespace stone

@@ -330,14 +330,17 @@ const char* kMtl =
     "map_Kd stone.png\n";
 
 // The original lab's lights: directional (-0.577, -0.577, 0.577) 0xFFC0C0F0 and a yellow point
-// light 0xFFFFFF00 at (-1, 0.5, 1) whose radius pulses.
+// light 0xFFFFFF00 at (-1, 0.5, 1) whose radius pulses. The original lab is left-handed (+z into
+// the screen), so that light falls on the faces its viewer sees; here (right-handed) the camera
+// looks from +x, across the light's travel, so it falls on most of the faces seen, and the point
+// light glows on the stones at the back left.
 const char* kScene = R"({
   "mesh": "stone_circle.obj",
   "shading": "phong",
   "background": [0.01, 0.01, 0.03],
   "camera": {
-    "eye": [0.5, 1.45, 3.95],
-    "target": [-0.3, 0.3, 0.4],
+    "eye": [3.5, 1.6, 0.7],
+    "target": [-0.4, 0.3, 0.4],
     "up": [0.0, 1.0, 0.0],
     "fov": 45,
     "near": 0.05,
