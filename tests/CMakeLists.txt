@@ -40,6 +40,11 @@ add_dependencies(cli_tests stonelab-cli stone-circle-gen)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 
 if(STONE_BUILD_LAB)
+  # The lab's parts that need no window.
+  add_executable(lab_tests orbit_camera_test.cpp)
+  target_link_libraries(lab_tests PRIVATE lab_core stone_warnings GTest::gtest_main)
+  gtest_discover_tests(lab_tests DISCOVERY_TIMEOUT 60)
+
   # The lab under its own Xvfb (each test process starts one), driven by xdotool.
   add_executable(lab_gui_tests lab_gui_test.cpp)
   target_compile_definitions(lab_gui_tests PRIVATE STONE_LAB="$<TARGET_FILE:stonelab>")

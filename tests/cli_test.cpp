@@ -184,6 +184,34 @@ TEST(Cli, SameBytesRunAfterRunAndForAnyThreadCount) {
     }
 }
 
+// A scene file's settings section is how render draws it; an option given on the command line
+// wins over the file.
+TEST(Cli, RenderTakesTheScenesSettingsAndOptionsOverrideThem) {
+    stone::test::TempDir dir;
+    auto slurp = [](const std::string& p) {
+        std::ifstream in(p, std::ios::binary);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    };
+    nlohmann::json scene =
+        nlohmann::json::parse(slurp(std::string(STONE_ASSETS) + "/stone_circle.json"));
+    scene["mesh"] = std::string(STONE_ASSETS) + "/stone_circle.obj";
+    scene["settings"] = {{"render_scale", 0.25}, {"filter", "nearest"}};
+    const std::string file = dir.file("scene.json");
+    std::ofstream(file) << scene.dump();
+    auto render = [&](const std::string& options, const std::string& name) {
+        const CliResult r = run("render --size 320x180 " + options + " --out " + dir.file(name));
+        EXPECT_EQ(r.status, 0) << options << ": " << r.err;
+        return slurp(dir.file(name));
+    };
+    const std::string fromFile = render("--scene " + file, "file.png");
+    EXPECT_EQ(fromFile, render("--render-scale 0.25 --filter nearest", "flags.png"));
+    EXPECT_NE(fromFile, render("", "plain.png"));
+    EXPECT_EQ(render("--scene " + file + " --render-scale 1 --filter bilinear", "over.png"),
+              slurp(dir.file("plain.png")));
+}
+
 TEST(Cli, CompareScoresTwoRendersAndRefusesMismatchedSizes) {
     stone::test::TempDir dir;
     ASSERT_EQ(run("render --size 160x90 --out " + dir.file("a.png")).status, 0);

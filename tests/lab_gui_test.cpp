@@ -232,10 +232,13 @@ TEST_F(LabGui, RefusesBadArgumentsAndABadStartingFileWithOneErrorLine) {
 // A running lab driven by xdotool: F12 writes a screenshot once the shown frame is current.
 class RunningLab {
   public:
-    explicit RunningLab(const stone::test::TempDir& dir, bool paused = true) : dir_(dir.path()) {
+    explicit RunningLab(const stone::test::TempDir& dir, bool paused = true,
+                        const std::vector<std::string>& extra = {})
+        : dir_(dir.path()) {
         std::vector<std::string> args = {STONE_LAB, "--size", "1280x800", "--screenshot",
                                          dir.file("live.png")};
         if (paused) args.push_back("--paused");
+        args.insert(args.end(), extra.begin(), extra.end());
         pid_ = spawn(args);
         window_ =
             output("timeout 30 xdotool search --sync --onlyvisible --name '^stonelab$' | head -1");
@@ -429,30 +432,100 @@ TEST_F(LabGui, F12WritesANewScreenshotEachTimeWhileTheSceneAnimates) {
     EXPECT_GT(distinct_colors(region(second, "viewport_image")), 2000u);
 }
 
-// Save scene writes the view as the user orbited it, not the camera the scene was opened with.
-TEST_F(LabGui, SaveSceneWritesTheOrbitedCamera) {
-    RunningLab lab(dir_);
-    ASSERT_TRUE(lab.ok());
-    const Shot start = lab.shot();
-    const std::vector<float> v = start.rect("viewport_image");
+// The built-in scene as a JSON object with its mesh path made absolute, to write variations of.
+nlohmann::json builtin_scene_json() {
+    nlohmann::json scene =
+        nlohmann::json::parse(stone::test::read_file(stone::builtin_scene_path()));
+    scene["mesh"] =
+        std::filesystem::absolute(
+            std::filesystem::path(stone::builtin_scene_path()).replace_filename(scene["mesh"]))
+            .string();
+    return scene;
+}
+
+// A left-drag of `dx` pixels across the middle of the main view.
+void drag_across_view(RunningLab& lab, const Shot& shot, int dx) {
+    const std::vector<float> v = shot.rect("viewport_image");
     const int x = int(v[0] + v[2] / 2), y = int(v[1] + v[3] / 2);
     lab.xdo("mousemove " + std::to_string(x) + " " + std::to_string(y) +
-            " sleep 0.1 mousedown 1 sleep 0.1 mousemove " + std::to_string(x + 200) + " " +
+            " sleep 0.1 mousedown 1 sleep 0.1 mousemove " + std::to_string(x + dx) + " " +
             std::to_string(y) + " sleep 0.2 mouseup 1 sleep 0.2");
+}
+
+std::vector<float> camera_vector(const nlohmann::json& scene, const char* key) {
+    return scene.at("camera").at(key).get<std::vector<float>>();
+}
+
+float distance(const std::vector<float>& a, const std::vector<float>& b) {
+    float d = 0.0f;
+    for (std::size_t i = 0; i < 3; ++i) d += std::fabs(a[i] - b[i]);
+    return d;
+}
+
+// Save scene writes what the user sees: the view as orbited (not the camera the scene was opened
+// with), the shading model and the render settings; opening the file restores all of them.
+TEST_F(LabGui, SaveSceneWritesWhatTheUserSeesAndOpeningItRestoresIt) {
+    nlohmann::json scene = builtin_scene_json();
+    scene["settings"] = {{"supersample", 2}, {"render_scale", 0.5}, {"filter", "nearest"}};
+    const std::string start = dir_.file("start.json");
+    std::ofstream(start) << scene.dump();
     const std::string saved = dir_.file("saved.json");
-    lab.key("ctrl+s");
-    lab.key("ctrl+a");
-    lab.type(saved);
-    lab.key("Return");
-    lab.shot();  // the save happened before this frame was drawn
+    std::string shading;
+    {
+        RunningLab lab(dir_, true, {"--scene", start});
+        ASSERT_TRUE(lab.ok());
+        const Shot opened = lab.shot();
+        EXPECT_EQ(opened.state["supersample"], 2);  // the file's settings are the panel's
+        EXPECT_EQ(opened.state["drawn_at"], 0.5);
+        drag_across_view(lab, opened, 200);
+        lab.key("g");  // the next shading model
+        lab.key("ctrl+s");
+        lab.key("ctrl+a");
+        lab.type(saved);
+        lab.key("Return");
+        const Shot after = lab.shot();  // the save happened before this frame was drawn
+        shading = after.state["shading"];
+        EXPECT_NE(shading, "phong");
+    }
     const nlohmann::json written = nlohmann::json::parse(stone::test::read_file(saved));
-    const nlohmann::json original =
-        nlohmann::json::parse(stone::test::read_file(stone::builtin_scene_path()));
-    const auto eye = written.at("camera").at("eye").get<std::vector<float>>();
-    const auto before = original.at("camera").at("eye").get<std::vector<float>>();
-    float moved = 0.0f;
-    for (int i = 0; i < 3; ++i) moved += std::fabs(eye[std::size_t(i)] - before[std::size_t(i)]);
-    EXPECT_GT(moved, 0.1f) << written.at("camera").dump();
+    EXPECT_GT(distance(camera_vector(written, "eye"), camera_vector(scene, "eye")), 0.1f)
+        << written.at("camera").dump();
+    EXPECT_EQ(written["shading"], shading);
+    EXPECT_EQ(written["settings"]["supersample"], 2);
+    EXPECT_EQ(written["settings"]["render_scale"], 0.5);
+    EXPECT_EQ(written["settings"]["filter"], "nearest");
+    EXPECT_EQ(written["settings"]["backface_culling"], true);
+
+    RunningLab reopened(dir_, true, {"--scene", saved});
+    ASSERT_TRUE(reopened.ok());
+    const nlohmann::json shown = reopened.shot().state["scene"];
+    EXPECT_LT(distance(camera_vector(shown, "eye"), camera_vector(written, "eye")), 1e-3f)
+        << shown.at("camera").dump();
+    EXPECT_LT(distance(camera_vector(shown, "target"), camera_vector(written, "target")), 1e-3f);
+    EXPECT_EQ(shown["shading"], shading);
+    EXPECT_EQ(shown["settings"], written["settings"]);
+}
+
+// The lab orbits about the scene's camera.up, as the CLI draws it: a sideways drag of a z-up
+// scene keeps the eye's height along z and the up axis.
+TEST_F(LabGui, OrbitsAboutTheScenesUpAxis) {
+    nlohmann::json scene = builtin_scene_json();
+    scene["camera"]["eye"] = {3.0, 1.0, 2.5};
+    scene["camera"]["target"] = {0.0, 0.0, 0.3};
+    scene["camera"]["up"] = {0.0, 0.0, 1.0};
+    const std::string file = dir_.file("z_up.json");
+    std::ofstream(file) << scene.dump();
+    RunningLab lab(dir_, true, {"--scene", file});
+    ASSERT_TRUE(lab.ok());
+    const Shot opened = lab.shot();
+    EXPECT_LT(distance(camera_vector(opened.state["scene"], "eye"), camera_vector(scene, "eye")),
+              1e-3f);
+    drag_across_view(lab, opened, 150);
+    const nlohmann::json turned = lab.shot().state["scene"];
+    const std::vector<float> eye = camera_vector(turned, "eye");
+    EXPECT_GT(distance(eye, camera_vector(scene, "eye")), 0.5f) << turned.at("camera").dump();
+    EXPECT_NEAR(eye[2], 2.5f, 1e-3f);
+    EXPECT_LT(distance(camera_vector(turned, "up"), {0.0f, 0.0f, 1.0f}), 1e-5f);
 }
 
 TEST_F(LabGui, SurvivesResizingTo1x1AndTo8K) {

@@ -106,6 +106,74 @@ TEST_F(SceneFiles, SaveThenLoadRoundTrips) {
     EXPECT_EQ(b.scene.shading, ShadingModel::Pbr);
     EXPECT_EQ(b.scene.lights.spot[0].position, glm::vec3(1, 2, 3));
     EXPECT_EQ(*b.scene.materialOverride.metallic, 0.7f);
+    EXPECT_FALSE(b.settings.has_value());  // saved without settings
+}
+
+TEST_F(SceneFiles, RenderSettingsRoundTripAndKeepTheirDefaults) {
+    const LoadedScene partial =
+        parse(R"({"mesh": "tri.obj", "settings": {"supersample": 2, "filter": "trilinear"}})");
+    ASSERT_TRUE(partial.settings.has_value());
+    EXPECT_EQ(partial.settings->supersample, 2);
+    EXPECT_EQ(partial.settings->filter, TextureFilter::Trilinear);
+    EXPECT_EQ(partial.settings->renderScale, 1.0f);  // not in the file: the default
+    EXPECT_TRUE(partial.settings->backfaceCulling);
+    EXPECT_FALSE(parse(R"({"mesh": "tri.obj"})").settings.has_value());
+
+    RenderSettings s;
+    s.backfaceCulling = false;
+    s.textures = false;
+    s.filter = TextureFilter::Nearest;
+    s.wrap = TextureWrap::Clamp;
+    s.perspectiveCorrect = false;
+    s.subpixelBits = 4;
+    s.supersample = 4;
+    s.renderScale = 0.25f;
+    s.fastMath = true;
+    s.width = 77;  // not part of a scene
+    const std::string path = dir_.file("with_settings.json");
+    save_scene(path, partial.scene, s);
+    const LoadedScene b = load_scene(path);
+    EXPECT_TRUE(b.warnings.empty());
+    ASSERT_TRUE(b.settings.has_value());
+    EXPECT_EQ(serialize_scene(b.scene, b.settings), serialize_scene(partial.scene, s));
+    EXPECT_FALSE(b.settings->backfaceCulling);
+    EXPECT_FALSE(b.settings->textures);
+    EXPECT_EQ(b.settings->filter, TextureFilter::Nearest);
+    EXPECT_EQ(b.settings->wrap, TextureWrap::Clamp);
+    EXPECT_FALSE(b.settings->perspectiveCorrect);
+    EXPECT_EQ(b.settings->subpixelBits, 4);
+    EXPECT_EQ(b.settings->supersample, 4);
+    EXPECT_EQ(b.settings->renderScale, 0.25f);
+    EXPECT_TRUE(b.settings->fastMath);
+    EXPECT_EQ(b.settings->width, RenderSettings{}.width);
+
+    // Copied into a window's settings, the window keeps its own size and threads.
+    RenderSettings window;
+    window.width = 300;
+    window.threads = 3;
+    copy_scene_settings(*b.settings, window);
+    EXPECT_EQ(window.width, 300);
+    EXPECT_EQ(window.threads, 3);
+    EXPECT_EQ(window.supersample, 4);
+    EXPECT_EQ(window.filter, TextureFilter::Nearest);
+}
+
+TEST_F(SceneFiles, BadRenderSettingsNameTheKey) {
+    EXPECT_NE(error_of(R"({"mesh": "tri.obj", "settings": {"supersample": 3}})")
+                  .find("settings.supersample must be 1, 2 or 4"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"mesh": "tri.obj", "settings": {"filter": "cubic"}})")
+                  .find("settings.filter must be"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"mesh": "tri.obj", "settings": {"render_scale": 0}})")
+                  .find("settings.render_scale must be between"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"mesh": "tri.obj", "settings": {"subpixel_bits": 6}})")
+                  .find("settings.subpixel_bits must be 4 or 8"),
+              std::string::npos);
+    EXPECT_NE(
+        error_of(R"({"mesh": "tri.obj", "settings": [1]})").find("settings must be an object"),
+        std::string::npos);
 }
 
 }  // namespace

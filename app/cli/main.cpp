@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -130,10 +131,15 @@ struct SceneOptions {
     std::optional<glm::vec3> eye, target;
     std::optional<float> fov, nearPlane, farPlane;
     bool noStars = false;
-    stone::RenderSettings settings;
+    // The render-setting options in the order given: applied over the scene file's settings
+    // section, so an option wins over the file and a later option over an earlier one.
+    using SettingEdit = std::function<void(stone::RenderSettings&)>;
+    std::vector<SettingEdit> settingEdits;
 
     // Consumes `flag` (and its value) if it is a scene option.
     bool parse(const std::string& flag, Args& args) {
+        using S = stone::RenderSettings;
+        auto edit = [&](SettingEdit e) { settingEdits.push_back(std::move(e)); };
         if (flag == "--scene")
             scenePath = args.value(flag);
         else if (flag == "--mesh")
@@ -145,9 +151,11 @@ struct SceneOptions {
                             std::to_string(lod) + ")");
         } else if (flag == "--sphere")
             sphereTriangles = std::size_t(parse_int(flag, args.value(flag), 8, 20'000'000));
-        else if (flag == "--size")
-            parse_size(flag, args.value(flag), settings.width, settings.height);
-        else if (flag == "--shading") {
+        else if (flag == "--size") {
+            int w = 0, h = 0;
+            parse_size(flag, args.value(flag), w, h);
+            edit([w, h](S& s) { s.width = w, s.height = h; });
+        } else if (flag == "--shading") {
             const std::string name = args.value(flag);
             shading = stone::parse_shading_model(name);
             if (!shading)
@@ -162,71 +170,77 @@ struct SceneOptions {
             nearPlane = parse_number(flag, args.value(flag));
         else if (flag == "--far")
             farPlane = parse_number(flag, args.value(flag));
-        else if (flag == "--time")
-            settings.timeSeconds = parse_number(flag, args.value(flag));
-        else if (flag == "--threads")
-            settings.threads = parse_int(flag, args.value(flag), 0, 256);
-        else if (flag == "--no-cull")
-            settings.backfaceCulling = false;
+        else if (flag == "--time") {
+            const float t = parse_number(flag, args.value(flag));
+            edit([t](S& s) { s.timeSeconds = t; });
+        } else if (flag == "--threads") {
+            const int n = parse_int(flag, args.value(flag), 0, 256);
+            edit([n](S& s) { s.threads = n; });
+        } else if (flag == "--no-cull")
+            edit([](S& s) { s.backfaceCulling = false; });
         else if (flag == "--no-stars")
             noStars = true;
         else if (flag == "--affine")
-            settings.perspectiveCorrect = false;
+            edit([](S& s) { s.perspectiveCorrect = false; });
         else if (flag == "--no-texture")
-            settings.textures = false;
+            edit([](S& s) { s.textures = false; });
         else if (flag == "--fast-math")
-            settings.fastMath = true;
+            edit([](S& s) { s.fastMath = true; });
         else if (flag == "--general-pixel-stage")
-            settings.specialisePixelStage = false;
+            edit([](S& s) { s.specialisePixelStage = false; });
         else if (flag == "--preset") {
             const std::string name = args.value(flag);
             const stone::QualityPreset* p = stone::find_quality_preset(name);
             if (!p) throw Error("--preset must be fast, balanced or exact (got '" + name + "')");
-            stone::Scene shadingOnly;
-            stone::apply_quality_preset(*p, shadingOnly, settings);
-            shading = shadingOnly.shading;
+            shading = p->shading;
+            edit([p](S& s) {
+                stone::Scene ignored;
+                stone::apply_quality_preset(*p, ignored, s);
+            });
         } else if (flag == "--subpixel-bits") {
-            settings.subpixelBits = parse_int(flag, args.value(flag), 4, 8);
-            if (settings.subpixelBits != 4 && settings.subpixelBits != 8)
-                throw Error("--subpixel-bits must be 4 or 8");
+            const int bits = parse_int(flag, args.value(flag), 4, 8);
+            if (bits != 4 && bits != 8) throw Error("--subpixel-bits must be 4 or 8");
+            edit([bits](S& s) { s.subpixelBits = bits; });
         } else if (flag == "--render-scale") {
-            settings.renderScale = parse_number(flag, args.value(flag));
-            if (!(settings.renderScale >= 1.0f / 16.0f && settings.renderScale <= 1.0f))
+            const float scale = parse_number(flag, args.value(flag));
+            if (!(scale >= 1.0f / 16.0f && scale <= 1.0f))
                 throw Error("--render-scale must be between 0.0625 and 1 (got " +
-                            std::to_string(settings.renderScale) + ")");
+                            std::to_string(scale) + ")");
+            edit([scale](S& s) { s.renderScale = scale; });
         } else if (flag == "--supersample") {
-            settings.supersample = parse_int(flag, args.value(flag), 1, 4);
-            if (settings.supersample == 3) throw Error("--supersample must be 1, 2 or 4 (got 3)");
+            const int n = parse_int(flag, args.value(flag), 1, 4);
+            if (n == 3) throw Error("--supersample must be 1, 2 or 4 (got 3)");
+            edit([n](S& s) { s.supersample = n; });
         } else if (flag == "--filter") {
             const std::string v = args.value(flag);
-            if (v == "nearest")
-                settings.filter = stone::TextureFilter::Nearest;
-            else if (v == "bilinear")
-                settings.filter = stone::TextureFilter::Bilinear;
-            else if (v == "trilinear")
-                settings.filter = stone::TextureFilter::Trilinear;
-            else
+            const auto filter = stone::parse_texture_filter(v);
+            if (!filter)
                 throw Error("--filter must be nearest, bilinear or trilinear (got '" + v + "')");
+            edit([f = *filter](S& s) { s.filter = f; });
         } else if (flag == "--wrap") {
             const std::string v = args.value(flag);
-            if (v == "repeat")
-                settings.wrap = stone::TextureWrap::Repeat;
-            else if (v == "clamp")
-                settings.wrap = stone::TextureWrap::Clamp;
-            else
-                throw Error("--wrap must be repeat or clamp (got '" + v + "')");
+            const auto wrap = stone::parse_texture_wrap(v);
+            if (!wrap) throw Error("--wrap must be repeat or clamp (got '" + v + "')");
+            edit([w = *wrap](S& s) { s.wrap = w; });
         } else
             return false;
         return true;
     }
 
+    struct Drawing {
+        stone::Scene scene;
+        stone::RenderSettings settings;
+    };
+
     // Loads the scene and applies the overrides; warnings go to stderr.
-    stone::Scene build() const {
+    Drawing build() const {
         stone::LoadedScene loaded =
             stone::load_scene(scenePath.empty() ? stone::builtin_scene_path() : scenePath);
         for (const std::string& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
-        stone::Scene scene = std::move(loaded.scene);
-        const float aspect = float(settings.width) / float(settings.height);
+        Drawing d{std::move(loaded.scene), loaded.settings.value_or(stone::RenderSettings{})};
+        for (const SettingEdit& e : settingEdits) e(d.settings);
+        stone::Scene& scene = d.scene;
+        const float aspect = float(d.settings.width) / float(d.settings.height);
         if (!meshPath.empty()) {
             stone::LoadedMesh mesh = stone::load_mesh(meshPath);
             for (const std::string& w : mesh.warnings) std::cerr << "warning: " << w << "\n";
@@ -256,7 +270,7 @@ struct SceneOptions {
         if (nearPlane) scene.camera.nearPlane = *nearPlane;
         if (farPlane) scene.camera.farPlane = *farPlane;
         if (noStars) scene.stars.enabled = false;
-        return scene;
+        return d;
     }
 };
 
@@ -285,11 +299,11 @@ int command_render(Args& args) {
             throw Error("render: unknown option '" + flag + "'");
     }
     if (out.empty()) throw Error("render: --out FILE.png is required");
-    const stone::Scene scene = options.build();
+    const auto [scene, settings] = options.build();
     stone::Renderer renderer;
     stone::Frame frame;
     const stone::RenderStats stats =
-        renderer.render(scene, options.settings, {.views = stone::view_bit(view)}, frame);
+        renderer.render(scene, settings, {.views = stone::view_bit(view)}, frame);
     stone::write_png(out, frame.view(view));
     std::printf("triangles in %llu / culled %llu / clipped %llu / drawn %llu, %.2f ms -> %s\n",
                 (unsigned long long)stats.trianglesIn, (unsigned long long)stats.trianglesCulled,
@@ -333,8 +347,7 @@ int command_bench(Args& args) {
         else
             throw Error("bench: unknown option '" + flag + "'");
     }
-    const stone::Scene scene = options.build();
-    const stone::RenderSettings& settings = options.settings;
+    const auto [scene, settings] = options.build();
     const stone::FrameRequest request{.views = stone::view_bit(view)};
     stone::Renderer renderer;
     stone::Frame frame;

@@ -66,11 +66,13 @@ Rect fit(const Rect& area, int width, int height) {
 
 // ---- 1. Construction ---------------------------------------------------------------------------
 
-Lab::Lab(GLFWwindow* window, stone::Scene scene, std::string screenshotPath, bool paused)
+Lab::Lab(GLFWwindow* window, stone::Scene scene,
+         const std::optional<stone::RenderSettings>& settings, std::string screenshotPath,
+         bool paused)
     : window_(window), animate_(!paused), screenshotPath_(std::move(screenshotPath)) {
     for (auto& t : textures_) t = std::make_unique<ViewTexture>();
     for (auto& t : thumbnailTextures_) t = std::make_unique<ViewTexture>();
-    adopt_scene(std::move(scene));
+    adopt_scene(std::move(scene), settings);
     if (const std::string file = recent_file(); !file.empty()) {
         std::ifstream in(file);
         for (std::string line; std::getline(in, line) && recent_.size() < kRecentMax;)
@@ -153,13 +155,12 @@ void Lab::frame(float dtSeconds) {
                     open_path(*chosen);
                     break;
                 case DialogPurpose::SaveScene: {
-                    stone::Scene copy = scene_;
-                    copy.camera = camera_from_orbit(scene_.camera, orbit_);  // the view shown
+                    stone::Scene copy = shown_scene();
                     std::error_code ec;
                     const fs::path rel =
                         fs::relative(scene_.meshPath, fs::path(*chosen).parent_path(), ec);
                     if (!ec && !rel.empty()) copy.meshPath = rel.string();
-                    stone::save_scene(*chosen, copy);
+                    stone::save_scene(*chosen, copy, settings_);
                     status_ = "saved scene " + *chosen;
                     statusIsError_ = false;
                     dialog_.close();
@@ -256,8 +257,7 @@ void Lab::submit_if_changed(bool changed) {
 
 void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
     RenderJob job;
-    job.scene = scene_;
-    job.scene.camera = camera_from_orbit(scene_.camera, orbit_);
+    job.scene = shown_scene();
     job.settings = settings_;
     job.settings.timeSeconds = time_;
     job.views = views;
@@ -561,7 +561,8 @@ void Lab::poll_load() {
     const std::string absolute = fs::absolute(out->path, ec).string();
     if (out->isScene) {
         warnings_ = out->scene->warnings;
-        adopt_scene(std::move(out->scene->scene));  // mesh path already absolute
+        adopt_scene(std::move(out->scene->scene),
+                    out->scene->settings);  // mesh path already absolute
     } else {
         warnings_ = out->mesh->warnings;
         scene_.mesh = std::make_shared<const stone::Mesh>(std::move(out->mesh->mesh));
@@ -582,10 +583,17 @@ void Lab::poll_load() {
     submit_if_changed(true);
 }
 
-void Lab::adopt_scene(stone::Scene scene) {
+void Lab::adopt_scene(stone::Scene scene, const std::optional<stone::RenderSettings>& settings) {
     scene_ = std::move(scene);
     orbit_ = orbit_from_camera(scene_.camera);
     homeCamera_ = scene_.camera;
+    if (settings) stone::copy_scene_settings(*settings, settings_);
+}
+
+stone::Scene Lab::shown_scene() const {
+    stone::Scene shown = scene_;
+    shown.camera = camera_from_orbit(scene_.camera, orbit_);
+    return shown;
 }
 
 void Lab::poll_accuracy() {
@@ -690,6 +698,8 @@ void Lab::write_screenshot(const std::string& path) {
     state["subpixel_bits"] = settings_.subpixelBits;
     state["supersample"] = settings_.supersample;
     state["drawn_at"] = settings_.renderScale;
+    // What Save scene would write now.
+    state["scene"] = nlohmann::json::parse(stone::serialize_scene(shown_scene(), settings_));
     try {
         stone::write_file(
             path + ".json",

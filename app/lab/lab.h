@@ -32,7 +32,10 @@ struct Rect {
 
 class Lab {
   public:
-    Lab(GLFWwindow* window, stone::Scene scene, std::string screenshotPath, bool paused);
+    // `settings`: a scene file's render settings, where it has them.
+    Lab(GLFWwindow* window, stone::Scene scene,
+        const std::optional<stone::RenderSettings>& settings, std::string screenshotPath,
+        bool paused);
     ~Lab();
 
     // One UI frame: input, panel, submit, upload, draw. The caller swaps buffers.
@@ -83,7 +86,11 @@ class Lab {
     void poll_load();
     void open_file_dialog();
     void save_scene_dialog();
-    void adopt_scene(stone::Scene scene);
+    // A whole new scene: its camera becomes the orbit and the home view, its settings (where the
+    // file had them) replace the panel's.
+    void adopt_scene(stone::Scene scene, const std::optional<stone::RenderSettings>& settings);
+    // The scene as shown: the orbited camera.
+    stone::Scene shown_scene() const;
     void frame_mesh();
     void poll_accuracy();
     void write_screenshot(const std::string& path);

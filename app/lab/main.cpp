@@ -73,13 +73,14 @@ Options parse_options(int argc, char** argv) {
     return o;
 }
 
-// The starting scene: the scene file (or the built-in one) with the mesh replaced if one is given.
-stone::Scene starting_scene(const Options& o, float aspect) {
+// The starting scene: the scene file (or the built-in one) with the mesh replaced if one is given,
+// and the file's render settings.
+stone::LoadedScene starting_scene(const Options& o, float aspect) {
     namespace fs = std::filesystem;
     const std::string scenePath = o.scenePath.empty() ? stone::builtin_scene_path() : o.scenePath;
     stone::LoadedScene loaded = stone::load_scene(scenePath);
     for (const std::string& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    stone::Scene scene = std::move(loaded.scene);
+    stone::Scene& scene = loaded.scene;
     lab::make_mesh_path_absolute(scene, scenePath);
     if (!o.meshPath.empty()) {
         stone::LoadedMesh mesh = stone::load_mesh(o.meshPath);
@@ -90,7 +91,7 @@ stone::Scene starting_scene(const Options& o, float aspect) {
         scene.mesh = std::make_shared<const stone::Mesh>(std::move(mesh.mesh));
         scene.meshPath = fs::absolute(o.meshPath).string();
     }
-    return scene;
+    return loaded;
 }
 
 void on_glfw_error(int code, const char* message) {
@@ -113,7 +114,8 @@ void on_drop(GLFWwindow* window, int count, const char** paths) {
 
 int run(const Options& options) {
     // Load first: a bad starting file is reported before any window opens.
-    stone::Scene scene = starting_scene(options, float(options.width) / float(options.height));
+    stone::LoadedScene start =
+        starting_scene(options, float(options.width) / float(options.height));
 
     glfwSetErrorCallback(on_glfw_error);
     if (!glfwInit())
@@ -140,7 +142,8 @@ int run(const Options& options) {
 
     int status = 0;
     {
-        lab::Lab lab(window, std::move(scene), options.screenshotPath, options.paused);
+        lab::Lab lab(window, std::move(start.scene), start.settings, options.screenshotPath,
+                     options.paused);
         glfwSetWindowUserPointer(window, &lab);
         glfwSetDropCallback(window, on_drop);
         imguiKeyCallback = glfwSetKeyCallback(window, on_key);

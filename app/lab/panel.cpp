@@ -131,8 +131,10 @@ bool Lab::panel_file() {
     ImGui::SameLine();
     if (ImGui::Button("Save scene...")) save_scene_dialog();
     tip("Save the mesh path, lights, the camera as you see it, material overrides, shading model, "
-        "background and star field as scene JSON (docs/scene-format.md). Render settings (filter, "
-        "threads, quality) are not part of a scene. Ctrl+S.");
+        "background, star field and render settings (culling, texture filter and wrap, "
+        "interpolation, subpixel bits, supersampling, drawn at, fast maths) as scene JSON "
+        "(docs/scene-format.md); opening it restores them. Threads and the window's size are not "
+        "saved. Ctrl+S.");
     ImGui::SameLine();
     if (ImGui::Button("Save PNG...")) {
         dialogPurpose_ = DialogPurpose::SavePng;

@@ -230,6 +230,48 @@ void read_spot(ObjectReader& r, SpotLight& l) {
         r.fail(r.join("outer_angle"), "must not be smaller than inner_angle");
 }
 
+// Each key of the "settings" section is one RenderSettings field.
+void read_settings(ObjectReader& r, RenderSettings& s) {
+    r.boolean("backface_culling", s.backfaceCulling);
+    r.boolean("textures", s.textures);
+    std::string name;
+    r.string("filter", name);
+    if (!name.empty()) {
+        const auto filter = parse_texture_filter(name);
+        if (!filter)
+            r.fail(r.join("filter"),
+                   "must be \"nearest\", \"bilinear\" or \"trilinear\" (got \"" + name + "\")");
+        s.filter = *filter;
+    }
+    name.clear();
+    r.string("wrap", name);
+    if (!name.empty()) {
+        const auto wrap = parse_texture_wrap(name);
+        if (!wrap) r.fail(r.join("wrap"), "must be \"repeat\" or \"clamp\" (got \"" + name + "\")");
+        s.wrap = *wrap;
+    }
+    r.boolean("perspective_correct", s.perspectiveCorrect);
+    r.integer("subpixel_bits", s.subpixelBits, 4, 8);
+    if (s.subpixelBits != 4 && s.subpixelBits != 8)
+        r.fail(r.join("subpixel_bits"), "must be 4 or 8");
+    r.integer("supersample", s.supersample, 1, 4);
+    if (s.supersample == 3) r.fail(r.join("supersample"), "must be 1, 2 or 4");
+    r.number("render_scale", s.renderScale, 1.0f / 16.0f, 1.0f);
+    r.boolean("fast_math", s.fastMath);
+}
+
+json settings_json(const RenderSettings& s) {
+    return {{"backface_culling", s.backfaceCulling},
+            {"textures", s.textures},
+            {"filter", to_string(s.filter)},
+            {"wrap", to_string(s.wrap)},
+            {"perspective_correct", s.perspectiveCorrect},
+            {"subpixel_bits", s.subpixelBits},
+            {"supersample", s.supersample},
+            {"render_scale", s.renderScale},
+            {"fast_math", s.fastMath}};
+}
+
 std::string line_and_column(const std::string& text, std::size_t byte) {
     int line = 1, column = 1;
     for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
@@ -348,6 +390,10 @@ LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
             scene.stars.seed = std::uint32_t(seed);
             s.number("distance", scene.stars.distance, 1.0f, 1e7f);
         }
+        if (r.has("settings")) {
+            ObjectReader s = r.child("settings");
+            read_settings(s, result.settings.emplace());
+        }
     }
     const std::string meshFile = scene.meshPath[0] == '/' || baseDir.empty()
                                      ? scene.meshPath
@@ -378,7 +424,7 @@ LoadedScene load_scene(const std::string& path, LoadProgress* progress) {
                        progress);
 }
 
-std::string serialize_scene(const Scene& scene) {
+std::string serialize_scene(const Scene& scene, const std::optional<RenderSettings>& settings) {
     json root;
     root["mesh"] = scene.meshPath;
     root["shading"] = to_string(scene.shading);
@@ -429,12 +475,24 @@ std::string serialize_scene(const Scene& scene) {
                      {"count", scene.stars.count},
                      {"seed", scene.stars.seed},
                      {"distance", scene.stars.distance}};
+    if (settings) root["settings"] = settings_json(*settings);
     return root.dump(2, ' ', false, json::error_handler_t::replace) +
            "\n";  // paths may not be UTF-8
 }
 
-void save_scene(const std::string& path, const Scene& scene) {
-    write_file(path, serialize_scene(scene));
+void save_scene(const std::string& path, const Scene& scene,
+                const std::optional<RenderSettings>& settings) {
+    write_file(path, serialize_scene(scene, settings));
+}
+
+void copy_scene_settings(const RenderSettings& from, RenderSettings& to) {
+    RenderSettings kept = from;
+    kept.width = to.width;
+    kept.height = to.height;
+    kept.threads = to.threads;
+    kept.timeSeconds = to.timeSeconds;
+    kept.specialisePixelStage = to.specialisePixelStage;
+    to = kept;
 }
 
 std::string builtin_scene_path() {

@@ -8,6 +8,35 @@
 
 namespace stone {
 
+const char* to_string(TextureFilter filter) {
+    switch (filter) {
+        case TextureFilter::Nearest:
+            return "nearest";
+        case TextureFilter::Bilinear:
+            return "bilinear";
+        case TextureFilter::Trilinear:
+            return "trilinear";
+    }
+    return "bilinear";
+}
+
+const char* to_string(TextureWrap wrap) {
+    return wrap == TextureWrap::Clamp ? "clamp" : "repeat";
+}
+
+std::optional<TextureFilter> parse_texture_filter(const std::string& name) {
+    for (TextureFilter f :
+         {TextureFilter::Nearest, TextureFilter::Bilinear, TextureFilter::Trilinear})
+        if (name == to_string(f)) return f;
+    return std::nullopt;
+}
+
+std::optional<TextureWrap> parse_texture_wrap(const std::string& name) {
+    for (TextureWrap w : {TextureWrap::Repeat, TextureWrap::Clamp})
+        if (name == to_string(w)) return w;
+    return std::nullopt;
+}
+
 namespace {
 
 struct DecodeTables {

@@ -1,16 +1,22 @@
 // Scene files (JSON): documented in docs/scene-format.md. The lab saves and loads the same format.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "stone/mesh_io.h"
+#include "stone/render_settings.h"
 #include "stone/scene.h"
 
 namespace stone {
 
 struct LoadedScene {
     Scene scene;
+    // The file's "settings" section, its missing keys at their defaults; absent without one.
+    // Size, threads and time are never in it: they belong to the output, the machine and the
+    // moment.
+    std::optional<RenderSettings> settings;
     std::vector<std::string> warnings;  // unknown keys, mesh loader warnings
 };
 
@@ -21,10 +27,14 @@ LoadedScene load_scene(const std::string& path, LoadProgress* progress = nullptr
 LoadedScene parse_scene(const std::string& jsonText, const std::string& baseDir,
                         const std::string& nameForMessages, LoadProgress* progress = nullptr);
 
-// Writes the scene (as write_file writes: complete or not at all); the mesh path is stored as
-// given in scene.meshPath.
-std::string serialize_scene(const Scene& scene);
-void save_scene(const std::string& path, const Scene& scene);
+// Writes the scene (as write_file writes: complete or not at all), with a "settings" section when
+// settings are given; the mesh path is stored as given in scene.meshPath.
+std::string serialize_scene(const Scene& scene,
+                            const std::optional<RenderSettings>& settings = std::nullopt);
+void save_scene(const std::string& path, const Scene& scene,
+                const std::optional<RenderSettings>& settings = std::nullopt);
+// Copies the fields a settings section holds; size, threads and time stay `to`'s own.
+void copy_scene_settings(const RenderSettings& from, RenderSettings& to);
 
 // The built-in Stone Circle scene (assets/stone_circle.json), found next to the executable's
 // install or source tree; throws stone::Error if it cannot be found.

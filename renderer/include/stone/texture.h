@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace stone {
@@ -12,6 +14,12 @@ namespace stone {
 // (minified textures stop shimmering; magnified ones sample level 0 as bilinear does).
 enum class TextureFilter { Nearest, Bilinear, Trilinear };
 enum class TextureWrap { Repeat, Clamp };
+
+// "nearest", "bilinear", "trilinear"; "repeat", "clamp": the names the CLI and scene files use.
+const char* to_string(TextureFilter filter);
+const char* to_string(TextureWrap wrap);
+std::optional<TextureFilter> parse_texture_filter(const std::string& name);
+std::optional<TextureWrap> parse_texture_wrap(const std::string& name);
 
 // 8 bits per channel as in the file (sRGB-encoded for colour images), 4 bytes per texel: a third
 // of the memory of float texels, so sampling stays in cache. Values decode through 256-entry
