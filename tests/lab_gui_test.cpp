@@ -528,6 +528,43 @@ TEST_F(LabGui, OrbitsAboutTheScenesUpAxis) {
     EXPECT_LT(distance(camera_vector(turned, "up"), {0.0f, 0.0f, 1.0f}), 1e-5f);
 }
 
+// The frame budget: while the user drags (or the scene animates), a frame that would take longer
+// than the budget is drawn with fewer samples or a lower render scale; when input stops the next
+// frame is drawn as chosen. 4x4 supersampling takes far longer than 5 ms on any host here.
+TEST_F(LabGui, HoldsTheFrameBudgetWhileTheUserDragsAndRefinesWhenInputStops) {
+    nlohmann::json scene = builtin_scene_json();
+    scene["settings"] = {{"supersample", 4}};
+    const std::string file = dir_.file("supersampled.json");
+    std::ofstream(file) << scene.dump();
+    auto budgeted = [](const Shot& s) {
+        return s.state["shown_supersample"].get<int>() < 4 ||
+               s.state["shown_drawn_at"].get<float>() < 1.0f;
+    };
+    {
+        RunningLab lab(dir_, true, {"--scene", file, "--frame-budget", "5"});
+        ASSERT_TRUE(lab.ok());
+        const Shot still = lab.shot();
+        EXPECT_FALSE(budgeted(still)) << still.state.dump();
+        const std::vector<float> v = still.rect("viewport_image");
+        const int x = int(v[0] + v[2] / 2), y = int(v[1] + v[3] / 2);
+        lab.xdo("mousemove " + std::to_string(x) + " " + std::to_string(y) +
+                " sleep 0.1 mousedown 1 sleep 0.1");
+        for (int dx = 20; dx <= 200; dx += 20)
+            lab.xdo("mousemove " + std::to_string(x + dx) + " " + std::to_string(y) + " sleep 0.1");
+        const Shot dragging = lab.shot();  // the button still held
+        EXPECT_TRUE(budgeted(dragging)) << dragging.state.dump();
+        lab.xdo("mouseup 1 sleep 0.2");
+        const Shot released = lab.shot();
+        EXPECT_FALSE(budgeted(released)) << released.state.dump();
+        EXPECT_GT(released.state["frame_version"].get<int>(),
+                  dragging.state["frame_version"].get<int>());
+    }
+    RunningLab animated(dir_, false, {"--scene", file, "--frame-budget", "5"});
+    ASSERT_TRUE(animated.ok());
+    const Shot pulsing = animated.shot();
+    EXPECT_TRUE(budgeted(pulsing)) << pulsing.state.dump();
+}
+
 TEST_F(LabGui, SurvivesResizingTo1x1AndTo8K) {
     RunningLab lab(dir_);
     ASSERT_TRUE(lab.ok());

@@ -39,6 +39,7 @@
 namespace {
 
 using app::parse_int;
+using app::parse_number;
 using app::parse_size;
 using stone::Error;
 
@@ -97,15 +98,6 @@ class Args {
     std::vector<std::string> items_;
     std::size_t pos_ = 0;
 };
-
-float parse_number(const std::string& flag, const std::string& text) {
-    float v = 0.0f;
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-    if (ec != std::errc() || ptr != end || !std::isfinite(v))
-        throw Error(flag + " expects a finite number (got '" + text + "')");
-    return v;
-}
 
 glm::vec3 parse_vec3(const std::string& flag, const std::string& text) {
     glm::vec3 v(0.0f);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <charconv>
+#include <cmath>
 #include <string>
 
 #include "stone/error.h"
@@ -16,6 +17,15 @@ inline int parse_int(const std::string& flag, const std::string& text, int lo, i
     if (ec != std::errc() || ptr != end || v < lo || v > hi)
         throw stone::Error(flag + " expects an integer from " + std::to_string(lo) + " to " +
                            std::to_string(hi) + " (got '" + text + "')");
+    return v;
+}
+
+inline float parse_number(const std::string& flag, const std::string& text) {
+    float v = 0.0f;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+    if (ec != std::errc() || ptr != end || !std::isfinite(v))
+        throw stone::Error(flag + " expects a finite number (got '" + text + "')");
     return v;
 }
 

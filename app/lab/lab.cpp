@@ -40,6 +40,7 @@ constexpr int kHistory = 120;
 constexpr std::size_t kWireframeMaxTriangles = 60000;
 constexpr std::size_t kRecentMax = 8;
 constexpr double kThumbnailsPerSecond = 10.0;
+constexpr float kMinRenderScale = 1.0f / 16.0f;  // RenderSettings::renderScale's range
 
 std::string recent_file() {
     const char* config = std::getenv("XDG_CONFIG_HOME");
@@ -181,6 +182,9 @@ void Lab::frame(float dtSeconds) {
         }
     }
     poll_load();
+    // Interaction holds the frame budget; when it stops, the next frame is drawn as chosen.
+    interacting_ = animated() || ImGui::IsAnyItemActive() || ImGui::GetIO().MouseWheel != 0.0f;
+    if (!interacting_ && submittedBudgeted_) changed = true;
     submit_if_changed(changed);
 
     ImGui::Render();
@@ -258,7 +262,9 @@ void Lab::submit_if_changed(bool changed) {
 void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
     RenderJob job;
     job.scene = shown_scene();
-    job.settings = settings_;
+    job.settings = budget_settings();
+    submittedBudgeted_ = job.settings.renderScale != settings_.renderScale ||
+                         job.settings.supersample != settings_.supersample;
     job.settings.timeSeconds = time_;
     job.views = views;
     job.thumbnails = thumbnails;
@@ -272,10 +278,34 @@ void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
     worker_.submit(std::move(job));
 }
 
+stone::RenderSettings Lab::budget_settings() const {
+    stone::RenderSettings s = settings_;
+    if (!interacting_ || !(frameBudgetMs_ > 0.0f)) return s;
+    // Fewer samples first (they cost their square and the eye misses them in motion), then a
+    // lower render scale.
+    while (s.supersample > 1 && s.renderScale * float(s.supersample) > budgetScale_)
+        s.supersample /= 2;
+    if (s.renderScale * float(s.supersample) > budgetScale_)
+        s.renderScale = std::clamp(budgetScale_, kMinRenderScale, s.renderScale);
+    return s;
+}
+
+// Pixel work grows with the square of the linear scale: a frame that took t ms at scale e says
+// e * sqrt(budget / t) fits. Half-way steps (in the logarithm) keep one slow frame from halving
+// the picture.
+void Lab::learn_budget_scale(const RenderedFrame& frame) {
+    const double ms = frame.stats.times.totalMs;
+    if (!(frameBudgetMs_ > 0.0f) || !(ms > 0.0)) return;
+    const float drawn = frame.renderScale * float(frame.supersample);
+    const float fits = drawn * float(std::sqrt(frameBudgetMs_ / ms));
+    budgetScale_ = std::clamp(std::sqrt(budgetScale_ * fits), kMinRenderScale, 4.0f);
+}
+
 void Lab::take_finished_frame() {
     RenderedFrame frame;
     if (!worker_.take(frame)) return;
     ++rateShownFrames_;
+    if (frame.error.empty()) learn_budget_scale(frame);
     if (frame.thumbnailsVersion) shownThumbnailsVersion_ = frame.thumbnailsVersion;
     if (frame.error.empty()) {
         for (int v = 0; v < kViewCount; ++v) {
@@ -433,11 +463,21 @@ void Lab::draw_overlays(const Rect& shown) {
     ImDrawList* draw = ImGui::GetWindowDrawList();
     draw->PushClipRect(ImVec2(shown.x, shown.y), ImVec2(shown.x + shown.w, shown.y + shown.h),
                        true);
-    char line[256];
-    std::snprintf(line, sizeof line, "%s  %.1f ms  %.0f fps (window %.0f)  %llu tris drawn  %dx%d",
-                  stone::to_string(scene_.shading), shown_.stats.times.totalMs, shownFps_,
-                  windowFps_, (unsigned long long)shown_.stats.trianglesDrawn, shown_.width,
-                  shown_.height);
+    char line[320];
+    // The scale and samples in use, and whether the frame budget lowered them.
+    auto samples = [](int n) { return n == 4 ? "4x4" : n == 2 ? "2x2" : "1x1"; };
+    char drawnAt[96] = "";
+    if (shown_.renderScale != settings_.renderScale || shown_.supersample != settings_.supersample)
+        std::snprintf(drawnAt, sizeof drawnAt, "  frame budget: drawn at %.2f %s (chosen %.2f %s)",
+                      shown_.renderScale, samples(shown_.supersample), settings_.renderScale,
+                      samples(settings_.supersample));
+    else if (shown_.renderScale != 1.0f || shown_.supersample != 1)
+        std::snprintf(drawnAt, sizeof drawnAt, "  drawn at %.2f %s", shown_.renderScale,
+                      samples(shown_.supersample));
+    std::snprintf(
+        line, sizeof line, "%s  %.1f ms  %.0f fps (window %.0f)  %llu tris drawn  %dx%d%s",
+        stone::to_string(scene_.shading), shown_.stats.times.totalMs, shownFps_, windowFps_,
+        (unsigned long long)shown_.stats.trianglesDrawn, shown_.width, shown_.height, drawnAt);
     draw->AddText(ImVec2(shown.x + 6, shown.y + 4), IM_COL32(255, 255, 255, 220), line);
     if (!shown_.error.empty())
         draw->AddText(ImVec2(shown.x + 6, shown.y + 22), IM_COL32(255, 110, 90, 255),
@@ -698,6 +738,10 @@ void Lab::write_screenshot(const std::string& path) {
     state["subpixel_bits"] = settings_.subpixelBits;
     state["supersample"] = settings_.supersample;
     state["drawn_at"] = settings_.renderScale;
+    // The shown frame's own, which the frame budget may have lowered.
+    state["shown_drawn_at"] = shown_.renderScale;
+    state["shown_supersample"] = shown_.supersample;
+    state["frame_budget_ms"] = frameBudgetMs_;
     // What Save scene would write now.
     state["scene"] = nlohmann::json::parse(stone::serialize_scene(shown_scene(), settings_));
     try {

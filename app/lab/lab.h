@@ -37,6 +37,8 @@ class Lab {
         const std::optional<stone::RenderSettings>& settings, std::string screenshotPath,
         bool paused);
     ~Lab();
+    // Milliseconds a frame may take while the user interacts; 0 turns the budget off.
+    void set_frame_budget(float ms) { frameBudgetMs_ = ms; }
 
     // One UI frame: input, panel, submit, upload, draw. The caller swaps buffers.
     void frame(float dtSeconds);
@@ -83,6 +85,9 @@ class Lab {
     void submit_if_changed(bool changed);
     void take_finished_frame();
     void submit_job(std::uint32_t views, std::uint32_t thumbnails);
+    // The settings a job is drawn with: settings_, or less while interacting_ (frame budget).
+    stone::RenderSettings budget_settings() const;
+    void learn_budget_scale(const RenderedFrame& frame);
     void poll_load();
     void open_file_dialog();
     void save_scene_dialog();
@@ -118,6 +123,15 @@ class Lab {
     stone::Camera homeCamera_;
     float renderScale_ = 1.0f;
     bool animate_ = true;
+    // The frame budget: while the user drags a control, orbits or the scene animates, frames are
+    // drawn with fewer samples and a lower render scale where the chosen settings would take
+    // longer than the budget (budget_settings); the frame after input stops is drawn as chosen.
+    float frameBudgetMs_ = 30.0f;  // 0 = off
+    // The linear pixel scale (render scale times samples per axis) expected to fit the budget,
+    // from the last frames' times; 4 = any chosen setting fits.
+    float budgetScale_ = 4.0f;
+    bool interacting_ = false;        // this frame's input (or the animation) holds the budget
+    bool submittedBudgeted_ = false;  // the last job was drawn with less than settings_
     float time_ = 0.0f;
 
     // What is shown.

@@ -31,7 +31,10 @@ const char* kUsage =
     "  --paused              start with animation (the point-light pulse) stopped\n"
     "  --screenshot FILE     where F12 (and --frames) writes a PNG of the window, plus FILE.json\n"
     "                        with the layout and state\n"
-    "  --frames N            run N frames, wait for the current frame, write --screenshot, exit\n";
+    "  --frames N            run N frames, wait for the current frame, write --screenshot, exit\n"
+    "  --frame-budget MS     while you drag, orbit or the scene animates, draw with fewer samples\n"
+    "                        and a lower render scale where a frame would take longer (default\n"
+    "                        30; 0 = off)\n";
 
 struct Options {
     std::string meshPath;
@@ -40,6 +43,7 @@ struct Options {
     int width = 1600;
     int height = 900;
     int frames = 0;
+    float frameBudgetMs = 30.0f;
     bool paused = false;
 };
 
@@ -59,7 +63,12 @@ Options parse_options(int argc, char** argv) {
             o.frames = app::parse_int(a, value(), 1, 1000000);
         else if (a == "--paused")
             o.paused = true;
-        else if (a == "--size")
+        else if (a == "--frame-budget") {
+            o.frameBudgetMs = app::parse_number(a, value());
+            if (!(o.frameBudgetMs >= 0.0f && o.frameBudgetMs <= 10000.0f))
+                throw Error("--frame-budget expects milliseconds from 0 to 10000 (got " +
+                            std::to_string(o.frameBudgetMs) + ")");
+        } else if (a == "--size")
             app::parse_size(a, value(), o.width, o.height);
         else if (!a.empty() && a[0] == '-')
             throw Error("unknown option '" + a + "' (try --help)");
@@ -144,6 +153,7 @@ int run(const Options& options) {
     {
         lab::Lab lab(window, std::move(start.scene), start.settings, options.screenshotPath,
                      options.paused);
+        lab.set_frame_budget(options.frameBudgetMs);
         glfwSetWindowUserPointer(window, &lab);
         glfwSetDropCallback(window, on_drop);
         imguiKeyCallback = glfwSetKeyCallback(window, on_key);

@@ -375,6 +375,13 @@ bool Lab::panel_pipeline() {
         "count.");
     changed |= ImGui::SliderFloat("render scale", &renderScale_, 0.25f, 2.0f, "%.2fx");
     tip("Render resolution relative to the viewport. Cost grows with the square of it.");
+    ImGui::SliderFloat("frame budget", &frameBudgetMs_, 0.0f, 200.0f,
+                       frameBudgetMs_ > 0.0f ? "%.0f ms" : "off");
+    frameBudgetMs_ = std::clamp(frameBudgetMs_, 0.0f, 10000.0f);  // typed values
+    tip("While you drag a control, orbit or the scene animates, frames that would take longer than "
+        "this are drawn with fewer samples, then at a lower render scale (the status line says "
+        "\"drawn at ... (frame budget)\"); when input stops the next frame is drawn as chosen. "
+        "0 = off. --frame-budget MS at start-up.");
     changed |= ImGui::ColorEdit3("background", &scene_.background.x, ImGuiColorEditFlags_Float);
     tip("Colour where no surface is (display values; linearised for the physically based model). "
         "Free: the tiles write it straight into the image.");

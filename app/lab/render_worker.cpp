@@ -61,6 +61,8 @@ void RenderWorker::run() {
         frame.camera = job.scene.camera;
         frame.width = job.settings.width;
         frame.height = job.settings.height;
+        frame.renderScale = job.settings.renderScale;
+        frame.supersample = job.settings.supersample;
         try {
             frame.stats = renderer.render(job.scene, job.settings,
                                           {.views = job.views,

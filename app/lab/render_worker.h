@@ -37,6 +37,8 @@ struct RenderedFrame {
     stone::Camera camera;  // as drawn, for gizmos and the wireframe overlay
     int width = 0;
     int height = 0;
+    float renderScale = 1.0f;  // the job's settings, which the frame budget may have lowered
+    int supersample = 1;
     std::string error;  // set when the frame could not be drawn (e.g. an invalid camera)
 };
 
