@@ -8,7 +8,7 @@ libglm-dev libopenmesh-dev libstb-dev nlohmann-json3-dev \
 libimgui-dev libglfw3-dev libgl-dev libgl1-mesa-dri \
 libgtest-dev libbenchmark-dev assimp-testmodels \
 clang libclang-rt-14-dev \
-xvfb xdotool"
+xvfb xdotool x11-utils"
 
 missing=""
 for p in $PACKAGES; do

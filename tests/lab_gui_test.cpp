@@ -59,8 +59,10 @@ class Xvfb {
             posix_spawn_file_actions_init(&actions);
             posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
             posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+            // -noreset: root window properties a test sets (Xft.dpi) outlive the client that
+            // set them.
             std::vector<std::string> args{"Xvfb",         display,     "-screen", "0",
-                                          "1600x1000x24", "-nolisten", "tcp"};
+                                          "1600x1000x24", "-nolisten", "tcp",     "-noreset"};
             std::vector<char*> argv;
             for (std::string& a : args) argv.push_back(a.data());
             argv.push_back(nullptr);
@@ -563,6 +565,37 @@ TEST_F(LabGui, HoldsTheFrameBudgetWhileTheUserDragsAndRefinesWhenInputStops) {
     ASSERT_TRUE(animated.ok());
     const Shot pulsing = animated.shot();
     EXPECT_TRUE(budgeted(pulsing)) << pulsing.state.dump();
+}
+
+// HiDPI: the display's content scale (Xft.dpi 192 = 2 on X11) scales text and controls; the
+// render keeps the view's pixels. --ui-scale overrides it.
+TEST_F(LabGui, ScalesTextAndControlsByTheDisplaysContentScale) {
+    auto start = [&](const std::vector<std::string>& extra) {
+        const std::string png = dir_.file("scaled.png");
+        std::vector<std::string> args{STONE_LAB,  "--size", "1600x1000",    "--paused",
+                                      "--frames", "3",      "--screenshot", png};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const pid_t lab = spawn(args);
+        EXPECT_GT(lab, 0);
+        EXPECT_EQ(wait_for(lab), 0);
+        return read_shot(png);
+    };
+    const Shot plain = start({});
+    EXPECT_EQ(plain.state["ui_scale"], 1.0);
+    ASSERT_EQ(std::system("xprop -root -f RESOURCE_MANAGER 8s -set RESOURCE_MANAGER "
+                          "'Xft.dpi: 192'"),
+              0);
+    const Shot hidpi = start({});
+    EXPECT_EQ(hidpi.state["ui_scale"], 2.0);
+    EXPECT_EQ(hidpi.state["font_size"].get<float>(), 2.0f * plain.state["font_size"].get<float>());
+    // The thumbnails' captions grow with the text; the main view keeps the window's pixels.
+    const float plainView = plain.rect("viewport_image")[3];
+    const float hidpiView = hidpi.rect("viewport_image")[3];
+    EXPECT_LT(hidpiView, plainView);
+    EXPECT_GT(hidpiView, plainView * 0.8f);
+    EXPECT_EQ(hidpi.state["render_size"][0], int(hidpi.rect("viewport_image")[2] + 0.5f));
+    const Shot chosen = start({"--ui-scale", "1.5"});
+    EXPECT_EQ(chosen.state["ui_scale"], 1.5);
 }
 
 TEST_F(LabGui, SurvivesResizingTo1x1AndTo8K) {

@@ -66,9 +66,10 @@ std::optional<std::string> FileDialog::draw() {
     const ImGuiIO& io = ImGui::GetIO();
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f),
                             ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
-    ImGui::SetNextWindowSize(
-        ImVec2(std::min(640.0f, io.DisplaySize.x), std::min(460.0f, io.DisplaySize.y)),
-        ImGuiCond_Appearing);
+    const float scale = ImGui::GetFontSize() / 13.0f;  // the UI scale (HiDPI)
+    ImGui::SetNextWindowSize(ImVec2(std::min(640.0f * scale, io.DisplaySize.x),
+                                    std::min(460.0f * scale, io.DisplaySize.y)),
+                             ImGuiCond_Appearing);
     ImGui::SetNextWindowFocus();
     ImGui::SetNextWindowBgAlpha(1.0f);
     if (!ImGui::Begin((title_ + "###file_dialog").c_str(), &visible_,

@@ -126,7 +126,24 @@ std::uint32_t Lab::full_size_views() const {
 
 // ---- 2. The frame ------------------------------------------------------------------------------
 
+void Lab::apply_ui_scale() {
+    const float scale = std::clamp(pendingUiScale_, 0.5f, 4.0f);
+    if (scale == uiScale_) return;
+    uiScale_ = scale;
+    ImGuiIO& io = ImGui::GetIO();
+    io.Fonts->Clear();
+    ImFontConfig font;
+    font.SizePixels = std::round(13.0f * scale);  // the default font's own size, scaled
+    io.Fonts->AddFontDefault(&font);
+    ImGui_ImplOpenGL3_DestroyFontsTexture();  // NewFrame builds the new atlas
+    ImGuiStyle style;
+    ImGui::StyleColorsDark(&style);
+    style.ScaleAllSizes(scale);
+    ImGui::GetStyle() = style;
+}
+
 void Lab::frame(float dtSeconds) {
+    apply_ui_scale();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
@@ -328,7 +345,8 @@ void Lab::draw_view_image(const ViewTexture& t, const Rect& area, Rect& shown) {
     ImDrawList* draw = ImGui::GetWindowDrawList();
     shown = fit(area, t.width(), t.height());
     if (t.empty()) {
-        draw->AddText(ImVec2(area.x + 8, area.y + 8), IM_COL32(200, 200, 200, 255), "rendering...");
+        draw->AddText(ImVec2(area.x + px(8), area.y + px(8)), IM_COL32(200, 200, 200, 255),
+                      "rendering...");
         return;
     }
     // The image is opaque: drawn without blending, so a software OpenGL (llvmpipe under Xvfb,
@@ -342,7 +360,7 @@ void Lab::draw_view_image(const ViewTexture& t, const Rect& area, Rect& shown) {
 void Lab::draw_views(bool& changed) {
     take_finished_frame();
     const ImGuiIO& io = ImGui::GetIO();
-    const float panelWidth = std::min(380.0f, io.DisplaySize.x * 0.4f);
+    const float panelWidth = std::min(px(380.0f), io.DisplaySize.x * 0.4f);
     const Rect all{panelWidth, 0.0f, std::max(1.0f, io.DisplaySize.x - panelWidth),
                    std::max(1.0f, io.DisplaySize.y)};
     ImGui::SetNextWindowPos(ImVec2(all.x, all.y));
@@ -356,11 +374,14 @@ void Lab::draw_views(bool& changed) {
     ImDrawList* draw = ImGui::GetWindowDrawList();
 
     // Thumbnails: every view of the same frame along the bottom; a click enlarges one.
-    const float pad = 6.0f;
+    const float pad = px(6.0f);
     const float thumbW = (all.w - pad * (kViewCount + 1)) / kViewCount;
     const float aspect =
         shown_.height > 0 ? float(shown_.width) / float(shown_.height) : 16.0f / 9.0f;
-    const float thumbH = showThumbnails_ ? std::clamp(thumbW / aspect, 20.0f, all.h * 0.3f) : 0.0f;
+    const float thumbH =
+        showThumbnails_
+            ? std::clamp(thumbW / aspect, std::min(px(20.0f), all.h * 0.3f), all.h * 0.3f)
+            : 0.0f;
     const float labelH = showThumbnails_ ? ImGui::GetTextLineHeightWithSpacing() : 0.0f;
     const Rect viewport{all.x, all.y, all.w, std::max(1.0f, all.h - thumbH - labelH - pad * 2)};
     thumbnailWidth_ = std::max(1, int(thumbW));
@@ -370,8 +391,11 @@ void Lab::draw_views(bool& changed) {
     const Rect cell = layout_ == Layout::Single
                           ? viewport
                           : Rect{viewport.x, viewport.y, viewport.w * 0.5f, viewport.h * 0.5f};
-    pendingWidth_ = std::clamp(int(std::lround(cell.w * renderScale_)), 1, 8192);
-    pendingHeight_ = std::clamp(int(std::lround(cell.h * renderScale_)), 1, 8192);
+    // In framebuffer pixels: where the window system scales windows (a HiDPI display on Wayland
+    // or macOS), a window unit holds several of them.
+    const ImVec2 fb = io.DisplayFramebufferScale;
+    pendingWidth_ = std::clamp(int(std::lround(cell.w * fb.x * renderScale_)), 1, 8192);
+    pendingHeight_ = std::clamp(int(std::lround(cell.h * fb.y * renderScale_)), 1, 8192);
 
     ImGui::SetCursorScreenPos(ImVec2(viewport.x, viewport.y));
     ImGui::InvisibleButton("##viewport", ImVec2(viewport.w, viewport.h),
@@ -390,8 +414,8 @@ void Lab::draw_views(bool& changed) {
                           "FLIP against the reference: mean %.5f, PSNR %.1f dB (black = "
                           "indistinguishable, white = most visible)",
                           accuracyRows_[0].flipMean, accuracyRows_[0].psnrDb);
-            draw->AddText(ImVec2(shown.x + 6, shown.y + shown.h - 20), IM_COL32(255, 255, 255, 230),
-                          label);
+            draw->AddText(ImVec2(shown.x + px(6), shown.y + shown.h - px(20)),
+                          IM_COL32(255, 255, 255, 230), label);
         }
         layoutRects_["viewport_image"] = shown;
         draw_overlays(shown);
@@ -402,7 +426,7 @@ void Lab::draw_views(bool& changed) {
             Rect shown;
             draw_view_image(*textures_[gridViews_[i]], c, shown);
             layoutRects_["grid_" + std::to_string(i)] = shown;
-            draw->AddText(ImVec2(c.x + 6, c.y + 4), IM_COL32(255, 255, 255, 230),
+            draw->AddText(ImVec2(c.x + px(6), c.y + px(4)), IM_COL32(255, 255, 255, 230),
                           stone::to_string(stone::View(gridViews_[i])));
             if (gridViews_[i] == 0) draw_overlays(shown);
         }
@@ -428,7 +452,7 @@ void Lab::draw_views(bool& changed) {
             draw->AddRect(ImVec2(slot.x - 1, slot.y - 1),
                           ImVec2(slot.x + slot.w + 1, slot.y + slot.h + 1),
                           active ? IM_COL32(255, 200, 60, 255) : IM_COL32(90, 90, 90, 255));
-            draw->AddText(ImVec2(slot.x, slot.y + slot.h + 2), IM_COL32(220, 220, 220, 255),
+            draw->AddText(ImVec2(slot.x, slot.y + slot.h + px(2)), IM_COL32(220, 220, 220, 255),
                           stone::to_string(stone::View(v)));
         }
     }
@@ -478,10 +502,11 @@ void Lab::draw_overlays(const Rect& shown) {
         line, sizeof line, "%s  %.1f ms  %.0f fps (window %.0f)  %llu tris drawn  %dx%d%s",
         stone::to_string(scene_.shading), shown_.stats.times.totalMs, shownFps_, windowFps_,
         (unsigned long long)shown_.stats.trianglesDrawn, shown_.width, shown_.height, drawnAt);
-    draw->AddText(ImVec2(shown.x + 6, shown.y + 4), IM_COL32(255, 255, 255, 220), line);
+    draw->AddText(ImVec2(shown.x + px(6), shown.y + px(4)), IM_COL32(255, 255, 255, 220), line);
     if (!shown_.error.empty())
-        draw->AddText(ImVec2(shown.x + 6, shown.y + 22), IM_COL32(255, 110, 90, 255),
-                      shown_.error.c_str());
+        draw->AddText(
+            ImVec2(shown.x + px(6), shown.y + ImGui::GetTextLineHeightWithSpacing() + px(4)),
+            IM_COL32(255, 110, 90, 255), shown_.error.c_str());
 
     if ((showGizmos_ || wireframe_) && shown_.width > 0 && shown_.error.empty()) {
         glm::mat4 clipFromWorld;
@@ -526,17 +551,17 @@ void Lab::draw_overlays(const Rect& shown) {
                 ImVec2 s;
                 float w = 1.0f;
                 if (!p.enabled || !project(p.position, s, &w)) continue;
-                draw->AddCircleFilled(s, 5.0f, yellow);
+                draw->AddCircleFilled(s, px(5.0f), yellow);
                 const float r = stone::point_radius_at(p, time_) * focal / w;
                 if (r > 2.0f && r < 1e5f) draw->AddCircle(s, r, IM_COL32(255, 230, 80, 150), 64);
             }
             for (const stone::SpotLight& sp : scene_.lights.spot) {
                 ImVec2 a, b;
                 if (!sp.enabled || !project(sp.position, a)) continue;
-                draw->AddCircleFilled(a, 5.0f, IM_COL32(120, 200, 255, 255));
+                draw->AddCircleFilled(a, px(5.0f), IM_COL32(120, 200, 255, 255));
                 const glm::vec3 dir = stone::safe_normalize(sp.direction, {0, -1, 0});
                 if (project(sp.position + dir * std::min(sp.range, orbit_.distance * 0.5f), b))
-                    draw->AddLine(a, b, IM_COL32(120, 200, 255, 255), 2.0f);
+                    draw->AddLine(a, b, IM_COL32(120, 200, 255, 255), px(2.0f));
             }
             for (const stone::DirectionalLight& d : scene_.lights.directional) {
                 ImVec2 a, b;
@@ -544,9 +569,9 @@ void Lab::draw_overlays(const Rect& shown) {
                 const glm::vec3 dir = stone::safe_normalize(d.direction, {0, -1, 0});
                 const glm::vec3 end = orbit_.target;
                 if (!project(end - dir * orbit_.distance * 0.35f, a) || !project(end, b)) continue;
-                draw->AddLine(a, b, IM_COL32(255, 255, 255, 230), 2.0f);
-                draw->AddCircleFilled(b, 4.0f, IM_COL32(255, 255, 255, 230));
-                draw->AddCircle(a, 7.0f, IM_COL32(255, 255, 255, 230));
+                draw->AddLine(a, b, IM_COL32(255, 255, 255, 230), px(2.0f));
+                draw->AddCircleFilled(b, px(4.0f), IM_COL32(255, 255, 255, 230));
+                draw->AddCircle(a, px(7.0f), IM_COL32(255, 255, 255, 230));
             }
         }
     }
@@ -742,6 +767,8 @@ void Lab::write_screenshot(const std::string& path) {
     state["shown_drawn_at"] = shown_.renderScale;
     state["shown_supersample"] = shown_.supersample;
     state["frame_budget_ms"] = frameBudgetMs_;
+    state["ui_scale"] = uiScale_;
+    state["font_size"] = ImGui::GetFontSize();
     // What Save scene would write now.
     state["scene"] = nlohmann::json::parse(stone::serialize_scene(shown_scene(), settings_));
     try {

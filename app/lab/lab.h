@@ -39,6 +39,9 @@ class Lab {
     ~Lab();
     // Milliseconds a frame may take while the user interacts; 0 turns the budget off.
     void set_frame_budget(float ms) { frameBudgetMs_ = ms; }
+    // The window's content scale (HiDPI): fonts are rebuilt at that size and every size of the
+    // style and the layout scaled, from the next frame on.
+    void set_ui_scale(float scale) { pendingUiScale_ = scale; }
 
     // One UI frame: input, panel, submit, upload, draw. The caller swaps buffers.
     void frame(float dtSeconds);
@@ -73,6 +76,9 @@ class Lab {
     void panel_stats();
 
     // lab.cpp
+    void apply_ui_scale();
+    // A layout size in pixels at scale 1, in pixels at the current scale.
+    float px(float pixels) const { return pixels * uiScale_; }
     void handle_hotkeys(bool& changed);
     struct KeyPress {
         int key, mods;
@@ -135,6 +141,8 @@ class Lab {
     float time_ = 0.0f;
 
     // What is shown.
+    float uiScale_ = 0.0f;  // 0 until the first frame applies pendingUiScale_
+    float pendingUiScale_ = 1.0f;
     Layout layout_ = Layout::Single;
     int mainView_ = 0;
     std::array<int, 4> gridViews_{0, 1, 2, 4};

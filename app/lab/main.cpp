@@ -6,7 +6,9 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -32,6 +34,8 @@ const char* kUsage =
     "  --screenshot FILE     where F12 (and --frames) writes a PNG of the window, plus FILE.json\n"
     "                        with the layout and state\n"
     "  --frames N            run N frames, wait for the current frame, write --screenshot, exit\n"
+    "  --ui-scale S          size of text and controls (default: the display's content scale,\n"
+    "                        e.g. 2 on a HiDPI display; from 0.5 to 4)\n"
     "  --frame-budget MS     while you drag, orbit or the scene animates, draw with fewer samples\n"
     "                        and a lower render scale where a frame would take longer (default\n"
     "                        30; 0 = off)\n";
@@ -44,6 +48,7 @@ struct Options {
     int height = 900;
     int frames = 0;
     float frameBudgetMs = 30.0f;
+    float uiScale = 0.0f;  // 0 = the window's content scale
     bool paused = false;
 };
 
@@ -63,7 +68,12 @@ Options parse_options(int argc, char** argv) {
             o.frames = app::parse_int(a, value(), 1, 1000000);
         else if (a == "--paused")
             o.paused = true;
-        else if (a == "--frame-budget") {
+        else if (a == "--ui-scale") {
+            o.uiScale = app::parse_number(a, value());
+            if (!(o.uiScale >= 0.5f && o.uiScale <= 4.0f))
+                throw Error("--ui-scale expects a scale from 0.5 to 4 (got " +
+                            std::to_string(o.uiScale) + ")");
+        } else if (a == "--frame-budget") {
             o.frameBudgetMs = app::parse_number(a, value());
             if (!(o.frameBudgetMs >= 0.0f && o.frameBudgetMs <= 10000.0f))
                 throw Error("--frame-budget expects milliseconds from 0 to 10000 (got " +
@@ -116,6 +126,19 @@ void on_key(GLFWwindow* window, int key, int scancode, int action, int mods) {
     if (imguiKeyCallback) imguiKeyCallback(window, key, scancode, action, mods);
 }
 
+// The larger of the window's content scales (1 on a plain display, 2 on a HiDPI one).
+float content_scale(GLFWwindow* window) {
+    float x = 1.0f, y = 1.0f;
+    glfwGetWindowContentScale(window, &x, &y);
+    const float scale = std::max(x, y);
+    return std::isfinite(scale) && scale > 0.0f ? scale : 1.0f;
+}
+
+void on_content_scale(GLFWwindow* window, float, float) {
+    auto* lab = static_cast<lab::Lab*>(glfwGetWindowUserPointer(window));
+    if (lab) lab->set_ui_scale(content_scale(window));
+}
+
 void on_drop(GLFWwindow* window, int count, const char** paths) {
     auto* lab = static_cast<lab::Lab*>(glfwGetWindowUserPointer(window));
     if (lab && count > 0) lab->open_path(paths[0]);
@@ -154,7 +177,10 @@ int run(const Options& options) {
         lab::Lab lab(window, std::move(start.scene), start.settings, options.screenshotPath,
                      options.paused);
         lab.set_frame_budget(options.frameBudgetMs);
+        lab.set_ui_scale(options.uiScale > 0.0f ? options.uiScale : content_scale(window));
         glfwSetWindowUserPointer(window, &lab);
+        // Moved to a display of another scale, the window follows it unless --ui-scale was given.
+        if (options.uiScale == 0.0f) glfwSetWindowContentScaleCallback(window, on_content_scale);
         glfwSetDropCallback(window, on_drop);
         imguiKeyCallback = glfwSetKeyCallback(window, on_key);
         int frame = 0;

@@ -71,7 +71,7 @@ bool light_header(const char* kind, std::size_t i, bool& enabled, const char* en
     if (enableTip) tip(enableTip);
     ImGui::SameLine();
     ImGui::Text("%s %zu", kind, i);
-    ImGui::SameLine(ImGui::GetContentRegionAvail().x - 40.0f);
+    ImGui::SameLine(ImGui::GetContentRegionAvail().x - ImGui::CalcTextSize("remove").x);
     if (ImGui::SmallButton("remove")) remove = int(i);
     return changed;
 }
@@ -88,13 +88,13 @@ bool remove_light(std::vector<Light>& lights, int remove) {
 
 bool Lab::draw_panel() {
     const ImGuiIO& io = ImGui::GetIO();
-    const float width = std::min(380.0f, io.DisplaySize.x * 0.4f);
+    const float width = std::min(px(380.0f), io.DisplaySize.x * 0.4f);
     ImGui::SetNextWindowPos(ImVec2(0, 0));
     ImGui::SetNextWindowSize(ImVec2(width, io.DisplaySize.y));
     ImGui::Begin("Raster Surface Stone", nullptr,
                  ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                      ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus);
-    ImGui::PushItemWidth(-110.0f);
+    ImGui::PushItemWidth(-px(110.0f));
     bool changed = panel_file();
 
     int model = int(scene_.shading);
@@ -515,7 +515,7 @@ void Lab::panel_stats() {
     char label[64];
     std::snprintf(label, sizeof label, "%.2f ms", history.empty() ? 0.0f : history.back());
     ImGui::PlotLines("frame time", history.data(), int(history.size()), 0, label, 0.0f, FLT_MAX,
-                     ImVec2(0, 50));
+                     ImVec2(0, px(50.0f)));
     tip("Rasterizer time per frame (last 120 frames), on its own thread.");
     ImGui::Text("vertex %.2f  setup %.2f  raster %.2f", s.times.vertexMs, s.times.setupMs,
                 s.times.rasterMs);
