@@ -43,6 +43,7 @@ endif()
 find_package(glm REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(Threads REQUIRED)
@@ -60,6 +61,7 @@ add_library(renderer STATIC
   renderer/src/mesh_polygons.cpp
   renderer/src/mesh_off.cpp
   renderer/src/mesh_openmesh.cpp
+  renderer/src/mesh_gltf.cpp
   renderer/src/ply_check.cpp
   renderer/src/mesh_io.cpp
   renderer/src/texture.cpp
@@ -96,7 +98,8 @@ target_compile_options(renderer PRIVATE -fno-math-errno -fno-trapping-math)
 set_source_files_properties(renderer/src/vertex_stage.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(renderer
   PUBLIC glm::glm Threads::Threads stone_sanitizers
-  PRIVATE stone_warnings OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json PkgConfig::STB)
+  PRIVATE stone_warnings OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json PkgConfig::STB
+          TinyGLTF::TinyGLTF)
 
 # ---- Front ends --------------------------------------------------------------------------------
 add_executable(stonelab-cli app/cli/main.cpp app/cli/accuracy.cpp app/cli/bench_suite.cpp

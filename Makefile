@@ -33,7 +33,7 @@ test-sanitize: deps
 
 FUZZ_SECONDS ?= 60
 FUZZ_CONFIGURE = CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTONE_FUZZ=ON -DSTONE_BUILD_LAB=OFF
-FUZZ_TARGETS = fuzz_obj fuzz_openmesh fuzz_texture fuzz_scene fuzz_pipeline
+FUZZ_TARGETS = fuzz_obj fuzz_openmesh fuzz_texture fuzz_scene fuzz_pipeline fuzz_gltf
 
 test-fuzz: deps
 	$(FUZZ_CONFIGURE) -DFUZZ_SECONDS=0

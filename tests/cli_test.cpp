@@ -95,6 +95,26 @@ TEST(Cli, InfoDescribesAMesh) {
     EXPECT_NEAR(j["bounds"]["max"][1].get<double>(), 0.92, 0.05);
 }
 
+// glTF reads wherever a mesh does: info, and render --mesh (Debian's assimp-testmodels).
+TEST(Cli, InfoAndRenderReadGltf) {
+    const std::string glb =
+        "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+    const CliResult info = run("info --json " + glb);
+    ASSERT_EQ(info.status, 0) << info.err;
+    const auto j = nlohmann::json::parse(info.out);
+    EXPECT_EQ(j["triangles"], 12);
+    EXPECT_TRUE(j["textures"][0]["found"].get<bool>());
+    stone::test::TempDir dir;
+    const CliResult r =
+        run("render --size 160x120 --mesh " + glb + " --out " + dir.file("box.png"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(stone::load_texture(dir.file("box.png")).width, 160);
+    const CliResult bad =
+        run("info /usr/share/assimp/models/glTF2/RecursiveNodes/RecursiveNodes.gltf");
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_EQ(bad.err.rfind("error: ", 0), 0u) << bad.err;
+}
+
 TEST(StoneCircleGenerator, CommittedAssetsAreItsOutput) {
     stone::test::TempDir dir;
     const std::string cmd = std::string(STONE_GEN) + " " + dir.path() + " >/dev/null";

@@ -33,7 +33,8 @@ void make_mesh_path_absolute(stone::Scene& scene, const std::string& scenePath) 
 
 bool is_openable(const std::string& path) {
     const std::string ext = lower_extension(path);
-    return ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl" || ext == ".json";
+    const std::vector<std::string>& meshes = stone::mesh_extensions();
+    return ext == ".json" || std::find(meshes.begin(), meshes.end(), ext) != meshes.end();
 }
 
 AsyncLoad::~AsyncLoad() {

@@ -23,7 +23,7 @@ struct LoadOutcome {
 // elsewhere and makes it relative to the saved file then).
 void make_mesh_path_absolute(stone::Scene& scene, const std::string& scenePath);
 
-// True for the extensions the lab opens: .obj .ply .off .stl (meshes) and .json (scenes).
+// True for the extensions the lab opens: stone::mesh_extensions() and .json (scenes).
 bool is_openable(const std::string& path);
 
 class AsyncLoad {

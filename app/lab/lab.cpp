@@ -582,9 +582,10 @@ void Lab::draw_overlays(const Rect& shown) {
 
 void Lab::open_file_dialog() {
     dialogPurpose_ = DialogPurpose::OpenFile;
+    std::vector<std::string> extensions = stone::mesh_extensions();
+    extensions.push_back(".json");
     dialog_.open(FileDialog::Mode::Open, "Open mesh or scene",
-                 fs::path(scene_.meshPath).parent_path().string(),
-                 {".obj", ".ply", ".off", ".stl", ".json"});
+                 fs::path(scene_.meshPath).parent_path().string(), extensions);
 }
 
 void Lab::save_scene_dialog() {
@@ -599,7 +600,8 @@ void Lab::open_path(const std::string& path) {
         return;
     }
     if (!is_openable(path)) {
-        const std::string message = path + ": not a mesh (.obj .ply .off .stl) or scene (.json)";
+        const std::string message =
+            path + ": not a mesh (.obj .ply .off .stl .gltf .glb) or scene (.json)";
         status_ = message;
         statusIsError_ = true;
         if (dialog_.visible()) dialog_.set_error(message);

@@ -45,7 +45,7 @@ class Lab {
 
     // One UI frame: input, panel, submit, upload, draw. The caller swaps buffers.
     void frame(float dtSeconds);
-    // Opens a mesh (.obj .ply .off .stl) or scene (.json) off the UI thread.
+    // Opens a mesh (stone::mesh_extensions()) or scene (.json) off the UI thread.
     void open_path(const std::string& path);
     // A key press from GLFW's key callback, kept for the next frame's hotkeys: ImGui 1.86 keeps
     // only each key's state, so a key pressed and released between two frames (a quick tap at a

@@ -27,7 +27,8 @@ using stone::Error;
 
 const char* kUsage =
     "usage: stonelab [MESH] [options]\n"
-    "  MESH                  open this mesh (.obj .ply .off .stl) in the built-in scene's lights\n"
+    "  MESH                  open this mesh (.obj .ply .off .stl .gltf .glb) in the built-in\n"
+    "                        scene's lights\n"
     "  --scene FILE          open a scene JSON instead of the built-in Stone Circle\n"
     "  --size WxH            window size (default 1600x900)\n"
     "  --paused              start with animation (the point-light pulse) stopped\n"

@@ -126,7 +126,8 @@ bool Lab::draw_panel() {
 
 bool Lab::panel_file() {
     if (ImGui::Button("Open...")) open_file_dialog();
-    tip("Open a mesh (.obj .ply .off .stl) or a scene (.json). Ctrl+O. Dropping a file on the "
+    tip("Open a mesh (.obj .ply .off .stl .gltf .glb) or a scene (.json). Ctrl+O. Dropping a file "
+        "on the "
         "window opens it too.");
     ImGui::SameLine();
     if (ImGui::Button("Save scene...")) save_scene_dialog();

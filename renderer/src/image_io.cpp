@@ -4,6 +4,7 @@
 #include <stb_image.h>
 #include <stb_image_write.h>
 
+#include <fstream>
 #include <memory>
 
 #include "stone/error.h"
@@ -12,21 +13,38 @@
 namespace stone {
 
 Texture load_texture(const std::string& path) {
-    if (!regular_file_size(path)) throw Error(path + ": texture not found");
+    const std::optional<std::uint64_t> size = regular_file_size(path);
+    if (!size) throw Error(path + ": texture not found");
+    if (*size > kMaxTextureFileBytes)
+        throw Error(path + ": file is " + std::to_string(*size) + " bytes, above the " +
+                    std::to_string(kMaxTextureFileBytes) + "-byte limit for a texture");
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes(std::size_t(*size), '\0');
+    if (!in.read(bytes.data(), std::streamsize(bytes.size())))
+        throw Error(path + ": cannot read texture");
+    return decode_texture(bytes, path);
+}
+
+Texture decode_texture(const std::string& bytes, const std::string& name) {
+    if (bytes.size() > kMaxTextureFileBytes)
+        throw Error(name + ": image is " + std::to_string(bytes.size()) + " bytes, above the " +
+                    std::to_string(kMaxTextureFileBytes) + "-byte limit for a texture");
+    const auto* encoded = reinterpret_cast<const stbi_uc*>(bytes.data());
+    const int length = int(bytes.size());
     int w = 0, h = 0, channels = 0;
-    if (!stbi_info(path.c_str(), &w, &h, &channels))
-        throw Error(path + ": not a readable image (" + stbi_failure_reason() + ")");
+    if (!stbi_info_from_memory(encoded, length, &w, &h, &channels))
+        throw Error(name + ": not a readable image (" + stbi_failure_reason() + ")");
     if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide)
-        throw Error(path + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
+        throw Error(name + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
                     ", larger than the " + std::to_string(kMaxTextureSide) + "x" +
                     std::to_string(kMaxTextureSide) + " limit");
     if (std::uint64_t(w) * std::uint64_t(h) > kMaxTextureTexels)
-        throw Error(path + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
+        throw Error(name + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
                     ", above the texture budget of " + std::to_string(kMaxTextureTexels) +
                     " texels (8192x8192)");
-    std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load(path.c_str(), &w, &h, &channels, 3),
-                                                   stbi_image_free);
-    if (!data) throw Error(path + ": cannot decode image (" + stbi_failure_reason() + ")");
+    std::unique_ptr<stbi_uc, void (*)(void*)> data(
+        stbi_load_from_memory(encoded, length, &w, &h, &channels, 3), stbi_image_free);
+    if (!data) throw Error(name + ": cannot decode image (" + stbi_failure_reason() + ")");
     Texture t;
     t.width = w;
     t.height = h;

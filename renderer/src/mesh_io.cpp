@@ -62,11 +62,18 @@ std::string extension_of(const std::string& path) {
 
 }  // namespace
 
+const std::vector<std::string>& mesh_extensions() {
+    static const std::vector<std::string> extensions{".obj", ".ply",  ".off",
+                                                     ".stl", ".gltf", ".glb"};
+    return extensions;
+}
+
 LoadedMesh load_mesh(const std::string& path, LoadProgress* progress) {
     const std::string ext = extension_of(path);
-    if (ext != "obj" && ext != "ply" && ext != "off" && ext != "stl")
+    const std::vector<std::string>& known = mesh_extensions();
+    if (std::find(known.begin(), known.end(), "." + ext) == known.end())
         throw Error(path + ": unsupported mesh format '" + ext +
-                    "' (use .obj, .ply, .off or .stl)");
+                    "' (use .obj, .ply, .off, .stl, .gltf or .glb)");
     std::string data;
     if (!read_text_file(path, data)) throw Error(path + ": cannot open file");
     if (data.empty()) throw Error(path + ": file is empty");
@@ -76,6 +83,7 @@ LoadedMesh load_mesh(const std::string& path, LoadProgress* progress) {
                          progress);
     }
     if (ext == "off") return parse_off(data, path);
+    if (ext == "gltf" || ext == "glb") return load_gltf(path, data, ext == "glb");
     return load_with_openmesh(path, data);
 }
 

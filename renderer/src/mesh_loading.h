@@ -38,6 +38,9 @@ std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<glm::vec3>
 // check the header against the format and its counts against what the reader returned).
 LoadedMesh load_with_openmesh(const std::string& path, const std::string& data);
 
+// glTF 2.0 through tinygltf (mesh_gltf.cpp): `data` is the file's bytes, `binary` for .glb.
+LoadedMesh load_gltf(const std::string& path, const std::string& data, bool binary);
+
 // OFF, our own reader (mesh_off.cpp).
 LoadedMesh parse_off(const std::string& data, const std::string& path);
 

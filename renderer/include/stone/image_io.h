@@ -16,8 +16,13 @@ constexpr int kMaxTextureSide = 16384;
 // huge image is refused at once instead of costing gigabytes.
 constexpr std::uint64_t kMaxTextureTexels = std::uint64_t(8192) * 8192;
 
+// An image file larger than this is refused before it is read.
+constexpr std::uint64_t kMaxTextureFileBytes = std::uint64_t(1) << 30;
+
 // PNG, JPG, TGA, BMP. Throws stone::Error naming the file and the problem.
 Texture load_texture(const std::string& path);
+// The same from the file's bytes in memory (an image inside a glTF file); `name` for messages.
+Texture decode_texture(const std::string& bytes, const std::string& name);
 
 // Written as write_file writes (complete or not at all); throws stone::Error when it cannot be.
 void write_png(const std::string& path, const Image8& image);

@@ -1,4 +1,5 @@
-// Mesh loading: OBJ (+ MTL) through our own tolerant parser; PLY, OFF and STL through OpenMesh.
+// Mesh loading: OBJ (+ MTL) and OFF through our own tolerant parsers, PLY and STL through
+// OpenMesh, glTF 2.0 (.gltf, .glb) through tinygltf.
 // Every result is validated (indices in range, values finite) before it is returned; what was
 // skipped or repaired comes back as warnings with counts.
 #pragma once
@@ -31,6 +32,9 @@ struct LoadProgress {
     std::atomic<float> fraction{0.0f};
     std::atomic<bool> cancel{false};
 };
+
+// The extensions load_mesh reads, lower case with the dot: .obj .ply .off .stl .gltf .glb.
+const std::vector<std::string>& mesh_extensions();
 
 // Throws stone::Error naming the file and the problem when nothing usable can be read.
 LoadedMesh load_mesh(const std::string& path, LoadProgress* progress = nullptr);
