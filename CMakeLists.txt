@@ -79,6 +79,7 @@ add_library(renderer STATIC
   renderer/src/rasterizer.cpp
   renderer/src/pixel_stage.cpp
   renderer/src/star_field.cpp
+  renderer/src/point_sprites.cpp
   renderer/src/render.cpp
   renderer/src/resolve.cpp
   # accuracy: the reference renderer and image metrics

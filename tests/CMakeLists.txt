@@ -21,6 +21,7 @@ add_executable(renderer_tests
   thread_pool_test.cpp
   real_models_test.cpp
   mesh_gltf_test.cpp
+  point_cloud_test.cpp
   builtin_scene_test.cpp
 )
 target_include_directories(renderer_tests PRIVATE ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_CURRENT_SOURCE_DIR})

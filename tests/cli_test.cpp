@@ -115,6 +115,32 @@ TEST(Cli, InfoAndRenderReadGltf) {
     EXPECT_EQ(bad.err.rfind("error: ", 0), 0u) << bad.err;
 }
 
+// A point cloud (MeshLab's, vertices and normals, no faces) renders, its points as big as asked.
+TEST(Cli, PointCloudsRenderWithThePointSize) {
+    const std::string cloud = "/usr/share/assimp/models/OBJ/point_cloud.obj";
+    const CliResult info = run("info --json " + cloud);
+    ASSERT_EQ(info.status, 0) << info.err;
+    EXPECT_EQ(nlohmann::json::parse(info.out)["points"], 3);
+    stone::test::TempDir dir;
+    std::size_t lit[2] = {0, 0};
+    int k = 0;
+    for (const char* size : {"2", "12"}) {
+        const std::string out = dir.file(std::string("p") + size + ".png");
+        const CliResult r = run(std::string("render --size 320x200 --no-stars --point-size ") +
+                                size + " --mesh " + cloud + " --out " + out);
+        ASSERT_EQ(r.status, 0) << r.err;
+        const stone::Texture t = stone::load_texture(out);
+        for (std::size_t i = 0; i < t.texels.size(); ++i) {
+            const glm::vec3 c = stone::texel(t, i);
+            lit[k] += c.x + c.y + c.z > 0.3f;
+        }
+        ++k;
+    }
+    EXPECT_GT(lit[0], 0u);
+    EXPECT_GT(lit[1], lit[0] * 10);
+    EXPECT_EQ(run("render --point-size 0 --out x.png").status, 1);
+}
+
 TEST(StoneCircleGenerator, CommittedAssetsAreItsOutput) {
     stone::test::TempDir dir;
     const std::string cmd = std::string(STONE_GEN) + " " + dir.path() + " >/dev/null";

@@ -188,7 +188,7 @@ TEST(ObjReader, RefusesWhatIsNotAnObj) {
                                  8)),
                  Error);
     try {
-        obj("v 0 0 0\nv 1 0 0\n");
+        obj("v 0 0 0\nv 1 0 0\nf 1 2\n");  // a face, of too few corners
         FAIL();
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("no drawable faces"), std::string::npos);

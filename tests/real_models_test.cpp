@@ -80,7 +80,6 @@ TEST(RealModels, TheBrokenOnesAreRefusedWithTheReason) {
               std::string::npos);
     EXPECT_NE(error_of("invalid/empty.obj").find("file is empty"), std::string::npos);
     EXPECT_NE(error_of("invalid/empty.ply").find("file is empty"), std::string::npos);
-    EXPECT_NE(error_of("OBJ/point_cloud.obj").find("no drawable faces"), std::string::npos);
     // Its vertex element ends in a list property: the first row has no valid list count.
     EXPECT_NE(error_of("PLY/issue623.ply").find("row 0 (line 14): '7.941797' is not a uchar"),
               std::string::npos);

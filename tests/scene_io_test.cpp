@@ -129,6 +129,7 @@ TEST_F(SceneFiles, RenderSettingsRoundTripAndKeepTheirDefaults) {
     s.supersample = 4;
     s.renderScale = 0.25f;
     s.fastMath = true;
+    s.pointSize = 7.0f;
     s.width = 77;  // not part of a scene
     const std::string path = dir_.file("with_settings.json");
     save_scene(path, partial.scene, s);
@@ -145,6 +146,7 @@ TEST_F(SceneFiles, RenderSettingsRoundTripAndKeepTheirDefaults) {
     EXPECT_EQ(b.settings->supersample, 4);
     EXPECT_EQ(b.settings->renderScale, 0.25f);
     EXPECT_TRUE(b.settings->fastMath);
+    EXPECT_EQ(b.settings->pointSize, 7.0f);
     EXPECT_EQ(b.settings->width, RenderSettings{}.width);
 
     // Copied into a window's settings, the window keeps its own size and threads.

@@ -74,6 +74,8 @@ const char* kUsage =
     "  --preset fast|balanced|exact   the ladder's presets (later options override them)\n"
     "  --subpixel-bits 4|8   vertex snapping grid (default 8: 16.8 fixed point)\n"
     "  --supersample 1|2|4   samples per pixel per axis\n"
+    "  --point-size PIXELS   a point cloud's points (a file with vertices and no faces): squares\n"
+    "                        this many pixels across (default 3)\n"
     "  --render-scale S      draw at S (1/16 to 1) of the size per axis, upscaled bilinearly\n"
     "  --fast-math           approximate specular power (Schlick's rational)\n"
     "  --general-pixel-stage the unspecialised pixel stage (same image, for comparison)\n"
@@ -199,6 +201,12 @@ struct SceneOptions {
                 throw Error("--render-scale must be between 0.0625 and 1 (got " +
                             std::to_string(scale) + ")");
             edit([scale](S& s) { s.renderScale = scale; });
+        } else if (flag == "--point-size") {
+            const float size = parse_number(flag, args.value(flag));
+            if (!(size >= 1.0f && size <= 64.0f))
+                throw Error("--point-size must be between 1 and 64 pixels (got " +
+                            std::to_string(size) + ")");
+            edit([size](S& s) { s.pointSize = size; });
         } else if (flag == "--supersample") {
             const int n = parse_int(flag, args.value(flag), 1, 4);
             if (n == 3) throw Error("--supersample must be 1, 2 or 4 (got 3)");
@@ -491,6 +499,7 @@ int command_info(Args& args) {
             {"file", path},
             {"vertices", mesh.positions.size()},
             {"triangles", mesh.triangle_count()},
+            {"points", mesh.points.size()},
             {"materials", materials},
             {"textures", textures},
             {"normals_from_file", mesh.normalsFromFile},
@@ -503,8 +512,11 @@ int command_info(Args& args) {
     }
     std::printf("file       %s\nvertices   %zu\ntriangles  %zu\n", path.c_str(),
                 mesh.positions.size(), mesh.triangle_count());
+    if (!mesh.points.empty()) std::printf("points     %zu\n", mesh.points.size());
     std::printf("normals    %s\nuvs        %s\n",
-                mesh.normalsFromFile ? "from file" : "computed (smooth, 60 degree crease)",
+                mesh.normalsFromFile   ? "from file"
+                : !mesh.points.empty() ? "estimated from the nearest points"
+                                       : "computed (smooth, 60 degree crease)",
                 mesh.uvsFromFile ? "from file" : "none");
     std::printf("bounds     (%g, %g, %g) .. (%g, %g, %g)\n", b.min.x, b.min.y, b.min.z, b.max.x,
                 b.max.y, b.max.z);

@@ -65,6 +65,13 @@ Rect fit(const Rect& area, int width, int height) {
 
 }  // namespace
 
+std::string mesh_size_text(const stone::Mesh& mesh) {
+    const std::string triangles = std::to_string(mesh.triangle_count()) + " triangles";
+    const std::string points = std::to_string(mesh.points.size()) + " points";
+    if (mesh.points.empty()) return triangles;
+    return mesh.indices.empty() ? points : triangles + ", " + points;
+}
+
 // ---- 1. Construction ---------------------------------------------------------------------------
 
 Lab::Lab(GLFWwindow* window, stone::Scene scene,
@@ -639,8 +646,7 @@ void Lab::poll_load() {
         frame_mesh();
     }
     for (const std::string& w : warnings_) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    status_ = "loaded " + out->path + " (" + std::to_string(scene_.mesh->triangle_count()) +
-              " triangles" +
+    status_ = "loaded " + out->path + " (" + mesh_size_text(*scene_.mesh) +
               (warnings_.empty() ? "" : ", " + std::to_string(warnings_.size()) + " warnings") +
               ")";
     statusIsError_ = false;
@@ -746,6 +752,7 @@ void Lab::write_screenshot(const std::string& path) {
     for (const auto& [name, r] : layoutRects_) state["rects"][name] = {r.x, r.y, r.w, r.h};
     state["mesh"] = scene_.meshPath;
     state["triangles"] = scene_.mesh ? scene_.mesh->triangle_count() : 0;
+    state["points"] = scene_.mesh ? scene_.mesh->points.size() : 0;
     state["shading"] = stone::to_string(scene_.shading);
     state["status"] = status_;
     state["status_is_error"] = statusIsError_;

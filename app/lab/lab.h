@@ -26,6 +26,9 @@ namespace lab {
 
 enum class Layout { Single, Grid };
 
+// "1132 triangles", "20000 points" or both: what a mesh draws.
+std::string mesh_size_text(const stone::Mesh& mesh);
+
 struct Rect {
     float x = 0, y = 0, w = 0, h = 0;
 };

@@ -163,13 +163,12 @@ bool Lab::panel_file() {
         ImGui::EndCombo();
     }
     if (load_.running()) {
-        ImGui::ProgressBar(load_.progress(), ImVec2(-70.0f, 0.0f));
+        ImGui::ProgressBar(load_.progress(), ImVec2(-px(70.0f), 0.0f));
         ImGui::SameLine();
         if (ImGui::Button("Cancel")) load_.cancel();
     }
-    ImGui::TextDisabled("%s  (%zu triangles)",
-                        std::filesystem::path(scene_.meshPath).filename().c_str(),
-                        scene_.mesh ? scene_.mesh->triangle_count() : 0);
+    ImGui::TextDisabled("%s  (%s)", std::filesystem::path(scene_.meshPath).filename().c_str(),
+                        scene_.mesh ? mesh_size_text(*scene_.mesh).c_str() : "no mesh");
     // The status line is always there (empty when there is nothing to say), so the panel below
     // does not jump when a message comes or goes.
     ImGui::PushTextWrapPos(0.0f);
@@ -367,6 +366,12 @@ bool Lab::panel_pipeline() {
     changed |= ImGui::SliderInt("stars", &scene_.stars.count, 0, 20000);
     tip("How many stars: each is projected once a frame and drawn by its tile; the cost grows "
         "with the count.");
+    if (scene_.mesh && !scene_.mesh->points.empty()) {
+        changed |= ImGui::SliderFloat("point size", &settings_.pointSize, 1.0f, 64.0f, "%.0f px");
+        settings_.pointSize = std::clamp(settings_.pointSize, 1.0f, 64.0f);  // typed values
+        tip("The point cloud's points are squares this many pixels across, lit with the file's "
+            "normals (or normals estimated from the nearest points): two triangles each.");
+    }
     ImGui::Checkbox("wireframe overlay", &wireframe_);
     tip("Draws the edges of front-facing triangles over the output (UI only, not depth tested; "
         "off above 60k triangles).");

@@ -42,6 +42,10 @@ void validate_mesh(const Mesh& mesh) {
         if (!is_finite(mesh.positions[i]) || !is_finite(mesh.normals[i]) ||
             !std::isfinite(mesh.uvs[i].x) || !std::isfinite(mesh.uvs[i].y))
             throw Error("mesh vertex " + std::to_string(i) + " is not finite");
+    for (std::size_t i = 0; i < mesh.points.size(); ++i)
+        if (mesh.points[i] >= n)
+            throw Error("mesh point " + std::to_string(i) + " is out of range (" +
+                        std::to_string(mesh.points[i]) + " >= " + std::to_string(n) + ")");
     if (mesh.materials.empty()) throw Error("mesh has no material");
     std::uint32_t next = 0;
     for (const MaterialGroup& g : mesh.groups) {

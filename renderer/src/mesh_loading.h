@@ -38,6 +38,21 @@ std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<glm::vec3>
 // check the header against the format and its counts against what the reader returned).
 LoadedMesh load_with_openmesh(const std::string& path, const std::string& data);
 
+// A file with vertices and no faces, as a point cloud: non-finite points dropped (counted in
+// result.warnings), `normals` (empty, or one per position) made unit length where usable and
+// zero elsewhere (such a point faces the camera); without normals they are estimated
+// (estimate_point_normals). With result.mesh.materials[0] when the caller
+// set one (else the default material). Throws stone::Error when no point is left or
+// there are more than kMaxMeshTriangles / 2 (each is drawn as two triangles).
+void build_point_cloud(const std::vector<glm::vec3>& positions,
+                       const std::vector<glm::vec3>& normals, const std::string& path,
+                       LoadedMesh& result);
+
+// Normals of a point cloud's points from their 8 nearest neighbours (the plane they spread in),
+// oriented away from the cloud's centroid; a point with fewer than two neighbours keeps its
+// zero normal.
+void estimate_point_normals(Mesh& mesh);
+
 // glTF 2.0 through tinygltf (mesh_gltf.cpp): `data` is the file's bytes, `binary` for .glb.
 LoadedMesh load_gltf(const std::string& path, const std::string& data, bool binary);
 

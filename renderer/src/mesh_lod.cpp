@@ -21,6 +21,8 @@ Mesh decimate_mesh(const Mesh& mesh, float keep) {
         throw Error("level of detail must keep a share in (0, 1] of the triangles (got " +
                     std::to_string(keep) + ")");
     if (keep == 1.0f) return mesh;
+    if (!mesh.points.empty())
+        throw Error("level of detail decimates triangles; a point cloud has none to decimate");
 
     LodMesh om;
     om.request_vertex_status();

@@ -2,10 +2,12 @@
 // share a normal when their faces meet at less than the crease angle; each face's contribution
 // is weighted by the corner angle (Thürmer & Wüthrich, "Computing vertex normals from polygonal
 // facets", JGT 1998), so the result does not depend on how a surface is tessellated.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
 #include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 #include <map>
 #include <unordered_map>
 
@@ -126,6 +128,107 @@ void compute_normals(Mesh& mesh, float creaseDegrees) {
     mesh.positions = std::move(positions);
     mesh.normals = std::move(normals);
     mesh.uvs = std::move(uvs);
+}
+
+// ---- Point clouds -------------------------------------------------------------------------------
+// Each point's normal is the direction in which its nearest neighbours spread least: the
+// eigenvector of the smallest eigenvalue of their covariance (Hoppe et al., "Surface
+// reconstruction from unorganized points", SIGGRAPH 1992), oriented away from the cloud's
+// centroid. Neighbours come from a uniform grid of about cbrt(n) cells a side.
+
+namespace {
+
+constexpr int kNeighbours = 8;
+
+// The unit eigenvector of the smallest eigenvalue of a symmetric 3x3 matrix (zero when the
+// points do not span a plane): eigenvalues by the trigonometric solution of the characteristic
+// cubic, the vector as the longest cross product of two rows of (A - lambda I).
+glm::dvec3 least_spread(const glm::dmat3& a) {
+    const double p1 = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    const double q = (a[0][0] + a[1][1] + a[2][2]) / 3.0;
+    const double p2 = (a[0][0] - q) * (a[0][0] - q) + (a[1][1] - q) * (a[1][1] - q) +
+                      (a[2][2] - q) * (a[2][2] - q) + 2.0 * p1;
+    const double p = std::sqrt(p2 / 6.0);
+    if (!(p > 0.0)) return glm::dvec3(0.0);
+    const glm::dmat3 b = (a - q * glm::dmat3(1.0)) * (1.0 / p);
+    const double r = std::clamp(glm::determinant(b) / 2.0, -1.0, 1.0);
+    const double phi = std::acos(r) / 3.0;
+    const double smallest = q + 2.0 * p * std::cos(phi + 2.0 * 3.14159265358979323846 / 3.0);
+    const glm::dmat3 m = a - smallest * glm::dmat3(1.0);
+    const glm::dvec3 r0(m[0][0], m[1][0], m[2][0]), r1(m[0][1], m[1][1], m[2][1]),
+        r2(m[0][2], m[1][2], m[2][2]);
+    glm::dvec3 best = glm::cross(r0, r1);
+    for (const glm::dvec3& c : {glm::cross(r0, r2), glm::cross(r1, r2)})
+        if (glm::dot(c, c) > glm::dot(best, best)) best = c;
+    const double len = glm::length(best);
+    return len > 0.0 ? best / len : glm::dvec3(0.0);
+}
+
+}  // namespace
+
+void estimate_point_normals(Mesh& mesh) {
+    const std::vector<glm::vec3>& pos = mesh.positions;
+    const std::size_t n = mesh.points.size();
+    if (n < 3) return;
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    glm::dvec3 centroid(0.0);
+    for (std::uint32_t p : mesh.points) {
+        lo = glm::min(lo, pos[p]);
+        hi = glm::max(hi, pos[p]);
+        centroid += glm::dvec3(pos[p]);
+    }
+    centroid /= double(n);
+    const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30f});
+    const int side = std::clamp(int(std::cbrt(double(n))), 1, 1024);
+    const float cell = extent / float(side);
+    auto cell_of = [&](const glm::vec3& v, int axis) {
+        return std::clamp(int((v[axis] - lo[axis]) / cell), 0, side - 1);
+    };
+    auto key = [&](int x, int y, int z) {
+        return (std::uint64_t(x) * std::uint64_t(side) + std::uint64_t(y)) * std::uint64_t(side) +
+               std::uint64_t(z);
+    };
+    // Points sorted by cell; a cell's points are one range of `order`.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
+    order.reserve(n);
+    for (std::uint32_t p : mesh.points)
+        order.push_back({key(cell_of(pos[p], 0), cell_of(pos[p], 1), cell_of(pos[p], 2)), p});
+    std::sort(order.begin(), order.end());
+    std::vector<std::pair<float, std::uint32_t>> near;
+    for (std::uint32_t p : mesh.points) {
+        const glm::vec3 v = pos[p];
+        const int cx = cell_of(v, 0), cy = cell_of(v, 1), cz = cell_of(v, 2);
+        for (int reach = 1; reach <= 2; ++reach) {  // a wider search where the cloud is sparse
+            near.clear();
+            for (int x = std::max(cx - reach, 0); x <= std::min(cx + reach, side - 1); ++x)
+                for (int y = std::max(cy - reach, 0); y <= std::min(cy + reach, side - 1); ++y)
+                    for (int z = std::max(cz - reach, 0); z <= std::min(cz + reach, side - 1);
+                         ++z) {
+                        const std::uint64_t k = key(x, y, z);
+                        auto it = std::lower_bound(order.begin(), order.end(),
+                                                   std::pair<std::uint64_t, std::uint32_t>{k, 0});
+                        for (; it != order.end() && it->first == k; ++it) {
+                            const glm::vec3 d = pos[it->second] - v;
+                            near.push_back({glm::dot(d, d), it->second});
+                        }
+                    }
+            if (near.size() > kNeighbours) break;
+        }
+        const std::size_t k = std::min<std::size_t>(near.size(), kNeighbours + 1);  // itself too
+        std::partial_sort(near.begin(), near.begin() + std::ptrdiff_t(k), near.end());
+        if (k < 3) continue;
+        glm::dvec3 mean(0.0);
+        for (std::size_t i = 0; i < k; ++i) mean += glm::dvec3(pos[near[i].second]);
+        mean /= double(k);
+        glm::dmat3 covariance(0.0);
+        for (std::size_t i = 0; i < k; ++i) {
+            const glm::dvec3 d = glm::dvec3(pos[near[i].second]) - mean;
+            covariance += glm::outerProduct(d, d);
+        }
+        glm::dvec3 normal = least_spread(covariance);
+        if (glm::dot(normal, glm::dvec3(v) - centroid) < 0.0) normal = -normal;
+        mesh.normals[p] = glm::vec3(normal);
+    }
 }
 
 }  // namespace stone

@@ -327,6 +327,7 @@ LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const 
     Tally badVertex, badUv, badNormal, zeroIndex, outOfRange, malformedIndex, tooFewCorners,
         badCornerVertex, degenerate, unknownMaterial, badUvRef, badNormalRef, fannedFaces;
     std::size_t unknownStatements = 0;
+    std::size_t faceLines = 0;
     std::vector<std::string> missingMtl;
 
     for_each_line(content, [&](std::string_view line, int lineNumber, std::size_t offset) {
@@ -364,6 +365,7 @@ LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const 
             uvValid.push_back(u && v);
             if (!(u && v)) badUv.add(lineNumber);
         } else if (key == "f") {
+            ++faceLines;
             std::vector<Corner> corners;
             bool skip = false;
             for (std::string_view token = next_token(rest); !token.empty() && !skip;
@@ -495,6 +497,20 @@ LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const 
     if (unknownStatements)
         result.warnings.push_back(name + ": " + std::to_string(unknownStatements) +
                                   " lines with unknown statements ignored");
+    if (faceLines == 0 && !positions.empty()) {
+        // Vertices and no faces: a point cloud. vn lines, when there is one per v, are its
+        // normals (a point cloud's faces cannot pair them).
+        const bool paired = normals.size() == positions.size();
+        std::vector<glm::vec3> cloud, cloudNormals;
+        for (std::size_t i = 0; i < positions.size(); ++i) {
+            if (!positionValid[i]) continue;
+            cloud.push_back(positions[i]);
+            if (paired) cloudNormals.push_back(normalValid[i] ? normals[i] : glm::vec3(0.0f));
+        }
+        if (!materials.empty()) result.mesh.materials.push_back(materials[0]);
+        build_point_cloud(cloud, cloudNormals, name, result);
+        return result;
+    }
     if (triangles.empty())
         throw Error(name + ": no drawable faces" +
                     (positions.empty() ? std::string(" (no vertices either: is this an OBJ file?)")

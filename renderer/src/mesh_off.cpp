@@ -106,6 +106,10 @@ LoadedMesh parse_off(const std::string& data, const std::string& path) {
         faces.push_back(std::move(ids));
     }
     LoadedMesh result;
+    if (nf == 0) {  // vertices only: a point cloud
+        build_point_cloud(positions, {}, path, result);
+        return result;
+    }
     if (malformed)
         result.warnings.push_back(path + ": " + std::to_string(malformed) + " of " +
                                   std::to_string(nf) +

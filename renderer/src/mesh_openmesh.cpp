@@ -56,7 +56,9 @@ LoadedMesh load_with_openmesh(const std::string& path, const std::string& data) 
     const DeclaredCounts declared = declared_counts(lower, data, path);
 
     OmMesh om;
-    OpenMesh::IO::Options options;
+    // Normals are read for point clouds (a mesh's are computed from its faces).
+    om.request_vertex_normals();
+    OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexNormal;
     omerr().disable();
     omlog().disable();
     bool ok = false;
@@ -81,6 +83,18 @@ LoadedMesh load_with_openmesh(const std::string& path, const std::string& data) 
     for (const auto vh : om.vertices()) {
         const auto p = om.point(vh);
         positions[vh.idx()] = glm::vec3(p[0], p[1], p[2]);
+    }
+    if (om.n_faces() == 0 && !positions.empty() && (!declared.known || declared.faces == 0)) {
+        std::vector<glm::vec3> normals;
+        if (options.check(OpenMesh::IO::Options::VertexNormal)) {
+            normals.resize(positions.size());
+            for (const auto vh : om.vertices()) {
+                const auto n = om.normal(vh);
+                normals[vh.idx()] = glm::vec3(n[0], n[1], n[2]);
+            }
+        }
+        build_point_cloud(positions, normals, path, result);
+        return result;
     }
     std::vector<std::vector<std::uint32_t>> faces;
     faces.reserve(om.n_faces());

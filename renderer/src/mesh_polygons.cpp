@@ -79,4 +79,39 @@ void build_mesh_from_polygons(const std::vector<glm::vec3>& positions,
     validate_mesh(mesh);
 }
 
+void build_point_cloud(const std::vector<glm::vec3>& positions,
+                       const std::vector<glm::vec3>& normals, const std::string& path,
+                       LoadedMesh& result) {
+    Mesh& mesh = result.mesh;
+    const bool withNormals = normals.size() == positions.size();
+    std::size_t nonFinite = 0;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        const glm::vec3 p = positions[i];
+        if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) {
+            ++nonFinite;
+            continue;
+        }
+        glm::vec3 n(0.0f);
+        if (withNormals) {
+            const glm::vec3 m = normals[i];
+            const float len = std::sqrt(m.x * m.x + m.y * m.y + m.z * m.z);
+            if (std::isfinite(len) && len > 1e-20f) n = m / len;
+        }
+        mesh.points.push_back(std::uint32_t(mesh.positions.size()));
+        mesh.positions.push_back(p);
+        mesh.normals.push_back(n);
+    }
+    if (nonFinite)
+        result.warnings.push_back(path + ": " + std::to_string(nonFinite) +
+                                  " points with non-finite coordinates dropped");
+    if (mesh.points.empty()) throw Error(path + ": no drawable faces or points");
+    if (mesh.points.size() > kMaxMeshTriangles / 2)
+        throw Error(path + ": more than " + std::to_string(kMaxMeshTriangles / 2) + " points");
+    mesh.normalsFromFile = withNormals;
+    if (!withNormals) estimate_point_normals(mesh);
+    mesh.uvs.assign(mesh.positions.size(), glm::vec2(0.0f));
+    if (mesh.materials.empty()) mesh.materials.push_back(Material{});
+    validate_mesh(mesh);
+}
+
 }  // namespace stone

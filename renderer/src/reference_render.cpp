@@ -9,6 +9,7 @@
 #include <glm/matrix.hpp>
 
 #include "pipeline.h"
+#include "point_sprites.h"
 #include "stone/color.h"
 #include "stone/error.h"
 #include "stone/shading.h"
@@ -308,12 +309,14 @@ glm::dmat4 clip_from_world(const Camera& c, double aspect) {
 
 }  // namespace
 
-Image8 render_reference(const Scene& scene, const RenderSettings& settings, int samplesPerAxis) {
+Image8 render_reference(const Scene& given, const RenderSettings& settings, int samplesPerAxis) {
     if (samplesPerAxis != 1 && samplesPerAxis != 2 && samplesPerAxis != 4)
         throw Error("reference samples per axis must be 1, 2 or 4 (got " +
                     std::to_string(samplesPerAxis) + ")");
     check_frame_size(settings.width, settings.height);
-    if (!scene.mesh) throw Error("scene has no mesh");
+    if (!given.mesh) throw Error("scene has no mesh");
+    Scene squares;
+    const Scene& scene = with_point_sprites(given, settings, squares);
     const Mesh& mesh = *scene.mesh;
     const bool pbr = scene.shading == ShadingModel::Pbr;
 

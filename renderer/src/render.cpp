@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "pipeline.h"
+#include "point_sprites.h"
 #include "resolve_rect.h"
 #include "stone/color.h"
 #include "stone/error.h"
@@ -258,7 +259,14 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     if (!(settings.renderScale >= 1.0f / 16.0f && settings.renderScale <= 1.0f))
         throw Error("render scale must be between 1/16 and 1 (got " +
                     std::to_string(settings.renderScale) + ")");
+    if (!(settings.pointSize >= 1.0f && settings.pointSize <= 64.0f))
+        throw Error("point size must be between 1 and 64 pixels (got " +
+                    std::to_string(settings.pointSize) + ")");
     Impl& s = *impl_;
+    if (!scene.mesh->points.empty()) {
+        Scene squares;
+        return render(with_point_sprites(scene, settings, squares), settings, request, frame);
+    }
     if (settings.renderScale < 1.0f) return render_scaled(scene, settings, request, frame);
     const int samples = settings.supersample;
     if (settings.width * samples > kMaxFramebufferSide ||

@@ -258,6 +258,7 @@ void read_settings(ObjectReader& r, RenderSettings& s) {
     if (s.supersample == 3) r.fail(r.join("supersample"), "must be 1, 2 or 4");
     r.number("render_scale", s.renderScale, 1.0f / 16.0f, 1.0f);
     r.boolean("fast_math", s.fastMath);
+    r.number("point_size", s.pointSize, 1.0f, 64.0f);
 }
 
 json settings_json(const RenderSettings& s) {
@@ -269,7 +270,8 @@ json settings_json(const RenderSettings& s) {
             {"subpixel_bits", s.subpixelBits},
             {"supersample", s.supersample},
             {"render_scale", s.renderScale},
-            {"fast_math", s.fastMath}};
+            {"fast_math", s.fastMath},
+            {"point_size", s.pointSize}};
 }
 
 std::string line_and_column(const std::string& text, std::size_t byte) {

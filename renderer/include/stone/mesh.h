@@ -37,6 +37,9 @@ struct Mesh {
     std::vector<glm::vec3> normals;      // unit length, one per position
     std::vector<glm::vec2> uvs;          // one per position (zero when the file has none)
     std::vector<std::uint32_t> indices;  // three per triangle, counter-clockwise = front
+    // Vertices drawn as points (a point cloud: a file with vertices and no faces), with
+    // materials[0]; a point without a normal has a zero one.
+    std::vector<std::uint32_t> points;
     std::vector<MaterialGroup> groups;   // cover every triangle, in order
     std::vector<Material> materials;     // at least one
     bool normalsFromFile = false;

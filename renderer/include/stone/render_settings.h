@@ -37,6 +37,8 @@ struct RenderSettings {
     // buffers); false runs the general one (every attribute, every feature), which gives the same
     // image more slowly: for comparison and benchmarks.
     bool specialisePixelStage = true;
+    // Points of a point cloud: squares this many output pixels across (1 to 64).
+    float pointSize = 3.0f;
     float timeSeconds = 0.0f;  // animation time (the point-light pulse)
 };
 
