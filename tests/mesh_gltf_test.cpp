@@ -62,6 +62,12 @@ TEST(Gltf, TheTexturedBoxIsTheSameInEveryEncoding) {
     }
 }
 
+TEST(Gltf, MetallicRoughnessTexturesAreRead) {
+    const LoadedMesh m = load_mesh(kGltf + "BoxTexcoords-glTF/boxTexcoords.gltf");
+    ASSERT_FALSE(m.mesh.materials.empty());
+    EXPECT_TRUE(m.mesh.materials[0].metallicRoughnessTexture);
+}
+
 TEST(Gltf, TheEngineSampleKeepsItsNodeTransformsAndMaterials) {
     const LoadedMesh m = load_mesh(kGltf + "2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
     EXPECT_EQ(m.mesh.triangle_count(), 121496u);

@@ -15,6 +15,7 @@
 #include "stone/error.h"
 #include "stone/image_metrics.h"
 #include "stone/math.h"
+#include "stone/mesh_shapes.h"
 #include "stone/reference_render.h"
 #include "stone/resolve.h"
 #include "stone/scene_io.h"
@@ -187,6 +188,43 @@ TEST(Render, SmallestSeparableDepthMatchesTheAnalyticStep) {
 Scene builtin() {
     LoadedScene s = load_scene(builtin_scene_path());
     return s.scene;
+}
+
+// glTF's metallic-roughness texture scales the factors per pixel: green roughness, blue metallic,
+// as data (byte / 255, not sRGB-decoded). A constant texture draws exactly what the factors it
+// scales to draw, in the renderer and the reference; with textures off the factors alone.
+TEST(Render, MetallicRoughnessTextureScalesTheFactorsPerPixel) {
+    Scene scene = builtin();
+    scene.mesh = std::make_shared<const Mesh>(make_uv_sphere(4000));
+    scene.camera.eye = {0.0f, 0.0f, 3.0f};
+    scene.camera.target = {0.0f, 0.0f, 0.0f};
+    scene.stars.enabled = false;
+    scene.shading = ShadingModel::Pbr;
+    Mesh textured = *scene.mesh;
+    textured.materials[0].metallic = 1.0f;
+    textured.materials[0].roughness = 1.0f;
+    // Red is neither (a texture read the wrong way round would pick it up).
+    textured.materials[0].metallicRoughnessTexture = std::make_shared<const Texture>(make_texture(
+        2, 2, std::vector<glm::vec3>(4, glm::vec3(0.0f, 64.0f / 255.0f, 200.0f / 255.0f))));
+    Mesh factors = *scene.mesh;
+    factors.materials[0].metallic = 200.0f / 255.0f;
+    factors.materials[0].roughness = 64.0f / 255.0f;
+    Mesh plain = *scene.mesh;
+    plain.materials[0].metallic = 1.0f;
+    plain.materials[0].roughness = 1.0f;
+    Scene a = scene, b = scene, c = scene;
+    a.mesh = std::make_shared<const Mesh>(textured);
+    b.mesh = std::make_shared<const Mesh>(factors);
+    c.mesh = std::make_shared<const Mesh>(plain);
+    RenderSettings s{.width = 200, .height = 150};
+    s.filter = TextureFilter::Nearest;
+    Renderer renderer;
+    const Image8 withTexture = test::render_color(renderer, a, s);
+    EXPECT_EQ(withTexture.rgba, test::render_color(renderer, b, s).rgba);
+    EXPECT_NE(withTexture.rgba, test::render_color(renderer, c, s).rgba);
+    EXPECT_EQ(render_reference(a, s).rgba, render_reference(b, s).rgba);
+    s.textures = false;
+    EXPECT_EQ(test::render_color(renderer, a, s).rgba, test::render_color(renderer, c, s).rgba);
 }
 
 TEST(Render, SameImageForAnyThreadCount) {

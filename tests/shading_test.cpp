@@ -396,11 +396,11 @@ TEST(ShadingPackets, EachLaneMatchesTheScalarModel) {
         p.baseColor.x[i] = 0.2f + 0.1f * i;
         p.baseColor.y[i] = 0.5f;
         p.baseColor.z[i] = 0.9f - 0.1f * i;
+        p.metallic[i] = 0.1f * float(i);  // per lane, as a metallic-roughness texture gives
+        p.roughness[i] = 0.9f - 0.1f * float(i);
     }
     p.specularIntensity = 0.7f;
     p.specularPower = 24.0f;
-    p.metallic = 0.3f;
-    p.roughness = 0.4f;
     Vec3Packet diffuse, specular, color, irradiance;
     shade_blinn_phong_packet(lights, p, camera, diffuse, specular);
     shade_pbr_packet(lights, p, camera, color, irradiance);
@@ -410,8 +410,8 @@ TEST(ShadingPackets, EachLaneMatchesTheScalarModel) {
                               {p.baseColor.x[i], p.baseColor.y[i], p.baseColor.z[i]},
                               p.specularIntensity,
                               p.specularPower,
-                              p.metallic,
-                              p.roughness};
+                              p.metallic[i],
+                              p.roughness[i]};
         const LightSample bp = shade_blinn_phong(lights, s, camera);
         glm::vec3 arriving;
         const glm::vec3 pbr = shade_pbr(lights, s, camera, &arriving);

@@ -1,6 +1,6 @@
 // glTF 2.0 (.gltf with its buffers and images, .glb) through tinygltf (libtinygltf-dev): the
 // default scene's meshes with their node transforms baked in, and the metallic-roughness
-// materials mapped onto ours. tinygltf parses the JSON and reads the buffers; every accessor is
+// materials mapped onto ours (base colour and metallic-roughness textures included). tinygltf parses the JSON and reads the buffers; every accessor is
 // checked against its buffer here before a byte is read, images are decoded by our own
 // decode_texture (its texture budget included), and files are read through regular_file_size's
 // checks.
@@ -324,8 +324,16 @@ class GltfBuilder {
                 m.texturePath = path_ + " texture " + std::to_string(pbr.baseColorTexture.index);
                 m.texture = texture(pbr.baseColorTexture.index, m.textureMissing);
             }
-            if (pbr.metallicRoughnessTexture.index >= 0)
-                warn_once("metallic-roughness textures are not sampled (the factors are used)");
+            if (pbr.metallicRoughnessTexture.index >= 0) {
+                // Data, not colour: a missing one leaves the factors alone (no checker).
+                bool missing = false;
+                auto t = texture(pbr.metallicRoughnessTexture.index, missing);
+                if (!missing) m.metallicRoughnessTexture = std::move(t);
+                if (pbr.metallicRoughnessTexture.texCoord != 0)
+                    warn_once("a metallic-roughness texture on TEXCOORD_" +
+                              std::to_string(pbr.metallicRoughnessTexture.texCoord) +
+                              " is sampled with TEXCOORD_0");
+            }
             if (g.normalTexture.index >= 0) warn_once("normal maps are not applied");
             if (g.emissiveTexture.index >= 0 ||
                 (g.emissiveFactor.size() == 3 &&

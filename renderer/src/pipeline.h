@@ -78,6 +78,9 @@ struct FrameMaterial {
     float specularPower;
     float metallic;
     float roughness;
+    // Material::metallicRoughnessTexture for the physically based model with textures on; null
+    // otherwise.
+    const Texture* metallicRoughness;
 };
 
 struct FrameUniforms {
@@ -99,8 +102,8 @@ inline void set_material(SurfacePacket& s, const FrameMaterial& m, const RenderS
     s.baseColor = broadcast(m.baseColor);
     s.specularIntensity = m.specularIntensity;
     s.specularPower = m.specularPower;
-    s.metallic = m.metallic;
-    s.roughness = m.roughness;
+    s.metallic = splat(m.metallic);
+    s.roughness = splat(m.roughness);
     s.fastMath = settings.fastMath;
 }
 

@@ -243,6 +243,16 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
                                               u.settings.filter, u.settings.wrap, pbr);
         s.baseColor = {s.baseColor.x * texel.x, s.baseColor.y * texel.y, s.baseColor.z * texel.z};
     }
+    if (Textured && m.metallicRoughness) {  // data, not colour: byte / 255, never linearised
+        const Texture& t = *m.metallicRoughness;
+        const Lanes lod = u.settings.filter == TextureFilter::Trilinear
+                              ? texel_lod(batch, a[kAttrUv], a[kAttrUv + 1], t)
+                              : Lanes{};
+        const Vec3Packet texel = sample_lanes(t, a[kAttrUv], a[kAttrUv + 1], lod,
+                                              u.settings.filter, u.settings.wrap, false);
+        s.roughness *= texel.y;
+        s.metallic *= texel.z;
+    }
     if (flat && Debug) {  // the face's normal
         s.normal = face_lanes(batch, &FaceLight::normal);
     } else if (general || perPixel || Debug) {
@@ -333,7 +343,8 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
                 std::uint32_t mask = oneMaterial ? covered : 0;
                 for (int i = 0; i < kLanes && !oneMaterial; ++i)
                     if ((covered & (1u << i)) && material_of(i) == material) mask |= 1u << i;
-                if (Model == kAnyModel || u.materials[material].texture)
+                if (Model == kAnyModel || u.materials[material].texture ||
+                    u.materials[material].metallicRoughness)
                     shade_batch<Model, true, Debug>(u, tile, g, mask, first, out);
                 else
                     shade_batch<Model, false, Debug>(u, tile, g, mask, first, out);

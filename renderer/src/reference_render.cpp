@@ -81,6 +81,7 @@ void for_each_light(const FrameLights& lights, dvec3 p, F&& f) {
 
 struct Surface {
     dvec3 position, normal, base;
+    double metallic, roughness;  // the material's, times its metallic-roughness texture
     const FrameMaterial* m;
 };
 
@@ -105,8 +106,8 @@ dvec3 blinn_phong(const FrameLights& lights, const Surface& s, dvec3 camera) {
 // Cook-Torrance, linear light (shade_pbr's terms in double).
 dvec3 cook_torrance(const FrameLights& lights, const Surface& s, dvec3 camera) {
     const dvec3 v = unit_or(camera - s.position, s.normal);
-    const double metallic = sat(s.m->metallic);
-    const double roughness = sat(s.m->roughness);
+    const double metallic = sat(s.metallic);
+    const double roughness = sat(s.roughness);
     const double alpha = roughness * roughness;
     const dvec3 diffuseColor = s.base * (1.0 - metallic);
     const dvec3 f0 = dvec3(0.04) * (1.0 - metallic) + s.base * metallic;
@@ -284,9 +285,15 @@ void draw(const Scene& scene, const RenderSettings& settings, const FrameUniform
                     s.normal = unit_or(a.normal * b0 + b.normal * b1 + d.normal * b2, {0, 0, 1});
                     s.base = dvec3(m.baseColor);
                     s.m = &m;
-                    if (m.texture)
-                        s.base *= bilinear(*m.texture, a.uv * b0 + b.uv * b1 + d.uv * b2,
-                                           settings.wrap, pbr);
+                    const dvec2 uv = a.uv * b0 + b.uv * b1 + d.uv * b2;
+                    if (m.texture) s.base *= bilinear(*m.texture, uv, settings.wrap, pbr);
+                    s.metallic = m.metallic;
+                    s.roughness = m.roughness;
+                    if (m.metallicRoughness) {
+                        const dvec3 data = bilinear(*m.metallicRoughness, uv, settings.wrap, false);
+                        s.roughness *= data.y;
+                        s.metallic *= data.z;
+                    }
                     target.color[idx] =
                         pbr ? cook_torrance(u.lights, s, camera) : blinn_phong(u.lights, s, camera);
                 }

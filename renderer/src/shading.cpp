@@ -89,20 +89,20 @@ T cone_weight(T surfaceRatio, float cosInner, float cosOuter) {
     return 1.0f - saturate((cosInner - surfaceRatio) / edge);
 }
 
-template <typename T>
-T d_ggx(T NoH, float alpha) {
-    const float a = alpha > 0.002f ? alpha : 0.002f;
-    const float a2 = a * a;
+template <typename T, typename A>
+T d_ggx(T NoH, A alpha) {
+    const A a = alpha > 0.002f ? alpha : constant<A>(0.002f);
+    const A a2 = a * a;
     const T nh = saturate(NoH);
     const T f = (nh * a2 - nh) * nh + 1.0f;  // (NoH^2 (a^2 - 1) + 1), >= a^2 > 0
     return a2 / (kPi * f * f);
 }
 
-template <typename T>
-T v_smith_ggx_correlated(T NoV, T NoL, float alpha) {
+template <typename T, typename A>
+T v_smith_ggx_correlated(T NoV, T NoL, A alpha) {
     const T nv = saturate(NoV) > 1e-4f ? saturate(NoV) : constant<T>(1e-4f);
     const T nl = saturate(NoL) > 1e-4f ? saturate(NoL) : constant<T>(1e-4f);
-    const float a2 = alpha * alpha;
+    const A a2 = alpha * alpha;
     const T ggxV = nl * lanes_sqrt(nv * nv * (1.0f - a2) + a2);
     const T ggxL = nv * lanes_sqrt(nl * nl * (1.0f - a2) + a2);
     return 0.5f / (ggxV + ggxL);
@@ -303,13 +303,13 @@ void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::ve
                       Vec3Packet& color, Vec3Packet& irradiance) {
     const Vec3Packet n = s.normal;
     const Vec3Packet v = to_viewer(s, cameraPosition);
-    const float metallic = saturate(s.metallic);
-    const float roughness = saturate(s.roughness);
-    const float alpha = roughness * roughness;
+    const Lanes metallic = saturate(s.metallic);
+    const Lanes roughness = saturate(s.roughness);
+    const Lanes alpha = roughness * roughness;
     const Vec3Packet& base = s.baseColor;
     const Vec3Packet diffuseColor{base.x * (1.0f - metallic), base.y * (1.0f - metallic),
                                   base.z * (1.0f - metallic)};
-    const float dielectric = 0.04f * (1.0f - metallic);
+    const Lanes dielectric = 0.04f * (1.0f - metallic);
     const Vec3Packet f0{dielectric + base.x * metallic, dielectric + base.y * metallic,
                         dielectric + base.z * metallic};
     const Lanes NoV = dot(n, v);
@@ -361,8 +361,8 @@ SurfacePacket one_lane(const SurfaceSample& s) {
     p.baseColor.z[0] = s.baseColor.z;
     p.specularIntensity = s.specularIntensity;
     p.specularPower = s.specularPower;
-    p.metallic = s.metallic;
-    p.roughness = s.roughness;
+    p.metallic[0] = s.metallic;
+    p.roughness[0] = s.roughness;
     return p;
 }
 

@@ -131,8 +131,8 @@ struct SurfacePacket {
     Vec3Packet baseColor;  // display values for Blinn-Phong, linear for PBR
     float specularIntensity = 0.0f;
     float specularPower = 0.0f;
-    float metallic = 0.0f;
-    float roughness = 0.0f;
+    Lanes metallic{};  // per lane: a metallic-roughness texture varies them
+    Lanes roughness{};
     bool fastMath = false;  // RenderSettings::fastMath
 };
 

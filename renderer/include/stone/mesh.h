@@ -23,6 +23,9 @@ struct Material {
     std::string texturePath;                 // resolved path of map_Kd, empty when none
     std::shared_ptr<const Texture> texture;  // null when none; the checker when missing
     bool textureMissing = false;
+    // glTF's metallic-roughness texture: its green channel times roughness, its blue channel
+    // times metallic (the physically based model only); null when none.
+    std::shared_ptr<const Texture> metallicRoughnessTexture;
 };
 
 // Triangles [firstTriangle, firstTriangle + triangleCount) use materials[material].
