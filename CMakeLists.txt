@@ -87,6 +87,7 @@ add_library(renderer STATIC
   renderer/src/quality.cpp
   renderer/src/reference_render.cpp
   renderer/src/image_metrics.cpp
+  renderer/src/ladder_plot.cpp
   renderer/src/flip.cpp
 )
 target_include_directories(renderer PUBLIC renderer/include PRIVATE renderer/src)

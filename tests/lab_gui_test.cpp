@@ -338,6 +338,13 @@ TEST_F(LabGui, AccuracyPanelMeasuresThePresetsAndShowsTheHeatmap) {
     EXPECT_GT(rows["fast"]["flip_mean"].get<double>(), rows["balanced"]["flip_mean"].get<double>());
     EXPECT_GT(rows["exact"]["median_ms"].get<double>(),
               rows["balanced"]["median_ms"].get<double>());
+    // The same plot as stonelab-cli accuracy's, under the table: its Pareto front in green.
+    const std::vector<float> plot = measured.rect("accuracy_plot");
+    EXPECT_NEAR(plot[2] / plot[3], 720.0f / 440.0f, 0.02f);
+    std::size_t green = 0;
+    for (const glm::vec3& p : region(measured, "accuracy_plot"))
+        green += p.y > 0.6f && p.x < 0.4f && p.z < 0.5f;
+    EXPECT_GT(green, 20u);
 
     click(measured.rect("accuracy_heatmap"));
     const Shot heat = lab.shot();

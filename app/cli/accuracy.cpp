@@ -10,14 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-// stb_easy_font labels the plot; its unused helpers are static.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#include <stb_easy_font.h>
-#pragma GCC diagnostic pop
-
 #include "arguments.h"
 #include "format.h"
 #include "stone/accuracy.h"
@@ -26,6 +18,7 @@
 #include "stone/flip.h"
 #include "stone/image_io.h"
 #include "stone/image_metrics.h"
+#include "stone/ladder_plot.h"
 #include "stone/mesh_io.h"
 #include "stone/mesh_lod.h"
 #include "stone/mesh_shapes.h"
@@ -156,156 +149,36 @@ struct Result {
     std::string withinNoiseOf;  // a more accurate rung, no slower beyond the intervals
 };
 
-// The q-quantile (0..1) of `v`, linear between order statistics.
-double quantile(std::vector<double> v, double q) {
-    std::sort(v.begin(), v.end());
-    const double at = q * double(v.size() - 1);
-    const std::size_t i = std::size_t(at);
-    return i + 1 < v.size() ? v[i] + (v[i + 1] - v[i]) * (at - double(i)) : v[i];
-}
-
-// A rung is dominated when another is more accurate and faster beyond both intervals (its 75th
-// percentile below this one's 25th); a more accurate rung with a lower median inside the
-// intervals leaves it "within noise" of that rung. The rest make the Pareto front.
+// stone::judge_ladder over one scene's rungs (results[first..]).
 void judge(std::vector<Result>& results, std::size_t first) {
-    constexpr double kSameFlip = 1e-6;
-    for (std::size_t a = first; a < results.size(); ++a) {
-        Result& A = results[a];
-        if (A.flipVsSupersampled < 0) continue;
-        A.pareto = true;
-        for (std::size_t b = first; b < results.size(); ++b) {
-            const Result& B = results[b];
-            if (a == b || B.flipVsSupersampled < 0) continue;
-            if (!(B.flipVsSupersampled < A.flipVsSupersampled - kSameFlip)) continue;
-            if (B.p75Ms < A.p25Ms) {
-                A.pareto = false;
-                if (A.dominatedBy.empty()) A.dominatedBy = B.rung;
-            } else if (B.medianMs <= A.medianMs && A.withinNoiseOf.empty()) {
-                A.withinNoiseOf = B.rung;
-            }
-        }
+    std::vector<stone::LadderPoint> points;
+    for (std::size_t i = first; i < results.size(); ++i) {
+        const Result& r = results[i];
+        stone::LadderPoint& p = points.emplace_back();
+        p.name = r.rung;
+        p.medianMs = r.medianMs;
+        p.p25Ms = r.p25Ms;
+        p.p75Ms = r.p75Ms;
+        p.error = r.flipVsSupersampled;
+    }
+    stone::judge_ladder(points);
+    for (std::size_t i = first; i < results.size(); ++i) {
+        const stone::LadderPoint& p = points[i - first];
+        results[i].pareto = p.pareto;
+        results[i].dominatedBy = p.dominatedBy;
+        results[i].withinNoiseOf = p.withinNoiseOf;
     }
 }
 
 // ---- The plot: median ms (x) against mean FLIP versus the 4x4 reference (y) -------------------
 
-void fill_rect(stone::Image8& im, int x0, int y0, int x1, int y1, std::uint32_t rgb) {
-    for (int y = std::max(0, y0); y <= std::min(im.height - 1, y1); ++y)
-        for (int x = std::max(0, x0); x <= std::min(im.width - 1, x1); ++x) {
-            std::uint8_t* p = &im.rgba[4 * (std::size_t(y) * im.width + x)];
-            p[0] = std::uint8_t(rgb >> 16);
-            p[1] = std::uint8_t(rgb >> 8);
-            p[2] = std::uint8_t(rgb);
-            p[3] = 255;
-        }
-}
-
-void line(stone::Image8& im, double x0, double y0, double x1, double y1, std::uint32_t rgb) {
-    const int steps = int(std::max(std::fabs(x1 - x0), std::fabs(y1 - y0))) + 1;
-    for (int i = 0; i <= steps; ++i) {
-        const double t = double(i) / steps;
-        const int x = int(std::lround(x0 + (x1 - x0) * t)),
-                  y = int(std::lround(y0 + (y1 - y0) * t));
-        fill_rect(im, x, y, x, y, rgb);
-    }
-}
-
-// Text in stb_easy_font's 8-pixel-high strokes, top-left at (x, y).
-void text(stone::Image8& im, float x, float y, const std::string& s, std::uint32_t rgb) {
-    static char buffer[64 * 1024];
-    std::string copy = s;
-    const int quads = stb_easy_font_print(x, y, copy.data(), nullptr, buffer, sizeof buffer);
-    for (int q = 0; q < quads; ++q) {
-        const float* v = reinterpret_cast<const float*>(buffer + q * 64);  // 4 vertices, 16 bytes
-        const float x0 = v[0], y0 = v[1], x1 = v[8], y1 = v[9];            // corners 0 and 2
-        fill_rect(im, int(std::lround(x0)), int(std::lround(y0)), int(std::lround(x1)) - 1,
-                  int(std::lround(y1)) - 1, rgb);
-    }
-}
-
-// Time on a logarithmic axis (grid at 1, 2 and 5 of each decade), FLIP linear from 0; each rung
-// a point with its interval as a bar, its label beside it moved down or to the left until it
-// overlaps no other; the Pareto front joined in green, its points green, dominated rungs red, the
-// others white.
+// The plot of one scene's comparable rungs (stone::ladder_plot).
 stone::Image8 plot(const std::vector<const Result*>& rows) {
-    constexpr int W = 720, H = 440, left = 44, right = 24, top = 24, bottom = 44;
-    stone::Image8 im{W, H, std::vector<std::uint8_t>(std::size_t(W) * H * 4, 0)};
-    fill_rect(im, 0, 0, W - 1, H - 1, 0x101018);
-    double lo = 1e30, hi = 1e-30, maxFlip = 1e-9;
-    for (const Result* r : rows) {
-        lo = std::min(lo, std::max(r->p25Ms, 1e-3));
-        hi = std::max(hi, r->p75Ms);
-        maxFlip = std::max(maxFlip, r->flipVsSupersampled);
-    }
-    const double logLo = std::floor(std::log10(lo) * 4.0) / 4.0;
-    const double logHi = std::max(logLo + 0.25, std::ceil(std::log10(hi) * 4.0) / 4.0);
-    maxFlip *= 1.1;
-    const auto px = [&](double ms) {
-        return left +
-               (std::log10(std::max(ms, 1e-3)) - logLo) / (logHi - logLo) * (W - left - right);
-    };
-    const auto py = [&](double f) { return H - bottom - f / maxFlip * (H - top - bottom); };
-    for (int decade = int(std::floor(logLo)); decade <= int(std::ceil(logHi)); ++decade)
-        for (double m : {1.0, 2.0, 5.0}) {
-            const double ms = m * std::pow(10.0, decade);
-            if (std::log10(ms) < logLo - 1e-9 || std::log10(ms) > logHi + 1e-9) continue;
-            line(im, px(ms), top, px(ms), H - bottom, 0x262633);
-            text(im, float(px(ms)) - 8, H - bottom + 6, app::fixed(ms, ms < 1.0 ? 2 : 0), 0xA0A0A0);
-        }
-    for (int i = 1; i <= 10; ++i)
-        line(im, left, py(maxFlip * i / 10), W - right, py(maxFlip * i / 10), 0x262633);
-    line(im, left, H - bottom, W - right, H - bottom, 0xA0A0A0);
-    line(im, left, top, left, H - bottom, 0xA0A0A0);
-    text(im, W / 2 - 150, H - bottom + 22,
-         "median frame time, ms (log scale; bars: 25th-75th percentile of rounds)", 0xC0C0C0);
-    text(im, 4, 6,
-         "mean FLIP against the 4x4 reference (top of the axis: " + app::fixed(maxFlip, 4) + ")",
-         0xC0C0C0);
-    text(im, W - 230, top + 6, "green: Pareto front, red: dominated", 0xC0C0C0);
-    std::vector<const Result*> front;
+    std::vector<stone::LadderPoint> points;
     for (const Result* r : rows)
-        if (r->pareto) front.push_back(r);
-    std::sort(front.begin(), front.end(),
-              [](const Result* a, const Result* b) { return a->medianMs < b->medianMs; });
-    for (std::size_t i = 1; i < front.size(); ++i)
-        line(im, px(front[i - 1]->medianMs), py(front[i - 1]->flipVsSupersampled),
-             px(front[i]->medianMs), py(front[i]->flipVsSupersampled), 0x30C050);
-    struct Box {
-        int x0, y0, x1, y1;
-    };
-    std::vector<Box> placed;
-    const auto free = [&](const Box& b) {
-        for (const Box& o : placed)
-            if (b.x0 <= o.x1 && o.x0 <= b.x1 && b.y0 <= o.y1 && o.y0 <= b.y1) return false;
-        return b.x0 >= 0 && b.x1 < W && b.y0 >= 0 && b.y1 < H;
-    };
-    const auto color_of = [](const Result* r) -> std::uint32_t {
-        return r->pareto ? 0x40F060 : (r->dominatedBy.empty() ? 0xE0E0E0 : 0xF04040);
-    };
-    const auto point_of = [&](const Result* r) {
-        return std::pair{int(std::lround(px(r->medianMs))),
-                         int(std::lround(py(r->flipVsSupersampled)))};
-    };
-    for (const Result* r : rows) {
-        const std::uint32_t c = color_of(r);
-        const auto [x, y] = point_of(r);
-        line(im, px(r->p25Ms), y, px(r->p75Ms), y, c);
-        fill_rect(im, x - 3, y - 3, x + 3, y + 3, c);
-        placed.push_back({x - 3, y - 3, x + 3, y + 3});
-    }
-    for (const Result* r : rows) {
-        const auto [x, y] = point_of(r);
-        const int w = stb_easy_font_width(const_cast<char*>(r->rung.c_str()));
-        Box label{x + 6, y - 4, x + 6 + w, y + 5};
-        for (int step = 0; step < 24 && !free(label); ++step) {
-            const int dy = (step / 2 + 1) * 10 * (step % 2 ? -1 : 1);
-            label = step < 12 ? Box{x + 6, y - 4 + dy, x + 6 + w, y + 5 + dy}
-                              : Box{x - 6 - w, y - 4 + dy / 2, x - 6, y + 5 + dy / 2};
-        }
-        placed.push_back(label);
-        text(im, float(label.x0), float(label.y0), r->rung, color_of(r));
-    }
-    return im;
+        points.push_back({r->rung, r->medianMs, r->p25Ms, r->p75Ms, r->flipVsSupersampled,
+                          r->pareto, r->dominatedBy, r->withinNoiseOf});
+    return stone::ladder_plot(points, "mean FLIP against the 4x4 reference");
 }
 
 // A FLIP heatmap with its colour bar below: magma from 0 to 1, labelled.
@@ -315,7 +188,7 @@ stone::Image8 with_color_bar(const stone::Image8& heatmap) {
                       std::vector<std::uint8_t>(4 * std::size_t(heatmap.width) *
                                                 std::size_t(heatmap.height + kBar))};
     std::copy(heatmap.rgba.begin(), heatmap.rgba.end(), out.rgba.begin());
-    fill_rect(out, 0, heatmap.height, out.width - 1, out.height - 1, 0x101018);
+    stone::fill_rect(out, 0, heatmap.height, out.width - 1, out.height - 1, 0x101018);
     const int x0 = 20, x1 = std::max(x0 + 1, heatmap.width - 20);
     std::vector<float> ramp(std::size_t(x1 - x0));
     for (int x = x0; x < x1; ++x) ramp[std::size_t(x - x0)] = float(x - x0) / float(x1 - x0 - 1);
@@ -323,9 +196,9 @@ stone::Image8 with_color_bar(const stone::Image8& heatmap) {
     for (int y = heatmap.height + 3; y < heatmap.height + 13; ++y)
         std::copy_n(bar.rgba.begin(), bar.rgba.size(),
                     out.rgba.begin() + 4 * (std::size_t(y) * out.width + x0));
-    text(out, float(x0) - 2, float(heatmap.height + 16), "0", 0xC0C0C0);
-    text(out, float(x1) - 4, float(heatmap.height + 16), "1", 0xC0C0C0);
-    text(out, float((x0 + x1) / 2 - 14), float(heatmap.height + 16), "FLIP", 0xC0C0C0);
+    stone::draw_text(out, float(x0) - 2, float(heatmap.height + 16), "0", 0xC0C0C0);
+    stone::draw_text(out, float(x1) - 4, float(heatmap.height + 16), "1", 0xC0C0C0);
+    stone::draw_text(out, float((x0 + x1) / 2 - 14), float(heatmap.height + 16), "FLIP", 0xC0C0C0);
     return out;
 }
 
@@ -426,13 +299,13 @@ int run_accuracy(const std::vector<std::string>& args) {
                 stone::Frame frame;
                 for (int f = 0; f < frames; ++f)
                     ms.push_back(p.renderer->render(p.scene, p.settings, {}, frame).times.totalMs);
-                results[first + i].roundMs.push_back(quantile(ms, 0.5));
+                results[first + i].roundMs.push_back(stone::quantile(ms, 0.5));
             }
         for (std::size_t i = first; i < results.size(); ++i) {
             Result& r = results[i];
-            r.medianMs = quantile(r.roundMs, 0.5);
-            r.p25Ms = quantile(r.roundMs, 0.25);
-            r.p75Ms = quantile(r.roundMs, 0.75);
+            r.medianMs = stone::quantile(r.roundMs, 0.5);
+            r.p25Ms = stone::quantile(r.roundMs, 0.25);
+            r.p75Ms = stone::quantile(r.roundMs, 0.75);
         }
         judge(results, first);
         std::vector<const Result*> rows;

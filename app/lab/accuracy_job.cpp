@@ -5,11 +5,14 @@
 #include <cmath>
 
 #include "stone/accuracy.h"
+#include "stone/ladder_plot.h"
 #include "stone/quality.h"
 
 namespace lab {
 
 namespace {
+
+constexpr int kRounds = 7;  // timing rounds, each one frame of every rung in turn
 
 AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float timeSeconds, int w,
                        int h) {
@@ -17,24 +20,46 @@ AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float
     result.width = w;
     result.height = h;
     try {
-        stone::Renderer renderer;
-        const auto one = [&](const std::string& name, const stone::Scene& s,
-                             stone::RenderSettings r, bool heatmap) {
-            r.width = w;
-            r.height = h;
-            r.timeSeconds = timeSeconds;
-            const stone::RungMeasurement m =
-                stone::measure_rung(renderer, s, r, 3, stone::reference_for(s, r));
-            result.rows.push_back({name, m.medianMs, std::min(m.error.psnrDb, 999.0), m.flip.mean});
-            if (heatmap) result.heatmap = stone::flip_heatmap(m.flip);
+        struct Rung {
+            std::string name;
+            stone::Scene scene;
+            stone::RenderSettings settings;
         };
-        one("current", scene, settings, true);
+        std::vector<Rung> rungs{{"current", scene, settings}};
         for (const stone::QualityPreset& p : stone::quality_presets()) {
-            stone::Scene s = scene;
-            stone::RenderSettings r = settings;
-            stone::apply_quality_preset(p, s, r);
-            one(p.name, s, r, false);
+            Rung r{p.name, scene, settings};
+            stone::apply_quality_preset(p, r.scene, r.settings);
+            rungs.push_back(std::move(r));
         }
+        stone::Renderer renderer;
+        std::vector<stone::LadderPoint> points;
+        for (Rung& r : rungs) {
+            r.settings.width = w;
+            r.settings.height = h;
+            r.settings.timeSeconds = timeSeconds;
+            r.scene.stars.enabled = false;  // as measure_rung draws it (the reference has none)
+            const stone::RungMeasurement m = stone::measure_rung(
+                renderer, r.scene, r.settings, 1, stone::reference_for(r.scene, r.settings));
+            result.rows.push_back({r.name, 0.0, std::min(m.error.psnrDb, 999.0), m.flip.mean});
+            if (points.empty()) result.heatmap = stone::flip_heatmap(m.flip);
+            stone::LadderPoint& p = points.emplace_back();
+            p.name = r.name;
+            p.error = m.flip.mean;
+        }
+        // Interleaved, so a change in the host's speed touches every rung alike.
+        std::vector<std::vector<double>> ms(rungs.size());
+        stone::Frame frame;
+        for (int round = 0; round < kRounds; ++round)
+            for (std::size_t i = 0; i < rungs.size(); ++i)
+                ms[i].push_back(
+                    renderer.render(rungs[i].scene, rungs[i].settings, {}, frame).times.totalMs);
+        for (std::size_t i = 0; i < rungs.size(); ++i) {
+            points[i].medianMs = result.rows[i].ms = stone::quantile(ms[i], 0.5);
+            points[i].p25Ms = stone::quantile(ms[i], 0.25);
+            points[i].p75Ms = stone::quantile(ms[i], 0.75);
+        }
+        stone::judge_ladder(points);
+        result.plot = stone::ladder_plot(points, "mean FLIP against the reference");
     } catch (const std::exception& e) {
         result.error = e.what();
     }

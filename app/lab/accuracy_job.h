@@ -1,5 +1,6 @@
 // The lab's accuracy measurement, off the UI thread: the current settings and each preset against
-// the reference renderer, at a reduced size (the reference is slow on purpose).
+// the reference renderer, at a reduced size (the reference is slow on purpose), timed in
+// interleaved rounds and judged and plotted as `stonelab-cli accuracy` does.
 #pragma once
 
 #include <future>
@@ -14,13 +15,14 @@ namespace lab {
 
 struct AccuracyRow {
     std::string name;
-    double ms, psnrDb, flipMean;
+    double ms, psnrDb, flipMean;  // ms: the median of the timing rounds
 };
 
 struct AccuracyResult {
     int width = 0, height = 0;
     std::vector<AccuracyRow> rows;  // "current", then each preset
     stone::Image8 heatmap;          // FLIP of the current settings
+    stone::Image8 plot;             // time against FLIP, judged (stone::ladder_plot)
     std::string error;              // set when the measurement failed
 };
 

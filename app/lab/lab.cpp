@@ -682,6 +682,8 @@ void Lab::poll_accuracy() {
     accuracyHeight_ = result.height;
     if (!accuracyTexture_) accuracyTexture_ = std::make_unique<ViewTexture>();
     accuracyTexture_->upload(result.heatmap);
+    if (!accuracyPlot_) accuracyPlot_ = std::make_unique<ViewTexture>();
+    accuracyPlot_->upload(result.plot);
     status_ = "accuracy measured at " + std::to_string(result.width) + "x" +
               std::to_string(result.height);
     statusIsError_ = false;

@@ -183,6 +183,7 @@ class Lab {
     AccuracyJob accuracyJob_;
     std::vector<AccuracyRow> accuracyRows_;
     std::unique_ptr<ViewTexture> accuracyTexture_;  // FLIP heatmap of the current settings
+    std::unique_ptr<ViewTexture> accuracyPlot_;     // time against FLIP of every rung
     bool showAccuracy_ = false;
     int accuracyWidth_ = 0, accuracyHeight_ = 0;
 

@@ -511,6 +511,27 @@ bool Lab::panel_accuracy() {
         ImGui::Text("at %dx%d:   ms     PSNR dB   FLIP", accuracyWidth_, accuracyHeight_);
         for (const AccuracyRow& r : accuracyRows_)
             ImGui::Text("%-9s %7.2f  %7.2f   %.5f", r.name.c_str(), r.ms, r.psnrDb, r.flipMean);
+        if (accuracyPlot_ && !accuracyPlot_->empty()) {
+            const float w = ImGui::GetContentRegionAvail().x;
+            ImGui::Image(ImTextureID(std::uintptr_t(accuracyPlot_->id())),
+                         ImVec2(w, w * float(accuracyPlot_->height()) /
+                                       float(std::max(1, accuracyPlot_->width()))));
+            remember("accuracy_plot");
+            // Its labels are 8 pixels high: hovering shows it at its own size.
+            if (ImGui::IsItemHovered()) {
+                ImGui::BeginTooltip();
+                ImGui::PushTextWrapPos(float(accuracyPlot_->width()));
+                ImGui::TextUnformatted(
+                    "Time (log scale, bars: 25th-75th percentile of 7 interleaved rounds) against "
+                    "mean FLIP for the current settings and each preset, as stonelab-cli accuracy "
+                    "plots its ladder: green the Pareto front, red a setting another beats on "
+                    "both beyond the timing noise.");
+                ImGui::PopTextWrapPos();
+                ImGui::Image(ImTextureID(std::uintptr_t(accuracyPlot_->id())),
+                             ImVec2(float(accuracyPlot_->width()), float(accuracyPlot_->height())));
+                ImGui::EndTooltip();
+            }
+        }
     }
     return changed;
 }
