@@ -68,6 +68,15 @@ TEST(Gltf, MetallicRoughnessTexturesAreRead) {
     EXPECT_TRUE(m.mesh.materials[0].metallicRoughnessTexture);
 }
 
+// A file of POINTS primitives is a point cloud (the Khronos asset generator's points sample).
+TEST(Gltf, PointPrimitivesAloneAreAPointCloud) {
+    const LoadedMesh m =
+        load_mesh(kGltf + "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf");
+    EXPECT_EQ(m.mesh.triangle_count(), 0u);
+    EXPECT_GT(m.mesh.points.size(), 100u);
+    EXPECT_NO_THROW(validate_mesh(m.mesh));
+}
+
 TEST(Gltf, TheEngineSampleKeepsItsNodeTransformsAndMaterials) {
     const LoadedMesh m = load_mesh(kGltf + "2CylinderEngine-glTF-Binary/2CylinderEngine.glb");
     EXPECT_EQ(m.mesh.triangle_count(), 121496u);
@@ -170,8 +179,8 @@ TEST(Gltf, AccessorsOutsideTheirBufferAndBuffersThatAreNotFilesAreRefused) {
     const std::string fifo =
         error_of(dir.write("fifo.gltf", triangle_gltf(R"([{"mesh": 0}])", "[0]", "pipe.bin")));
     EXPECT_NE(fifo.find("pipe.bin"), std::string::npos) << fifo;
-    // Points and lines alone: nothing to draw yet.
-    EXPECT_NE(error_of(kGltf + "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf")
+    // Lines alone: nothing to draw.
+    EXPECT_NE(error_of(kGltf + "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_01.gltf")
                   .find("no drawable faces"),
               std::string::npos);
 }

@@ -1,9 +1,9 @@
 // glTF 2.0 (.gltf with its buffers and images, .glb) through tinygltf (libtinygltf-dev): the
 // default scene's meshes with their node transforms baked in, and the metallic-roughness
-// materials mapped onto ours (base colour and metallic-roughness textures included). tinygltf parses the JSON and reads the buffers; every accessor is
-// checked against its buffer here before a byte is read, images are decoded by our own
-// decode_texture (its texture budget included), and files are read through regular_file_size's
-// checks.
+// materials mapped onto ours (base colour and metallic-roughness textures included). tinygltf
+// parses the JSON and reads the buffers; every accessor is checked against its buffer here before a
+// byte is read, images are decoded by our own decode_texture (its texture budget included), and
+// files are read through regular_file_size's checks.
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -363,7 +363,45 @@ class GltfBuilder {
         for (int c : node.children) visit(c, world, depth + 1);
     }
 
+    // A POINTS primitive's points, in world space, for a file of points only (a point cloud).
+    void add_points(const tinygltf::Primitive& p, const glm::mat4& world) {
+        const auto position = p.attributes.find("POSITION");
+        if (position == p.attributes.end()) {
+            ++skippedPrimitives_;
+            return;
+        }
+        const AccessorReader pos(model_, position->second, "POSITION", path_);
+        if (pos.components() != 3 || !pos.is_float_like())
+            throw Error(path_ + ": POSITION must be a float VEC3");
+        std::optional<AccessorReader> nor;
+        if (const auto n = p.attributes.find("NORMAL"); n != p.attributes.end()) {
+            nor.emplace(model_, n->second, "NORMAL", path_);
+            if (nor->components() != 3 || !nor->is_float_like() || nor->count() != pos.count())
+                throw Error(path_ + ": NORMAL must be a float VEC3 per position");
+        }
+        if (pointPositions_.size() + pos.count() > kMaxMeshTriangles / 2)
+            throw Error(path_ + ": more than " + std::to_string(kMaxMeshTriangles / 2) +
+                        " points in the scene");
+        const glm::mat3 normalFromObject = glm::transpose(glm::inverse(glm::mat3(world)));
+        for (std::size_t i = 0; i < pos.count(); ++i) {
+            const glm::vec3 local(pos.real(i, 0), pos.real(i, 1), pos.real(i, 2));
+            pointPositions_.push_back(glm::vec3(world * glm::vec4(local, 1.0f)));
+            if (nor)
+                pointNormals_.push_back(normalFromObject * glm::vec3(nor->real(i, 0),
+                                                                     nor->real(i, 1),
+                                                                     nor->real(i, 2)));
+        }
+        allPointNormals_ &= nor.has_value();
+        if (!pointMaterial_ && p.material >= 0 && std::size_t(p.material) < model_.materials.size())
+            pointMaterial_ = std::uint32_t(p.material);
+    }
+
     void add_primitive(const tinygltf::Primitive& p, const glm::mat4& world) {
+        if (p.mode == TINYGLTF_MODE_POINTS) {
+            ++pointPrimitiveCount_;
+            add_points(p, world);
+            return;
+        }
         if (p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
             p.mode != TINYGLTF_MODE_TRIANGLE_FAN && p.mode != -1) {
             ++skippedPrimitives_;
@@ -465,10 +503,21 @@ class GltfBuilder {
 
     void finish() {
         Mesh& mesh = result_.mesh;
+        if (mesh.indices.empty() && !pointPositions_.empty()) {
+            // Points only: a point cloud, in the first point primitive's material.
+            const std::vector<Material> materials = std::move(mesh.materials);
+            mesh = Mesh{};
+            if (pointMaterial_) mesh.materials.push_back(materials[*pointMaterial_]);
+            build_point_cloud(pointPositions_,
+                              allPointNormals_ ? pointNormals_ : std::vector<glm::vec3>{}, path_,
+                              result_);
+            return;
+        }
+        skippedPrimitives_ += pointPrimitiveCount_;
         if (skippedPrimitives_ > 0)
             result_.warnings.push_back(path_ + ": " + std::to_string(skippedPrimitives_) +
-                                       " primitives that are not triangles (points, lines) or "
-                                       "have no positions skipped");
+                                       " primitives that are not triangles (lines, or points "
+                                       "beside triangles) or have no positions skipped");
         if (outOfRange_ > 0)
             result_.warnings.push_back(path_ + ": " + std::to_string(outOfRange_) +
                                        " triangles with out-of-range indices dropped");
@@ -511,6 +560,10 @@ class GltfBuilder {
     std::size_t skippedPrimitives_ = 0;
     std::size_t outOfRange_ = 0;
     std::optional<std::uint32_t> defaultMaterial_;
+    std::vector<glm::vec3> pointPositions_, pointNormals_;
+    bool allPointNormals_ = true;
+    std::size_t pointPrimitiveCount_ = 0;
+    std::optional<std::uint32_t> pointMaterial_;
     std::map<int, std::pair<std::shared_ptr<const Texture>, bool>> textures_;
     std::set<std::string> warned_;
 };

@@ -49,7 +49,8 @@ void build_point_cloud(const std::vector<glm::vec3>& positions,
                        LoadedMesh& result);
 
 // Normals of a point cloud's points from their 8 nearest neighbours (the plane they spread in),
-// oriented away from the cloud's centroid; a point with fewer than two neighbours keeps its
+// oriented away from the cloud's centroid (or, beside it, along the whole cloud's least-spread
+// axis, so a flat cloud faces one way); a point with fewer than two neighbours keeps its
 // zero normal.
 void estimate_point_normals(Mesh& mesh);
 

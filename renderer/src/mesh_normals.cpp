@@ -134,7 +134,8 @@ void compute_normals(Mesh& mesh, float creaseDegrees) {
 // Each point's normal is the direction in which its nearest neighbours spread least: the
 // eigenvector of the smallest eigenvalue of their covariance (Hoppe et al., "Surface
 // reconstruction from unorganized points", SIGGRAPH 1992), oriented away from the cloud's
-// centroid. Neighbours come from a uniform grid of about cbrt(n) cells a side.
+// centroid, or where that is unclear (a flat cloud) along the whole cloud's least-spread axis.
+// Neighbours come from a uniform grid of about cbrt(n) cells a side.
 
 namespace {
 
@@ -178,6 +179,14 @@ void estimate_point_normals(Mesh& mesh) {
         centroid += glm::dvec3(pos[p]);
     }
     centroid /= double(n);
+    // The whole cloud's own least-spread axis: the orientation where "away from the centre" says
+    // nothing (a point beside the centre of a flat cloud).
+    glm::dmat3 spread(0.0);
+    for (std::uint32_t p : mesh.points) {
+        const glm::dvec3 d = glm::dvec3(pos[p]) - centroid;
+        spread += glm::outerProduct(d, d);
+    }
+    const glm::dvec3 cloudAxis = least_spread(spread);
     const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-30f});
     const int side = std::clamp(int(std::cbrt(double(n))), 1, 1024);
     const float cell = extent / float(side);
@@ -226,7 +235,10 @@ void estimate_point_normals(Mesh& mesh) {
             covariance += glm::outerProduct(d, d);
         }
         glm::dvec3 normal = least_spread(covariance);
-        if (glm::dot(normal, glm::dvec3(v) - centroid) < 0.0) normal = -normal;
+        const glm::dvec3 out = glm::dvec3(v) - centroid;
+        const double along = glm::dot(normal, out);
+        const bool clear = std::fabs(along) > 0.3 * glm::length(out);
+        if ((clear ? along : glm::dot(normal, cloudAxis)) < 0.0) normal = -normal;
         mesh.normals[p] = glm::vec3(normal);
     }
 }
