@@ -537,6 +537,34 @@ TEST_F(LabGui, OrbitsAboutTheScenesUpAxis) {
     EXPECT_LT(distance(camera_vector(turned, "up"), {0.0f, 0.0f, 1.0f}), 1e-5f);
 }
 
+// glTF and point clouds open through the dialog like any mesh (Debian's assimp-testmodels).
+TEST_F(LabGui, TheDialogOpensGltfAndPointClouds) {
+    RunningLab lab(dir_);
+    ASSERT_TRUE(lab.ok());
+    const Shot start = lab.shot();
+    const auto open = [&](const std::string& path) {
+        lab.key("ctrl+o");
+        lab.key("ctrl+a");
+        lab.type(path);
+        lab.key("Return");
+        return lab.shot();
+    };
+    const std::string glb =
+        "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+    const Shot box = open(glb);
+    EXPECT_EQ(box.state["mesh"], glb);
+    EXPECT_EQ(box.state["triangles"], 12);
+    EXPECT_FALSE(box.state["status_is_error"].get<bool>()) << box.state["status"];
+    EXPECT_GT(mean_abs_difference(region(start, "viewport_image"), region(box, "viewport_image")),
+              0.01f);
+    const std::string cloud = "/usr/share/assimp/models/OBJ/point_cloud.obj";
+    const Shot points = open(cloud);
+    EXPECT_EQ(points.state["mesh"], cloud);
+    EXPECT_EQ(points.state["points"], 3);
+    EXPECT_NE(points.state["status"].get<std::string>().find("3 points"), std::string::npos)
+        << points.state["status"];
+}
+
 // The frame budget: while the user drags (or the scene animates), a frame that would take longer
 // than the budget is drawn with fewer samples or a lower render scale; when input stops the next
 // frame is drawn as chosen. 4x4 supersampling takes far longer than 5 ms on any host here.
