@@ -545,6 +545,31 @@ TEST(Render, StarsStayBehindTheScene) {
     EXPECT_GT(starPixels, 100);
 }
 
+// Stars are infinitely far: a camera thousands of units away (a model in millimetres, framed)
+// sees them over the whole sky, at the same places as from near the origin. (On a sphere of 500
+// around the origin they showed as a small disc round the model.)
+TEST(Render, StarsAreASkyWhereverTheCameraIs) {
+    Scene near = builtin();
+    near.mesh = std::make_shared<const Mesh>(make_uv_sphere(200, 0.001f));
+    near.camera.eye = {0.0f, 0.0f, 5.0f};
+    near.camera.target = {0.0f, 0.0f, 0.0f};
+    Scene far = near;
+    far.camera.eye = {0.0f, 0.0f, 5000.0f};
+    far.camera.farPlane = 1e5f;
+    const RenderSettings settings{.width = 320, .height = 180};
+    Renderer renderer;
+    const Image8 fromNear = test::render_color(renderer, near, settings);
+    const Image8 fromFar = test::render_color(renderer, far, settings);
+    EXPECT_EQ(fromNear.rgba, fromFar.rgba);
+    int outer = 0;  // star pixels in the outer half of the frame's height
+    for (int y = 0; y < 180; ++y)
+        for (int x = 0; x < 320; ++x) {
+            const std::uint8_t* p = &fromFar.rgba[4 * (std::size_t(y) * 320 + x)];
+            if (std::abs(y - 90) > 45 && p[0] + p[1] + p[2] > 60) ++outer;
+        }
+    EXPECT_GT(outer, 50);
+}
+
 TEST(Render, CullingCanBeSwitchedOff) {
     const Scene scene = builtin();
     Renderer renderer;

@@ -363,7 +363,7 @@ const char* kScene = R"({
     ],
     "spot": []
   },
-  "stars": { "enabled": true, "count": 3000, "seed": 1, "distance": 500 }
+  "stars": { "enabled": true, "count": 3000, "seed": 1 }
 }
 )";
 

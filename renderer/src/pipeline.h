@@ -369,7 +369,7 @@ struct PlacedStar {
 // and display colour.
 struct StarSet {
     StarField madeFor;
-    std::vector<glm::vec3> position;
+    std::vector<glm::vec3> position;  // unit directions
     std::vector<glm::vec3> color;
 };
 

@@ -390,7 +390,6 @@ LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
             int seed = int(scene.stars.seed);
             s.integer("seed", seed, 0, 2147483647);
             scene.stars.seed = std::uint32_t(seed);
-            s.number("distance", scene.stars.distance, 1.0f, 1e7f);
         }
         if (r.has("settings")) {
             ObjectReader s = r.child("settings");
@@ -473,10 +472,8 @@ std::string serialize_scene(const Scene& scene, const std::optional<RenderSettin
     if (o.metallic) material["metallic"] = *o.metallic;
     if (o.roughness) material["roughness"] = *o.roughness;
     if (!material.empty()) root["material"] = material;
-    root["stars"] = {{"enabled", scene.stars.enabled},
-                     {"count", scene.stars.count},
-                     {"seed", scene.stars.seed},
-                     {"distance", scene.stars.distance}};
+    root["stars"] = {
+        {"enabled", scene.stars.enabled}, {"count", scene.stars.count}, {"seed", scene.stars.seed}};
     if (settings) root["settings"] = settings_json(*settings);
     return root.dump(2, ' ', false, json::error_handler_t::replace) +
            "\n";  // paths may not be UTF-8

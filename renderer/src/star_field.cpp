@@ -1,7 +1,7 @@
-// Star field: points at fixed pseudo-random directions on a sphere far from the origin. They are
-// projected with the scene's camera, listed under the tile they land in, and drawn by that tile's
-// job once it is shaded, at the far end of the depth range: the depth test keeps them behind every
-// surface.
+// Star field: points at fixed pseudo-random directions, infinitely far: each is projected as a
+// direction (w = 0, so the camera's position never moves it), listed under the tile it lands in,
+// and drawn by that tile's job once it is shaded, only where no surface is. (Stars on a sphere
+// around the origin showed as a ring round a large model framed from outside that sphere.)
 #include <cmath>
 
 #include "pipeline.h"
@@ -45,8 +45,7 @@ void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX
             const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
             const float brightness = 0.25f + 0.75f * rng.uniform() * rng.uniform();
             const float tint = rng.uniform();
-            set.position.push_back(glm::vec3(r * std::cos(phi), z, r * std::sin(phi)) *
-                                   stars.distance);
+            set.position.push_back(glm::vec3(r * std::cos(phi), z, r * std::sin(phi)));
             // Slightly blue or warm white, as display values.
             set.color.push_back(glm::vec3(0.85f + 0.15f * tint, 0.9f, 1.0f - 0.15f * tint) *
                                 brightness);
@@ -57,8 +56,8 @@ void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX
     const float h = float(height);
     const bool linear = u.shading == ShadingModel::Pbr;
     for (std::size_t s = 0; s < set.position.size(); ++s) {
-        const glm::vec4 clip = u.clipFromWorld * glm::vec4(set.position[s], 1.0f);
-        if (!(clip.w > u.nearPlane)) continue;
+        const glm::vec4 clip = u.clipFromWorld * glm::vec4(set.position[s], 0.0f);
+        if (!(clip.w > 1e-6f)) continue;  // behind the camera
         const float sx = (clip.x / clip.w * 0.5f + 0.5f) * w;
         const float sy = (0.5f - clip.y / clip.w * 0.5f) * h;
         if (!(sx >= 0.0f && sx < w && sy >= 0.0f && sy < h)) continue;

@@ -34,13 +34,12 @@ glm::mat4 clip_from_view(const Camera& camera, float aspect);
 // A camera that looks at the bounds from a three-quarter view and fits them in the frame.
 Camera frame_bounds(const Bounds& bounds, float fovYDegrees, float aspect);
 
-// Stars at fixed pseudo-random directions on a sphere of `distance` around the origin, drawn as
-// depth-tested points behind the scene.
+// Stars at fixed pseudo-random directions, infinitely far (they turn with the camera and never
+// move with it, as a sky does), drawn behind the scene where no surface is.
 struct StarField {
     bool enabled = true;
     int count = 3000;
     std::uint32_t seed = 1;
-    float distance = 500.0f;
 
     bool operator==(const StarField&) const = default;
 };
