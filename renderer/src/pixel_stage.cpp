@@ -248,8 +248,8 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
         const Lanes lod = u.settings.filter == TextureFilter::Trilinear
                               ? texel_lod(batch, a[kAttrUv], a[kAttrUv + 1], t)
                               : Lanes{};
-        const Vec3Packet texel = sample_lanes(t, a[kAttrUv], a[kAttrUv + 1], lod,
-                                              u.settings.filter, u.settings.wrap, false);
+        const Vec3Packet texel = sample_lanes(t, a[kAttrUv], a[kAttrUv + 1], lod, u.settings.filter,
+                                              u.settings.wrap, false);
         s.roughness *= texel.y;
         s.metallic *= texel.z;
     }

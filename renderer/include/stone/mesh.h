@@ -43,8 +43,8 @@ struct Mesh {
     // Vertices drawn as points (a point cloud: a file with vertices and no faces), with
     // materials[0]; a point without a normal has a zero one.
     std::vector<std::uint32_t> points;
-    std::vector<MaterialGroup> groups;   // cover every triangle, in order
-    std::vector<Material> materials;     // at least one
+    std::vector<MaterialGroup> groups;  // cover every triangle, in order
+    std::vector<Material> materials;    // at least one
     bool normalsFromFile = false;
     bool uvsFromFile = false;
 

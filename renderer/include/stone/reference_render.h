@@ -10,9 +10,10 @@
 // Cook-Torrance terms as shading.h (GGX, height-correlated Smith, Schlick), in double.
 //
 // A point cloud is drawn as the squares the renderer makes of it (point_sprites: shared
-// geometry, rasterized and lit here independently). The star field is not drawn (accuracy scenes switch it off). RenderSettings' filter and
-// perspectiveCorrect are ignored (always bilinear and perspective-correct); width, height,
-// backfaceCulling, textures, wrap and timeSeconds are honoured.
+// geometry, rasterized and lit here independently). The star field is not drawn (accuracy scenes
+// switch it off). RenderSettings' filter and perspectiveCorrect are ignored (always bilinear and
+// perspective-correct); width, height, backfaceCulling, textures, wrap and timeSeconds are
+// honoured.
 #pragma once
 
 #include "stone/render.h"
