@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "stone/image_io.h"
 #include "temp_dir.h"
@@ -25,13 +24,8 @@ CliResult run(const std::string& args) {
     const std::string cmd =
         std::string(STONE_CLI) + " " + args + " >" + dir.file("out") + " 2>" + dir.file("err");
     const int raw = std::system(cmd.c_str());
-    auto slurp = [](const std::string& p) {
-        std::ifstream in(p);
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
-    };
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(dir.file("out")), slurp(dir.file("err"))};
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, stone::test::read_file(dir.file("out")),
+            stone::test::read_file(dir.file("err"))};
 }
 
 TEST(Cli, RendersTheBuiltinSceneToAPngOfTheRightSize) {
@@ -147,11 +141,8 @@ TEST(StoneCircleGenerator, CommittedAssetsAreItsOutput) {
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     for (const char* name :
          {"stone_circle.obj", "stone_circle.mtl", "stone_circle.json", "stone.png"}) {
-        auto bytes = [](const std::string& p) {
-            std::ifstream in(p, std::ios::binary);
-            return std::string(std::istreambuf_iterator<char>(in), {});
-        };
-        EXPECT_EQ(bytes(dir.file(name)), bytes(std::string(STONE_ASSETS) + "/" + name))
+        EXPECT_EQ(stone::test::read_file(dir.file(name)),
+                  stone::test::read_file(std::string(STONE_ASSETS) + "/" + name))
             << name << " differs: rerun build/bin/stone-circle-gen assets";
     }
 }
@@ -210,12 +201,6 @@ TEST(Cli, BenchSphereHasTheAskedTriangleCount) {
 // Determinism: the same scene gives the same bytes run after run, whatever the thread count.
 TEST(Cli, SameBytesRunAfterRunAndForAnyThreadCount) {
     stone::test::TempDir dir;
-    auto slurp = [](const std::string& p) {
-        std::ifstream in(p, std::ios::binary);
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
-    };
     std::string first;
     for (const char* threads : {"1", "2", "2", "5"}) {
         const std::string out = dir.file(std::string("t") + threads + ".png");
@@ -223,7 +208,7 @@ TEST(Cli, SameBytesRunAfterRunAndForAnyThreadCount) {
                       threads + " --out " + out)
                       .status,
                   0);
-        const std::string bytes = slurp(out);
+        const std::string bytes = stone::test::read_file(out);
         ASSERT_GT(bytes.size(), 1000u);
         if (first.empty()) first = bytes;
         EXPECT_EQ(bytes, first) << threads << " threads";
@@ -234,14 +219,8 @@ TEST(Cli, SameBytesRunAfterRunAndForAnyThreadCount) {
 // wins over the file.
 TEST(Cli, RenderTakesTheScenesSettingsAndOptionsOverrideThem) {
     stone::test::TempDir dir;
-    auto slurp = [](const std::string& p) {
-        std::ifstream in(p, std::ios::binary);
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
-    };
-    nlohmann::json scene =
-        nlohmann::json::parse(slurp(std::string(STONE_ASSETS) + "/stone_circle.json"));
+    nlohmann::json scene = nlohmann::json::parse(
+        stone::test::read_file(std::string(STONE_ASSETS) + "/stone_circle.json"));
     scene["mesh"] = std::string(STONE_ASSETS) + "/stone_circle.obj";
     scene["settings"] = {{"render_scale", 0.25}, {"filter", "nearest"}};
     const std::string file = dir.file("scene.json");
@@ -249,13 +228,13 @@ TEST(Cli, RenderTakesTheScenesSettingsAndOptionsOverrideThem) {
     auto render = [&](const std::string& options, const std::string& name) {
         const CliResult r = run("render --size 320x180 " + options + " --out " + dir.file(name));
         EXPECT_EQ(r.status, 0) << options << ": " << r.err;
-        return slurp(dir.file(name));
+        return stone::test::read_file(dir.file(name));
     };
     const std::string fromFile = render("--scene " + file, "file.png");
     EXPECT_EQ(fromFile, render("--render-scale 0.25 --filter nearest", "flags.png"));
     EXPECT_NE(fromFile, render("", "plain.png"));
     EXPECT_EQ(render("--scene " + file + " --render-scale 1 --filter bilinear", "over.png"),
-              slurp(dir.file("plain.png")));
+              stone::test::read_file(dir.file("plain.png")));
 }
 
 TEST(Cli, CompareScoresTwoRendersAndRefusesMismatchedSizes) {
@@ -331,12 +310,7 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
     }
     for (const char* scene : {"stone-circle", "sphere-close-light", "textured-model"})
         EXPECT_EQ(stone::load_texture(dir.file(std::string(scene) + "-pareto.png")).width, 720);
-    const std::string md = [&] {
-        std::ifstream in(dir.file("accuracy.md"));
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
-    }();
+    const std::string md = stone::test::read_file(dir.file("accuracy.md"));
     EXPECT_NE(md.find("| gouraud |"), std::string::npos);
     EXPECT_NE(md.find("| scale-25% |"), std::string::npos);
 }

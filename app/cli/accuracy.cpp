@@ -135,39 +135,23 @@ std::vector<Rung> ladder() {
 }
 
 struct Result {
-    std::string scene, rung;
-    double medianMs = 0.0;  // of the rounds' medians
-    double p25Ms = 0.0;     // the rounds' 25th and 75th percentiles: the interval
-    double p75Ms = 0.0;
+    std::string scene;
+    // Its name (the rung's), time (median of the rounds' medians, 25th-75th percentile of the
+    // rounds), FLIP against the 4x4 reference (< 0: not comparable, another shading model) and
+    // the judgement.
+    stone::LadderPoint ladder;
     std::vector<double> roundMs;
     stone::ImageError error;
     double flipMean = 0.0;
-    double flipVsSupersampled = -1.0;  // < 0: not comparable (another shading model)
     std::string reference;
-    bool pareto = false;
-    std::string dominatedBy;
-    std::string withinNoiseOf;  // a more accurate rung, no slower beyond the intervals
 };
 
 // stone::judge_ladder over one scene's rungs (results[first..]).
 void judge(std::vector<Result>& results, std::size_t first) {
     std::vector<stone::LadderPoint> points;
-    for (std::size_t i = first; i < results.size(); ++i) {
-        const Result& r = results[i];
-        stone::LadderPoint& p = points.emplace_back();
-        p.name = r.rung;
-        p.medianMs = r.medianMs;
-        p.p25Ms = r.p25Ms;
-        p.p75Ms = r.p75Ms;
-        p.error = r.flipVsSupersampled;
-    }
+    for (std::size_t i = first; i < results.size(); ++i) points.push_back(results[i].ladder);
     stone::judge_ladder(points);
-    for (std::size_t i = first; i < results.size(); ++i) {
-        const stone::LadderPoint& p = points[i - first];
-        results[i].pareto = p.pareto;
-        results[i].dominatedBy = p.dominatedBy;
-        results[i].withinNoiseOf = p.withinNoiseOf;
-    }
+    for (std::size_t i = first; i < results.size(); ++i) results[i].ladder = points[i - first];
 }
 
 // ---- The plot: median ms (x) against mean FLIP versus the 4x4 reference (y) -------------------
@@ -175,9 +159,7 @@ void judge(std::vector<Result>& results, std::size_t first) {
 // The plot of one scene's comparable rungs (stone::ladder_plot).
 stone::Image8 plot(const std::vector<const Result*>& rows) {
     std::vector<stone::LadderPoint> points;
-    for (const Result* r : rows)
-        points.push_back({r->rung, r->medianMs, r->p25Ms, r->p75Ms, r->flipVsSupersampled,
-                          r->pareto, r->dominatedBy, r->withinNoiseOf});
+    for (const Result* r : rows) points.push_back(r->ladder);
     return stone::ladder_plot(points, "mean FLIP against the 4x4 reference");
 }
 
@@ -277,12 +259,11 @@ int run_accuracy(const std::vector<std::string>& args) {
                 stone::measure_rung(*p.renderer, p.scene, p.settings, 1, ref);
             Result r;
             r.scene = named.name;
-            r.rung = rung.name;
+            r.ladder.name = rung.name;
             r.error = m.error;
             r.flipMean = m.flip.mean;
             r.reference = isPbr ? "pbr 1x" : (super ? "4x4" : "1x");
-            if (!isPbr)
-                r.flipVsSupersampled = super ? m.flip.mean : stone::flip(ref4, m.image).mean;
+            if (!isPbr) r.ladder.error = super ? m.flip.mean : stone::flip(ref4, m.image).mean;
             const std::string stem = outDir + "/" + named.name + "-" + rung.name;
             stone::write_png(stem + ".png", m.image);
             stone::write_png(stem + "-flip.png", with_color_bar(stone::flip_heatmap(m.flip)));
@@ -303,14 +284,14 @@ int run_accuracy(const std::vector<std::string>& args) {
             }
         for (std::size_t i = first; i < results.size(); ++i) {
             Result& r = results[i];
-            r.medianMs = stone::quantile(r.roundMs, 0.5);
-            r.p25Ms = stone::quantile(r.roundMs, 0.25);
-            r.p75Ms = stone::quantile(r.roundMs, 0.75);
+            r.ladder.medianMs = stone::quantile(r.roundMs, 0.5);
+            r.ladder.p25Ms = stone::quantile(r.roundMs, 0.25);
+            r.ladder.p75Ms = stone::quantile(r.roundMs, 0.75);
         }
         judge(results, first);
         std::vector<const Result*> rows;
         for (std::size_t i = first; i < results.size(); ++i)
-            if (results[i].flipVsSupersampled >= 0) rows.push_back(&results[i]);
+            if (results[i].ladder.error >= 0) rows.push_back(&results[i]);
         stone::write_png(outDir + "/" + named.name + "-pareto.png", plot(rows));
     }
 
@@ -341,35 +322,37 @@ int run_accuracy(const std::vector<std::string>& args) {
             if (r.scene != named.name) continue;
             const std::string psnr =
                 std::isinf(r.error.psnrDb) ? "inf" : app::fixed(r.error.psnrDb, 2);
-            std::string note = r.pareto ? "Pareto front"
-                               : !r.dominatedBy.empty()
-                                   ? "slower and less accurate than " + r.dominatedBy
+            std::string note = r.ladder.pareto ? "Pareto front"
+                               : !r.ladder.dominatedBy.empty()
+                                   ? "slower and less accurate than " + r.ladder.dominatedBy
                                    : "";
-            if (!r.withinNoiseOf.empty())
-                note +=
-                    (note.empty() ? "" : "; ") + std::string("within noise of ") + r.withinNoiseOf;
-            md << "| " << r.rung << " | " << app::fixed(r.medianMs, 2) << " | "
-               << app::fixed(r.p25Ms, 2) << "-" << app::fixed(r.p75Ms, 2) << " | " << psnr << " | "
-               << app::fixed(r.error.maxAbsError, 4) << " | " << app::fixed(r.flipMean, 5) << " | "
-               << (r.flipVsSupersampled < 0 ? "-" : app::fixed(r.flipVsSupersampled, 5)) << " | "
-               << r.reference << " | " << note << " |\n";
+            if (!r.ladder.withinNoiseOf.empty())
+                note += (note.empty() ? "" : "; ") + std::string("within noise of ") +
+                        r.ladder.withinNoiseOf;
+            md << "| " << r.ladder.name << " | " << app::fixed(r.ladder.medianMs, 2) << " | "
+               << app::fixed(r.ladder.p25Ms, 2) << "-" << app::fixed(r.ladder.p75Ms, 2) << " | "
+               << psnr << " | " << app::fixed(r.error.maxAbsError, 4) << " | "
+               << app::fixed(r.flipMean, 5) << " | "
+               << (r.ladder.error < 0 ? "-" : app::fixed(r.ladder.error, 5)) << " | " << r.reference
+               << " | " << note << " |\n";
             json row = {
                 {"scene", r.scene},
-                {"name", r.rung},
-                {"median_ms", r.medianMs},
-                {"p25_ms", r.p25Ms},
-                {"p75_ms", r.p75Ms},
+                {"name", r.ladder.name},
+                {"median_ms", r.ladder.medianMs},
+                {"p25_ms", r.ladder.p25Ms},
+                {"p75_ms", r.ladder.p75Ms},
                 {"max_abs_error", r.error.maxAbsError},
                 {"mean_abs_error", r.error.meanAbsError},
                 {"flip_mean", r.flipMean},
                 {"reference", r.reference},
-                {"pareto", r.pareto},
-                {"dominated_by", r.dominatedBy.empty() ? json(nullptr) : json(r.dominatedBy)},
+                {"pareto", r.ladder.pareto},
+                {"dominated_by",
+                 r.ladder.dominatedBy.empty() ? json(nullptr) : json(r.ladder.dominatedBy)},
                 {"within_noise_of",
-                 r.withinNoiseOf.empty() ? json(nullptr) : json(r.withinNoiseOf)}};
+                 r.ladder.withinNoiseOf.empty() ? json(nullptr) : json(r.ladder.withinNoiseOf)}};
             row["psnr_db"] = std::isinf(r.error.psnrDb) ? json(nullptr) : json(r.error.psnrDb);
             row["flip_mean_vs_supersampled"] =
-                r.flipVsSupersampled < 0 ? json(nullptr) : json(r.flipVsSupersampled);
+                r.ladder.error < 0 ? json(nullptr) : json(r.ladder.error);
             j["rungs"].push_back(row);
         }
     }

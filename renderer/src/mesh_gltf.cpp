@@ -158,6 +158,9 @@ class AccessorReader {
                                 type_ == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
     }
 
+    // Element i's first three components, as real().
+    glm::vec3 vec3(std::size_t i) const { return {real(i, 0), real(i, 1), real(i, 2)}; }
+
     float real(std::size_t i, int c) const {
         if (zeros_) return 0.0f;
         const unsigned char* p = data_ + i * stride_ + std::size_t(c) * component_bytes(type_);
@@ -363,33 +366,37 @@ class GltfBuilder {
         for (int c : node.children) visit(c, world, depth + 1);
     }
 
+    // The primitive's attribute `name`, when it has one: `components` floats (or normalised
+    // integers) an element, and `count` elements where count > 0; else an error saying it must
+    // be `expected`.
+    std::optional<AccessorReader> attribute(const tinygltf::Primitive& p, const std::string& name,
+                                            int components, std::size_t count,
+                                            const std::string& expected) const {
+        const auto it = p.attributes.find(name);
+        if (it == p.attributes.end()) return std::nullopt;
+        std::optional<AccessorReader> a(std::in_place, model_, it->second, name, path_);
+        if (a->components() != components || !a->is_float_like() ||
+            (count > 0 && a->count() != count))
+            throw Error(path_ + ": " + name + " must be " + expected);
+        return a;
+    }
+
     // A POINTS primitive's points, in world space, for a file of points only (a point cloud).
     void add_points(const tinygltf::Primitive& p, const glm::mat4& world) {
-        const auto position = p.attributes.find("POSITION");
-        if (position == p.attributes.end()) {
+        const std::optional<AccessorReader> pos = attribute(p, "POSITION", 3, 0, "a float VEC3");
+        if (!pos) {
             ++skippedPrimitives_;
             return;
         }
-        const AccessorReader pos(model_, position->second, "POSITION", path_);
-        if (pos.components() != 3 || !pos.is_float_like())
-            throw Error(path_ + ": POSITION must be a float VEC3");
-        std::optional<AccessorReader> nor;
-        if (const auto n = p.attributes.find("NORMAL"); n != p.attributes.end()) {
-            nor.emplace(model_, n->second, "NORMAL", path_);
-            if (nor->components() != 3 || !nor->is_float_like() || nor->count() != pos.count())
-                throw Error(path_ + ": NORMAL must be a float VEC3 per position");
-        }
-        if (pointPositions_.size() + pos.count() > kMaxMeshTriangles / 2)
+        const std::optional<AccessorReader> nor =
+            attribute(p, "NORMAL", 3, pos->count(), "a float VEC3 per position");
+        if (pointPositions_.size() + pos->count() > kMaxMeshTriangles / 2)
             throw Error(path_ + ": more than " + std::to_string(kMaxMeshTriangles / 2) +
                         " points in the scene");
         const glm::mat3 normalFromObject = glm::transpose(glm::inverse(glm::mat3(world)));
-        for (std::size_t i = 0; i < pos.count(); ++i) {
-            const glm::vec3 local(pos.real(i, 0), pos.real(i, 1), pos.real(i, 2));
-            pointPositions_.push_back(glm::vec3(world * glm::vec4(local, 1.0f)));
-            if (nor)
-                pointNormals_.push_back(normalFromObject * glm::vec3(nor->real(i, 0),
-                                                                     nor->real(i, 1),
-                                                                     nor->real(i, 2)));
+        for (std::size_t i = 0; i < pos->count(); ++i) {
+            pointPositions_.push_back(glm::vec3(world * glm::vec4(pos->vec3(i), 1.0f)));
+            if (nor) pointNormals_.push_back(normalFromObject * nor->vec3(i));
         }
         allPointNormals_ &= nor.has_value();
         if (!pointMaterial_ && p.material >= 0 && std::size_t(p.material) < model_.materials.size())
@@ -407,25 +414,17 @@ class GltfBuilder {
             ++skippedPrimitives_;
             return;
         }
-        const auto position = p.attributes.find("POSITION");
-        if (position == p.attributes.end()) {
+        const std::optional<AccessorReader> position =
+            attribute(p, "POSITION", 3, 0, "a float VEC3");
+        if (!position) {
             ++skippedPrimitives_;
             return;
         }
-        const AccessorReader pos(model_, position->second, "POSITION", path_);
-        if (pos.components() != 3 || !pos.is_float_like())
-            throw Error(path_ + ": POSITION must be a float VEC3");
-        std::optional<AccessorReader> nor, uv;
-        if (const auto n = p.attributes.find("NORMAL"); n != p.attributes.end()) {
-            nor.emplace(model_, n->second, "NORMAL", path_);
-            if (nor->components() != 3 || !nor->is_float_like() || nor->count() != pos.count())
-                throw Error(path_ + ": NORMAL must be a float VEC3 per position");
-        }
-        if (const auto t = p.attributes.find("TEXCOORD_0"); t != p.attributes.end()) {
-            uv.emplace(model_, t->second, "TEXCOORD_0", path_);
-            if (uv->components() != 2 || !uv->is_float_like() || uv->count() != pos.count())
-                throw Error(path_ + ": TEXCOORD_0 must be a float or normalised VEC2 per position");
-        }
+        const AccessorReader& pos = *position;
+        const std::optional<AccessorReader> nor =
+            attribute(p, "NORMAL", 3, pos.count(), "a float VEC3 per position");
+        const std::optional<AccessorReader> uv =
+            attribute(p, "TEXCOORD_0", 2, pos.count(), "a float or normalised VEC2 per position");
         // The primitive's corners, as indices into its own vertices.
         std::vector<std::uint32_t> corners;
         if (p.indices >= 0) {
@@ -459,13 +458,8 @@ class GltfBuilder {
         const bool mirrored = glm::determinant(glm::mat3(world)) < 0.0f;
         const std::uint32_t base = std::uint32_t(result_.mesh.positions.size());
         for (std::size_t i = 0; i < pos.count(); ++i) {
-            const glm::vec3 local(pos.real(i, 0), pos.real(i, 1), pos.real(i, 2));
-            result_.mesh.positions.push_back(glm::vec3(world * glm::vec4(local, 1.0f)));
-            if (nor) {
-                const glm::vec3 n =
-                    normalFromObject * glm::vec3(nor->real(i, 0), nor->real(i, 1), nor->real(i, 2));
-                normals_.push_back(n);
-            }
+            result_.mesh.positions.push_back(glm::vec3(world * glm::vec4(pos.vec3(i), 1.0f)));
+            if (nor) normals_.push_back(normalFromObject * nor->vec3(i));
             // glTF's v runs down the image; ours (OBJ's) up.
             uvs_.push_back(uv ? glm::vec2(uv->real(i, 0), 1.0f - uv->real(i, 1)) : glm::vec2(0));
         }

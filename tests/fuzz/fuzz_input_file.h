@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <string>
 
+#include "stone/error.h"
+#include "stone/mesh_io.h"
+
 namespace stone::fuzz {
 
 inline std::string write_input(const std::uint8_t* data, std::size_t size, const std::string& ext) {
@@ -16,6 +19,18 @@ inline std::string write_input(const std::uint8_t* data, std::size_t size, const
         std::fclose(f);
     }
     return path;
+}
+
+// The mesh loaders' target: the input as a file of extension `ext`, loaded and validated; a
+// stone::Error is the expected outcome of bad input, anything else reaches the fuzzer.
+inline void load_mesh_input(const std::uint8_t* data, std::size_t size, const std::string& ext) {
+    const std::string path = write_input(data, size, ext);
+    try {
+        const LoadedMesh m = load_mesh(path);
+        validate_mesh(m.mesh);
+    } catch (const Error&) {
+    }
+    std::remove(path.c_str());
 }
 
 }  // namespace stone::fuzz

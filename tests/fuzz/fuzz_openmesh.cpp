@@ -1,20 +1,11 @@
 // PLY, OFF and STL through OpenMesh's readers and our checks. The first byte picks the format.
 #include <cstdint>
-#include <string>
 
 #include "fuzz_input_file.h"
-#include "stone/error.h"
-#include "stone/mesh_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 1) return 0;
     const char* extensions[] = {".ply", ".off", ".stl"};
-    const std::string path = stone::fuzz::write_input(data + 1, size - 1, extensions[data[0] % 3]);
-    try {
-        const stone::LoadedMesh m = stone::load_mesh(path);
-        stone::validate_mesh(m.mesh);
-    } catch (const stone::Error&) {
-    }
-    std::remove(path.c_str());
+    stone::fuzz::load_mesh_input(data + 1, size - 1, extensions[data[0] % 3]);
     return 0;
 }
