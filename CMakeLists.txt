@@ -78,6 +78,7 @@ add_library(renderer STATIC
   renderer/src/primitive_setup.cpp
   renderer/src/rasterizer.cpp
   renderer/src/pixel_stage.cpp
+  renderer/src/inspect.cpp
   renderer/src/star_field.cpp
   renderer/src/point_sprites.cpp
   renderer/src/render.cpp

@@ -23,6 +23,7 @@ add_executable(renderer_tests
   mesh_gltf_test.cpp
   point_cloud_test.cpp
   builtin_scene_test.cpp
+  inspect_test.cpp
 )
 target_include_directories(renderer_tests PRIVATE ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(renderer_tests PRIVATE

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "stone/image_io.h"
@@ -133,6 +134,53 @@ TEST(Cli, PointCloudsRenderWithThePointSize) {
     EXPECT_GT(lit[0], 0u);
     EXPECT_GT(lit[1], lit[0] * 10);
     EXPECT_EQ(run("render --point-size 0 --out x.png").status, 1);
+}
+
+TEST(Cli, InspectExplainsThePixelRenderWrites) {
+    stone::test::TempDir dir;
+    for (const char* model : {"flat", "gouraud", "phong", "pbr"}) {
+        const std::string options = std::string(" --size 320x180 --shading ") + model;
+        ASSERT_EQ(run("render" + options + " --out " + dir.file("m.png")).status, 0);
+        const stone::Texture image = stone::load_texture(dir.file("m.png"));
+        int surfaces = 0;
+        for (const auto& [x, y] : {std::pair{160, 120}, {40, 150}, {250, 100}, {5, 5}}) {
+            const CliResult r = run("inspect --json --x " + std::to_string(x) + " --y " +
+                                    std::to_string(y) + options);
+            ASSERT_EQ(r.status, 0) << r.err;
+            const nlohmann::json j = nlohmann::json::parse(r.out);
+            const std::size_t i = std::size_t(y) * 320 + std::size_t(x);
+            for (int c = 0; c < 3; ++c)
+                EXPECT_EQ(j["color"][c].get<int>(), int(image.texels[i] >> (8 * c) & 0xFF))
+                    << model << " " << x;
+            if (!j["surface"].get<bool>()) {
+                EXPECT_FALSE(j.contains("position"));
+                continue;
+            }
+            ++surfaces;
+            EXPECT_EQ(j["fragment_color"], j["color"]);
+            const glm::vec3 n(j["normal"][0], j["normal"][1], j["normal"][2]);
+            EXPECT_NEAR(glm::length(n), 1.0f, 1e-4f);
+            ASSERT_FALSE(j["lights"].empty());
+            for (const auto& l : j["lights"]) {
+                for (const char* key :
+                     {"type", "n_dot_l", "attenuation", "cone", "n_dot_h", "diffuse", "specular"})
+                    EXPECT_TRUE(l.contains(key)) << key;
+                EXPECT_GE(l["n_dot_l"].get<float>(), 0.0f);
+                EXPECT_LE(l["n_dot_l"].get<float>(), 1.0f);
+            }
+        }
+        EXPECT_GE(surfaces, 2) << model;
+    }
+    const CliResult text = run("inspect --size 320x180 --x 160 --y 120");
+    ASSERT_EQ(text.status, 0) << text.err;
+    EXPECT_NE(text.out.find("N.L"), std::string::npos);
+    for (const std::string& args :
+         {std::string("inspect --x 10"), std::string("inspect --y 3"),
+          std::string("inspect --size 64x48 --x 64 --y 0"), std::string("inspect --x -1 --y 0")}) {
+        const CliResult r = run(args);
+        EXPECT_NE(r.status, 0) << args;
+        EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << " -> " << r.err;
+    }
 }
 
 TEST(StoneCircleGenerator, CommittedAssetsAreItsOutput) {

@@ -1,5 +1,6 @@
 // stonelab-cli: the headless front end. Subcommands:
 //   render  draw a scene (or a mesh) to a PNG, any view
+//   inspect explain one pixel: its surface and each light's terms (the pixel inspector)
 //   info    describe a mesh file: counts, attributes, materials, textures, bounds, warnings
 // Every failure prints one "error: ..." line on stderr and exits non-zero.
 #include <sys/resource.h>
@@ -23,6 +24,7 @@
 #include "arguments.h"
 #include "bench_suite.h"
 #include "host.h"
+#include "inspection_json.h"
 #include "soak.h"
 #include "stone/error.h"
 #include "stone/flip.h"
@@ -48,6 +50,8 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  render --out FILE.png [scene options] [--view VIEW]\n"
+    "  inspect --x X --y Y [scene options] [--json]   why pixel X,Y (from the top left) has its\n"
+    "                        colour: the surface, each light's terms, the sum and the clamp\n"
     "  bench [scene options] [--frames N] [--warmup N] [--view VIEW] [--json]\n"
     "  bench-suite --out DIR [--quick]   the benchmark report (Markdown + JSON)\n"
     "  soak [--frames N] [--size WxH] [--seed S] [--no-memory-check]   random parameters\n"
@@ -312,6 +316,82 @@ int command_render(Args& args) {
     return 0;
 }
 
+// ---- inspect -----------------------------------------------------------------------------------
+
+std::string triple(glm::vec3 v) {
+    char text[96];
+    std::snprintf(text, sizeof text, "(%.4f, %.4f, %.4f)", v.x, v.y, v.z);
+    return text;
+}
+
+// The inspector's account as a person reads it: the surface, then each light's terms, then the
+// sum, the clamp and the value written.
+void print_inspection(const stone::PixelInspection& p) {
+    std::printf("pixel %d,%d  %s  colour (%d, %d, %d)\n", p.x, p.y, stone::to_string(p.model),
+                p.color[0], p.color[1], p.color[2]);
+    if (!p.surface) {
+        std::printf("no surface: the background (or a star)\n");
+        return;
+    }
+    std::printf("position %s  depth %.6f  uv (%.4f, %.4f)\n", triple(p.position).c_str(), p.depth,
+                p.uv.x, p.uv.y);
+    std::printf("normal N %s  face normal %s%s\n", triple(p.normal).c_str(),
+                triple(p.faceNormal).c_str(), p.backFace ? "  (back face)" : "");
+    std::printf("to viewer V %s\n", triple(p.toViewer).c_str());
+    if (p.textured) std::printf("texel %s\n", triple(p.texel).c_str());
+    std::printf("base colour %s  ambient %s\n", triple(p.baseColor).c_str(),
+                triple(p.ambient).c_str());
+    for (const stone::LightTerms& l : p.lights) {
+        std::printf("%s light %d%s%s\n", stone::to_string(l.kind), l.index,
+                    l.kind == stone::LightKind::Directional ? "" : ", falloff ",
+                    l.kind == stone::LightKind::Directional ? "" : stone::to_string(l.falloff));
+        std::printf("  L %s  N.L %.4f  attenuation %.4f  cone %.4f\n", triple(l.toLight).c_str(),
+                    l.nDotL, l.attenuation, l.cone);
+        std::printf("  H %s  N.H %.4f  %s %.6f\n", triple(l.half).c_str(), l.nDotH,
+                    p.model == stone::ShadingModel::Pbr ? "D*V" : "N.H^power", l.highlight);
+        std::printf("  diffuse %s  specular %s\n", triple(l.diffuse).c_str(),
+                    triple(l.specular).c_str());
+    }
+    if (p.model != stone::ShadingModel::Pbr)
+        std::printf("diffuse light %s, clamped %s; specular %s\n", triple(p.diffuseSum).c_str(),
+                    triple(p.diffuseClamped).c_str(), triple(p.specularSum).c_str());
+    std::printf("value %s%s -> (%d, %d, %d)\n", triple(p.value).c_str(),
+                p.model == stone::ShadingModel::Pbr ? " linear, sRGB-encoded" : "",
+                p.fragmentColor[0], p.fragmentColor[1], p.fragmentColor[2]);
+}
+
+int command_inspect(Args& args) {
+    SceneOptions options;
+    std::optional<int> x, y;
+    bool asJson = false;
+    while (!args.done()) {
+        const std::string flag = args.next();
+        if (options.parse(flag, args)) continue;
+        if (flag == "--x")
+            x = parse_int(flag, args.value(flag), 0, 16383);
+        else if (flag == "--y")
+            y = parse_int(flag, args.value(flag), 0, 16383);
+        else if (flag == "--json")
+            asJson = true;
+        else
+            throw Error("inspect: unknown option '" + flag + "'");
+    }
+    if (!x || !y) throw Error("inspect: --x X and --y Y are required");
+    const auto [scene, settings] = options.build();
+    if (*x >= settings.width || *y >= settings.height)
+        throw Error("inspect: pixel " + std::to_string(*x) + "," + std::to_string(*y) +
+                    " is outside the " + std::to_string(settings.width) + "x" +
+                    std::to_string(settings.height) + " image");
+    stone::Renderer renderer;
+    stone::Frame frame;
+    renderer.render(scene, settings, {.inspect = glm::ivec2(*x, *y)}, frame);
+    if (asJson)
+        std::cout << app::inspection_json(frame.inspection).dump(2) << "\n";
+    else
+        print_inspection(frame.inspection);
+    return 0;
+}
+
 // ---- bench -------------------------------------------------------------------------------------
 
 double median(std::vector<double> v) {
@@ -544,6 +624,7 @@ int main(int argc, char** argv) {
         Args args(argc, argv, 2);
         if (command == "render") return command_render(args);
         if (command == "info") return command_info(args);
+        if (command == "inspect") return command_inspect(args);
         if (command == "bench") return command_bench(args);
         if (command == "compare") return command_compare(args);
         if (command == "accuracy")

@@ -217,6 +217,7 @@ inline void finish_clip_vertex(const FrameUniforms& u, const ClipPlanes& planes,
 // Flat shading's light: one evaluation per face, at its centroid with the face normal.
 struct FaceLight {
     glm::vec3 normal, diffuse, specular;
+    glm::vec3 centroid;  // where it was evaluated (for the pixel inspector)
 };
 
 // A triangle ready to rasterize: snapped, counter-clockwise on screen (positive area in the edge
@@ -234,6 +235,7 @@ struct RasterTriangle {
     const FaceLight* face;                // flat shading's light of the whole face; else null
     std::uint32_t material;
     bool small;  // corners at most kSmallTriangleSpan apart per axis (32-bit edge values suffice)
+    bool backFacing;  // the mesh's winding faces away from the camera (drawn with culling off)
 };
 
 // What one setup chunk's triangles point into besides the vertex stage's output: attributes of
@@ -357,6 +359,33 @@ void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, T
 // background for every other pixel there; writes those pixels' depth too (the storage is not
 // cleared beforehand), and leaves the tile's groups empty. Returns pixels shaded.
 std::uint64_t shade_tile(const FrameUniforms& u, TileVisibility& tile, TileBuffers& out);
+
+// One fragment as the pixel stage shaded it, its shading traced (the pixel inspector).
+struct FragmentTrace {
+    const RasterTriangle* triangle = nullptr;
+    int lane = 0;        // the traced lane of the packets below
+    Lanes b0, b1, b2;    // its perspective-correct corner weights
+    float depth = 1.0f;  // window depth
+    glm::vec2 uv{0.0f};
+    SurfacePacket surface;  // position, normal, base colour (texel applied), material
+    bool textured = false;
+    Vec3Packet texel;
+    Vec3Packet diffuse, specular;  // the Blinn-Phong models' light
+    Vec3Packet color;              // the pixel stage's colour
+    // The shading model's trace where it ran: Phong and PBR at the pixel (lane `lane`), Gouraud
+    // at the triangle's corners (lanes 0 to 2), flat at the face's centroid (lane 0).
+    ShadeTrace shading;
+};
+
+// Runs the pixel stage for lane `lane` of `group` (covered, in `tile`, whose triangles are still
+// valid) as shade_tile does, with a trace.
+void trace_fragment(const FrameUniforms& u, const TileVisibility& tile,
+                    const TileVisibility::Group& group, int lane, FragmentTrace& out);
+
+// The pixel inspector's account of output pixel (x, y) from its traced fragment (null: no
+// triangle covers it), the lights as `scene` lists them.
+PixelInspection inspection_of(const Scene& scene, const FrameUniforms& u,
+                              const FragmentTrace* fragment, int x, int y);
 
 // A star where it lands this frame: its pixel and its colour (linear for PBR, display values
 // otherwise).

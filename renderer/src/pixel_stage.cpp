@@ -202,10 +202,11 @@ Vec3Packet face_lanes(const FragmentBatch& batch, glm::vec3 FaceLight::*value) {
     return p;
 }
 
+// With `trace` (the pixel inspector; shade_tile passes none), also records what it computed.
 template <int Model, bool Textured, bool Debug>
 void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
                  const TileVisibility::Group& group, std::uint32_t mask, std::size_t first,
-                 TileBuffers& out) {
+                 TileBuffers& out, FragmentTrace* trace = nullptr) {
     const FragmentBatch batch = batch_of(tile, group, mask);
     const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
     const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
@@ -242,6 +243,10 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
         const Vec3Packet texel = sample_lanes(*m.texture, a[kAttrUv], a[kAttrUv + 1], lod,
                                               u.settings.filter, u.settings.wrap, pbr);
         s.baseColor = {s.baseColor.x * texel.x, s.baseColor.y * texel.y, s.baseColor.z * texel.z};
+        if (trace) {
+            trace->textured = true;
+            trace->texel = texel;
+        }
     }
     if (Textured && m.metallicRoughness) {  // data, not colour: byte / 255, never linearised
         const Texture& t = *m.metallicRoughness;
@@ -264,12 +269,13 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
 
     // Shading model.
     Vec3Packet color, lighting;
+    ShadeTrace* shadeTrace = trace ? &trace->shading : nullptr;
     if (pbr) {
-        shade_pbr_packet(u.lights, s, u.cameraPosition, color, lighting);
+        shade_pbr_packet(u.lights, s, u.cameraPosition, color, lighting, shadeTrace);
     } else {
         Vec3Packet diffuse, specular;
         if (perPixel) {
-            shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
+            shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular, shadeTrace);
         } else if (flat) {  // light computed per face
             diffuse = face_lanes(batch, &FaceLight::diffuse);
             specular = face_lanes(batch, &FaceLight::specular);
@@ -281,6 +287,19 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
                  diffuse.z * s.baseColor.z + specular.z};
         if (Debug)
             lighting = {diffuse.x + specular.x, diffuse.y + specular.y, diffuse.z + specular.z};
+        if (trace) {
+            trace->diffuse = diffuse;
+            trace->specular = specular;
+        }
+    }
+    if (trace) {
+        trace->triangle = batch.triangle[trace->lane];
+        trace->b0 = batch.b0;
+        trace->b1 = batch.b1;
+        trace->b2 = batch.b2;
+        trace->surface = s;
+        trace->color = color;
+        trace->uv = {a[kAttrUv][trace->lane], a[kAttrUv + 1][trace->lane]};
     }
 
     // Output merge (the depth test already passed in the rasterizer).
@@ -365,7 +384,69 @@ std::uint64_t shade_tile_for(bool debug, const FrameUniforms& u, TileVisibility&
                  : shade_tile_as<Model, false>(u, tile, out);
 }
 
+// trace_fragment for one model: the batch shade_tile_as<Model, Debug> shades, on the traced lane
+// alone (Debug: flat shading's normal is then the face's, as the normals view shows it).
+template <int Model, bool Debug>
+void trace_as(const FrameUniforms& u, const TileVisibility& tile, const TileVisibility::Group& g,
+              TileBuffers& scratch, FragmentTrace& out) {
+    const FrameMaterial& m =
+        u.materials[tile.triangles[std::size_t(g.triangle[out.lane])]->material];
+    if (Model == kAnyModel || m.texture || m.metallicRoughness)
+        shade_batch<Model, true, Debug>(u, tile, g, 1u << out.lane, 0, scratch, &out);
+    else
+        shade_batch<Model, false, Debug>(u, tile, g, 1u << out.lane, 0, scratch, &out);
+}
+
+// Where Gouraud and flat shading evaluate the light: the corners' and the face's shading, traced.
+void trace_light_points(const FrameUniforms& u, FragmentTrace& out) {
+    const RasterTriangle& t = *out.triangle;
+    SurfacePacket s{};
+    if (u.shading == ShadingModel::Flat) {
+        set_lane(s.position, 0, t.face->centroid);
+        set_lane(s.normal, 0, t.face->normal);
+    } else {
+        for (int k = 0; k < 3; ++k) {
+            const float* a = t.attr[k];
+            set_lane(s.position, k, {a[kAttrWorldPos], a[kAttrWorldPos + 1], a[kAttrWorldPos + 2]});
+            set_lane(s.normal, k, {a[kAttrNormal], a[kAttrNormal + 1], a[kAttrNormal + 2]});
+        }
+    }
+    set_material(s, u.materials[t.material], u.settings);
+    Vec3Packet diffuse, specular;
+    out.shading = ShadeTrace{};
+    shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular, &out.shading);
+}
+
 }  // namespace
+
+STONE_PACKET_CLONES
+void trace_fragment(const FrameUniforms& u, const TileVisibility& tile,
+                    const TileVisibility::Group& group, int lane, FragmentTrace& out) {
+    out.lane = lane;
+    out.depth = group.depth[lane];
+    TileBuffers scratch;
+    scratch.color.resize(kLanes);
+    if (!u.settings.specialisePixelStage) {
+        trace_as<kAnyModel, true>(u, tile, group, scratch, out);
+    } else {
+        switch (u.shading) {
+            case ShadingModel::Flat:
+                trace_as<int(ShadingModel::Flat), true>(u, tile, group, scratch, out);
+                break;
+            case ShadingModel::Gouraud:
+                trace_as<int(ShadingModel::Gouraud), true>(u, tile, group, scratch, out);
+                break;
+            case ShadingModel::Phong:
+                trace_as<int(ShadingModel::Phong), true>(u, tile, group, scratch, out);
+                break;
+            case ShadingModel::Pbr:
+                trace_as<int(ShadingModel::Pbr), true>(u, tile, group, scratch, out);
+                break;
+        }
+    }
+    if (u.shading == ShadingModel::Flat || u.shading == ShadingModel::Gouraud)
+        trace_light_points(u, out);
+}
 
 void TileBuffers::prepare(const TileVisibility& tile, std::uint32_t wanted) {
     buffers = wanted;

@@ -94,6 +94,7 @@ void light_faces(const Mesh& mesh, const FrameUniforms& u, const std::vector<Cli
             set_lane(s.position, int(f - t), centroid);
             set_lane(s.normal, int(f - t), normal);
             out[f - first].normal = normal;
+            out[f - first].centroid = centroid;
         }
         set_material(s, m, u.settings);
         Vec3Packet diffuse, specular;
@@ -165,6 +166,7 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         }
         r.face = flat ? &storage.faceLights[t - first] : nullptr;
         r.material = material;
+        r.backFacing = backFacing;
         return Outcome::Drawn;
     };
     const auto count_outcome = [&](Outcome o) {

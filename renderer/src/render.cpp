@@ -158,6 +158,16 @@ void size_image(Image8& image, bool wanted, int width, int height) {
     image.rgba.resize(4 * std::size_t(image.width) * std::size_t(image.height));
 }
 
+// The inspected pixel's colour as the colour image holds it (when it was asked for).
+void set_inspected_color(PixelInspection& inspection, const Frame& frame, glm::ivec2 pixel,
+                         const RenderSettings& settings) {
+    const Image8& image = frame.view(View::Color);
+    if (!inspection.inside || image.width != settings.width || image.height != settings.height)
+        return;
+    const std::size_t i = 4 * (std::size_t(pixel.y) * std::size_t(image.width) + pixel.x);
+    inspection.color = {image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]};
+}
+
 }  // namespace
 
 std::vector<FrameMaterial> frame_materials(const Scene& scene, const RenderSettings& settings) {
@@ -219,7 +229,17 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
     drawn.renderScale = 1.0f;
     drawn.width = std::max(1, int(std::lround(double(settings.width) * settings.renderScale)));
     drawn.height = std::max(1, int(std::lround(double(settings.height) * settings.renderScale)));
-    RenderStats stats = render(scene, drawn, request, s.scaled);
+    // The drawn pixel under the inspected pixel's centre.
+    FrameRequest drawnRequest = request;
+    if (request.inspect) {
+        const glm::ivec2 p = *request.inspect;
+        const bool inside = p.x >= 0 && p.y >= 0 && p.x < settings.width && p.y < settings.height;
+        drawnRequest.inspect =
+            inside ? glm::ivec2(int((double(p.x) + 0.5) * drawn.width / settings.width),
+                                int((double(p.y) + 0.5) * drawn.height / settings.height))
+                   : glm::ivec2(-1);
+    }
+    RenderStats stats = render(scene, drawn, drawnRequest, s.scaled);
     const Clock::time_point t = Clock::now();
     int thumbnailWidth = 0, thumbnailHeight = 0;
     view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
@@ -242,6 +262,12 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
                 thumbnailWidth, thumbnailHeight);
     }
     std::swap(frame.floats, s.scaled.floats);
+    frame.inspection = s.scaled.inspection;
+    if (request.inspect) {
+        frame.inspection.x = request.inspect->x;
+        frame.inspection.y = request.inspect->y;
+        set_inspected_color(frame.inspection, frame, *request.inspect, settings);
+    }
     stats.times.totalMs += ms_since(t);
     return stats;
 }
@@ -317,6 +343,12 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     }
     // Supersampled tiles and float copies want every pixel of the tile in its storage.
     const bool wholeTiles = samples > 1 || request.floats;
+    // The inspected pixel's first sample, in the drawn frame (outside it: none).
+    const bool inspecting = request.inspect && request.inspect->x >= 0 && request.inspect->y >= 0 &&
+                            request.inspect->x < settings.width &&
+                            request.inspect->y < settings.height;
+    const glm::ivec2 inspected = inspecting ? *request.inspect * samples : glm::ivec2(-1);
+    std::optional<FragmentTrace> trace;
 
     // ---- Vertex stage
     Clock::time_point t = Clock::now();
@@ -429,7 +461,14 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
                 }
                 for (const PlacedStar& star : stars)
                     visibility.cover(star.x, star.y, star.x, star.y);
+                const bool here =
+                    inspected.x >= x0 && inspected.x < x1 && inspected.y >= y0 && inspected.y < y1;
+                TileVisibility::Group group;
+                const int groupX = x0 + (inspected.x - x0) / kLanes * kLanes;
+                if (here) group = visibility.groups[visibility.group(groupX, inspected.y)];
                 s.tileShaded[tile] = shade_tile(u, visibility, scratch.drawn);
+                if (here && group.triangle[inspected.x - groupX])
+                    trace_fragment(u, visibility, group, inspected.x - groupX, trace.emplace());
                 draw_stars(stars, visibility, scratch.drawn);
             }
 
@@ -463,6 +502,12 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     if (request.thumbnails & view_bit(View::Depth))
         finish(frame.thumbnails[int(View::Depth)], s.tileThumbnailDepth);
     stats.times.rasterMs = ms_since(t);
+    frame.inspection = PixelInspection{};
+    if (inspecting) {
+        frame.inspection = inspection_of(scene, u, trace ? &*trace : nullptr, request.inspect->x,
+                                         request.inspect->y);
+        set_inspected_color(frame.inspection, frame, *request.inspect, settings);
+    }
 
     stats.times.totalMs = ms_since(frameStart);
     return stats;

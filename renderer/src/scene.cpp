@@ -60,6 +60,18 @@ Material apply_override(const Material& m, const MaterialOverride& o) {
     return r;
 }
 
+const char* to_string(Falloff falloff) {
+    switch (falloff) {
+        case Falloff::Linear:
+            return "linear";
+        case Falloff::Quadratic:
+            return "quadratic";
+        case Falloff::InverseSquare:
+            return "inverse_square";
+    }
+    return "quadratic";
+}
+
 const char* to_string(ShadingModel model) {
     switch (model) {
         case ShadingModel::Flat:

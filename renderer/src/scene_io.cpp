@@ -287,18 +287,6 @@ std::string line_and_column(const std::string& text, std::size_t byte) {
     return "line " + std::to_string(line) + ", column " + std::to_string(column);
 }
 
-const char* falloff_name(Falloff f) {
-    switch (f) {
-        case Falloff::Linear:
-            return "linear";
-        case Falloff::Quadratic:
-            return "quadratic";
-        case Falloff::InverseSquare:
-            return "inverse_square";
-    }
-    return "quadratic";
-}
-
 json vec(glm::vec3 v) {
     return json::array({v.x, v.y, v.z});
 }
@@ -447,7 +435,7 @@ std::string serialize_scene(const Scene& scene, const std::optional<RenderSettin
                          {"color", vec(l.color)},
                          {"intensity", l.intensity},
                          {"radius", l.radius},
-                         {"falloff", falloff_name(l.falloff)},
+                         {"falloff", to_string(l.falloff)},
                          {"pulse",
                           {{"enabled", l.pulse.enabled},
                            {"min_radius", l.pulse.minRadius},
@@ -462,7 +450,7 @@ std::string serialize_scene(const Scene& scene, const std::optional<RenderSettin
                         {"inner_angle", l.innerAngleDegrees},
                         {"outer_angle", l.outerAngleDegrees},
                         {"range", l.range},
-                        {"falloff", falloff_name(l.falloff)}});
+                        {"falloff", to_string(l.falloff)}});
     root["lights"] = {{"directional", directional}, {"point", point}, {"spot", spot}};
     json material = json::object();
     const MaterialOverride& o = scene.materialOverride;

@@ -175,11 +175,14 @@ float Fd_Lambert() {
 namespace {
 
 // The light one source delivers to every lane: direction of travel and a weight (attenuation
-// times cone; 0 = no light) that scales its radiance.
+// times cone; 0 = no light) that scales its radiance; which light it is, for traces.
 struct IncidentPacket {
     Vec3Packet travel;
     Lanes weight;
     glm::vec3 radiance;
+    LightKind kind;
+    int index;
+    Lanes attenuation, cone;
 };
 
 // Distance attenuation per lane; the falloff is one per light, so the switch sits outside.
@@ -222,52 +225,78 @@ bool may_reach(Lanes d2, float radius) {
     return any_lane(d2 < radius * radius * 1.0001f);
 }
 
-// Calls f(IncidentPacket) for every light, in the order directional, point, spot; a point or spot
-// light that reaches no lane (weight 0 on all of them, beyond its radius or outside its cone) is
-// skipped: its terms would all be zero.
+// Calls f(IncidentPacket) for every light, in the order directional, point, spot; unless `all`
+// (a trace, which lists every light), a point or spot light that reaches no lane (weight 0 on all
+// of them, beyond its radius or outside its cone) is skipped: its terms would all be zero.
 template <typename F>
-void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position, F&& f) {
+void for_each_light_packet(const FrameLights& lights, const Vec3Packet& position, bool all, F&& f) {
     IncidentPacket in;
+    in.kind = LightKind::Directional;
+    in.index = 0;
     for (const FrameDirectional& l : lights.directional) {
         in.travel = broadcast(l.direction);
-        in.weight = splat(1.0f);
+        in.weight = in.attenuation = in.cone = splat(1.0f);
         in.radiance = l.radiance;
         f(in);
+        ++in.index;
     }
     // A surface point exactly at the light has no incident direction: treat it as lit head-on
     // (straight down, the up-facing default normal's opposite).
     const Vec3Packet down = broadcast({0.0f, -1.0f, 0.0f});
+    in.kind = LightKind::Point;
+    in.index = -1;
+    in.cone = splat(1.0f);
     for (const FramePoint& l : lights.point) {
+        ++in.index;
         const Vec3Packet d = offsets_from(position, l.position);
         const Lanes d2 = dot(d, d);
-        if (!may_reach(d2, l.radius)) continue;
+        if (!all && !may_reach(d2, l.radius)) continue;
         const Lanes distance = lanes_sqrt(d2);
-        in.weight = attenuate(distance, l.radius, l.falloff);
-        if (!any_lane(in.weight > 0.0f)) continue;
+        in.weight = in.attenuation = attenuate(distance, l.radius, l.falloff);
+        if (!all && !any_lane(in.weight > 0.0f)) continue;
         in.travel = normalize_lanes(d, d2, distance, down);
         in.radiance = l.radiance;
         f(in);
     }
+    in.kind = LightKind::Spot;
+    in.index = -1;
     for (const FrameSpot& l : lights.spot) {
+        ++in.index;
         const Vec3Packet d = offsets_from(position, l.position);
         const Lanes d2 = dot(d, d);
-        if (!may_reach(d2, l.range)) continue;
+        if (!all && !may_reach(d2, l.range)) continue;
         const Lanes distance = lanes_sqrt(d2);
         const Vec3Packet direction = broadcast(l.direction);
         in.travel = normalize_lanes(d, d2, distance, direction);
-        in.weight = attenuate(distance, l.range, l.falloff) *
-                    cone_weight(saturate(dot(in.travel, direction)), l.cosInner, l.cosOuter);
-        if (!any_lane(in.weight > 0.0f)) continue;
+        in.attenuation = attenuate(distance, l.range, l.falloff);
+        in.cone = cone_weight(saturate(dot(in.travel, direction)), l.cosInner, l.cosOuter);
+        in.weight = in.attenuation * in.cone;
+        if (!all && !any_lane(in.weight > 0.0f)) continue;
         in.radiance = l.radiance;
         f(in);
     }
 }
 
-}  // namespace
+Vec3Packet scaled(glm::vec3 radiance, Lanes w) {
+    return {radiance.x * w, radiance.y * w, radiance.z * w};
+}
 
-STONE_PACKET_CLONES
-void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
-                              glm::vec3 cameraPosition, Vec3Packet& diffuse, Vec3Packet& specular) {
+// The trace's record of one light (kept out of the shading loops: only traces call it). Vectors
+// by reference: the x86-64-v3 clones and this baseline function pass them by value differently.
+[[gnu::noinline, gnu::cold]] void record_light(ShadeTrace& trace, const IncidentPacket& in,
+                                               const Lanes& nDotL, const Vec3Packet& half,
+                                               const Lanes& nDotH, const Lanes& highlight,
+                                               const Vec3Packet& diffuse,
+                                               const Vec3Packet& specular) {
+    trace.lights.push_back({in.kind, in.index, in.travel, nDotL, in.attenuation, in.cone, half,
+                            nDotH, highlight, diffuse, specular});
+}
+
+// The shading models' lanes, with a trace (Traced) or without: the untraced build, which every
+// frame runs, has no trace test in its loops.
+template <bool Traced>
+void blinn_phong_lanes(const FrameLights& lights, const SurfacePacket& s, glm::vec3 cameraPosition,
+                       Vec3Packet& diffuse, Vec3Packet& specular, ShadeTrace* trace) {
     const Vec3Packet n = s.normal;
     const Vec3Packet v = to_viewer(s, cameraPosition);
     Vec3Packet dif = broadcast(lights.ambient), spec{};
@@ -276,31 +305,39 @@ void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
     const float power = std::fmin(s.specularPower, 1e30f);
     // Whole powers (the usual Phong exponents) by squaring, others by pow01.
     const bool whole = power >= 1.0f && power <= 1024.0f && power == std::floor(power);
-    for_each_light_packet(lights, s.position, [&](const IncidentPacket& in) {
+    if (Traced) trace->toViewer = v;
+    for_each_light_packet(lights, s.position, Traced, [&](const IncidentPacket& in) {
         const Lanes r = saturate(-dot(in.travel, n));
         const LaneInts lit = (r > 0.0f) & (in.weight > 0.0f);
         const Lanes w = lit ? in.weight * r : splat(0.0f);
         dif.x += in.radiance.x * w;
         dif.y += in.radiance.y * w;
         dif.z += in.radiance.z * w;
-        if (!withSpecular || !any_lane(lit)) return;  // no lane lit: no highlight either
-        const Lanes nh = saturate(dot(n, half_vectors(v, in.travel, n)));
+        // No lane lit: no highlight either (a trace still wants the half vector's terms).
+        if (!Traced && (!withSpecular || !any_lane(lit))) return;
+        const Vec3Packet h = half_vectors(v, in.travel, n);
+        const Lanes nh = saturate(dot(n, h));
         const Lanes highlight = !powered     ? splat(1.0f)
                                 : s.fastMath ? pow01_fast(nh, power)
                                 : whole      ? pow01_whole(nh, unsigned(power))
                                              : pow01(nh, power);
         const Lanes ws = lit ? in.weight * (s.specularIntensity * highlight) : splat(0.0f);
-        spec.x += in.radiance.x * ws;
-        spec.y += in.radiance.y * ws;
-        spec.z += in.radiance.z * ws;
+        if (withSpecular) {
+            spec.x += in.radiance.x * ws;
+            spec.y += in.radiance.y * ws;
+            spec.z += in.radiance.z * ws;
+        }
+        if (Traced)
+            record_light(*trace, in, r, h, nh, highlight, scaled(in.radiance, w),
+                         withSpecular ? scaled(in.radiance, ws) : Vec3Packet{});
     });
     diffuse = {saturate(dif.x), saturate(dif.y), saturate(dif.z)};
     specular = spec;
 }
 
-STONE_PACKET_CLONES
-void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::vec3 cameraPosition,
-                      Vec3Packet& color, Vec3Packet& irradiance) {
+template <bool Traced>
+void pbr_lanes(const FrameLights& lights, const SurfacePacket& s, glm::vec3 cameraPosition,
+               Vec3Packet& color, Vec3Packet& irradiance, ShadeTrace* trace) {
     const Vec3Packet n = s.normal;
     const Vec3Packet v = to_viewer(s, cameraPosition);
     const Lanes metallic = saturate(s.metallic);
@@ -317,10 +354,11 @@ void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::ve
                    lights.ambient.y * (diffuseColor.y + f0.y),
                    lights.ambient.z * (diffuseColor.z + f0.z)};
     Vec3Packet arriving = broadcast(lights.ambient);
-    for_each_light_packet(lights, s.position, [&](const IncidentPacket& in) {
+    if (Traced) trace->toViewer = v;
+    for_each_light_packet(lights, s.position, Traced, [&](const IncidentPacket& in) {
         const Lanes NoL = saturate(-dot(n, in.travel));
         const LaneInts lit = (NoL > 0.0f) & (in.weight > 0.0f);
-        if (!any_lane(lit)) return;  // every term below would be zero
+        if (!Traced && !any_lane(lit)) return;  // every term below would be zero
         const Vec3Packet hn = half_vectors(v, in.travel, n);
         const Lanes NoH = saturate(dot(n, hn));
         const Lanes VoH = saturate(dot(v, hn));
@@ -335,6 +373,20 @@ void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::ve
         out.x += channel(diffuseColor.x, f0.x, in.radiance.x);
         out.y += channel(diffuseColor.y, f0.y, in.radiance.y);
         out.z += channel(diffuseColor.z, f0.z, in.radiance.z);
+        if (Traced) {
+            const auto reflected = [&](Lanes diffuseC, Lanes f0C, float radiance,
+                                       bool diffusePart) {
+                const Lanes part = diffusePart ? diffuseC * Fd_Lambert()
+                                               : specular * (f0C + (1.0f - f0C) * fresnel);
+                return part * scale * radiance;
+            };
+            const auto lobe = [&](bool diffusePart) {
+                return Vec3Packet{reflected(diffuseColor.x, f0.x, in.radiance.x, diffusePart),
+                                  reflected(diffuseColor.y, f0.y, in.radiance.y, diffusePart),
+                                  reflected(diffuseColor.z, f0.z, in.radiance.z, diffusePart)};
+            };
+            record_light(*trace, in, NoL, hn, NoH, specular, lobe(true), lobe(false));
+        }
         const Lanes incoming = lit ? NoL * in.weight : splat(0.0f);
         arriving.x += in.radiance.x * incoming;
         arriving.y += in.radiance.y * incoming;
@@ -342,6 +394,27 @@ void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::ve
     });
     color = out;
     irradiance = arriving;
+}
+
+}  // namespace
+
+STONE_PACKET_CLONES
+void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& s,
+                              glm::vec3 cameraPosition, Vec3Packet& diffuse, Vec3Packet& specular,
+                              ShadeTrace* trace) {
+    if (trace)
+        blinn_phong_lanes<true>(lights, s, cameraPosition, diffuse, specular, trace);
+    else
+        blinn_phong_lanes<false>(lights, s, cameraPosition, diffuse, specular, nullptr);
+}
+
+STONE_PACKET_CLONES
+void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::vec3 cameraPosition,
+                      Vec3Packet& color, Vec3Packet& irradiance, ShadeTrace* trace) {
+    if (trace)
+        pbr_lanes<true>(lights, s, cameraPosition, color, irradiance, trace);
+    else
+        pbr_lanes<false>(lights, s, cameraPosition, color, irradiance, nullptr);
 }
 
 // ---- Shading models, one surface point: a one-lane packet ----------------------------------

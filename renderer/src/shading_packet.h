@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
+#include "stone/inspect.h"
 #include "stone/shading.h"
 
 namespace stone {
@@ -196,13 +198,35 @@ inline void store_interleaved(const Vec3Packet& c, glm::vec3* out) {
     __builtin_memcpy(reinterpret_cast<float*>(out) + 2 * kLanes, &out2, sizeof out2);
 }
 
-// Blinn-Phong light per lane, as LightSample: colour = diffuse * baseColor + specular.
+// One light's terms on every lane as a shading model computed them: the pixel inspector's record
+// (PixelInspection's LightTerms say what each is).
+struct LightTracePacket {
+    LightKind kind;
+    int index;  // in FrameLights' list of that kind
+    Vec3Packet travel;
+    Lanes nDotL, attenuation, cone;
+    Vec3Packet half;
+    Lanes nDotH, highlight;
+    Vec3Packet diffuse, specular;
+};
+
+// What a shading model records when given a trace: every light, also those that reach no lane
+// (their terms are zero where they would have been skipped).
+struct ShadeTrace {
+    std::vector<LightTracePacket> lights;
+    Vec3Packet toViewer;
+};
+
+// Blinn-Phong light per lane, as LightSample: colour = diffuse * baseColor + specular. With
+// `trace`, also each light's terms.
 void shade_blinn_phong_packet(const FrameLights& lights, const SurfacePacket& surface,
-                              glm::vec3 cameraPosition, Vec3Packet& diffuse, Vec3Packet& specular);
+                              glm::vec3 cameraPosition, Vec3Packet& diffuse, Vec3Packet& specular,
+                              ShadeTrace* trace = nullptr);
 
 // Cook-Torrance per lane, as shade_pbr: outgoing linear radiance and the irradiance arriving.
 void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& surface,
-                      glm::vec3 cameraPosition, Vec3Packet& color, Vec3Packet& irradiance);
+                      glm::vec3 cameraPosition, Vec3Packet& color, Vec3Packet& irradiance,
+                      ShadeTrace* trace = nullptr);
 
 // x^y for x in [0, 1] and y > 0 (x outside is clamped): 2^(y log2 x), log2 by the atanh series
 // on a mantissa in [sqrt(1/2), sqrt(2)) and exp2 by its Taylor series on [-1/2, 1/2], in float.

@@ -16,6 +16,8 @@ namespace stone {
 //                  surface stays finite.
 // r <= 0 (or NaN) means the light reaches nothing: attenuation 0 everywhere.
 enum class Falloff { Linear, Quadratic, InverseSquare };
+// The scene format's name: "linear", "quadratic", "inverse_square".
+const char* to_string(Falloff falloff);
 
 // The original lab's expanding/shrinking point light: the radius moves between minRadius and
 // maxRadius with the given period, r(t) = min + (max - min) * (0.5 - 0.5 cos(2 pi t / period)).

@@ -5,9 +5,12 @@
 
 #include <array>
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <memory>
+#include <optional>
 
 #include "stone/framebuffer.h"
+#include "stone/inspect.h"
 #include "stone/render_settings.h"
 #include "stone/resolve.h"
 #include "stone/scene.h"
@@ -27,12 +30,16 @@ struct FrameRequest {
     // tests): colour, depth and the debug buffers of the requested views, at full size. Costs
     // 16 bytes a pixel and more written, and the tiles' fast path for empty pixels.
     bool floats = false;
+    // An output pixel (from the top left) to explain: Frame::inspection traces its shading. Costs
+    // one pixel's shading more.
+    std::optional<glm::ivec2> inspect = std::nullopt;
 };
 
 struct Frame {
     std::array<Image8, kViewCount> views;       // by View; empty where not asked for
     std::array<Image8, kViewCount> thumbnails;  // the same, at thumbnail size
     Framebuffer floats;                         // with FrameRequest::floats; else empty
+    PixelInspection inspection;                 // with FrameRequest::inspect; else not inside
 
     const Image8& view(View v) const { return views[std::size_t(v)]; }
 };
