@@ -431,6 +431,56 @@ TEST_F(LabGui, KeyboardMouseAndFileDialogChangeWhatIsDrawn) {
 // Resizing to 1x1 and to 8K neither crashes the lab nor stops it drawing.
 // F12 while the pulse animates (the settings change every frame) takes the next finished frame,
 // into a new timestamped file each time, each with its state beside it.
+// The pixel inspector: a click on the image explains that pixel (its colour is the one on
+// screen), P toggles Phong and Gouraud with the inspector following, shift+hover moves it and Esc
+// closes it.
+TEST_F(LabGui, ClickingAPixelInspectsItAndPTogglesGouraudAndPhong) {
+    RunningLab lab(dir_);
+    ASSERT_TRUE(lab.ok());
+    const Shot start = lab.shot();
+    EXPECT_FALSE(start.state.contains("inspection"));
+    const std::vector<float> image = start.rect("viewport_image");
+    ASSERT_EQ(start.state["render_size"][0], int(image[2] + 0.5f));  // shown 1:1
+    // A stone in front, clear of the light gizmos (the directional one ends at the middle).
+    const int x = int(image[0] + image[2] * 0.42f), y = int(image[1] + image[3] * 0.7f);
+    lab.xdo("mousemove " + std::to_string(x) + " " + std::to_string(y) +
+            " sleep 0.2 mousedown 1 sleep 0.15 mouseup 1 sleep 0.2");
+    const Shot clicked = lab.shot();
+    ASSERT_TRUE(clicked.state.contains("inspection")) << clicked.state.dump();
+    const nlohmann::json& p = clicked.state["inspection"];
+    // The pixel under the pointer: the one whose centre its screen pixel's centre shows.
+    EXPECT_EQ(p["x"], int(float(x) + 0.5f - image[0]));
+    EXPECT_EQ(p["y"], int(float(y) + 0.5f - image[1]));
+    ASSERT_TRUE(p["surface"].get<bool>()) << p.dump();
+    EXPECT_EQ(p["model"], "phong");
+    EXPECT_EQ(p["fragment_color"], p["color"]);
+    // The orbit did not move: a click is not a drag.
+    EXPECT_EQ(clicked.state["scene"]["camera"], start.state["scene"]["camera"]);
+    // The pixel on screen, drawn 1:1 from the frame, is the inspected colour (before the click:
+    // the same frame, paused, without the inspector's marks over it).
+    const glm::vec3 onScreen = start.at(x, y);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(onScreen[c] * 255.0f, p["color"][c].get<float>(), 1.5f) << c;
+    EXPECT_GT(clicked.rect("inspector")[2], 100.0f);  // its window is open
+    ASSERT_FALSE(p["lights"].empty());
+
+    lab.key("p");
+    const Shot gouraud = lab.shot();
+    EXPECT_EQ(gouraud.state["shading"], "gouraud");
+    EXPECT_EQ(gouraud.state["inspection"]["model"], "gouraud");
+    EXPECT_EQ(gouraud.state["inspection"]["x"], p["x"]);
+    EXPECT_EQ(gouraud.state["inspection"]["fragment_color"], gouraud.state["inspection"]["color"]);
+    lab.key("p");
+    EXPECT_EQ(lab.shot().state["shading"], "phong");
+
+    lab.xdo("keydown shift sleep 0.1 mousemove " + std::to_string(x + 40) + " " +
+            std::to_string(y + 10) + " sleep 0.3 keyup shift sleep 0.1");
+    const Shot hovered = lab.shot();
+    EXPECT_EQ(hovered.state["inspection"]["x"], p["x"].get<int>() + 40);
+    lab.key("Escape");
+    EXPECT_FALSE(lab.shot().state.contains("inspection"));
+}
+
 TEST_F(LabGui, F12WritesANewScreenshotEachTimeWhileTheSceneAnimates) {
     RunningLab lab(dir_, false);
     ASSERT_TRUE(lab.ok());

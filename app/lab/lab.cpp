@@ -24,6 +24,7 @@
 #include <glm/mat4x4.hpp>
 #include <nlohmann/json.hpp>
 
+#include "inspection_json.h"
 #include "stone/error.h"
 #include "stone/file_io.h"
 #include "stone/image_io.h"
@@ -173,6 +174,7 @@ void Lab::frame(float dtSeconds) {
     handle_hotkeys(changed);
     changed |= draw_panel();
     draw_views(changed);
+    if (inspectAt_ && layout_ == Layout::Single) draw_inspector(mainImage_);
     if (std::optional<std::string> chosen = dialog_.draw()) {
         try {
             switch (dialogPurpose_) {
@@ -251,6 +253,14 @@ void Lab::handle_hotkeys(bool& changed) {
         } else if (press.key == GLFW_KEY_G) {
             scene_.shading = stone::ShadingModel((int(scene_.shading) + 1) % 4);
             changed = true;
+        } else if (press.key == GLFW_KEY_P) {  // straight between the two the seed compares
+            scene_.shading = scene_.shading == stone::ShadingModel::Phong
+                                 ? stone::ShadingModel::Gouraud
+                                 : stone::ShadingModel::Phong;
+            changed = true;
+        } else if (press.key == GLFW_KEY_ESCAPE && inspectAt_) {
+            inspectAt_.reset();
+            changed = true;
         } else if (press.key == GLFW_KEY_F) {
             frame_mesh();
             changed = true;
@@ -294,6 +304,11 @@ void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
     job.thumbnails = thumbnails;
     job.thumbnailWidth = thumbnailWidth_;
     job.thumbnailHeight = thumbnailHeight_;
+    if (inspectAt_)
+        job.inspect = glm::ivec2(
+            std::clamp(int(inspectAt_->x * float(job.settings.width)), 0, job.settings.width - 1),
+            std::clamp(int(inspectAt_->y * float(job.settings.height)), 0,
+                       job.settings.height - 1));
     job.version = version_;
     if (thumbnails) {
         thumbnailsVersion_ = version_;
@@ -425,6 +440,7 @@ void Lab::draw_views(bool& changed) {
                           IM_COL32(255, 255, 255, 230), label);
         }
         layoutRects_["viewport_image"] = shown;
+        mainImage_ = shown;
         draw_overlays(shown);
     } else {
         for (int i = 0; i < 4; ++i) {
@@ -469,7 +485,8 @@ void Lab::draw_views(bool& changed) {
 bool Lab::viewport_input(const Rect& area) {
     const ImGuiIO& io = ImGui::GetIO();
     bool moved = false;
-    if (ImGui::IsItemActive()) {
+    // The frame a press activates the view, the mouse's delta is its motion before the press.
+    if (ImGui::IsItemActive() && !ImGui::IsItemActivated()) {
         const ImVec2 d = io.MouseDelta;
         if (d.x != 0.0f || d.y != 0.0f) {
             if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
@@ -486,6 +503,24 @@ bool Lab::viewport_input(const Rect& area) {
     if (ImGui::IsItemHovered() && io.MouseWheel != 0.0f) {
         orbit_zoom(orbit_, io.MouseWheel);
         moved = true;
+    }
+    // A click that did not drag, or hovering with shift held, inspects the pixel under the mouse
+    // (the main view only: the grid's cells are smaller copies). Not while text is typed: shift
+    // then makes capitals.
+    const bool clicked = ImGui::IsItemDeactivated() &&
+                         io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < px(4.0f) * px(4.0f) &&
+                         ImGui::IsMouseReleased(ImGuiMouseButton_Left);
+    const bool shiftHover =
+        ImGui::IsItemHovered() && io.KeyShift && !io.WantTextInput && !dialog_.visible();
+    if (layout_ == Layout::Single && (clicked || shiftHover) && mainImage_.w > 0 &&
+        mainImage_.h > 0) {
+        // The pointer's screen pixel shows the image where its centre lies.
+        const glm::vec2 at((io.MousePos.x + 0.5f - mainImage_.x) / mainImage_.w,
+                           (io.MousePos.y + 0.5f - mainImage_.y) / mainImage_.h);
+        if (at.x >= 0 && at.x < 1 && at.y >= 0 && at.y < 1 && (!inspectAt_ || *inspectAt_ != at)) {
+            inspectAt_ = at;
+            moved = true;
+        }
     }
     return moved;
 }
@@ -515,7 +550,8 @@ void Lab::draw_overlays(const Rect& shown) {
             ImVec2(shown.x + px(6), shown.y + ImGui::GetTextLineHeightWithSpacing() + px(4)),
             IM_COL32(255, 110, 90, 255), shown_.error.c_str());
 
-    if ((showGizmos_ || wireframe_) && shown_.width > 0 && shown_.error.empty()) {
+    if ((showGizmos_ || wireframe_ || inspectAt_ || showFaceNormals_ || showVertexNormals_) &&
+        shown_.width > 0 && shown_.error.empty()) {
         glm::mat4 clipFromWorld;
         try {
             clipFromWorld =
@@ -581,8 +617,72 @@ void Lab::draw_overlays(const Rect& shown) {
                 draw->AddCircle(a, px(7.0f), IM_COL32(255, 255, 255, 230));
             }
         }
+        draw_teaching_overlays(shown, draw,
+                               [&](glm::vec3 world, ImVec2& out) { return project(world, out); });
     }
     draw->PopClipRect();
+}
+
+void Lab::draw_teaching_overlays(const Rect& shown, ImDrawList* draw,
+                                 const std::function<bool(glm::vec3, ImVec2&)>& project) {
+    const glm::vec3 eye = shown_.camera.eye;
+    // A line from `from` along unit `direction`, `length` world units long per unit of distance
+    // from the eye (so every arrow looks about as long), with a label at its tip.
+    const auto arrow = [&](glm::vec3 from, glm::vec3 direction, float length, ImU32 colour,
+                           const char* label) {
+        ImVec2 a, b;
+        const float scale = length * glm::length(from - eye);
+        if (!project(from, a) || !project(from + direction * scale, b)) return;
+        draw->AddLine(a, b, colour, px(2.0f));
+        draw->AddCircleFilled(b, px(3.0f), colour);
+        if (label) draw->AddText(ImVec2(b.x + px(4), b.y - px(8)), colour, label);
+    };
+    if ((showFaceNormals_ || showVertexNormals_) && scene_.mesh &&
+        scene_.mesh->triangle_count() <= kWireframeMaxTriangles) {
+        const stone::Mesh& m = *scene_.mesh;
+        const glm::mat4& world = scene_.worldFromObject;
+        const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(world)));
+        const auto at = [&](std::uint32_t i) {
+            return glm::vec3(world * glm::vec4(m.positions[i], 1));
+        };
+        // Only those facing the camera: the others lie behind the surface.
+        if (showFaceNormals_)
+            for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+                const glm::vec3 a = at(m.indices[t]), b = at(m.indices[t + 1]),
+                                c = at(m.indices[t + 2]);
+                const glm::vec3 n = stone::safe_normalize(glm::cross(b - a, c - a));
+                const glm::vec3 centre = (a + b + c) / 3.0f;
+                if (glm::dot(n, eye - centre) > 0.0f)
+                    arrow(centre, n, 0.04f, IM_COL32(255, 140, 60, 200), nullptr);
+            }
+        if (showVertexNormals_)
+            for (std::size_t i = 0; i < m.positions.size(); ++i) {
+                const glm::vec3 p = at(std::uint32_t(i));
+                const glm::vec3 n = stone::safe_normalize(normalMatrix * m.normals[i]);
+                if (glm::dot(n, eye - p) > 0.0f)
+                    arrow(p, n, 0.04f, IM_COL32(90, 200, 255, 200), nullptr);
+            }
+    }
+    if (!inspectAt_) return;
+    const ImVec2 mark(shown.x + inspectAt_->x * shown.w, shown.y + inspectAt_->y * shown.h);
+    draw->AddCircle(mark, px(6.0f), IM_COL32(255, 255, 255, 255), 16, px(1.5f));
+    draw->AddCircle(mark, px(7.5f), IM_COL32(0, 0, 0, 200), 16, px(1.0f));
+    const stone::PixelInspection& p = shown_.inspection;
+    if (!p.inside || !p.surface) return;
+    char label[96];
+    arrow(p.position, p.normal, 0.12f, IM_COL32(255, 255, 255, 255), "N");
+    arrow(p.position, p.toViewer, 0.12f, IM_COL32(180, 180, 180, 255), "V");
+    for (std::size_t i = 0; i < p.lights.size(); ++i) {
+        const stone::LightTerms& l = p.lights[i];
+        std::snprintf(label, sizeof label, "L%zu  N.L %.2f", i, l.nDotL);
+        arrow(p.position, l.toLight, 0.12f, IM_COL32(255, 220, 60, 255), label);
+        if (!(l.nDotL > 0.0f)) continue;  // H and R of a light behind the surface mean nothing
+        std::snprintf(label, sizeof label, "H%zu  N.H %.2f", i, l.nDotH);
+        arrow(p.position, l.half, 0.09f, IM_COL32(80, 230, 230, 255), label);
+        const glm::vec3 r = 2.0f * glm::dot(p.normal, l.toLight) * p.normal - l.toLight;
+        std::snprintf(label, sizeof label, "R%zu  R.V %.2f", i, glm::dot(r, p.toViewer));
+        arrow(p.position, stone::safe_normalize(r), 0.09f, IM_COL32(240, 110, 240, 255), label);
+    }
 }
 
 // ---- 4. Files ----------------------------------------------------------------------------------
@@ -782,6 +882,7 @@ void Lab::write_screenshot(const std::string& path) {
     state["font_size"] = ImGui::GetFontSize();
     // What Save scene would write now.
     state["scene"] = nlohmann::json::parse(stone::serialize_scene(shown_scene(), settings_));
+    if (inspectAt_) state["inspection"] = app::inspection_json(shown_.inspection);
     try {
         stone::write_file(
             path + ".json",

@@ -5,6 +5,9 @@
 
 #include <array>
 #include <deque>
+#include <functional>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 #include <map>
 #include <memory>
 #include <optional>
@@ -21,6 +24,7 @@
 
 struct GLFWwindow;
 struct ImVec2;
+struct ImDrawList;
 
 namespace lab {
 
@@ -77,6 +81,8 @@ class Lab {
     bool panel_views();
     bool panel_accuracy();
     void panel_stats();
+    // The pixel inspector's window over the viewport: the shown frame's account of the pixel.
+    void draw_inspector(const Rect& viewport);
 
     // lab.cpp
     void apply_ui_scale();
@@ -90,6 +96,10 @@ class Lab {
     void draw_views(bool& changed);
     void draw_view_image(const ViewTexture& texture, const Rect& area, Rect& shown);
     void draw_overlays(const Rect& shown);
+    // The inspected pixel's mark and its vectors (N, V, and each light's L, H, R) with their dot
+    // products; the mesh's face and vertex normals where asked for.
+    void draw_teaching_overlays(const Rect& shown, ImDrawList* draw,
+                                const std::function<bool(glm::vec3, ImVec2&)>& project);
     bool viewport_input(const Rect& area);
     void submit_if_changed(bool changed);
     void take_finished_frame();
@@ -151,6 +161,12 @@ class Lab {
     std::array<int, 4> gridViews_{0, 1, 2, 4};
     bool showThumbnails_ = true;
     bool showGizmos_ = true;
+    // The pixel inspector: the inspected point as a share of the main view's width and height (so
+    // it stays on the same spot when the view is resized); a click or shift+hover sets it.
+    std::optional<glm::vec2> inspectAt_;
+    Rect mainImage_;  // where the main view's image was last drawn
+    bool showFaceNormals_ = false;
+    bool showVertexNormals_ = false;
     bool wireframe_ = false;
     int savePngView_ = 0;
 

@@ -449,7 +449,106 @@ bool Lab::panel_views() {
         "it is in cache.");
     ImGui::Checkbox("light gizmos", &showGizmos_);
     tip("Point and spot positions, the current point radius, directional and spot directions.");
+    ImGui::Checkbox("face normals", &showFaceNormals_);
+    tip("Each triangle's normal from its winding, cross(b - a, c - a): the vector back-face "
+        "culling tests against the view. Drawn for faces towards the camera, meshes up to 60000 "
+        "triangles.");
+    ImGui::SameLine();
+    ImGui::Checkbox("vertex normals", &showVertexNormals_);
+    tip("The normals the vertices carry (from the file, or averaged from the faces around them): "
+        "what Gouraud lights and Phong interpolates.");
+    ImGui::TextDisabled("Click the image (or hold Shift over it) to inspect a pixel; Esc clears.");
     return changed;
+}
+
+void Lab::draw_inspector(const Rect& viewport) {
+    const stone::PixelInspection& p = shown_.inspection;
+    // Pinned to the view's top right corner (its right edge: the pivot), sized to its text.
+    ImGui::SetNextWindowPos(ImVec2(viewport.x + viewport.w - px(8), viewport.y + px(28)),
+                            ImGuiCond_Always, ImVec2(1.0f, 0.0f));
+    ImGui::SetNextWindowBgAlpha(0.85f);
+    bool open = true;
+    if (!ImGui::Begin("Pixel inspector", &open,
+                      ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_AlwaysAutoResize |
+                          ImGuiWindowFlags_NoFocusOnAppearing)) {
+        ImGui::End();
+        return;
+    }
+    remember("inspector");
+    if (!open) inspectAt_.reset();
+    const auto vec = [](const char* name, glm::vec3 v) {
+        ImGui::Text("%-10s (%.3f, %.3f, %.3f)", name, v.x, v.y, v.z);
+    };
+    if (!p.inside) {
+        ImGui::TextUnformatted("drawing...");
+        ImGui::End();
+        return;
+    }
+    ImGui::ColorButton("##swatch",
+                       ImVec4(p.color[0] / 255.0f, p.color[1] / 255.0f, p.color[2] / 255.0f, 1.0f),
+                       ImGuiColorEditFlags_NoTooltip);
+    ImGui::SameLine();
+    ImGui::Text("pixel %d, %d  %s  colour (%d, %d, %d)", p.x, p.y, stone::to_string(p.model),
+                p.color[0], p.color[1], p.color[2]);
+    if (!p.surface) {
+        ImGui::TextUnformatted("No surface here: the background (or a star).");
+        ImGui::End();
+        return;
+    }
+    const bool pbr = p.model == stone::ShadingModel::Pbr;
+    vec("position", p.position);
+    vec("normal N", p.normal);
+    vec("face", p.faceNormal);
+    tip("The triangle's normal by its winding (cross product). Back-face culling drops a triangle "
+        "whose face normal points away from the camera.");
+    if (p.backFace) ImGui::TextColored(ImVec4(1.0f, 0.5f, 0.4f, 1.0f), "a back face (culling off)");
+    vec("to eye V", p.toViewer);
+    ImGui::Text("%-10s (%.3f, %.3f)   depth %.5f", "uv", p.uv.x, p.uv.y, p.depth);
+    if (p.textured) vec("texel", p.texel);
+    vec(pbr ? "base (lin)" : "base", p.baseColor);
+    vec("ambient", p.ambient);
+    if (p.model == stone::ShadingModel::Gouraud)
+        ImGui::TextDisabled("Gouraud: lit at the 3 corners, interpolated here.");
+    if (p.model == stone::ShadingModel::Flat)
+        ImGui::TextDisabled("Flat: lit once at the face's centre with its normal.");
+    for (std::size_t i = 0; i < p.lights.size(); ++i) {
+        const stone::LightTerms& l = p.lights[i];
+        char title[96];
+        std::snprintf(title, sizeof title, "L%zu: %s light %d%s%s", i, stone::to_string(l.kind),
+                      l.index, l.kind == stone::LightKind::Directional ? "" : ", ",
+                      l.kind == stone::LightKind::Directional ? "" : stone::to_string(l.falloff));
+        ImGui::PushID(int(i));
+        if (ImGui::TreeNodeEx(title, ImGuiTreeNodeFlags_DefaultOpen)) {
+            vec("L", l.toLight);
+            ImGui::Text("N.L %.4f   attenuation %.4f   cone %.4f", l.nDotL, l.attenuation, l.cone);
+            tip("N.L: the light ratio, saturate(dot(N, L)). attenuation: the distance falloff "
+                "(1 for a directional light). cone: the spot's edge factor (1 for the others).");
+            vec("H", l.half);
+            ImGui::Text("N.H %.4f   %s %.5f", l.nDotH, pbr ? "D*V" : "N.H^power", l.highlight);
+            vec(pbr ? "diffuse" : "diffuse", l.diffuse);
+            tip(pbr ? "The diffuse radiance this light reflects (linear)."
+                    : "This light's share of the diffuse light: radiance * N.L * attenuation * "
+                      "cone, before the base colour and the clamp.");
+            vec("specular", l.specular);
+            ImGui::TreePop();
+        }
+        ImGui::PopID();
+    }
+    ImGui::Separator();
+    if (!pbr) {
+        vec("sum", p.diffuseSum);
+        tip("ambient + the lights' diffuse shares");
+        vec("clamped", p.diffuseClamped);
+        tip("saturate(sum): the original lab's saturate(ratio + ambient)");
+        vec("specular", p.specularSum);
+        ImGui::TextDisabled("value = clamped * base + specular");
+    } else {
+        ImGui::TextDisabled("value = ambient * (diffuse + F0) + sum of the lights (linear)");
+    }
+    vec("value", p.value);
+    ImGui::Text("written as (%d, %d, %d)%s", p.fragmentColor[0], p.fragmentColor[1],
+                p.fragmentColor[2], pbr ? ", clamped and sRGB-encoded" : ", clamped to 0..255");
+    ImGui::End();
 }
 
 bool Lab::panel_accuracy() {

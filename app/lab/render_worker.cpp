@@ -68,8 +68,10 @@ void RenderWorker::run() {
                                           {.views = job.views,
                                            .thumbnails = job.thumbnails,
                                            .thumbnailWidth = job.thumbnailWidth,
-                                           .thumbnailHeight = job.thumbnailHeight},
+                                           .thumbnailHeight = job.thumbnailHeight,
+                                           .inspect = job.inspect},
                                           drawn);
+            frame.inspection = drawn.inspection;
             frame.views = std::move(drawn.views);
             frame.thumbnails = std::move(drawn.thumbnails);
             if (job.thumbnails) frame.thumbnailsVersion = job.version;

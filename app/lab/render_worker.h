@@ -5,7 +5,9 @@
 #include <array>
 #include <condition_variable>
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -23,6 +25,7 @@ struct RenderJob {
     std::uint32_t thumbnails = 0;  // the same, for views resolved at thumbnail size
     int thumbnailWidth = 0;
     int thumbnailHeight = 0;
+    std::optional<glm::ivec2> inspect;  // the pixel the inspector explains
     std::uint64_t version = 0;
 };
 
@@ -39,6 +42,7 @@ struct RenderedFrame {
     int height = 0;
     float renderScale = 1.0f;  // the job's settings, which the frame budget may have lowered
     int supersample = 1;
+    stone::PixelInspection inspection;  // of the job's inspected pixel; else not inside
     std::string error;  // set when the frame could not be drawn (e.g. an invalid camera)
 };
 
