@@ -6,6 +6,7 @@
 #include <random>
 
 #include "render_helpers.h"
+#include "stone/accuracy.h"
 #include "stone/error.h"
 #include "stone/flip.h"
 #include "stone/image_metrics.h"
@@ -214,6 +215,26 @@ TEST(Quality, FastMathChangesOnlyTheHighlight) {
     EXPECT_GT(total(b), total(a));
     scene.materialOverride.specularIntensity = 0.0f;
     EXPECT_EQ(render_image(scene, exact).rgba, render_image(scene, fast).rgba);
+}
+
+TEST(CullingGain, CountsWhatCullingSkipsOnTheBuiltinScene) {
+    const Scene scene = load_scene(builtin_scene_path()).scene;
+    RenderSettings settings;
+    settings.width = 320;
+    settings.height = 180;
+    Renderer renderer;
+    const CullingGain gain = measure_culling_gain(renderer, scene, settings, 3);
+    // The stones are closed boxes: about half their faces turn away from any camera.
+    EXPECT_GT(gain.culled, scene.mesh->triangle_count() / 4);
+    EXPECT_GT(gain.onMs, 0.0);
+    EXPECT_GT(gain.offMs, 0.0);
+    // Without culling the hidden back faces are rasterized, but the depth test leaves the picture
+    // (and, the visibility buffer shading each pixel once, the pixels shaded) as they were.
+    EXPECT_EQ(gain.pixelsShadedOff, gain.pixelsShadedOn);
+    RenderSettings off = settings;
+    off.backfaceCulling = false;
+    Frame frame;
+    EXPECT_EQ(renderer.render(scene, off, {}, frame).trianglesCulled, 0u);
 }
 
 }  // namespace

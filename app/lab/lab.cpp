@@ -118,7 +118,8 @@ bool Lab::animated() const {
 
 bool Lab::settled() const {
     return shown_.version == version_ && !worker_.busy() && !load_.running() &&
-           !accuracyJob_.running() && (!showThumbnails_ || shownThumbnailsVersion_ == version_);
+           !accuracyJob_.running() && !cullingJob_.valid() &&
+           (!showThumbnails_ || shownThumbnailsVersion_ == version_);
 }
 
 // Views shown in the main viewport (or saved): resolved at render size. Thumbnails are resolved
@@ -628,14 +629,16 @@ void Lab::draw_teaching_overlays(const Rect& shown, ImDrawList* draw,
     const glm::vec3 eye = shown_.camera.eye;
     // A line from `from` along unit `direction`, `length` world units long per unit of distance
     // from the eye (so every arrow looks about as long), with a label at its tip.
+    // Without a label, a plain line (the mesh's many normals).
     const auto arrow = [&](glm::vec3 from, glm::vec3 direction, float length, ImU32 colour,
                            const char* label) {
         ImVec2 a, b;
         const float scale = length * glm::length(from - eye);
         if (!project(from, a) || !project(from + direction * scale, b)) return;
-        draw->AddLine(a, b, colour, px(2.0f));
+        draw->AddLine(a, b, colour, px(label ? 2.0f : 1.0f));
+        if (!label) return;
         draw->AddCircleFilled(b, px(3.0f), colour);
-        if (label) draw->AddText(ImVec2(b.x + px(4), b.y - px(8)), colour, label);
+        draw->AddText(ImVec2(b.x + px(4), b.y - px(8)), colour, label);
     };
     if ((showFaceNormals_ || showVertexNormals_) && scene_.mesh &&
         scene_.mesh->triangle_count() <= kWireframeMaxTriangles) {
@@ -653,14 +656,14 @@ void Lab::draw_teaching_overlays(const Rect& shown, ImDrawList* draw,
                 const glm::vec3 n = stone::safe_normalize(glm::cross(b - a, c - a));
                 const glm::vec3 centre = (a + b + c) / 3.0f;
                 if (glm::dot(n, eye - centre) > 0.0f)
-                    arrow(centre, n, 0.04f, IM_COL32(255, 140, 60, 200), nullptr);
+                    arrow(centre, n, 0.025f, IM_COL32(255, 140, 60, 200), nullptr);
             }
         if (showVertexNormals_)
             for (std::size_t i = 0; i < m.positions.size(); ++i) {
                 const glm::vec3 p = at(std::uint32_t(i));
                 const glm::vec3 n = stone::safe_normalize(normalMatrix * m.normals[i]);
                 if (glm::dot(n, eye - p) > 0.0f)
-                    arrow(p, n, 0.04f, IM_COL32(90, 200, 255, 200), nullptr);
+                    arrow(p, n, 0.025f, IM_COL32(90, 200, 255, 200), nullptr);
             }
     }
     if (!inspectAt_) return;
@@ -770,6 +773,15 @@ stone::Scene Lab::shown_scene() const {
 }
 
 void Lab::poll_accuracy() {
+    if (cullingJob_.valid() &&
+        cullingJob_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+        try {
+            cullingGain_ = cullingJob_.get();
+        } catch (const std::exception& e) {
+            status_ = std::string("culling: ") + e.what();
+            statusIsError_ = true;
+        }
+    }
     AccuracyResult result;
     if (!accuracyJob_.take(result)) return;
     if (!result.error.empty()) {
@@ -883,6 +895,10 @@ void Lab::write_screenshot(const std::string& path) {
     // What Save scene would write now.
     state["scene"] = nlohmann::json::parse(stone::serialize_scene(shown_scene(), settings_));
     if (inspectAt_) state["inspection"] = app::inspection_json(shown_.inspection);
+    if (cullingGain_)
+        state["culling_gain"] = {{"on_ms", cullingGain_->onMs},
+                                 {"off_ms", cullingGain_->offMs},
+                                 {"culled", cullingGain_->culled}};
     try {
         stone::write_file(
             path + ".json",

@@ -6,6 +6,7 @@
 #include <array>
 #include <deque>
 #include <functional>
+#include <future>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <map>
@@ -19,6 +20,7 @@
 #include "file_dialog.h"
 #include "orbit_camera.h"
 #include "render_worker.h"
+#include "stone/accuracy.h"
 #include "stone/scene.h"
 #include "view_texture.h"
 
@@ -197,6 +199,9 @@ class Lab {
     // Accuracy: the current settings and each preset measured against the reference renderer,
     // on demand, off the UI thread.
     AccuracyJob accuracyJob_;
+    // Back-face culling's gain on the current scene (the Stats panel), measured off the UI thread.
+    std::future<stone::CullingGain> cullingJob_;
+    std::optional<stone::CullingGain> cullingGain_;
     std::vector<AccuracyRow> accuracyRows_;
     std::unique_ptr<ViewTexture> accuracyTexture_;  // FLIP heatmap of the current settings
     std::unique_ptr<ViewTexture> accuracyPlot_;     // time against FLIP of every rung

@@ -19,10 +19,11 @@
 namespace lab {
 namespace {
 
-void tip(const char* text) {
+// Text wrapped at `width` characters of the font's size (formulas need wider lines).
+void tip(const char* text, float width = 28.0f) {
     if (ImGui::IsItemHovered()) {
         ImGui::BeginTooltip();
-        ImGui::PushTextWrapPos(ImGui::GetFontSize() * 28.0f);
+        ImGui::PushTextWrapPos(ImGui::GetFontSize() * width);
         ImGui::TextUnformatted(text);
         ImGui::PopTextWrapPos();
         ImGui::EndTooltip();
@@ -60,6 +61,36 @@ bool falloff_combo(stone::Falloff& falloff) {
         "square: physical 1/d^2 windowed to 0 at r; intensity is the value at distance 1.");
     if (changed) falloff = stone::Falloff(f);
     return changed;
+}
+
+// The shading model's formula, for its help marker (docs/lighting.md has them all).
+const char* shading_formula(stone::ShadingModel model) {
+    switch (model) {
+        case stone::ShadingModel::Flat:
+            return "Flat: lit once per triangle, at its centre with the face normal "
+                   "n = normalize(cross(b - a, c - a)):\n"
+                   "  diffuse = saturate(ambient + sum radiance * saturate(N.L) * att * cone)\n"
+                   "  specular = sum radiance * specular * saturate(N.H)^power * att * cone\n"
+                   "  colour = diffuse * base + specular";
+        case stone::ShadingModel::Gouraud:
+            return "Gouraud: the Blinn-Phong light at each vertex, with its normal,\n"
+                   "  diffuse = saturate(ambient + sum radiance * saturate(N.L) * att * cone)\n"
+                   "  specular = sum radiance * specular * saturate(N.H)^power * att * cone\n"
+                   "interpolated across the triangle; colour = diffuse * base + specular.";
+        case stone::ShadingModel::Phong:
+            return "Phong: N and the position interpolated to each pixel, then per pixel\n"
+                   "  diffuse = saturate(ambient + sum radiance * saturate(N.L) * att * cone)\n"
+                   "  specular = sum radiance * specular * saturate(N.H)^power * att * cone\n"
+                   "  colour = diffuse * base + specular, H = normalize(L + V)";
+        case stone::ShadingModel::Pbr:
+            return "Cook-Torrance, linear light, per pixel:\n"
+                   "  out = ambient (c_diff + F0) + sum (c_diff / pi + D Vis F) pi N.L att cone "
+                   "radiance\n"
+                   "  D = a^2 / (pi ((N.H)^2 (a^2 - 1) + 1)^2), a = roughness^2 (GGX)\n"
+                   "  Vis = height-correlated Smith, F = F0 + (1 - F0)(1 - V.H)^5 (Schlick)\n"
+                   "  F0 = 0.04 (1 - metallic) + base * metallic, c_diff = base (1 - metallic)";
+    }
+    return "";
 }
 
 // One light's header row: its enable box (with `enableTip` when given), "KIND i" and a remove
@@ -106,7 +137,12 @@ bool Lab::draw_panel() {
     tip("flat: one face normal per triangle, cheapest. Gouraud: light per vertex, interpolated; "
         "cheap, but highlights smear or vanish inside big triangles. Phong: normal and position "
         "interpolated, light per pixel. Physically based: Cook-Torrance GGX in linear light, the "
-        "most arithmetic per pixel. G cycles through them.");
+        "most arithmetic per pixel. G cycles through them; P switches between Gouraud and "
+        "Phong.");
+    ImGui::SameLine();
+    ImGui::TextDisabled("(?)");
+    remember("shading_formula");
+    tip(shading_formula(scene_.shading), 50.0f);
 
     const bool accuracyOpen = ImGui::CollapsingHeader("Quality and accuracy");
     remember("accuracy_header");
@@ -450,6 +486,7 @@ bool Lab::panel_views() {
     ImGui::Checkbox("light gizmos", &showGizmos_);
     tip("Point and spot positions, the current point radius, directional and spot directions.");
     ImGui::Checkbox("face normals", &showFaceNormals_);
+    remember("face_normals");
     tip("Each triangle's normal from its winding, cross(b - a, c - a): the vector back-face "
         "culling tests against the view. Drawn for faces towards the camera, meshes up to 60000 "
         "triangles.");
@@ -653,6 +690,30 @@ void Lab::panel_stats() {
                 (unsigned long long)s.trianglesDropped, (unsigned long long)s.trianglesDrawn);
     ImGui::Text("pixels shaded %llu  (%dx%d)", (unsigned long long)s.pixelsShaded, shown_.width,
                 shown_.height);
+    // Culling's gain: the seed says back-face culling "boosts drawing speed"; by how much here.
+    ImGui::BeginDisabled(cullingJob_.valid());
+    if (ImGui::Button(cullingJob_.valid() ? "measuring..." : "Measure culling's gain")) {
+        const stone::Scene scene = shown_scene();
+        stone::RenderSettings settings = settings_;
+        settings.timeSeconds = time_;
+        cullingJob_ = std::async(std::launch::async, [scene, settings] {
+            stone::Renderer renderer;
+            return stone::measure_culling_gain(renderer, scene, settings, 15);
+        });
+    }
+    ImGui::EndDisabled();
+    remember("culling_measure");
+    tip("Draws the current scene and settings 15 times with back-face culling and 15 times "
+        "without, alternating, and compares the median frame times.");
+    if (cullingGain_) {
+        const stone::CullingGain& g = *cullingGain_;
+        ImGui::Text("culling on %.2f ms, off %.2f ms", g.onMs, g.offMs);
+        ImGui::Text("without it %.2fx the time (%llu triangles culled)", g.offMs / g.onMs,
+                    (unsigned long long)g.culled);
+        tip("Culled triangles skip clipping, binning and rasterization. The pixels shaded stay the "
+            "same where the mesh is closed (the depth test hides its back faces anyway), so the "
+            "gain is large on dense meshes and small where the pixels cost most.");
+    }
     const float ui = uiMs_.empty() ? 0.0f : uiMs_.back();
     ImGui::Text("UI frame %.1f ms%s", ui, worker_.busy() ? "  (rasterizer busy)" : "");
     tip("The window keeps its own pace; while the rasterizer works it shows the last finished "

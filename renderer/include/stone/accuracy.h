@@ -2,6 +2,8 @@
 // the reference renderer. Shared by `stonelab-cli accuracy` and the lab's accuracy panel.
 #pragma once
 
+#include <cstdint>
+
 #include "stone/flip.h"
 #include "stone/image_metrics.h"
 #include "stone/reference_render.h"
@@ -23,5 +25,18 @@ struct RungMeasurement {
 // Renders with the star field off (the reference draws none).
 RungMeasurement measure_rung(Renderer& renderer, const Scene& scene, const RenderSettings& settings,
                              int frames, const Image8& reference);
+
+// What back-face culling saves on a scene: frames with it and without it, alternating (so drift
+// in the host's speed falls on both alike), after one warm-up of each.
+struct CullingGain {
+    double onMs = 0.0;                 // median frame time with culling
+    double offMs = 0.0;                // and without
+    std::uint64_t culled = 0;          // triangles culled with it on
+    std::uint64_t pixelsShadedOn = 0;  // pixels shaded with it on
+    std::uint64_t pixelsShadedOff = 0;
+};
+
+CullingGain measure_culling_gain(Renderer& renderer, const Scene& scene,
+                                 const RenderSettings& settings, int rounds);
 
 }  // namespace stone
