@@ -481,6 +481,59 @@ TEST_F(LabGui, ClickingAPixelInspectsItAndPTogglesGouraudAndPhong) {
     EXPECT_FALSE(lab.shot().state.contains("inspection"));
 }
 
+// Compare mode: C shows Gouraud | Phong side by side, then as a wipe whose divider drags, then
+// their difference as a heatmap, then turns it off.
+TEST_F(LabGui, CompareShowsGouraudBesidePhongAsAWipeAndAsTheirDifference) {
+    RunningLab lab(dir_);
+    ASSERT_TRUE(lab.ok());
+    const Shot start = lab.shot();
+    lab.key("c");
+    const Shot side = lab.shot();
+    ASSERT_TRUE(side.state.contains("compare")) << side.state.dump();
+    const nlohmann::json& c = side.state["compare"];
+    EXPECT_EQ(c["mode"], "side_by_side");
+    EXPECT_NE(c["a"].get<std::string>().find("gouraud"), std::string::npos);
+    EXPECT_NE(c["b"].get<std::string>().find("phong"), std::string::npos);
+    // The two differ (highlights inside big triangles) but not everywhere.
+    EXPECT_GT(c["max_error"].get<double>(), 8.0 / 255.0);
+    EXPECT_GT(c["psnr_db"].get<double>(), 25.0);
+    EXPECT_LT(c["psnr_db"].get<double>(), 80.0);
+    // Each side half the view wide, at the same size.
+    const std::vector<float> a = side.rect("viewport_image"), b = side.rect("compare_b");
+    EXPECT_NEAR(a[2], start.rect("viewport_image")[2] / 2, 2.0f);
+    EXPECT_EQ(a[2], b[2]);
+    EXPECT_GT(b[0], a[0] + a[2] - 1.0f);
+
+    lab.key("c");
+    const Shot wipe = lab.shot();
+    EXPECT_EQ(wipe.state["compare"]["mode"], "wipe");
+    const std::vector<float> divider = wipe.rect("wipe_divider");
+    const std::vector<float> image = wipe.rect("viewport_image");
+    const int x = int(divider[0] + divider[2] / 2), y = int(divider[1] + divider[3] / 2);
+    lab.xdo("mousemove " + std::to_string(x) + " " + std::to_string(y) +
+            " sleep 0.2 mousedown 1 sleep 0.1 mousemove " +
+            std::to_string(int(image[0] + image[2] * 0.25f)) + " " + std::to_string(y) +
+            " sleep 0.2 mouseup 1 sleep 0.2");
+    const Shot dragged = lab.shot();
+    EXPECT_NEAR(dragged.state["compare"]["wipe"].get<float>(), 0.25f, 0.02f);
+    EXPECT_EQ(dragged.state["scene"]["camera"], wipe.state["scene"]["camera"]);  // not orbited
+    EXPECT_FALSE(dragged.state.contains("inspection"));
+
+    lab.key("c");
+    const Shot difference = lab.shot();
+    EXPECT_EQ(difference.state["compare"]["mode"], "difference");
+    // Mostly equal: the heatmap is darker than the picture.
+    const auto brightness = [](const std::vector<glm::vec3>& pixels) {
+        double sum = 0.0;
+        for (const glm::vec3& p : pixels) sum += p.x + p.y + p.z;
+        return sum / double(pixels.size());
+    };
+    EXPECT_LT(brightness(region(difference, "viewport_image")),
+              0.6 * brightness(region(wipe, "viewport_image")));
+    lab.key("c");
+    EXPECT_FALSE(lab.shot().state.contains("compare"));
+}
+
 TEST_F(LabGui, F12WritesANewScreenshotEachTimeWhileTheSceneAnimates) {
     RunningLab lab(dir_, false);
     ASSERT_TRUE(lab.ok());

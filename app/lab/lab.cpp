@@ -29,6 +29,7 @@
 #include "stone/file_io.h"
 #include "stone/image_io.h"
 #include "stone/math.h"
+#include "stone/quality.h"
 #include "stone/scene_io.h"
 #include "stone/shading.h"
 
@@ -127,6 +128,8 @@ bool Lab::settled() const {
 std::uint32_t Lab::full_size_views() const {
     std::uint32_t mask = 0;
     if (layout_ == Layout::Single) mask |= 1u << mainView_;
+    if (layout_ == Layout::Single && compare_ != Compare::Off)
+        mask |= stone::view_bit(stone::View::Color);  // side A
     if (layout_ == Layout::Grid)
         for (int v : gridViews_) mask |= 1u << v;
     if (dialogPurpose_ == DialogPurpose::SavePng && dialog_.visible()) mask |= 1u << savePngView_;
@@ -259,6 +262,10 @@ void Lab::handle_hotkeys(bool& changed) {
                                  ? stone::ShadingModel::Gouraud
                                  : stone::ShadingModel::Phong;
             changed = true;
+        } else if (press.key == GLFW_KEY_C) {
+            compare_ = Compare((int(compare_) + 1) % 4);
+            layout_ = Layout::Single;
+            changed = true;
         } else if (press.key == GLFW_KEY_ESCAPE && inspectAt_) {
             inspectAt_.reset();
             changed = true;
@@ -297,9 +304,20 @@ void Lab::submit_if_changed(bool changed) {
 void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
     RenderJob job;
     job.scene = shown_scene();
-    job.settings = budget_settings();
-    submittedBudgeted_ = job.settings.renderScale != settings_.renderScale ||
-                         job.settings.supersample != settings_.supersample;
+    stone::RenderSettings chosen = settings_;
+    if (compare_ != Compare::Off) {
+        // Both sides at one camera and size, each within the frame budget; one renderer draws
+        // them in turn with the same threads.
+        CompareJob b{job.scene, settings_};
+        apply_side(compareSides_[1], b.scene, b.settings);
+        b.settings = budget_settings(b.settings);
+        b.settings.timeSeconds = time_;
+        job.compare = std::move(b);
+        apply_side(compareSides_[0], job.scene, chosen);
+    }
+    job.settings = budget_settings(chosen);
+    submittedBudgeted_ = job.settings.renderScale != chosen.renderScale ||
+                         job.settings.supersample != chosen.supersample;
     job.settings.timeSeconds = time_;
     job.views = views;
     job.thumbnails = thumbnails;
@@ -318,8 +336,38 @@ void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
     worker_.submit(std::move(job));
 }
 
-stone::RenderSettings Lab::budget_settings() const {
-    stone::RenderSettings s = settings_;
+void Lab::apply_side(const CompareSide& side, stone::Scene& scene,
+                     stone::RenderSettings& settings) const {
+    const std::vector<stone::QualityPreset>& presets = stone::quality_presets();
+    if (side.preset >= 0 && side.preset < int(presets.size()))
+        stone::apply_quality_preset(presets[std::size_t(side.preset)], scene, settings);
+    scene.shading = side.model;
+}
+
+std::string Lab::side_name(const CompareSide& side) const {
+    const std::vector<stone::QualityPreset>& presets = stone::quality_presets();
+    return std::string(stone::to_string(side.model)) + ", " +
+           (side.preset >= 0 && side.preset < int(presets.size())
+                ? std::string(presets[std::size_t(side.preset)].name) + " settings"
+                : std::string("panel settings"));
+}
+
+const char* to_string(Compare mode) {
+    switch (mode) {
+        case Compare::Off:
+            return "off";
+        case Compare::SideBySide:
+            return "side_by_side";
+        case Compare::Wipe:
+            return "wipe";
+        case Compare::Difference:
+            return "difference";
+    }
+    return "off";
+}
+
+stone::RenderSettings Lab::budget_settings(const stone::RenderSettings& chosen) const {
+    stone::RenderSettings s = chosen;
     if (!interacting_ || !(frameBudgetMs_ > 0.0f)) return s;
     // Fewer samples first (they cost their square and the eye misses them in motion), then a
     // lower render scale.
@@ -334,7 +382,7 @@ stone::RenderSettings Lab::budget_settings() const {
 // e * sqrt(budget / t) fits. Half-way steps (in the logarithm) keep one slow frame from halving
 // the picture.
 void Lab::learn_budget_scale(const RenderedFrame& frame) {
-    const double ms = frame.stats.times.totalMs;
+    const double ms = frame.stats.times.totalMs + frame.compareMs;  // both sides of a comparison
     if (!(frameBudgetMs_ > 0.0f) || !(ms > 0.0)) return;
     const float drawn = frame.renderScale * float(frame.supersample);
     const float fits = drawn * float(std::sqrt(frameBudgetMs_ / ms));
@@ -351,6 +399,12 @@ void Lab::take_finished_frame() {
         for (int v = 0; v < kViewCount; ++v) {
             if (frame.views[v].width > 0) textures_[v]->upload(frame.views[v]);
             if (frame.thumbnails[v].width > 0) thumbnailTextures_[v]->upload(frame.thumbnails[v]);
+        }
+        if (frame.compared) {
+            if (!compareTexture_) compareTexture_ = std::make_unique<ViewTexture>();
+            if (!differenceTexture_) differenceTexture_ = std::make_unique<ViewTexture>();
+            compareTexture_->upload(frame.compareView);
+            differenceTexture_->upload(frame.difference);
         }
         push_history(frameMs_, float(frame.stats.times.totalMs));
     }
@@ -411,9 +465,12 @@ void Lab::draw_views(bool& changed) {
     thumbnailHeight_ = std::max(1, int(thumbH));
 
     // The render size follows the viewport (or one 2x2 cell) times the render scale.
-    const Rect cell = layout_ == Layout::Single
-                          ? viewport
-                          : Rect{viewport.x, viewport.y, viewport.w * 0.5f, viewport.h * 0.5f};
+    const bool comparing = layout_ == Layout::Single && compare_ != Compare::Off;
+    const Rect cell = layout_ == Layout::Grid
+                          ? Rect{viewport.x, viewport.y, viewport.w * 0.5f, viewport.h * 0.5f}
+                      : comparing && compare_ == Compare::SideBySide
+                          ? Rect{viewport.x, viewport.y, viewport.w * 0.5f, viewport.h}
+                          : viewport;
     // In framebuffer pixels: where the window system scales windows (a HiDPI display on Wayland
     // or macOS), a window unit holds several of them.
     const ImVec2 fb = io.DisplayFramebufferScale;
@@ -427,7 +484,9 @@ void Lab::draw_views(bool& changed) {
     remember("viewport");
     changed |= viewport_input(viewport);
 
-    if (layout_ == Layout::Single) {
+    if (comparing) {
+        draw_comparison(viewport, draw);
+    } else if (layout_ == Layout::Single) {
         Rect shown;
         const bool heatmap = showAccuracy_ && accuracyTexture_ && !accuracyTexture_->empty();
         draw_view_image(heatmap ? *accuracyTexture_ : *textures_[mainView_], viewport, shown);
@@ -483,9 +542,73 @@ void Lab::draw_views(bool& changed) {
     ImGui::End();
 }
 
+void Lab::draw_comparison(const Rect& viewport, ImDrawList* draw) {
+    const ViewTexture& a = *textures_[int(stone::View::Color)];
+    const bool haveB = shown_.compared && compareTexture_ && !compareTexture_->empty();
+    const ImU32 white = IM_COL32(255, 255, 255, 230);
+    const float line = ImGui::GetTextLineHeightWithSpacing();
+    Rect shown;
+    if (compare_ == Compare::Difference && haveB) {
+        draw_view_image(*differenceTexture_, viewport, shown);
+    } else if (compare_ == Compare::SideBySide) {
+        const Rect left{viewport.x, viewport.y, viewport.w * 0.5f, viewport.h};
+        const Rect right{viewport.x + viewport.w * 0.5f, viewport.y, viewport.w * 0.5f, viewport.h};
+        draw_view_image(a, left, shown);
+        Rect shownB;
+        if (haveB) {
+            draw_view_image(*compareTexture_, right, shownB);
+            layoutRects_["compare_b"] = shownB;
+            draw->AddText(ImVec2(shownB.x + px(6), shownB.y + line + px(4)), white,
+                          ("B: " + side_name(compareSides_[1])).c_str());
+        }
+    } else {  // the wipe: A left of the divider, B right of it
+        draw_view_image(a, viewport, shown);
+        if (haveB) {
+            const float x = shown.x + wipe_ * shown.w;
+            draw->AddCallback([](const ImDrawList*, const ImDrawCmd*) { glDisable(GL_BLEND); },
+                              nullptr);
+            draw->AddImage(ImTextureID(std::uintptr_t(compareTexture_->id())), ImVec2(x, shown.y),
+                           ImVec2(shown.x + shown.w, shown.y + shown.h), ImVec2(wipe_, 0.0f),
+                           ImVec2(1.0f, 1.0f));
+            draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+            draw->AddLine(ImVec2(x, shown.y), ImVec2(x, shown.y + shown.h), white, px(2.0f));
+            draw->AddCircleFilled(ImVec2(x, shown.y + shown.h * 0.5f), px(7.0f), white);
+            layoutRects_["wipe_divider"] = {x - px(7), shown.y, px(14), shown.h};
+            draw->AddText(ImVec2(x + px(6), shown.y + line + px(4)), white,
+                          ("B: " + side_name(compareSides_[1])).c_str());
+        }
+    }
+    layoutRects_["viewport_image"] = shown;
+    mainImage_ = shown;
+    draw->AddText(ImVec2(shown.x + px(6), shown.y + line + px(4)), white,
+                  compare_ == Compare::Difference ? ("|A - B|: " + side_name(compareSides_[0]) +
+                                                     " against " + side_name(compareSides_[1]))
+                                                        .c_str()
+                                                  : ("A: " + side_name(compareSides_[0])).c_str());
+    if (haveB) {
+        const stone::ImageError& e = shown_.compareError;
+        char caption[200];
+        std::snprintf(caption, sizeof caption,
+                      "A against B: PSNR %.1f dB, max %.0f/255, mean %.2f/255   (A %.1f ms, B %.1f "
+                      "ms; C: next mode)",
+                      e.psnrDb, e.maxAbsError * 255.0, e.meanAbsError * 255.0,
+                      shown_.stats.times.totalMs, shown_.compareMs);
+        draw->AddText(ImVec2(viewport.x + px(6), viewport.y + viewport.h - line), white, caption);
+    }
+    draw_overlays(shown);
+}
+
 bool Lab::viewport_input(const Rect& area) {
     const ImGuiIO& io = ImGui::GetIO();
     bool moved = false;
+    // A press on the wipe's divider drags it instead of orbiting.
+    if (ImGui::IsItemActivated())
+        draggingWipe_ = compare_ == Compare::Wipe && layout_ == Layout::Single &&
+                        std::fabs(io.MousePos.x - (mainImage_.x + wipe_ * mainImage_.w)) < px(10);
+    if (draggingWipe_ && ImGui::IsItemActive() && mainImage_.w > 0) {
+        wipe_ = std::clamp((io.MousePos.x - mainImage_.x) / mainImage_.w, 0.0f, 1.0f);
+        return false;  // the frames drawn already hold both sides
+    }
     // The frame a press activates the view, the mouse's delta is its motion before the press.
     if (ImGui::IsItemActive() && !ImGui::IsItemActivated()) {
         const ImVec2 d = io.MouseDelta;
@@ -508,7 +631,7 @@ bool Lab::viewport_input(const Rect& area) {
     // A click that did not drag, or hovering with shift held, inspects the pixel under the mouse
     // (the main view only: the grid's cells are smaller copies). Not while text is typed: shift
     // then makes capitals.
-    const bool clicked = ImGui::IsItemDeactivated() &&
+    const bool clicked = ImGui::IsItemDeactivated() && !draggingWipe_ &&
                          io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < px(4.0f) * px(4.0f) &&
                          ImGui::IsMouseReleased(ImGuiMouseButton_Left);
     const bool shiftHover =
@@ -543,7 +666,8 @@ void Lab::draw_overlays(const Rect& shown) {
                       samples(shown_.supersample));
     std::snprintf(
         line, sizeof line, "%s  %.1f ms  %.0f fps (window %.0f)  %llu tris drawn  %dx%d%s",
-        stone::to_string(scene_.shading), shown_.stats.times.totalMs, shownFps_, windowFps_,
+        stone::to_string(compare_ != Compare::Off ? compareSides_[0].model : scene_.shading),
+        shown_.stats.times.totalMs, shownFps_, windowFps_,
         (unsigned long long)shown_.stats.trianglesDrawn, shown_.width, shown_.height, drawnAt);
     draw->AddText(ImVec2(shown.x + px(6), shown.y + px(4)), IM_COL32(255, 255, 255, 220), line);
     if (!shown_.error.empty())
@@ -895,6 +1019,17 @@ void Lab::write_screenshot(const std::string& path) {
     // What Save scene would write now.
     state["scene"] = nlohmann::json::parse(stone::serialize_scene(shown_scene(), settings_));
     if (inspectAt_) state["inspection"] = app::inspection_json(shown_.inspection);
+    if (compare_ != Compare::Off && shown_.compared) {
+        const stone::ImageError& e = shown_.compareError;
+        state["compare"] = {{"mode", to_string(compare_)},
+                            {"a", side_name(compareSides_[0])},
+                            {"b", side_name(compareSides_[1])},
+                            {"wipe", wipe_},
+                            {"psnr_db", e.psnrDb},
+                            {"max_error", e.maxAbsError},
+                            {"mean_error", e.meanAbsError},
+                            {"ms", {shown_.stats.times.totalMs, shown_.compareMs}}};
+    }
     if (cullingGain_)
         state["culling_gain"] = {{"on_ms", cullingGain_->onMs},
                                  {"off_ms", cullingGain_->offMs},

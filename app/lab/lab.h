@@ -31,6 +31,16 @@ struct ImDrawList;
 namespace lab {
 
 enum class Layout { Single, Grid };
+// Two settings of the scene at one camera: side by side, as a wipe with a draggable divider, or
+// their difference as a heatmap.
+enum class Compare { Off, SideBySide, Wipe, Difference };
+const char* to_string(Compare mode);
+
+// One side of a comparison: a shading model, over the panel's settings or a quality preset's.
+struct CompareSide {
+    stone::ShadingModel model;
+    int preset = -1;  // index in stone::quality_presets(); -1 = the panel's settings
+};
 
 // "1132 triangles", "20000 points" or both: what a mesh draws.
 std::string mesh_size_text(const stone::Mesh& mesh);
@@ -98,6 +108,8 @@ class Lab {
     void draw_views(bool& changed);
     void draw_view_image(const ViewTexture& texture, const Rect& area, Rect& shown);
     void draw_overlays(const Rect& shown);
+    // The main viewport while comparing (compare_ not Off): side A and B, or their difference.
+    void draw_comparison(const Rect& viewport, ImDrawList* draw);
     // The inspected pixel's mark and its vectors (N, V, and each light's L, H, R) with their dot
     // products; the mesh's face and vertex normals where asked for.
     void draw_teaching_overlays(const Rect& shown, ImDrawList* draw,
@@ -106,8 +118,12 @@ class Lab {
     void submit_if_changed(bool changed);
     void take_finished_frame();
     void submit_job(std::uint32_t views, std::uint32_t thumbnails);
-    // The settings a job is drawn with: settings_, or less while interacting_ (frame budget).
-    stone::RenderSettings budget_settings() const;
+    // The settings a job is drawn with: `chosen`, or less while interacting_ (frame budget).
+    stone::RenderSettings budget_settings(const stone::RenderSettings& chosen) const;
+    // The scene and settings of one side of the comparison.
+    void apply_side(const CompareSide& side, stone::Scene& scene,
+                    stone::RenderSettings& settings) const;
+    std::string side_name(const CompareSide& side) const;
     void learn_budget_scale(const RenderedFrame& frame);
     void poll_load();
     void open_file_dialog();
@@ -167,6 +183,13 @@ class Lab {
     // it stays on the same spot when the view is resized); a click or shift+hover sets it.
     std::optional<glm::vec2> inspectAt_;
     Rect mainImage_;  // where the main view's image was last drawn
+    Compare compare_ = Compare::Off;
+    std::array<CompareSide, 2> compareSides_{
+        {{stone::ShadingModel::Gouraud, -1}, {stone::ShadingModel::Phong, -1}}};
+    float wipe_ = 0.5f;                            // the divider, as a share of the image's width
+    bool draggingWipe_ = false;                    // the press that is held began on the divider
+    std::unique_ptr<ViewTexture> compareTexture_;  // side B
+    std::unique_ptr<ViewTexture> differenceTexture_;  // A against B
     bool showFaceNormals_ = false;
     bool showVertexNormals_ = false;
     bool wireframe_ = false;

@@ -485,6 +485,45 @@ bool Lab::panel_views() {
         "it is in cache.");
     ImGui::Checkbox("light gizmos", &showGizmos_);
     tip("Point and spot positions, the current point radius, directional and spot directions.");
+    int compare = int(compare_);
+    if (ImGui::Combo("compare (C)", &compare, "off\0side by side\0wipe\0difference\0")) {
+        compare_ = Compare(compare);
+        if (compare_ != Compare::Off) layout_ = Layout::Single;
+        changed = true;
+    }
+    tip("Two settings of the scene at the same camera: side by side, as a wipe (drag the divider), "
+        "or |A - B| as a heatmap (magma: black = equal, light = large), with PSNR and the largest "
+        "difference. Both are drawn each frame, one after the other on the same threads, and "
+        "share the frame budget. C cycles the modes.");
+    if (compare_ != Compare::Off) {
+        std::string presets = "panel settings";
+        presets += '\0';
+        for (const stone::QualityPreset& p : stone::quality_presets()) {
+            presets += p.name;
+            presets += '\0';
+        }
+        for (int side = 0; side < 2; ++side) {
+            ImGui::PushID(side);
+            CompareSide& s = compareSides_[std::size_t(side)];
+            int model = int(s.model);
+            ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.3f);
+            if (ImGui::Combo(side == 0 ? "##model" : "##model", &model,
+                             "flat\0Gouraud\0Phong\0physically based\0")) {
+                s.model = stone::ShadingModel(model);
+                changed = true;
+            }
+            ImGui::SameLine();
+            int preset = s.preset + 1;
+            ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.45f);
+            if (ImGui::Combo(side == 0 ? "side A" : "side B", &preset, presets.c_str())) {
+                s.preset = preset - 1;
+                changed = true;
+            }
+            tip("The shading model, over the panel's settings or a quality preset's (its "
+                "filter, interpolation, snapping, samples, render scale and fast maths).");
+            ImGui::PopID();
+        }
+    }
     ImGui::Checkbox("face normals", &showFaceNormals_);
     remember("face_normals");
     tip("Each triangle's normal from its winding, cross(b - a, c - a): the vector back-face "

@@ -45,7 +45,7 @@ bool RenderWorker::busy() const {
 
 void RenderWorker::run() {
     stone::Renderer renderer;
-    stone::Frame drawn;
+    stone::Frame drawn, compared;
     for (;;) {
         RenderJob job;
         {
@@ -75,6 +75,16 @@ void RenderWorker::run() {
             frame.views = std::move(drawn.views);
             frame.thumbnails = std::move(drawn.thumbnails);
             if (job.thumbnails) frame.thumbnailsVersion = job.version;
+            if (job.compare) {
+                const stone::RenderStats b =
+                    renderer.render(job.compare->scene, job.compare->settings, {}, compared);
+                frame.compared = true;
+                frame.compareView = std::move(compared.views[int(stone::View::Color)]);
+                const stone::Image8& a = frame.views[int(stone::View::Color)];
+                frame.difference = stone::error_heatmap(a, frame.compareView);
+                frame.compareError = stone::compare_images(a, frame.compareView);
+                frame.compareMs = b.times.totalMs;
+            }
         } catch (const std::exception& e) {
             frame.error = e.what();
         }

@@ -11,12 +11,19 @@
 #include <string>
 #include <thread>
 
+#include "stone/image_metrics.h"
 #include "stone/render.h"
 #include "stone/resolve.h"
 
 namespace lab {
 
 using stone::kViewCount;
+
+// The second side of a comparison: the same scene drawn another way, its colour view only.
+struct CompareJob {
+    stone::Scene scene;
+    stone::RenderSettings settings;
+};
 
 struct RenderJob {
     stone::Scene scene;
@@ -26,6 +33,7 @@ struct RenderJob {
     int thumbnailWidth = 0;
     int thumbnailHeight = 0;
     std::optional<glm::ivec2> inspect;  // the pixel the inspector explains
+    std::optional<CompareJob> compare;  // drawn after the job, with the same threads
     std::uint64_t version = 0;
 };
 
@@ -43,6 +51,13 @@ struct RenderedFrame {
     float renderScale = 1.0f;  // the job's settings, which the frame budget may have lowered
     int supersample = 1;
     stone::PixelInspection inspection;  // of the job's inspected pixel; else not inside
+    // With a comparison: its colour view, the difference heatmap against this frame's colour
+    // view, the error between them and its time (stats.times.totalMs does not include it).
+    bool compared = false;
+    stone::Image8 compareView;
+    stone::Image8 difference;
+    stone::ImageError compareError;
+    double compareMs = 0.0;
     std::string error;  // set when the frame could not be drawn (e.g. an invalid camera)
 };
 
