@@ -48,7 +48,8 @@ TEST(Cli, RendersTheBuiltinSceneToAPngOfTheRightSize) {
 
 TEST(Cli, EveryViewAndShadingModelRenders) {
     stone::test::TempDir dir;
-    for (const char* view : {"color", "normals", "depth", "overdraw", "lighting", "uv"}) {
+    for (const char* view :
+         {"color", "normals", "depth", "overdraw", "lighting", "uv", "setup", "bins"}) {
         const CliResult r =
             run(std::string("render --size 64x48 --view ") + view + " --out " + dir.file("v.png"));
         EXPECT_EQ(r.status, 0) << view << ": " << r.err;

@@ -408,6 +408,9 @@ TEST(Render, TilesResolveTheSameBytesAsTheWholeFrame) {
                 EXPECT_TRUE(colour.views[int(View::Normals)].rgba.empty());
                 EXPECT_EQ(colour.view(View::Color).rgba, resolve(floats, View::Color).rgba) << what;
                 for (int v = 0; v < kViewCount; ++v) {
+                    // The binning view is the bins' counts, which no Framebuffer holds
+                    // (StageViews.BinsShowTheTrianglesPerTile).
+                    if (View(v) == View::Bins) continue;
                     EXPECT_EQ(all.views[v].rgba, resolve(floats, View(v)).rgba)
                         << what << " " << to_string(View(v));
                     EXPECT_EQ(all.thumbnails[v].rgba, resolve(floats, View(v), 61, 29).rgba)
@@ -650,6 +653,100 @@ TEST(Resolve, ThumbnailsSampleTheFullImage) {
     }
     // Asking for more than the frame gives the frame.
     EXPECT_EQ(resolve(fb, View::Color, 64, 64).width, 16);
+}
+
+// The setup view codes each visible pixel by primitive setup's outcome: a floor running from
+// behind a low camera is cut by the near plane (clipped, with the cut edge marked along the
+// bottom), and from inside a sphere with culling off every face seen is a back face.
+TEST(StageViews, SetupMarksClippedTrianglesTheNearPlanesEdgesAndBackFaces) {
+    auto floor = std::make_shared<Mesh>();
+    floor->positions = {{-3, 0, 2}, {3, 0, 2}, {3, 0, -30}, {-3, 0, -30}};
+    floor->normals.assign(4, {0, 1, 0});
+    floor->uvs.assign(4, {0, 0});
+    floor->indices = {0, 1, 2, 0, 2, 3};
+    floor->materials.push_back(Material{});
+    floor->groups.push_back({0, 2, 0});
+    Scene scene;
+    scene.mesh = floor;
+    scene.stars.enabled = false;
+    scene.camera.eye = {0.0f, 0.01f, 0.0f};
+    scene.camera.target = {0.0f, 0.01f, -5.0f};
+    scene.camera.nearPlane = 0.05f;
+    Renderer renderer;
+    const RenderSettings settings{.width = 96, .height = 64};
+    const Framebuffer fb = test::render_floats(renderer, scene, settings, view_bit(View::Setup));
+    ASSERT_EQ(fb.setup.size(), 96u * 64u);
+    // Below the line where the near plane cuts it, the floor would be nearer than the near plane:
+    // the cut edge is the floor's lowest row on screen.
+    int clipped = 0, nearEdge = 0, nearEdgeAtTheCut = 0;
+    for (int x = 0; x < 96; ++x) {
+        int lowest = -1;
+        for (int y = 0; y < 64; ++y)
+            if (fb.setup[std::size_t(y) * 96 + std::size_t(x)] & (kSetupFront | kSetupBack))
+                lowest = y;
+        for (int y = 0; y < 64; ++y) {
+            const std::uint8_t code = fb.setup[std::size_t(y) * 96 + std::size_t(x)];
+            if (!(code & (kSetupFront | kSetupBack))) continue;
+            EXPECT_TRUE(code & kSetupFront);  // seen from above
+            clipped += (code & kSetupClipped) != 0;
+            nearEdge += (code & kSetupNearEdge) != 0;
+            nearEdgeAtTheCut += (code & kSetupNearEdge) && y >= lowest - 2;
+        }
+    }
+    EXPECT_GT(clipped, 96 * 8);  // every floor pixel: the floor's triangles reach behind the eye
+    EXPECT_GE(nearEdge, 96);     // a line across the view
+    EXPECT_EQ(nearEdgeAtTheCut, nearEdge);
+    // Seen from above the near plane's reach, nothing is clipped or cut.
+    scene.camera.eye.y = 1.0f;
+    scene.camera.target = {0.0f, 0.0f, -8.0f};
+    const Framebuffer high = test::render_floats(renderer, scene, settings, view_bit(View::Setup));
+    for (std::uint8_t code : high.setup) EXPECT_FALSE(code & kSetupNearEdge);
+
+    Scene sphere;
+    sphere.mesh = std::make_shared<Mesh>(make_uv_sphere(2000));
+    sphere.stars.enabled = false;
+    sphere.camera.eye = {0.0f, 0.0f, 0.3f};
+    sphere.camera.target = {0.0f, 0.0f, -1.0f};
+    RenderSettings noCulling = settings;
+    noCulling.backfaceCulling = false;
+    const Framebuffer inside =
+        test::render_floats(renderer, sphere, noCulling, view_bit(View::Setup));
+    for (std::uint8_t code : inside.setup) {
+        EXPECT_TRUE(code & kSetupBack);
+        EXPECT_FALSE(code & kSetupFront);
+    }
+    // Their colours differ: the view shows them apart.
+    Frame frame;
+    renderer.render(sphere, noCulling, {.views = view_bit(View::Setup)}, frame);
+    const Image8& image = frame.view(View::Setup);
+    EXPECT_GT(image.rgba[0], 2 * image.rgba[2]);  // red
+}
+
+// The binning view: each tile is one colour, lighter where more triangles were binned.
+TEST(StageViews, BinsShowTheTrianglesPerTile) {
+    Scene scene;
+    scene.mesh = std::make_shared<Mesh>(make_uv_sphere(20000));
+    scene.stars.enabled = false;
+    scene.camera.eye = {0.0f, 0.0f, 3.0f};
+    scene.camera.target = {0.0f, 0.0f, 0.0f};
+    Renderer renderer;
+    Frame frame;
+    const RenderSettings settings{.width = 512, .height = 256};
+    renderer.render(scene, settings, {.views = view_bit(View::Bins)}, frame);
+    const Image8& image = frame.view(View::Bins);
+    const auto at = [&](int x, int y) {
+        const std::size_t i = 4 * (std::size_t(y) * 512 + std::size_t(x));
+        return int(image.rgba[i]) + image.rgba[i + 1] + image.rgba[i + 2];
+    };
+    for (int ty = 0; ty < 4; ++ty)
+        for (int tx = 0; tx < 8; ++tx)  // uniform inside a tile
+            EXPECT_EQ(at(tx * 64 + 5, ty * 64 + 7), at(tx * 64 + 60, ty * 64 + 50));
+    EXPECT_GT(at(256 + 10, 128 + 10), at(5, 5) + 200);  // the sphere's middle against a corner
+    EXPECT_LE(at(5, 5), 12);                            // an empty tile: magma's black
+    // A Framebuffer holds no bins: its binning view is black, as any view without its buffer.
+    const Framebuffer fb = test::render_floats(renderer, scene, settings, view_bit(View::Bins));
+    const Image8 resolved = resolve(fb, View::Bins);
+    EXPECT_EQ(resolved.rgba[4 * (128 * 512 + 256)], 0);
 }
 
 }  // namespace

@@ -50,6 +50,9 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  render --out FILE.png [scene options] [--view VIEW]\n"
+    "                        VIEW, in pipeline order: setup (primitive setup), bins (binning),\n"
+    "                        overdraw (rasterizer), normals, lighting, uv (pixel stage), depth\n"
+    "                        (output merge), color (the output, the default)\n"
     "  inspect --x X --y Y [scene options] [--json]   why pixel X,Y (from the top left) has its\n"
     "                        colour: the surface, each light's terms, the sum and the clamp\n"
     "  bench [scene options] [--frames N] [--warmup N] [--view VIEW] [--json]\n"
@@ -281,8 +284,10 @@ struct SceneOptions {
 stone::View parse_view_option(const std::string& name) {
     const auto v = stone::parse_view(name);
     if (!v)
-        throw Error("--view must be color, normals, depth, overdraw, lighting or uv (got '" + name +
-                    "')");
+        throw Error(
+            "--view must be setup, bins, overdraw, normals, lighting, uv, depth or color "
+            "(got '" +
+            name + "')");
     return *v;
 }
 

@@ -67,6 +67,13 @@ Rect fit(const Rect& area, int width, int height) {
 
 }  // namespace
 
+std::string view_label(stone::View view) {
+    const auto at =
+        std::find(std::begin(stone::kPipelineOrder), std::end(stone::kPipelineOrder), view);
+    return std::to_string(at - std::begin(stone::kPipelineOrder) + 1) + " " +
+           stone::stage_of(view) + ": " + stone::to_string(view);
+}
+
 std::string mesh_size_text(const stone::Mesh& mesh) {
     const std::string triangles = std::to_string(mesh.triangle_count()) + " triangles";
     const std::string points = std::to_string(mesh.points.size()) + " points";
@@ -453,13 +460,17 @@ void Lab::draw_views(bool& changed) {
     // Thumbnails: every view of the same frame along the bottom; a click enlarges one.
     const float pad = px(6.0f);
     const float thumbW = (all.w - pad * (kViewCount + 1)) / kViewCount;
+    // The main view's aspect (side by side, each side is half of it): the thumbnails' height
+    // follows it, and the view's height the thumbnails'.
+    const float sides = layout_ == Layout::Single && compare_ == Compare::SideBySide ? 2.0f : 1.0f;
     const float aspect =
-        shown_.height > 0 ? float(shown_.width) / float(shown_.height) : 16.0f / 9.0f;
+        shown_.height > 0 ? sides * float(shown_.width) / float(shown_.height) : 16.0f / 9.0f;
     const float thumbH =
         showThumbnails_
             ? std::clamp(thumbW / aspect, std::min(px(20.0f), all.h * 0.3f), all.h * 0.3f)
             : 0.0f;
-    const float labelH = showThumbnails_ ? ImGui::GetTextLineHeightWithSpacing() : 0.0f;
+    // Two lines under each thumbnail: its place and stage in the pipeline, then the view.
+    const float labelH = showThumbnails_ ? 2.0f * ImGui::GetTextLineHeightWithSpacing() : 0.0f;
     const Rect viewport{all.x, all.y, all.w, std::max(1.0f, all.h - thumbH - labelH - pad * 2)};
     thumbnailWidth_ = std::max(1, int(thumbW));
     thumbnailHeight_ = std::max(1, int(thumbH));
@@ -510,14 +521,15 @@ void Lab::draw_views(bool& changed) {
             draw_view_image(*textures_[gridViews_[i]], c, shown);
             layoutRects_["grid_" + std::to_string(i)] = shown;
             draw->AddText(ImVec2(c.x + px(6), c.y + px(4)), IM_COL32(255, 255, 255, 230),
-                          stone::to_string(stone::View(gridViews_[i])));
+                          view_label(stone::View(gridViews_[i])).c_str());
             if (gridViews_[i] == 0) draw_overlays(shown);
         }
     }
 
     if (showThumbnails_) {
-        for (int v = 0; v < kViewCount; ++v) {
-            const Rect slot{all.x + pad + v * (thumbW + pad), viewport.y + viewport.h + pad, thumbW,
+        for (int i = 0; i < kViewCount; ++i) {  // in pipeline order
+            const int v = int(stone::kPipelineOrder[i]);
+            const Rect slot{all.x + pad + i * (thumbW + pad), viewport.y + viewport.h + pad, thumbW,
                             thumbH};
             ImGui::SetCursorScreenPos(ImVec2(slot.x, slot.y));
             ImGui::PushID(v);
@@ -526,7 +538,8 @@ void Lab::draw_views(bool& changed) {
                 layout_ = Layout::Single;
             }
             if (ImGui::IsItemHovered())
-                ImGui::SetTooltip("Click to enlarge into the main viewport");
+                ImGui::SetTooltip("%s. Click to enlarge into the main viewport",
+                                  view_label(stone::View(v)).c_str());
             ImGui::PopID();
             Rect shown;
             draw_view_image(*thumbnailTextures_[v], slot, shown);
@@ -535,8 +548,14 @@ void Lab::draw_views(bool& changed) {
             draw->AddRect(ImVec2(slot.x - 1, slot.y - 1),
                           ImVec2(slot.x + slot.w + 1, slot.y + slot.h + 1),
                           active ? IM_COL32(255, 200, 60, 255) : IM_COL32(90, 90, 90, 255));
+            draw->PushClipRect(ImVec2(slot.x, slot.y + slot.h),
+                               ImVec2(slot.x + slot.w, slot.y + slot.h + labelH + px(2)), true);
+            const std::string stage = std::to_string(i + 1) + " " + stone::stage_of(stone::View(v));
             draw->AddText(ImVec2(slot.x, slot.y + slot.h + px(2)), IM_COL32(220, 220, 220, 255),
-                          stone::to_string(stone::View(v)));
+                          stage.c_str());
+            draw->AddText(ImVec2(slot.x, slot.y + slot.h + px(2) + labelH * 0.5f),
+                          IM_COL32(160, 160, 160, 255), stone::to_string(stone::View(v)));
+            draw->PopClipRect();
         }
     }
     ImGui::End();

@@ -42,6 +42,9 @@ struct CompareSide {
     int preset = -1;  // index in stone::quality_presets(); -1 = the panel's settings
 };
 
+// "3 rasterizer: overdraw": a view's place in the pipeline, its stage and its name.
+std::string view_label(stone::View view);
+
 // "1132 triangles", "20000 points" or both: what a mesh draws.
 std::string mesh_size_text(const stone::Mesh& mesh);
 

@@ -93,6 +93,20 @@ const char* shading_formula(stone::ShadingModel model) {
     return "";
 }
 
+// A view chooser listing the views in pipeline order, each with its stage.
+bool view_combo(const char* label, int& view) {
+    bool changed = false;
+    if (ImGui::BeginCombo(label, view_label(stone::View(view)).c_str())) {
+        for (stone::View v : stone::kPipelineOrder)
+            if (ImGui::Selectable(view_label(v).c_str(), int(v) == view)) {
+                view = int(v);
+                changed = true;
+            }
+        ImGui::EndCombo();
+    }
+    return changed;
+}
+
 // One light's header row: its enable box (with `enableTip` when given), "KIND i" and a remove
 // button, which sets `remove` to i. Returns whether the enable box changed.
 bool light_header(const char* kind, std::size_t i, bool& enabled, const char* enableTip,
@@ -182,8 +196,7 @@ bool Lab::panel_file() {
     tip("Save the rasterizer's output (or the view chosen in the dialog) at render resolution. "
         "F12 writes a screenshot of the whole window.");
     if (dialog_.visible() && dialogPurpose_ == DialogPurpose::SavePng) {
-        ImGui::Combo("view to save", &savePngView_,
-                     "color\0normals\0depth\0overdraw\0lighting\0uv\0");
+        view_combo("view to save", savePngView_);
     }
     if (ImGui::BeginCombo("recent", "recent files")) {
         for (const std::string& path : recent_)
@@ -466,19 +479,21 @@ bool Lab::panel_views() {
     ImGui::SameLine();
     changed |= ImGui::RadioButton("2x2", &layout, 1);
     layout_ = Layout(layout);
-    const char* views = "color\0normals\0depth\0overdraw\0lighting\0uv\0";
     if (layout_ == Layout::Single) {
-        changed |= ImGui::Combo("main view", &mainView_, views);
+        changed |= view_combo("main view", mainView_);
     } else {
         for (int i = 0; i < 4; ++i) {
             ImGui::PushID(i);
-            changed |= ImGui::Combo("cell", &gridViews_[i], views);
+            changed |= view_combo("cell", gridViews_[std::size_t(i)]);
             ImGui::PopID();
         }
     }
-    tip("normals: world normal * 0.5 + 0.5. depth: linearised, auto-ranged (near = white). "
-        "overdraw: fragments per pixel before the depth test (blue 1, green 2, yellow 3, red 4+). "
-        "lighting: light arriving, without texture. uv: texture coordinates.");
+    tip("In pipeline order. setup: primitive setup's outcome (front faces grey, back faces drawn "
+        "with culling off red, clipped triangles blue, the near plane's new edges yellow; each "
+        "triangle its own shade). bins: triangles binned to each 64x64 tile (magma heatmap, "
+        "lightest = the most). overdraw: fragments per pixel before the depth test (blue 1, green "
+        "2, yellow 3, red 4+). normals: world normal * 0.5 + 0.5. lighting: light arriving, "
+        "without texture. uv: texture coordinates. depth: linearised, auto-ranged (near = white).");
     changed |= ImGui::Checkbox("debug thumbnails", &showThumbnails_);
     tip("Every view of the same frame along the bottom; click one to enlarge it. Each visible view "
         "costs its debug values in the pixel stage and its image, which each tile resolves while "

@@ -1,6 +1,7 @@
 // Colour helpers: packed 0xAARRGGBB and linear float versions, sRGB transfer functions.
 #include "stone/color.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -122,6 +123,20 @@ std::uint8_t linear_to_srgb_byte(float x) {
     if (x >= 1.0f) return 255;
     const std::uint8_t first = table.first[(bits_of(x) - kSrgbFirstBits) >> kSrgbBucketShift];
     return std::uint8_t(first + (x >= table.threshold[first + 1]));
+}
+
+void magma(float t, std::uint8_t rgb[3]) {
+    // By linear interpolation between eleven of its colours.
+    static constexpr std::uint8_t kMagma[11][3] = {{0, 0, 4},       {20, 14, 54},   {59, 15, 112},
+                                                   {101, 26, 128},  {140, 41, 129}, {183, 55, 121},
+                                                   {222, 73, 104},  {246, 110, 92}, {254, 159, 109},
+                                                   {254, 207, 146}, {252, 253, 191}};
+    const double at = std::clamp(std::isfinite(t) ? double(t) : 1.0, 0.0, 1.0) * 10.0;
+    const int i = std::min(int(at), 9);
+    const double f = at - i;
+    for (int c = 0; c < 3; ++c)
+        rgb[c] =
+            std::uint8_t(std::lround(kMagma[i][c] + (double(kMagma[i + 1][c]) - kMagma[i][c]) * f));
 }
 
 }  // namespace stone

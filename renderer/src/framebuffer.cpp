@@ -14,6 +14,7 @@ void Framebuffer::resize(int w, int h, std::uint32_t wanted) {
     overdraw.resize(wanted & kBufferOverdraw ? n : 0);
     lighting.resize(wanted & kBufferLighting ? n : 0);
     uv.resize(wanted & kBufferUv ? n : 0);
+    setup.resize(wanted & kBufferSetup ? n : 0);
 }
 
 }  // namespace stone

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "stone/color.h"
 #include "stone/error.h"
 
 namespace stone {
@@ -60,20 +61,8 @@ Image8 heatmap_image(const std::vector<float>& values, int width, int height) {
     out.width = width;
     out.height = height;
     out.rgba.resize(4 * values.size());
-    // Magma (van der Walt and Smith's perceptually uniform map for matplotlib, the one the FLIP
-    // paper draws its error maps in), by linear interpolation between eleven of its colours.
-    static constexpr std::uint8_t kMagma[11][3] = {{0, 0, 4},       {20, 14, 54},   {59, 15, 112},
-                                                   {101, 26, 128},  {140, 41, 129}, {183, 55, 121},
-                                                   {222, 73, 104},  {246, 110, 92}, {254, 159, 109},
-                                                   {254, 207, 146}, {252, 253, 191}};
     for (std::size_t p = 0; p < values.size(); ++p) {
-        const double t = std::clamp(std::isfinite(values[p]) ? double(values[p]) : 1.0, 0.0, 1.0);
-        const double at = t * 10.0;
-        const int i = std::min(int(at), 9);
-        const double f = at - i;
-        for (int c = 0; c < 3; ++c)
-            out.rgba[4 * p + c] = std::uint8_t(
-                std::lround(kMagma[i][c] + (double(kMagma[i + 1][c]) - kMagma[i][c]) * f));
+        magma(values[p], &out.rgba[4 * p]);
         out.rgba[4 * p + 3] = 255;
     }
     return out;

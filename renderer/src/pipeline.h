@@ -236,6 +236,9 @@ struct RasterTriangle {
     std::uint32_t material;
     bool small;  // corners at most kSmallTriangleSpan apart per axis (32-bit edge values suffice)
     bool backFacing;  // the mesh's winding faces away from the camera (drawn with culling off)
+    bool clipped;     // made by clipping (the setup view)
+    // Bit k: the edge opposite corner k lies on the near plane, made by clipping (the setup view).
+    std::uint8_t nearEdges;
 };
 
 // What one setup chunk's triangles point into besides the vertex stage's output: attributes of
@@ -345,6 +348,7 @@ struct TileBuffers {
     std::vector<std::uint16_t> overdraw;
     std::vector<glm::vec3> lighting;
     std::vector<glm::vec2> uv;
+    std::vector<std::uint8_t> setup;  // SetupCode
 
     // Sized for `tile` with the given debug buffers, those cleared.
     void prepare(const TileVisibility& tile, std::uint32_t wanted);

@@ -186,6 +186,32 @@ void interpolate(const FragmentBatch& batch, const CornerColumns& columns, int f
     }
 }
 
+// The setup view's code of a fragment of `t` with perspective-correct weights b0..b2.
+std::uint8_t setup_code(const RasterTriangle& t, float b0, float b1, float b2) {
+    std::uint32_t code = t.backFacing ? kSetupBack : kSetupFront;
+    if (t.clipped) code |= kSetupClipped;
+    // A shade of the triangle's own, from its snapped corners (the same every frame it holds).
+    const std::uint32_t hash =
+        (std::uint32_t(t.x[0]) * 73856093u) ^ (std::uint32_t(t.y[0]) * 19349663u) ^
+        (std::uint32_t(t.x[1]) * 83492791u) ^ (std::uint32_t(t.y[2]) * 2654435761u);
+    code |= ((hash >> 13) & 15u) << kSetupShadeShift;
+    if (t.nearEdges) {
+        // Screen-space weights (the perspective-correct ones times w), then each near edge's
+        // distance in pixels: weight * twice the area / the edge's length.
+        const float b[3] = {b0 / t.invW[0], b1 / t.invW[1], b2 / t.invW[2]};
+        const float sum = b[0] + b[1] + b[2];
+        const float area2 = float(t.area2) / float(kSubpixelOne) / float(kSubpixelOne);
+        for (int k = 0; k < 3; ++k) {
+            if (!(t.nearEdges & (1u << k)) || !(sum > 0.0f)) continue;
+            const int a = (k + 1) % 3, c = (k + 2) % 3;
+            const float length =
+                std::hypot(float(t.x[c] - t.x[a]), float(t.y[c] - t.y[a])) / float(kSubpixelOne);
+            if (length > 0.0f && b[k] / sum * area2 / length < 1.5f) code |= kSetupNearEdge;
+        }
+    }
+    return std::uint8_t(code);
+}
+
 // One of flat shading's per-face values (FaceLight) of each lane's triangle.
 Vec3Packet face_lanes(const FragmentBatch& batch, glm::vec3 FaceLight::*value) {
     float x[kLanes], y[kLanes], z[kLanes];
@@ -317,6 +343,8 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
         if (buffers & kBufferNormals) out.normal[p] = get_lane(s.normal, i);
         if (buffers & kBufferLighting) out.lighting[p] = get_lane(lighting, i);
         if (buffers & kBufferUv) out.uv[p] = {a[kAttrUv][i], a[kAttrUv + 1][i]};
+        if (buffers & kBufferSetup)
+            out.setup[p] = setup_code(*batch.triangle[i], batch.b0[i], batch.b1[i], batch.b2[i]);
     }
 }
 
@@ -468,6 +496,7 @@ void TileBuffers::prepare(const TileVisibility& tile, std::uint32_t wanted) {
     clear(overdraw, wanted & kBufferOverdraw);
     clear(lighting, wanted & kBufferLighting);
     clear(uv, wanted & kBufferUv);
+    clear(setup, wanted & kBufferSetup);
 }
 
 std::uint64_t shade_tile(const FrameUniforms& u, TileVisibility& tile, TileBuffers& out) {
@@ -477,7 +506,7 @@ std::uint64_t shade_tile(const FrameUniforms& u, TileVisibility& tile, TileBuffe
     // on/off are hoisted inside the shading models. With RenderSettings::specialisePixelStage off,
     // the general stage.
     if (!u.settings.specialisePixelStage) return shade_tile_as<kAnyModel, true>(u, tile, out);
-    const bool debug = out.buffers & (kBufferNormals | kBufferLighting | kBufferUv);
+    const bool debug = out.buffers & (kBufferNormals | kBufferLighting | kBufferUv | kBufferSetup);
     switch (u.shading) {
         case ShadingModel::Flat:
             return shade_tile_for<int(ShadingModel::Flat)>(debug, u, tile, out);

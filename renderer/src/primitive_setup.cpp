@@ -17,6 +17,7 @@ namespace {
 struct PolyVertex {
     glm::dvec4 clip;
     std::array<float, kAttrCount> attr;
+    bool onNear = false;  // made by clipping against the near plane
 };
 
 PolyVertex lerp(const PolyVertex& a, const PolyVertex& b, double t) {
@@ -52,6 +53,7 @@ int clip_polygon(const ClipPlanes& planes, unsigned planesToClip, PolyVertex* po
                 PolyVertex v = lerp(inside, outside, dIn / (dIn - dOut));
                 // Land exactly on the near plane so rounding never leaves w below it.
                 if (p == 0) v.clip.w = std::fmax(v.clip.w, planes.nearPlane);
+                v.onNear = p == 0;
                 out[outCount++] = v;
             }
         }
@@ -127,8 +129,10 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
     // culled, dropped (no area, or no pixel centre covered) or appended to `out`.
     enum class Outcome { Drawn, Culled, Dropped };
     // Inlined into both callers: the unclipped one is the loop's common path.
+    // nearEdges: bit k set where the edge opposite corner k lies on the near plane.
     const auto emit = [&](const ScreenVertex* const p[3], const float* const attr[3], std::size_t t,
-                          std::uint32_t material) __attribute__((always_inline)) {
+                          std::uint32_t material, bool clipped, unsigned nearEdges)
+        __attribute__((always_inline)) {
         const std::int64_t area2 = std::int64_t(p[1]->x - p[0]->x) * (p[2]->y - p[0]->y) -
                                    std::int64_t(p[1]->y - p[0]->y) * (p[2]->x - p[0]->x);
         if (area2 == 0) return Outcome::Dropped;
@@ -167,6 +171,10 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         r.face = flat ? &storage.faceLights[t - first] : nullptr;
         r.material = material;
         r.backFacing = backFacing;
+        r.clipped = clipped;
+        r.nearEdges = 0;
+        for (int k = 0; k < 3; ++k)
+            if (nearEdges & (1u << order[k])) r.nearEdges |= std::uint8_t(1u << k);
         return Outcome::Drawn;
     };
     const auto count_outcome = [&](Outcome o) {
@@ -199,7 +207,7 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
             const ScreenVertex* p[3] = {&corner[0]->screen, &corner[1]->screen, &corner[2]->screen};
             const float* attr[3] = {corner[0]->attr.data(), corner[1]->attr.data(),
                                     corner[2]->attr.data()};
-            count_outcome(emit(p, attr, t, material));
+            count_outcome(emit(p, attr, t, material, false, 0));
             continue;
         }
 
@@ -234,7 +242,14 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         for (int i = 1; i + 1 < count; ++i) {
             const ScreenVertex* p[3] = {&s[0], &s[i], &s[i + 1]};
             const float* attr[3] = {cornerAttr[0], cornerAttr[i], cornerAttr[i + 1]};
-            const Outcome o = emit(p, attr, t, material);
+            // The fan's edges that are the polygon's, with both ends on the near plane: (i, i+1)
+            // opposite corner 0, (i+1, 0) opposite 1 when it closes the polygon, (0, i) opposite
+            // 2 when it opens it.
+            const auto near = [&](int a, int b) { return poly[a].onNear && poly[b].onNear; };
+            const unsigned nearEdges = (near(i, i + 1) ? 1u : 0u) |
+                                       (i + 2 == count && near(i + 1, 0) ? 2u : 0u) |
+                                       (i == 1 && near(0, 1) ? 4u : 0u);
+            const Outcome o = emit(p, attr, t, material, true, nearEdges);
             if (o == Outcome::Drawn || (o == Outcome::Culled && outcome == Outcome::Dropped))
                 outcome = o;
         }

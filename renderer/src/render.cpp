@@ -100,6 +100,7 @@ PixelRect pixels_of(const TileBuffers& b, int x0, int y0, int x1, int y1, std::s
             .overdraw = data(b.overdraw),
             .lighting = data(b.lighting),
             .uv = data(b.uv),
+            .setup = data(b.setup),
             .spanBegin = spans ? spans->spanBegin.data() : nullptr,
             .spanEnd = spans ? spans->spanEnd.data() : nullptr,
             .background = background};
@@ -117,6 +118,7 @@ PixelRect downsample(const PixelRect& big, int k, TileBuffers& small) {
     small.overdraw.resize(big.overdraw ? n : 0);
     small.lighting.resize(big.lighting ? n : 0);
     small.uv.resize(big.uv ? n : 0);
+    small.setup.resize(big.setup ? n : 0);
     const float norm = 1.0f / float(k * k);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -131,9 +133,13 @@ PixelRect downsample(const PixelRect& big, int k, TileBuffers& small) {
             if (big.overdraw) small.overdraw[i] = big.overdraw[first];
             if (big.lighting) small.lighting[i] = big.lighting[first];
             if (big.uv) small.uv[i] = big.uv[first];
+            if (big.setup) small.setup[i] = big.setup[first];
         }
-    return pixels_of(small, big.x0 / k, big.y0 / k, big.x1 / k, big.y1 / k, std::size_t(w),
-                     big.background, nullptr);
+    PixelRect reduced = pixels_of(small, big.x0 / k, big.y0 / k, big.x1 / k, big.y1 / k,
+                                  std::size_t(w), big.background, nullptr);
+    reduced.binned = big.binned;
+    reduced.binShare = big.binShare;
+    return reduced;
 }
 
 // The rectangle's values (every row held whole) copied into the frame's float buffers.
@@ -147,6 +153,7 @@ void copy_floats(const PixelRect& r, Framebuffer& fb) {
         if (!fb.overdraw.empty()) std::copy_n(r.overdraw + from, n, fb.overdraw.begin() + to);
         if (!fb.lighting.empty()) std::copy_n(r.lighting + from, n, fb.lighting.begin() + to);
         if (!fb.uv.empty()) std::copy_n(r.uv + from, n, fb.uv.begin() + to);
+        if (!fb.setup.empty()) std::copy_n(r.setup + from, n, fb.setup.begin() + to);
     }
 }
 
@@ -209,7 +216,8 @@ struct Renderer::Impl {
     StarSet stars;
     std::vector<std::vector<PlacedStar>> tileStars;  // [tile]: the stars landing in it, in order
     std::vector<std::uint64_t> tileShaded;
-    std::vector<float> jobCost, nextJobCost;  // ms per job of the tile loop, last frame and this
+    std::vector<std::uint32_t> tileTriangles;  // [tile]: triangles binned to it (the bins view)
+    std::vector<float> jobCost, nextJobCost;   // ms per job of the tile loop, last frame and this
     // [tile]: the eye distances of the depth view's and the depth thumbnail's pixels in the tile.
     std::vector<DepthRange> tileDepth, tileThumbnailDepth;
     // [thread of the pool]: where it draws its tiles, reused tile after tile and frame after frame
@@ -415,6 +423,14 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
         s.chunkStorage[c] = std::move(storage);
         s.chunkCounts[c] = counts;
     });
+    // The binning view: each tile's triangles, against the most any tile holds.
+    const bool binsWanted = (request.views | request.thumbnails) & view_bit(View::Bins);
+    s.tileTriangles.assign(binsWanted ? std::size_t(tileCount) : 0, 0);
+    for (int c = 0; c < chunks && binsWanted; ++c)
+        for (int tile = 0; tile < tileCount; ++tile)
+            s.tileTriangles[std::size_t(tile)] += std::uint32_t(s.bins[c][tile].size());
+    const std::uint32_t mostBinned =
+        binsWanted ? *std::max_element(s.tileTriangles.begin(), s.tileTriangles.end()) : 0;
     for (const SetupCounts& c : s.chunkCounts) {
         stats.trianglesCulled += c.culled;
         stats.trianglesClipped += c.clipped;
@@ -475,6 +491,12 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
             // Resolve: the tile's pixels into every image asked for, while they are in cache.
             PixelRect pixels = pixels_of(scratch.drawn, x0, y0, x1, y1, visibility.row_stride(),
                                          u.background, &visibility);
+            if (binsWanted) {
+                pixels.binned = true;
+                pixels.binShare =
+                    mostBinned ? float(s.tileTriangles[std::size_t(tile)]) / float(mostBinned)
+                               : 0.0f;
+            }
             if (samples > 1) pixels = downsample(pixels, samples, scratch.reduced);
             if (request.floats) copy_floats(pixels, frame.floats);
             for (int v = 0; v < kViewCount; ++v) {

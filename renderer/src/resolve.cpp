@@ -16,8 +16,8 @@ namespace stone {
 
 namespace {
 
-constexpr View kViews[] = {View::Color,    View::Normals,  View::Depth,
-                           View::Overdraw, View::Lighting, View::Uv};
+constexpr View kViews[] = {View::Color,    View::Normals, View::Depth, View::Overdraw,
+                           View::Lighting, View::Uv,      View::Setup, View::Bins};
 
 constexpr std::uint32_t kBlack = 0xFF000000u;  // opaque black as bytes R, G, B, A
 // The depth view's mark for "nothing drawn" between resolve_rect and finish_depth: a signalling
@@ -35,6 +35,20 @@ std::uint32_t srgb_rgba(glm::vec3 c) {
     return 0xFF000000u | std::uint32_t(linear_to_srgb_byte(c.x)) |
            std::uint32_t(linear_to_srgb_byte(c.y)) << 8 |
            std::uint32_t(linear_to_srgb_byte(c.z)) << 16;
+}
+
+// The setup view's colour for a SetupCode: grey front faces, red back faces, blue clipped ones
+// (purple when both), each triangle a shade of its own; yellow on the near plane's edges.
+glm::vec3 setup_color(std::uint8_t code) {
+    if (!(code & (kSetupFront | kSetupBack))) return glm::vec3(0.0f);
+    if (code & kSetupNearEdge) return {1.0f, 0.9f, 0.1f};
+    const float shade = 0.55f + 0.45f * float(code >> kSetupShadeShift) / 15.0f;
+    const bool back = code & kSetupBack, clipped = code & kSetupClipped;
+    const glm::vec3 base = back && clipped ? glm::vec3(0.75f, 0.3f, 0.9f)
+                           : back          ? glm::vec3(0.9f, 0.25f, 0.2f)
+                           : clipped       ? glm::vec3(0.25f, 0.45f, 0.95f)
+                                           : glm::vec3(0.75f);
+    return base * shade;
 }
 
 void put(std::uint8_t* out, std::uint32_t word) {
@@ -112,8 +126,32 @@ const char* to_string(View view) {
             return "lighting";
         case View::Uv:
             return "uv";
+        case View::Setup:
+            return "setup";
+        case View::Bins:
+            return "bins";
     }
     return "color";
+}
+
+const char* stage_of(View view) {
+    switch (view) {
+        case View::Setup:
+            return "primitive setup";
+        case View::Bins:
+            return "binning";
+        case View::Overdraw:
+            return "rasterizer";
+        case View::Normals:
+        case View::Lighting:
+        case View::Uv:
+            return "pixel stage";
+        case View::Depth:
+            return "output merge";
+        case View::Color:
+            return "output";
+    }
+    return "output";
 }
 
 std::optional<View> parse_view(const std::string& name) {
@@ -132,6 +170,8 @@ std::uint32_t buffer_for_view(View view) {
             return kBufferLighting;
         case View::Uv:
             return kBufferUv;
+        case View::Setup:
+            return kBufferSetup;
         default:
             return 0;
     }
@@ -166,7 +206,12 @@ void resolve_rect(const PixelRect& r, const FrameFormat& frame, View view, Image
     const bool written = view == View::Color || view == View::Depth ||
                          (view == View::Normals && r.normal) ||
                          (view == View::Overdraw && r.overdraw) ||
-                         (view == View::Lighting && r.lighting) || (view == View::Uv && r.uv);
+                         (view == View::Lighting && r.lighting) || (view == View::Uv && r.uv) ||
+                         (view == View::Setup && r.setup) || (view == View::Bins && r.binned);
+    std::uint8_t bins[4] = {0, 0, 0, 255};
+    magma(r.binShare, bins);
+    std::uint32_t binWord;
+    std::memcpy(&binWord, bins, 4);
     const auto encode = [&](glm::vec3 c) { return frame.linearColor ? srgb_rgba(c) : rgba(c); };
     // The word for frame pixel (x, y) of the rectangle.
     const auto word = [&](int x, int y) -> std::uint32_t {
@@ -196,6 +241,10 @@ void resolve_rect(const PixelRect& r, const FrameFormat& frame, View view, Image
                 const glm::vec2 uv = r.uv[i];
                 return rgba({uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), 0.0f});
             }
+            case View::Setup:
+                return held ? rgba(setup_color(r.setup[i])) : kBlack;
+            case View::Bins:
+                return binWord;
         }
         return kBlack;
     };
@@ -318,7 +367,8 @@ Image8 resolve(const Framebuffer& fb, View view, int width, int height) {
                          .normal = fb.normal.empty() ? nullptr : fb.normal.data(),
                          .overdraw = fb.overdraw.empty() ? nullptr : fb.overdraw.data(),
                          .lighting = fb.lighting.empty() ? nullptr : fb.lighting.data(),
-                         .uv = fb.uv.empty() ? nullptr : fb.uv.data()};
+                         .uv = fb.uv.empty() ? nullptr : fb.uv.data(),
+                         .setup = fb.setup.empty() ? nullptr : fb.setup.data()};
     const FrameFormat format{fb.width, fb.height, fb.linearColor, fb.nearPlane, fb.farPlane};
     DepthRange range;
     resolve_rect(rect, format, view, image, range);

@@ -34,9 +34,14 @@ struct PixelRect {
     const std::uint16_t* overdraw = nullptr;
     const glm::vec3* lighting = nullptr;
     const glm::vec2* uv = nullptr;
+    const std::uint8_t* setup = nullptr;  // SetupCode per pixel
     const std::int32_t* spanBegin = nullptr;
     const std::int32_t* spanEnd = nullptr;
     glm::vec3 background{0.0f};
+    // The binning view's value for the whole rectangle (one tile): its triangles as a share of
+    // the most any tile of the frame holds.
+    bool binned = false;  // false: no binning view (a Framebuffer holds none)
+    float binShare = 0.0f;
 };
 
 // The eye distances a depth view's pixels span, for its auto-range.

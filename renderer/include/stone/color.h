@@ -40,4 +40,9 @@ glm::vec3 linear_to_srgb(glm::vec3 linear);
 // physically based model's every pixel is encoded on resolve.
 std::uint8_t linear_to_srgb_byte(float linear);
 
+// t in [0, 1] (outside clamped, NaN as 1) in the magma colour map (van der Walt and Smith's
+// perceptually uniform map for matplotlib, the one the FLIP paper draws its error maps in):
+// near-black through purple and orange to light yellow, as 8-bit R, G, B.
+void magma(float t, std::uint8_t rgb[3]);
+
 }  // namespace stone

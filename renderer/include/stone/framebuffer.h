@@ -15,7 +15,19 @@ enum DebugBuffer : std::uint32_t {
     kBufferOverdraw = 1u << 1,  // fragments that passed coverage (before the depth test)
     kBufferLighting = 1u << 2,  // light arriving at the surface, without the texture
     kBufferUv = 1u << 3,        // texture coordinates of the visible surface
-    kBufferAll = 0xFu,
+    kBufferSetup = 1u << 4,     // primitive setup's outcome for the visible triangle (SetupCode)
+    kBufferAll = 0x1Fu,
+};
+
+// A pixel's primitive-setup code: which triangle class covers it (0 = none), whether it was
+// clipped, whether it lies on an edge the near plane made, and a shade that tells neighbouring
+// triangles apart.
+enum SetupCode : std::uint8_t {
+    kSetupFront = 1,
+    kSetupBack = 2,       // a back face, drawn because culling is off
+    kSetupClipped = 4,    // made by clipping against the near or far plane or the guard band
+    kSetupNearEdge = 8,   // within 1.5 pixels of an edge the near plane made
+    kSetupShadeShift = 4  // bits 4-7: the triangle's shade, 0 to 15
 };
 
 struct Framebuffer {
@@ -32,6 +44,7 @@ struct Framebuffer {
     std::vector<std::uint16_t> overdraw;
     std::vector<glm::vec3> lighting;
     std::vector<glm::vec2> uv;
+    std::vector<std::uint8_t> setup;
 
     void resize(int width, int height, std::uint32_t buffers);
 };

@@ -12,8 +12,20 @@
 
 namespace stone {
 
-enum class View { Color, Normals, Depth, Overdraw, Lighting, Uv };
-constexpr int kViewCount = 6;
+// Setup: primitive setup's outcome for the visible triangle (front faces grey, back faces drawn
+// with culling off red, clipped triangles blue, the edges the near plane made yellow; each
+// triangle its own shade). Bins: the triangles binned to each tile, as a heatmap over the frame.
+enum class View { Color, Normals, Depth, Overdraw, Lighting, Uv, Setup, Bins };
+constexpr int kViewCount = 8;
+
+// The views in the order of the stages that make them: primitive setup, binning, the rasterizer
+// (overdraw), the pixel stage (normals, lighting, uv), output merge (depth), the output (colour).
+constexpr View kPipelineOrder[kViewCount] = {View::Setup,   View::Bins,     View::Overdraw,
+                                             View::Normals, View::Lighting, View::Uv,
+                                             View::Depth,   View::Color};
+// The stage a view shows: "primitive setup", "binning", "rasterizer", "pixel stage",
+// "output merge" or "output".
+const char* stage_of(View view);
 
 // A set of views is a mask of view_bit(view).
 constexpr std::uint32_t view_bit(View view) {
