@@ -201,6 +201,8 @@ TEST(Inspect, PbrSumsItsLightsReflectedRadiance) {
     for (const LightTerms& l : p.lights) sum += l.diffuse + l.specular;
     EXPECT_NEAR(glm::length(sum - p.value), 0.0f, 1e-5f);
     EXPECT_EQ(p.fragmentColor[0], linear_to_srgb_byte(p.value.x));
+    for (int c = 0; c < 3; ++c)  // display units: the byte written, before rounding
+        EXPECT_NEAR(p.displayValue[c] * 255.0f, float(p.fragmentColor[c]), 0.51f);
 }
 
 TEST(Inspect, BackgroundBackFacesScaledAndSupersampledFrames) {

@@ -360,8 +360,9 @@ void print_inspection(const stone::PixelInspection& p) {
     if (p.model != stone::ShadingModel::Pbr)
         std::printf("diffuse light %s, clamped %s; specular %s\n", triple(p.diffuseSum).c_str(),
                     triple(p.diffuseClamped).c_str(), triple(p.specularSum).c_str());
-    std::printf("value %s%s -> (%d, %d, %d)\n", triple(p.value).c_str(),
-                p.model == stone::ShadingModel::Pbr ? " linear, sRGB-encoded" : "",
+    std::printf("value %s%s%s -> (%d, %d, %d)\n", triple(p.value).c_str(),
+                p.model == stone::ShadingModel::Pbr ? " linear, display " : "",
+                p.model == stone::ShadingModel::Pbr ? triple(p.displayValue).c_str() : "",
                 p.fragmentColor[0], p.fragmentColor[1], p.fragmentColor[2]);
 }
 

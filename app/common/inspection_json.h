@@ -39,6 +39,7 @@ inline nlohmann::json inspection_json(const stone::PixelInspection& p) {
         j["diffuse_clamped"] = to_json(p.diffuseClamped);
         j["specular_sum"] = to_json(p.specularSum);
         j["value"] = to_json(p.value);
+        j["value_display"] = to_json(p.displayValue);
         j["fragment_color"] = {p.fragmentColor[0], p.fragmentColor[1], p.fragmentColor[2]};
         for (const stone::LightTerms& l : p.lights) {
             nlohmann::json light = {

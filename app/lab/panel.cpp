@@ -636,7 +636,8 @@ void Lab::draw_inspector(const Rect& viewport) {
     } else {
         ImGui::TextDisabled("value = ambient * (diffuse + F0) + sum of the lights (linear)");
     }
-    vec("value", p.value);
+    vec(pbr ? "value (lin)" : "value", p.value);
+    if (pbr) vec("display", p.displayValue);
     ImGui::Text("written as (%d, %d, %d)%s", p.fragmentColor[0], p.fragmentColor[1],
                 p.fragmentColor[2], pbr ? ", clamped and sRGB-encoded" : ", clamped to 0..255");
     ImGui::End();

@@ -87,6 +87,8 @@ PixelInspection inspection_of(const Scene& scene, const FrameUniforms& u,
     out.baseColor = get_lane(f.surface.baseColor, lane);
     out.toViewer = safe_normalize(u.cameraPosition - out.position, out.normal);
     out.value = get_lane(f.color, lane);
+    out.displayValue =
+        u.shading == ShadingModel::Pbr ? linear_to_srgb(saturate(out.value)) : saturate(out.value);
     out.fragmentColor = output_bytes(out.value, u.shading == ShadingModel::Pbr);
 
     const bool gouraud = u.shading == ShadingModel::Gouraud;

@@ -67,6 +67,8 @@ struct PixelInspection {
     // The pixel stage's colour: diffuseClamped * baseColor + specularSum, or PBR's outgoing linear
     // radiance; the output clamps it to [0, 1] (PBR: and sRGB-encodes it).
     glm::vec3 value{0.0f};
+    // value clamped to [0, 1] in display units: PBR's sRGB-encoded, the others' as they are.
+    glm::vec3 displayValue{0.0f};
     std::array<std::uint8_t, 3> fragmentColor{};  // value as the output writes it
     std::array<std::uint8_t, 3> color{};          // the pixel of the colour image itself
 };
