@@ -6,7 +6,7 @@ set -eu
 PACKAGES="build-essential cmake pkg-config \
 libglm-dev libopenmesh-dev libstb-dev nlohmann-json3-dev libtinygltf-dev \
 libimgui-dev libglfw3-dev libgl-dev libgl1-mesa-dri \
-libgtest-dev libbenchmark-dev assimp-testmodels \
+libgtest-dev assimp-testmodels \
 clang libclang-rt-14-dev \
 xvfb xdotool x11-utils"
 

@@ -27,7 +27,6 @@ add_executable(renderer_tests
 )
 target_include_directories(renderer_tests PRIVATE ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(renderer_tests PRIVATE
-  STONE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   STONE_ASSETS="${CMAKE_SOURCE_DIR}/assets")
 target_link_libraries(renderer_tests PRIVATE renderer stone_warnings GTest::gtest_main)
 gtest_discover_tests(renderer_tests DISCOVERY_TIMEOUT 60)
@@ -36,7 +35,6 @@ add_executable(cli_tests cli_test.cpp)
 target_compile_definitions(cli_tests PRIVATE
   STONE_CLI="$<TARGET_FILE:stonelab-cli>"
   STONE_GEN="$<TARGET_FILE:stone-circle-gen>"
-  STONE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   STONE_ASSETS="${CMAKE_SOURCE_DIR}/assets")
 target_link_libraries(cli_tests PRIVATE renderer stone_warnings GTest::gtest_main)
 add_dependencies(cli_tests stonelab-cli stone-circle-gen)

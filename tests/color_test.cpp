@@ -9,29 +9,6 @@
 namespace stone {
 namespace {
 
-TEST(PackedColors, CombineSaturatesPerChannel) {
-    EXPECT_EQ(combine_colors(0xFF102030u, 0x00010203u), 0xFF112233u);
-    EXPECT_EQ(combine_colors(0xFFF0F0F0u, 0xFF202020u), 0xFFFFFFFFu);
-    // Channels do not carry into each other.
-    EXPECT_EQ(combine_colors(0x00FF0000u, 0x00010000u), 0x00FF0000u);
-    EXPECT_EQ(combine_colors(0x000000FFu, 0x000000FFu), 0x000000FFu);
-}
-
-TEST(PackedColors, ModulateMultipliesPerChannelRounded) {
-    EXPECT_EQ(modulate_colors(0xFFFFFFFFu, 0xFFC0C0F0u), 0xFFC0C0F0u);
-    EXPECT_EQ(modulate_colors(0xFF000000u, 0xFFC0C0F0u), 0xFF000000u);
-    // 0x80 * 0x80 / 255 = 64.25 -> 0x40; 0xFF * 0x7F / 255 = 0x7F.
-    EXPECT_EQ(modulate_colors(0x80808080u, 0x808080FFu), 0x40404080u);
-    EXPECT_EQ(modulate_colors(0xFF7F7F7Fu, 0xFFFFFFFFu), 0xFF7F7F7Fu);
-}
-
-TEST(FloatColors, CombineAndModulate) {
-    EXPECT_EQ(combine_colors(glm::vec3(0.5f, 0.9f, 0.0f), glm::vec3(0.25f, 0.2f, -1.0f)),
-              glm::vec3(0.75f, 1.0f, 0.0f));
-    EXPECT_EQ(modulate_colors(glm::vec3(0.5f, 1.0f, 0.0f), glm::vec3(0.5f, 0.25f, 1.0f)),
-              glm::vec3(0.25f, 0.25f, 0.0f));
-}
-
 TEST(PackedColors, UnpackAndPackRoundTrip) {
     const glm::vec3 c = unpack_color(0xFFC0C0F0u);
     EXPECT_FLOAT_EQ(c.x, 192.0f / 255.0f);

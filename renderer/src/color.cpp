@@ -17,32 +17,6 @@ std::uint32_t channel(PackedColor c, int shift) {
 
 }  // namespace
 
-PackedColor combine_colors(PackedColor a, PackedColor b) {
-    PackedColor result = 0;
-    for (int shift = 0; shift < 32; shift += 8) {
-        const std::uint32_t sum = channel(a, shift) + channel(b, shift);
-        result |= (sum > 255u ? 255u : sum) << shift;
-    }
-    return result;
-}
-
-PackedColor modulate_colors(PackedColor a, PackedColor b) {
-    PackedColor result = 0;
-    for (int shift = 0; shift < 32; shift += 8) {
-        const std::uint32_t product = channel(a, shift) * channel(b, shift);
-        result |= ((product + 127u) / 255u) << shift;
-    }
-    return result;
-}
-
-glm::vec3 combine_colors(glm::vec3 a, glm::vec3 b) {
-    return saturate(a + b);
-}
-
-glm::vec3 modulate_colors(glm::vec3 a, glm::vec3 b) {
-    return a * b;
-}
-
 glm::vec3 unpack_color(PackedColor c) {
     return glm::vec3(float(channel(c, 16)), float(channel(c, 8)), float(channel(c, 0))) / 255.0f;
 }

@@ -108,6 +108,29 @@ T v_smith_ggx_correlated(T NoV, T NoL, A alpha) {
     return 0.5f / (ggxV + ggxL);
 }
 
+// The Blinn-Phong highlight saturate(N.H)^power per lane, the power function chosen once per
+// material: whole powers (the usual Phong exponents) by squaring, others by pow01, fast maths by
+// Schlick's rational; power <= 0 gives 1 (pow(x, 0)).
+struct Highlight {
+    bool powered, fast, whole;
+    float power;
+
+    Highlight(float specularPower, bool fastMath)
+        : powered(specularPower > 0.0f),
+          fast(fastMath),
+          whole(false),
+          power(std::fmin(specularPower, 1e30f)) {
+        whole = power >= 1.0f && power <= 1024.0f && power == std::floor(power);
+    }
+
+    Lanes of(Lanes nDotH) const {
+        return !powered ? splat(1.0f)
+               : fast   ? pow01_fast(nDotH, power)
+               : whole  ? pow01_whole(nDotH, unsigned(power))
+                        : pow01(nDotH, power);
+    }
+};
+
 // Schlick's (1 - VoH)^5: F = f0 + (1 - f0) * weight.
 template <typename T>
 T schlick_weight(T VoH) {
@@ -138,14 +161,6 @@ float distance_attenuation(float distance, float radius, Falloff falloff) {
 
 float spot_cone(glm::vec3 toSurface, glm::vec3 coneDirection, float cosInner, float cosOuter) {
     return cone_weight(saturate(glm::dot(toSurface, coneDirection)), cosInner, cosOuter);
-}
-
-float blinn_phong_specular(glm::vec3 normal, glm::vec3 lightTravel, glm::vec3 toViewer,
-                           float power) {
-    const glm::vec3 h = safe_normalize(-lightTravel + toViewer, normal);
-    const float nh = saturate(glm::dot(normal, h));
-    if (!(power > 0.0f)) return 1.0f;
-    return pow01(nh, std::fmin(power, 1e30f));
 }
 
 // ---- Physically based terms ------------------------------------------------------------------
@@ -301,10 +316,7 @@ void blinn_phong_lanes(const FrameLights& lights, const SurfacePacket& s, glm::v
     const Vec3Packet v = to_viewer(s, cameraPosition);
     Vec3Packet dif = broadcast(lights.ambient), spec{};
     const bool withSpecular = s.specularIntensity > 0.0f;
-    const bool powered = s.specularPower > 0.0f;  // power <= 0: pow(x, 0) = 1
-    const float power = std::fmin(s.specularPower, 1e30f);
-    // Whole powers (the usual Phong exponents) by squaring, others by pow01.
-    const bool whole = power >= 1.0f && power <= 1024.0f && power == std::floor(power);
+    const Highlight highlightOf(s.specularPower, s.fastMath);
     if (Traced) trace->toViewer = v;
     for_each_light_packet(lights, s.position, Traced, [&](const IncidentPacket& in) {
         const Lanes r = saturate(-dot(in.travel, n));
@@ -317,10 +329,7 @@ void blinn_phong_lanes(const FrameLights& lights, const SurfacePacket& s, glm::v
         if (!Traced && (!withSpecular || !any_lane(lit))) return;
         const Vec3Packet h = half_vectors(v, in.travel, n);
         const Lanes nh = saturate(dot(n, h));
-        const Lanes highlight = !powered     ? splat(1.0f)
-                                : s.fastMath ? pow01_fast(nh, power)
-                                : whole      ? pow01_whole(nh, unsigned(power))
-                                             : pow01(nh, power);
+        const Lanes highlight = highlightOf.of(nh);
         const Lanes ws = lit ? in.weight * (s.specularIntensity * highlight) : splat(0.0f);
         if (withSpecular) {
             spec.x += in.radiance.x * ws;
@@ -418,6 +427,14 @@ void shade_pbr_packet(const FrameLights& lights, const SurfacePacket& s, glm::ve
 }
 
 // ---- Shading models, one surface point: a one-lane packet ----------------------------------
+
+float blinn_phong_specular(glm::vec3 normal, glm::vec3 lightTravel, glm::vec3 toViewer,
+                           float power) {
+    // The shading models' own half vector and highlight, on one lane.
+    const Vec3Packet n = broadcast(normal);
+    const Lanes nh = saturate(dot(n, half_vectors(broadcast(toViewer), broadcast(lightTravel), n)));
+    return Highlight(power, false).of(nh)[0];
+}
 
 namespace {
 

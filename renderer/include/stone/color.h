@@ -11,15 +11,6 @@ namespace stone {
 
 using PackedColor = std::uint32_t;  // 0xAARRGGBB
 
-// Per-channel saturating addition (alpha included): each channel is min(a + b, 255).
-PackedColor combine_colors(PackedColor a, PackedColor b);
-// Per-channel product (alpha included): a * b / 255, rounded to nearest.
-PackedColor modulate_colors(PackedColor a, PackedColor b);
-
-// Float versions: combine is saturate(a + b) per channel, modulate is a * b.
-glm::vec3 combine_colors(glm::vec3 a, glm::vec3 b);
-glm::vec3 modulate_colors(glm::vec3 a, glm::vec3 b);
-
 // 0xAARRGGBB <-> RGB in [0, 1] (alpha dropped / set). pack saturates and rounds (inline: resolve
 // packs every pixel of every view each frame).
 glm::vec3 unpack_color(PackedColor c);

@@ -64,7 +64,7 @@ float spot_cone(glm::vec3 toSurface, glm::vec3 coneDirection, float cosInner, fl
 // Blinn-Phong: saturate(dot(N, H))^power with H = normalize(-L + V). H is undefined when the light
 // travels straight at the viewer (-L = -V); safe_normalize then yields N, so the highlight is
 // full (1) there, as its limit from either side. power <= 0 gives 1 (pow(x, 0)), huge powers give 0
-// except for an exact match.
+// except for an exact match. The shading models' own half vector and power, run on one lane.
 float blinn_phong_specular(glm::vec3 normal, glm::vec3 lightTravel, glm::vec3 toViewer,
                            float power);
 
