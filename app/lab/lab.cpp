@@ -822,7 +822,8 @@ void Lab::draw_teaching_overlays(const Rect& shown, ImDrawList* draw,
         const stone::LightTerms& l = p.lights[i];
         std::snprintf(label, sizeof label, "L%zu  N.L %.2f", i, l.nDotL);
         arrow(p.position, l.toLight, 0.12f, IM_COL32(255, 220, 60, 255), label);
-        if (!(l.nDotL > 0.0f)) continue;  // H and R of a light behind the surface mean nothing
+        // H and R of a light behind the surface, or out of its reach, light nothing.
+        if (!(l.nDotL > 0.0f) || !(l.attenuation * l.cone > 0.0f)) continue;
         std::snprintf(label, sizeof label, "H%zu  N.H %.2f", i, l.nDotH);
         arrow(p.position, l.half, 0.09f, IM_COL32(80, 230, 230, 255), label);
         const glm::vec3 r = 2.0f * glm::dot(p.normal, l.toLight) * p.normal - l.toLight;
