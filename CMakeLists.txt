@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(RasterSurfaceStone LANGUAGES CXX)
+project(RasterSurfaceStone VERSION 0.4.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -108,6 +108,7 @@ target_link_libraries(renderer
 add_executable(stonelab-cli app/cli/main.cpp app/cli/accuracy.cpp app/cli/bench_suite.cpp
                             app/cli/host.cpp app/cli/soak.cpp)
 target_include_directories(stonelab-cli PRIVATE app/common)
+target_compile_definitions(stonelab-cli PRIVATE STONE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(stonelab-cli PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json
                                            PkgConfig::STB)
 
@@ -133,9 +134,20 @@ if(STONE_BUILD_LAB)
     app/lab/file_dialog.cpp
     app/lab/view_texture.cpp)
   target_include_directories(stonelab PRIVATE app/common)
+  target_compile_definitions(stonelab PRIVATE STONE_VERSION="${PROJECT_VERSION}")
   target_link_libraries(stonelab PRIVATE lab_core stone_warnings imgui_glfw_gl3
                                          nlohmann_json::nlohmann_json)
 endif()
+
+# ---- Install: cmake --install build [--prefix DIR] -------------------------------------------
+# The binaries find the assets beside themselves (stone::asset_dir), so the tree runs from
+# anywhere.
+install(TARGETS stonelab-cli stone-circle-gen RUNTIME DESTINATION bin)
+if(STONE_BUILD_LAB)
+  install(TARGETS stonelab RUNTIME DESTINATION bin)
+endif()
+install(DIRECTORY assets/ DESTINATION share/raster-surface-stone/assets)
+install(FILES LICENSE README.md DESTINATION share/doc/raster-surface-stone)
 
 # ---- Tests -------------------------------------------------------------------------------------
 enable_testing()

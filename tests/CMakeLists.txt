@@ -35,6 +35,8 @@ add_executable(cli_tests cli_test.cpp)
 target_compile_definitions(cli_tests PRIVATE
   STONE_CLI="$<TARGET_FILE:stonelab-cli>"
   STONE_GEN="$<TARGET_FILE:stone-circle-gen>"
+  STONE_CMAKE="${CMAKE_COMMAND}"
+  STONE_BUILD_DIR="${CMAKE_BINARY_DIR}"
   STONE_ASSETS="${CMAKE_SOURCE_DIR}/assets")
 target_link_libraries(cli_tests PRIVATE renderer stone_warnings GTest::gtest_main)
 add_dependencies(cli_tests stonelab-cli stone-circle-gen)

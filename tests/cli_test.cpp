@@ -184,6 +184,34 @@ TEST(Cli, InspectExplainsThePixelRenderWrites) {
     }
 }
 
+// cmake --install puts the binaries and the assets under a prefix; the installed binaries find
+// the assets beside themselves, from any working folder.
+TEST(Install, TheInstalledBinariesFindTheirAssetsFromAnywhere) {
+    stone::test::TempDir dir;
+    const std::string prefix = dir.file("prefix");
+    const std::string install = std::string(STONE_CMAKE) + " --install " + STONE_BUILD_DIR +
+                                " --prefix " + prefix + " >" + dir.file("log") + " 2>&1";
+    ASSERT_EQ(std::system(install.c_str()), 0) << stone::test::read_file(dir.file("log"));
+    const std::string assets = prefix + "/share/raster-surface-stone/assets";
+    EXPECT_TRUE(std::filesystem::is_regular_file(assets + "/stone_circle.json"));
+    const std::string cli = prefix + "/bin/stonelab-cli";
+    const auto run_installed = [&](const std::string& args) {
+        const std::string cmd = "cd / && " + cli + " " + args + " >" + dir.file("out") + " 2>&1";
+        const int raw = std::system(cmd.c_str());
+        return std::pair{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1,
+                         stone::test::read_file(dir.file("out"))};
+    };
+    const auto [status, version] = run_installed("--version");
+    ASSERT_EQ(status, 0) << version;
+    EXPECT_NE(version.find("assets: " + assets), std::string::npos) << version;
+    const auto [rendered, out] = run_installed("render --size 64x48 --out " + dir.file("a.png"));
+    EXPECT_EQ(rendered, 0) << out;
+    EXPECT_EQ(stone::load_texture(dir.file("a.png")).width, 64);
+    // The build tree's own binary uses the source tree's assets.
+    const CliResult own = run("--version");
+    EXPECT_NE(own.out.find(std::string("assets: ") + STONE_ASSETS), std::string::npos) << own.out;
+}
+
 TEST(StoneCircleGenerator, CommittedAssetsAreItsOutput) {
     stone::test::TempDir dir;
     const std::string cmd = std::string(STONE_GEN) + " " + dir.path() + " >/dev/null";

@@ -62,6 +62,7 @@ const char* kUsage =
     "  accuracy [--out DIR] [--json] [--size WxH] [--frames N] [--model FILE] [--threads N]\n"
     "                        the speed/accuracy ladder against the reference renderer\n"
     "  info MESH [--json]\n"
+    "  --version             the version and the assets folder in use\n"
     "\n"
     "scene options:\n"
     "  --scene FILE          scene JSON (default: the built-in Stone Circle)\n"
@@ -626,6 +627,10 @@ int main(int argc, char** argv) {
         return argc < 2 ? 2 : 0;
     }
     const std::string command = argv[1];
+    if (command == "--version") {
+        std::printf("stonelab-cli %s (assets: %s)\n", STONE_VERSION, stone::asset_dir().c_str());
+        return 0;
+    }
     try {
         Args args(argc, argv, 2);
         if (command == "render") return command_render(args);

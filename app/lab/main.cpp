@@ -39,7 +39,8 @@ const char* kUsage =
     "                        e.g. 2 on a HiDPI display; from 0.5 to 4)\n"
     "  --frame-budget MS     while you drag, orbit or the scene animates, draw with fewer samples\n"
     "                        and a lower render scale where a frame would take longer (default\n"
-    "                        30; 0 = off)\n";
+    "                        30; 0 = off)\n"
+    "  --version             the version and the assets folder in use\n";
 
 struct Options {
     std::string meshPath;
@@ -240,6 +241,10 @@ int main(int argc, char** argv) {
     std::signal(SIGXFSZ, SIG_IGN);
     if (argc > 1 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) {
         std::fputs(kUsage, stdout);
+        return 0;
+    }
+    if (argc > 1 && !std::strcmp(argv[1], "--version")) {
+        std::printf("stonelab %s (assets: %s)\n", STONE_VERSION, stone::asset_dir().c_str());
         return 0;
     }
     try {

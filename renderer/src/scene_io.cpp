@@ -4,6 +4,7 @@
 
 #include <sys/stat.h>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -482,11 +483,25 @@ void copy_scene_settings(const RenderSettings& from, RenderSettings& to) {
     to = kept;
 }
 
+std::string asset_dir() {
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const std::filesystem::path installed =
+            exe.parent_path().parent_path() / "share" / "raster-surface-stone" / "assets";
+        if (std::filesystem::is_regular_file(installed / "stone_circle.json", ec))
+            return installed.string();
+    }
+    return STONE_ASSET_DIR;
+}
+
 std::string builtin_scene_path() {
-    const std::string path = std::string(STONE_ASSET_DIR) + "/stone_circle.json";
+    const std::string path = asset_dir() + "/stone_circle.json";
     struct stat st {};
     if (stat(path.c_str(), &st) != 0)
-        throw Error(path + ": the built-in scene is missing (run from a complete source tree)");
+        throw Error(path +
+                    ": the built-in scene is missing (install with cmake --install, or run from a "
+                    "complete source tree)");
     return path;
 }
 

@@ -36,8 +36,13 @@ void save_scene(const std::string& path, const Scene& scene,
 // Copies the fields a settings section holds; size, threads and time stay `to`'s own.
 void copy_scene_settings(const RenderSettings& from, RenderSettings& to);
 
-// The built-in Stone Circle scene (assets/stone_circle.json), found next to the executable's
-// install or source tree; throws stone::Error if it cannot be found.
+// The folder of the built-in assets: as installed, beside the running binary
+// (<prefix>/bin/../share/raster-surface-stone/assets), so an installed or moved tree runs from
+// anywhere; else the source tree's assets/ (a build tree).
+std::string asset_dir();
+
+// The built-in Stone Circle scene (stone_circle.json in asset_dir()); throws stone::Error if it
+// cannot be found.
 std::string builtin_scene_path();
 
 }  // namespace stone
