@@ -522,8 +522,7 @@ bool Lab::panel_views() {
             CompareSide& s = compareSides_[std::size_t(side)];
             int model = int(s.model);
             ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.3f);
-            if (ImGui::Combo(side == 0 ? "##model" : "##model", &model,
-                             "flat\0Gouraud\0Phong\0physically based\0")) {
+            if (ImGui::Combo("##model", &model, "flat\0Gouraud\0Phong\0physically based\0")) {
                 s.model = stone::ShadingModel(model);
                 changed = true;
             }
