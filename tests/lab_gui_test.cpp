@@ -195,13 +195,26 @@ TEST_F(LabGui, StartsOnTheBuiltinSceneShowingTheOutputAndTheDebugViews) {
     EXPECT_GT(double(lit) / double(output.size()), 0.2);  // the circle fills ~29% of the frame
 
     // Each debug view shows its own picture of the same frame.
-    const char* views[] = {"color", "normals", "depth", "overdraw", "lighting", "uv"};
+    const char* views[] = {"color",    "normals", "depth", "overdraw",
+                           "lighting", "uv",      "setup", "bins"};
     std::vector<std::vector<glm::vec3>> thumbs;
     for (const char* v : views) {
         thumbs.push_back(region(s, std::string("thumb_") + v));
-        // The overdraw palette has five colours; every other view is continuous.
-        EXPECT_GE(distinct_colors(thumbs.back()), std::string(v) == "overdraw" ? 4u : 50u) << v;
+        // The overdraw palette has five colours, bins one per tile, setup 16 shades a class;
+        // the others are continuous.
+        const std::string name = v;
+        const std::size_t least = name == "overdraw"                  ? 4u
+                                  : name == "bins" || name == "setup" ? 10u
+                                                                      : 50u;
+        EXPECT_GE(distinct_colors(thumbs.back()), least) << v;
     }
+    // The thumbnails stand in pipeline order, left to right: setup first, the output last.
+    const char* order[] = {"setup",    "bins", "overdraw", "normals",
+                           "lighting", "uv",   "depth",    "color"};
+    for (std::size_t i = 0; i + 1 < std::size(order); ++i)
+        EXPECT_LT(s.rect(std::string("thumb_") + order[i])[0],
+                  s.rect(std::string("thumb_") + order[i + 1])[0])
+            << order[i];
     for (std::size_t a = 0; a < thumbs.size(); ++a)
         for (std::size_t b = a + 1; b < thumbs.size(); ++b)
             EXPECT_GT(mean_abs_difference(thumbs[a], thumbs[b]), 0.02f)
