@@ -158,7 +158,9 @@ int run_soak(const std::vector<std::string>& args) {
     stone::Frame frame;
     const stone::Framebuffer& fb = frame.floats;
     Dice dice(seed);
-    const int warmup = std::max(1, frames / 10);
+    // The first fifth: a rare combination (largest size, most samples, most threads, every view)
+    // can first bring its buffers to their final capacity well after the first tenth.
+    const int warmup = std::max(1, frames / 5);
     double warmRss = 0.0, peakAfterWarmup = 0.0;
     int refused = 0;
     for (int f = 0; f < frames; ++f) {
