@@ -5,6 +5,7 @@
 
 #include "stone/color.h"
 #include "stone/error.h"
+#include "stone/mesh_shapes.h"
 #include "temp_dir.h"
 
 namespace stone {
@@ -176,6 +177,38 @@ TEST_F(SceneFiles, BadRenderSettingsNameTheKey) {
     EXPECT_NE(
         error_of(R"({"mesh": "tri.obj", "settings": [1]})").find("settings must be an object"),
         std::string::npos);
+}
+
+// The one way a mesh is opened into a scene (CLI --mesh, the lab's start-up and its Open): at the
+// origin, with its own materials, framed in world space with the scene's fov and up kept.
+TEST(OpeningAMesh, ReplacesTheMeshAtTheOriginAndFramesIt) {
+    Scene scene = load_scene(builtin_scene_path()).scene;
+    scene.worldFromObject = glm::mat4(2.0f);
+    scene.worldFromObject[3] = glm::vec4(10.0f, 0.0f, 0.0f, 1.0f);
+    scene.materialOverride.baseColor = glm::vec3(1.0f, 0.0f, 0.0f);
+    scene.camera.up = {0.0f, 0.0f, 1.0f};
+    scene.camera.fovYDegrees = 35.0f;
+    const std::size_t lights = scene.lights.directional.size();
+    auto box = std::make_shared<Mesh>(make_uv_sphere(200, 0.5f));
+    for (glm::vec3& p : box->positions) p += glm::vec3(3.0f, 0.0f, 0.0f);
+    open_mesh(scene, box, "box.obj", 16.0f / 9.0f);
+    EXPECT_EQ(scene.mesh, box);
+    EXPECT_EQ(scene.meshPath, "box.obj");
+    EXPECT_EQ(scene.worldFromObject, glm::mat4(1.0f));
+    EXPECT_FALSE(scene.materialOverride.baseColor);
+    EXPECT_EQ(scene.lights.directional.size(), lights);
+    EXPECT_EQ(scene.camera.up, glm::vec3(0.0f, 0.0f, 1.0f));
+    EXPECT_EQ(scene.camera.fovYDegrees, 35.0f);
+    EXPECT_NEAR(glm::length(scene.camera.target - glm::vec3(3.0f, 0.0f, 0.0f)), 0.0f, 1e-4f);
+    const float distance = glm::length(scene.camera.eye - scene.camera.target);
+    EXPECT_GT(distance, 0.5f);
+    EXPECT_LT(scene.camera.nearPlane, distance - 0.5f);
+    EXPECT_GT(scene.camera.farPlane, distance + 0.5f);
+
+    // frame_mesh frames the mesh where its transform puts it.
+    scene.worldFromObject[3] = glm::vec4(0.0f, 5.0f, 0.0f, 1.0f);
+    frame_mesh(scene, 1.0f);
+    EXPECT_NEAR(glm::length(scene.camera.target - glm::vec3(3.0f, 5.0f, 0.0f)), 0.0f, 1e-4f);
 }
 
 }  // namespace

@@ -66,8 +66,9 @@ const char* kUsage =
     "\n"
     "scene options:\n"
     "  --scene FILE          scene JSON (default: the built-in Stone Circle)\n"
-    "  --mesh FILE           replace the scene's mesh (.obj .ply .off .stl .gltf .glb); frames it\n"
-    "                        unless --eye is given\n"
+    "  --mesh FILE           replace the scene's mesh (.obj .ply .off .stl .gltf .glb) at the\n"
+    "                        origin with its own materials, framed (--eye/--target move it), as\n"
+    "                        the lab opens one\n"
     "  --sphere N            replace the mesh with a UV sphere of about N triangles covering\n"
     "                        ~31% of the frame (the benchmark sphere)\n"
     "  --lod SHARE           decimate the mesh to that share of its triangles (0..1]\n"
@@ -252,11 +253,8 @@ struct SceneOptions {
         if (!meshPath.empty()) {
             stone::LoadedMesh mesh = stone::load_mesh(meshPath);
             for (const std::string& w : mesh.warnings) std::cerr << "warning: " << w << "\n";
-            if (!eye)
-                scene.camera = stone::frame_bounds(stone::compute_bounds(mesh.mesh),
-                                                   scene.camera.fovYDegrees, aspect);
-            scene.mesh = std::make_shared<const stone::Mesh>(std::move(mesh.mesh));
-            scene.meshPath = meshPath;
+            stone::open_mesh(scene, std::make_shared<const stone::Mesh>(std::move(mesh.mesh)),
+                             meshPath, aspect);
         }
         if (sphereTriangles > 0) {
             // The benchmark sphere: radius 1, seen from 3.05 units so it covers ~31% of a 16:9

@@ -886,11 +886,10 @@ void Lab::poll_load() {
                     out->scene->settings);  // mesh path already absolute
     } else {
         warnings_ = out->mesh->warnings;
-        scene_.mesh = std::make_shared<const stone::Mesh>(std::move(out->mesh->mesh));
-        scene_.meshPath = absolute;
-        scene_.worldFromObject = glm::mat4(1.0f);
-        scene_.materialOverride = {};
-        frame_mesh();
+        stone::open_mesh(scene_, std::make_shared<const stone::Mesh>(std::move(out->mesh->mesh)),
+                         absolute, aspect());
+        orbit_ = orbit_from_camera(scene_.camera);
+        homeCamera_ = scene_.camera;
     }
     for (const std::string& w : warnings_) std::fprintf(stderr, "warning: %s\n", w.c_str());
     status_ = "loaded " + out->path + " (" + mesh_size_text(*scene_.mesh) +
@@ -945,20 +944,12 @@ void Lab::poll_accuracy() {
     statusIsError_ = false;
 }
 
+float Lab::aspect() const {
+    return settings_.height > 0 ? float(settings_.width) / float(settings_.height) : 16.0f / 9.0f;
+}
+
 void Lab::frame_mesh() {
-    if (!scene_.mesh) return;
-    const float aspect =
-        settings_.height > 0 ? float(settings_.width) / float(settings_.height) : 16.0f / 9.0f;
-    stone::Bounds b = stone::compute_bounds(*scene_.mesh);
-    const glm::vec3 lo = glm::vec3(scene_.worldFromObject * glm::vec4(b.min, 1.0f));
-    const glm::vec3 hi = glm::vec3(scene_.worldFromObject * glm::vec4(b.max, 1.0f));
-    b.min = glm::min(lo, hi);
-    b.max = glm::max(lo, hi);
-    stone::Camera framed = stone::frame_bounds(b, scene_.camera.fovYDegrees, aspect);
-    scene_.camera.nearPlane = framed.nearPlane;
-    scene_.camera.farPlane = framed.farPlane;
-    scene_.camera.eye = framed.eye;
-    scene_.camera.target = framed.target;
+    stone::frame_mesh(scene_, aspect());
     orbit_ = orbit_from_camera(scene_.camera);
     homeCamera_ = scene_.camera;
 }

@@ -136,7 +136,8 @@ class Lab {
     void adopt_scene(stone::Scene scene, const std::optional<stone::RenderSettings>& settings);
     // The scene as shown: the orbited camera.
     stone::Scene shown_scene() const;
-    void frame_mesh();
+    void frame_mesh();     // F: stone::frame_mesh, and the orbit and home view follow
+    float aspect() const;  // of the frame drawn
     void poll_accuracy();
     void write_screenshot(const std::string& path);
     // The file F12 writes next: the screenshot path's stem (or "stonelab") and the local time.

@@ -106,11 +106,8 @@ stone::LoadedScene starting_scene(const Options& o, float aspect) {
     if (!o.meshPath.empty()) {
         stone::LoadedMesh mesh = stone::load_mesh(o.meshPath);
         for (const std::string& w : mesh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-        const stone::Camera framed =
-            stone::frame_bounds(stone::compute_bounds(mesh.mesh), scene.camera.fovYDegrees, aspect);
-        scene.camera = framed;
-        scene.mesh = std::make_shared<const stone::Mesh>(std::move(mesh.mesh));
-        scene.meshPath = fs::absolute(o.meshPath).string();
+        stone::open_mesh(scene, std::make_shared<const stone::Mesh>(std::move(mesh.mesh)),
+                         fs::absolute(o.meshPath).string(), aspect);
     }
     return loaded;
 }

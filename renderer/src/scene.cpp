@@ -50,6 +50,29 @@ Camera frame_bounds(const Bounds& b, float fovYDegrees, float aspect) {
     return c;
 }
 
+void frame_mesh(Scene& scene, float aspect) {
+    if (!scene.mesh) return;
+    Bounds b = compute_bounds(*scene.mesh);
+    const glm::vec3 lo = glm::vec3(scene.worldFromObject * glm::vec4(b.min, 1.0f));
+    const glm::vec3 hi = glm::vec3(scene.worldFromObject * glm::vec4(b.max, 1.0f));
+    b.min = glm::min(lo, hi);
+    b.max = glm::max(lo, hi);
+    const Camera framed = frame_bounds(b, scene.camera.fovYDegrees, aspect);
+    scene.camera.eye = framed.eye;
+    scene.camera.target = framed.target;
+    scene.camera.nearPlane = framed.nearPlane;
+    scene.camera.farPlane = framed.farPlane;
+}
+
+void open_mesh(Scene& scene, std::shared_ptr<const Mesh> mesh, const std::string& path,
+               float aspect) {
+    scene.mesh = std::move(mesh);
+    scene.meshPath = path;
+    scene.worldFromObject = glm::mat4(1.0f);
+    scene.materialOverride = {};
+    frame_mesh(scene, aspect);
+}
+
 Material apply_override(const Material& m, const MaterialOverride& o) {
     Material r = m;
     if (o.baseColor) r.baseColor = *o.baseColor;

@@ -67,6 +67,16 @@ struct Scene {
 
 Material apply_override(const Material& material, const MaterialOverride& override);
 
+// The scene's camera moved to fit its mesh's bounds in world space (worldFromObject applied), in
+// frame_bounds' three-quarter view: eye, target, near and far change, the fov and up stay.
+void frame_mesh(Scene& scene, float aspect);
+
+// Opening a mesh into a scene, the one way the CLI and the lab do it: the mesh replaces the
+// scene's at the origin (the old mesh's transform and material override go with it), keeps the
+// scene's lights, and is framed (frame_mesh).
+void open_mesh(Scene& scene, std::shared_ptr<const Mesh> mesh, const std::string& path,
+               float aspect);
+
 const char* to_string(ShadingModel model);
 std::optional<ShadingModel> parse_shading_model(const std::string& name);
 
