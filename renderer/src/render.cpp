@@ -197,6 +197,73 @@ void check_frame_size(int width, int height) {
                     "x" + std::to_string(height) + ")");
 }
 
+namespace {
+
+// The frame's tiles: kTileSize squares over the drawn frame, and the setup chunks binned into them.
+struct TileGrid {
+    int tilesX = 0, tilesY = 0, count = 0;
+    int chunks = 0;  // setup chunks (0 when nothing is in view)
+};
+
+// What every tile of a frame reads: the frame-wide choices the tile loop shares.
+struct TilePass {
+    const FrameUniforms& u;
+    const FrameRequest& request;
+    const FrameFormat& format;
+    Frame& frame;
+    TileGrid grid;
+    int drawnWidth, drawnHeight;
+    int samples;
+    std::uint32_t buffers;  // DebugBuffer bits the views need
+    bool wholeTiles;        // every pixel of a tile in its storage (supersampling, floats)
+    bool binsWanted;
+    std::uint32_t mostBinned;  // the busiest tile's triangles (the bins view)
+    glm::ivec2 inspected;      // the inspected drawn pixel; -1 = none
+    std::optional<FragmentTrace>& trace;
+};
+
+// Throws stone::Error for settings outside their documented ranges and a scene without a mesh.
+void check_render_settings(const Scene& scene, const RenderSettings& settings) {
+    check_frame_size(settings.width, settings.height);
+    if (!scene.mesh) throw Error("scene has no mesh");
+    if (settings.subpixelBits != 4 && settings.subpixelBits != 8)
+        throw Error("subpixel bits must be 4 or 8 (got " + std::to_string(settings.subpixelBits) +
+                    ")");
+    if (settings.supersample != 1 && settings.supersample != 2 && settings.supersample != 4)
+        throw Error("supersampling must be 1, 2 or 4 samples per axis (got " +
+                    std::to_string(settings.supersample) + ")");
+    if (!(settings.renderScale >= 1.0f / 16.0f && settings.renderScale <= 1.0f))
+        throw Error("render scale must be between 1/16 and 1 (got " +
+                    std::to_string(settings.renderScale) + ")");
+    if (!(settings.pointSize >= 1.0f && settings.pointSize <= 64.0f))
+        throw Error("point size must be between 1 and 64 pixels (got " +
+                    std::to_string(settings.pointSize) + ")");
+}
+
+// Each image the request asks for sized (the others emptied), and the float buffers.
+void size_outputs(const FrameRequest& request, const RenderSettings& settings,
+                  const FrameFormat& format, std::uint32_t buffers, Frame& frame) {
+    int thumbnailWidth = 0, thumbnailHeight = 0;
+    view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
+              thumbnailWidth, thumbnailHeight);
+    for (int v = 0; v < kViewCount; ++v) {
+        size_image(frame.views[v], request.views & view_bit(View(v)), settings.width,
+                   settings.height);
+        size_image(frame.thumbnails[v], request.thumbnails & view_bit(View(v)), thumbnailWidth,
+                   thumbnailHeight);
+    }
+    if (request.floats) {
+        frame.floats.resize(settings.width, settings.height, buffers);
+        frame.floats.linearColor = format.linearColor;
+        frame.floats.nearPlane = format.nearPlane;
+        frame.floats.farPlane = format.farPlane;
+    } else {
+        frame.floats.resize(0, 0, 0);
+    }
+}
+
+}  // namespace
+
 struct Renderer::Impl {
     std::unique_ptr<ThreadPool> pool;
     int poolThreads = -1;  // settings.threads the pool was made for
@@ -224,6 +291,13 @@ struct Renderer::Impl {
     // (kept when the pool is remade, so its memory is not allocated again).
     std::vector<TileScratch> scratch;
     Frame scaled;  // the frame drawn at the render scale, before its images are upscaled
+
+    // The steps of a frame, in order (render() is their outline).
+    bool transform_vertices(const Scene& scene, const FrameUniforms& u, ThreadPool& pool);
+    void set_up_and_bin(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
+                        ThreadPool& pool, RenderStats& stats);
+    void draw_tile(const TilePass& pass, int job, int thread);
+    void finish_depth_views(const FrameRequest& request, Frame& frame, ThreadPool& pool) const;
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
@@ -280,23 +354,153 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
     return stats;
 }
 
+bool Renderer::Impl::transform_vertices(const Scene& scene, const FrameUniforms& u,
+                                        ThreadPool& pool) {
+    const Mesh& mesh = *scene.mesh;
+    if (materialsOf.lock() != scene.mesh) {
+        triangle_materials(mesh, triangleMaterial);
+        vertexMaterial.assign(mesh.positions.size(), 0);
+        for (std::size_t i = 0; i < mesh.triangle_count(); ++i)
+            for (int k = 0; k < 3; ++k)
+                vertexMaterial[mesh.indices[3 * i + k]] = triangleMaterial[i];
+        meshBounds = compute_bounds(mesh);
+        materialsOf = scene.mesh;
+    }
+    const bool nothingInView =
+        outside_view(meshBounds, u.clipFromWorld * u.worldFromObject, u.nearPlane);
+    vertices.resize(mesh.positions.size());
+    pool.parallel_for(
+        nothingInView ? 0 : chunk_count(mesh.positions.size(), kVertexChunk), [&](int c, int) {
+            const std::size_t first = std::size_t(c) * kVertexChunk;
+            const std::size_t last = std::min(first + kVertexChunk, mesh.positions.size());
+            run_vertex_stage(mesh, u, vertexMaterial, first, last, vertices.data() + first);
+        });
+    return !nothingInView;
+}
+
+void Renderer::Impl::set_up_and_bin(const Scene& scene, const FrameUniforms& u,
+                                    const TileGrid& grid, ThreadPool& pool, RenderStats& stats) {
+    const Mesh& mesh = *scene.mesh;
+    const int chunks = grid.chunks;
+    chunkTriangles.resize(chunks);
+    chunkStorage.resize(chunks);
+    chunkCounts.assign(chunks, SetupCounts{});
+    bins.resize(chunks);
+    tileStars.resize(std::size_t(grid.count));
+    // One more job than chunks: the star field's, placing each star in its tile.
+    pool.parallel_for(chunks + 1, [&](int c, int) {
+        if (c == chunks) {
+            const Clock::time_point starsStart = Clock::now();
+            place_star_field(scene.stars, u, grid.tilesX, stars, tileStars);
+            stats.times.starsMs = ms_since(starsStart);
+            return;
+        }
+        const std::size_t first = std::size_t(c) * kTriangleChunk;
+        const std::size_t last = std::min(first + kTriangleChunk, mesh.triangle_count());
+        // The chunk's containers and counts are worked on as locals and put back at the end:
+        // neighbouring chunks' vector and deque headers share cache lines, and two threads
+        // growing them in place fought over those lines on every triangle (setup on the 100k
+        // sphere ran no faster on 2 threads than on 1). Moving keeps the elements where they are.
+        std::vector<RasterTriangle> tris = std::move(chunkTriangles[c]);
+        SetupStorage storage = std::move(chunkStorage[c]);
+        SetupCounts counts;
+        tris.clear();
+        run_primitive_setup(mesh, u, vertices, triangleMaterial, first, last, tris, storage,
+                            counts);
+        std::vector<std::vector<const RasterTriangle*>>& chunkBins = bins[c];
+        chunkBins.resize(grid.count);
+        for (auto& bin : chunkBins) bin.clear();
+        for (const RasterTriangle& r : tris)
+            for (int ty = r.minY / kTileSize; ty <= r.maxY / kTileSize; ++ty)
+                for (int tx = r.minX / kTileSize; tx <= r.maxX / kTileSize; ++tx)
+                    chunkBins[std::size_t(ty) * grid.tilesX + tx].push_back(&r);
+        chunkTriangles[c] = std::move(tris);
+        chunkStorage[c] = std::move(storage);
+        chunkCounts[c] = counts;
+    });
+    for (const SetupCounts& c : chunkCounts) {
+        stats.trianglesCulled += c.culled;
+        stats.trianglesClipped += c.clipped;
+        stats.trianglesDropped += c.dropped;
+        stats.trianglesDrawn += c.drawn;
+    }
+}
+
+void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
+    const Clock::time_point jobStart = Clock::now();
+    const TileGrid& grid = pass.grid;
+    const int tile = (job % grid.tilesY) * grid.tilesX + job / grid.tilesY;
+    const int x0 = (tile % grid.tilesX) * kTileSize;
+    const int y0 = (tile / grid.tilesX) * kTileSize;
+    const int x1 = std::min(x0 + kTileSize, pass.drawnWidth);
+    const int y1 = std::min(y0 + kTileSize, pass.drawnHeight);
+    TileScratch& tileScratch = scratch[std::size_t(thread)];
+    TileVisibility& visibility = tileScratch.visibility;
+    visibility.reset(x0, y0, x1, y1);
+    const std::vector<PlacedStar>& starsHere = tileStars[std::size_t(tile)];
+    bool empty = starsHere.empty() && !pass.wholeTiles;  // background only: no span to draw
+    for (int c = 0; c < grid.chunks && empty; ++c) empty = bins[c][tile].empty();
+    if (!empty) {
+        tileScratch.drawn.prepare(visibility, pass.buffers);
+        if (pass.wholeTiles) visibility.cover_all();
+        for (int c = 0; c < grid.chunks; ++c) {
+            const auto& bin = bins[c][tile];
+            rasterize_into(bin.data(), bin.size(), visibility, tileScratch.drawn);
+        }
+        for (const PlacedStar& star : starsHere) visibility.cover(star.x, star.y, star.x, star.y);
+        const glm::ivec2 at = pass.inspected;
+        const bool here = at.x >= x0 && at.x < x1 && at.y >= y0 && at.y < y1;
+        TileVisibility::Group group;
+        const int groupX = x0 + (at.x - x0) / kLanes * kLanes;
+        if (here) group = visibility.groups[visibility.group(groupX, at.y)];
+        tileShaded[tile] = shade_tile(pass.u, visibility, tileScratch.drawn);
+        if (here && group.triangle[at.x - groupX])
+            trace_fragment(pass.u, visibility, group, at.x - groupX, pass.trace.emplace());
+        draw_stars(starsHere, visibility, tileScratch.drawn);
+    }
+
+    // Resolve: the tile's pixels into every image asked for, while they are in cache.
+    PixelRect pixels = pixels_of(tileScratch.drawn, x0, y0, x1, y1, visibility.row_stride(),
+                                 pass.u.background, &visibility);
+    if (pass.binsWanted) {
+        pixels.binned = true;
+        pixels.binShare = pass.mostBinned
+                              ? float(tileTriangles[std::size_t(tile)]) / float(pass.mostBinned)
+                              : 0.0f;
+    }
+    if (pass.samples > 1) pixels = downsample(pixels, pass.samples, tileScratch.reduced);
+    const FrameRequest& request = pass.request;
+    if (request.floats) copy_floats(pixels, pass.frame.floats);
+    for (int v = 0; v < kViewCount; ++v) {
+        if (request.views & view_bit(View(v)))
+            resolve_rect(pixels, pass.format, View(v), pass.frame.views[v], tileDepth[tile]);
+        if (request.thumbnails & view_bit(View(v)))
+            resolve_rect(pixels, pass.format, View(v), pass.frame.thumbnails[v],
+                         tileThumbnailDepth[tile]);
+    }
+    nextJobCost[std::size_t(job)] = float(ms_since(jobStart));
+}
+
+void Renderer::Impl::finish_depth_views(const FrameRequest& request, Frame& frame,
+                                        ThreadPool& pool) const {
+    // The depth view's grey levels, once the tiles' ranges are known.
+    const auto finish = [&](Image8& image, const std::vector<DepthRange>& ranges) {
+        DepthRange range;
+        for (const DepthRange& r : ranges) range.add(r);
+        constexpr int kRows = 64;
+        pool.parallel_for(chunk_count(std::size_t(image.height), kRows), [&](int c, int) {
+            finish_depth(image, range, c * kRows, std::min(image.height, (c + 1) * kRows));
+        });
+    };
+    if (request.views & view_bit(View::Depth)) finish(frame.views[int(View::Depth)], tileDepth);
+    if (request.thumbnails & view_bit(View::Depth))
+        finish(frame.thumbnails[int(View::Depth)], tileThumbnailDepth);
+}
+
 RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
                              const FrameRequest& request, Frame& frame) {
     const Clock::time_point frameStart = Clock::now();
-    check_frame_size(settings.width, settings.height);
-    if (!scene.mesh) throw Error("scene has no mesh");
-    if (settings.subpixelBits != 4 && settings.subpixelBits != 8)
-        throw Error("subpixel bits must be 4 or 8 (got " + std::to_string(settings.subpixelBits) +
-                    ")");
-    if (settings.supersample != 1 && settings.supersample != 2 && settings.supersample != 4)
-        throw Error("supersampling must be 1, 2 or 4 samples per axis (got " +
-                    std::to_string(settings.supersample) + ")");
-    if (!(settings.renderScale >= 1.0f / 16.0f && settings.renderScale <= 1.0f))
-        throw Error("render scale must be between 1/16 and 1 (got " +
-                    std::to_string(settings.renderScale) + ")");
-    if (!(settings.pointSize >= 1.0f && settings.pointSize <= 64.0f))
-        throw Error("point size must be between 1 and 64 pixels (got " +
-                    std::to_string(settings.pointSize) + ")");
+    check_render_settings(scene, settings);
     Impl& s = *impl_;
     if (!scene.mesh->points.empty()) {
         Scene squares;
@@ -324,7 +528,6 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     ThreadPool& pool = *s.pool;
     if (s.scratch.size() < std::size_t(pool.size())) s.scratch.resize(std::size_t(pool.size()));
     const FrameUniforms u = make_uniforms(scene, drawn);
-
     RenderStats stats;
     stats.trianglesIn = mesh.triangle_count();
 
@@ -332,118 +535,42 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     const std::uint32_t buffers = buffers_for_views(request.views | request.thumbnails);
     const FrameFormat format{settings.width, settings.height, scene.shading == ShadingModel::Pbr,
                              scene.camera.nearPlane, scene.camera.farPlane};
-    int thumbnailWidth = 0, thumbnailHeight = 0;
-    view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
-              thumbnailWidth, thumbnailHeight);
-    for (int v = 0; v < kViewCount; ++v) {
-        size_image(frame.views[v], request.views & view_bit(View(v)), settings.width,
-                   settings.height);
-        size_image(frame.thumbnails[v], request.thumbnails & view_bit(View(v)), thumbnailWidth,
-                   thumbnailHeight);
-    }
-    if (request.floats) {
-        frame.floats.resize(settings.width, settings.height, buffers);
-        frame.floats.linearColor = format.linearColor;
-        frame.floats.nearPlane = format.nearPlane;
-        frame.floats.farPlane = format.farPlane;
-    } else {
-        frame.floats.resize(0, 0, 0);
-    }
-    // Supersampled tiles and float copies want every pixel of the tile in its storage.
-    const bool wholeTiles = samples > 1 || request.floats;
+    size_outputs(request, settings, format, buffers, frame);
     // The inspected pixel's first sample, in the drawn frame (outside it: none).
     const bool inspecting = request.inspect && request.inspect->x >= 0 && request.inspect->y >= 0 &&
                             request.inspect->x < settings.width &&
                             request.inspect->y < settings.height;
-    const glm::ivec2 inspected = inspecting ? *request.inspect * samples : glm::ivec2(-1);
     std::optional<FragmentTrace> trace;
 
     // ---- Vertex stage
     Clock::time_point t = Clock::now();
-    if (s.materialsOf.lock() != scene.mesh) {
-        triangle_materials(mesh, s.triangleMaterial);
-        s.vertexMaterial.assign(mesh.positions.size(), 0);
-        for (std::size_t i = 0; i < mesh.triangle_count(); ++i)
-            for (int k = 0; k < 3; ++k)
-                s.vertexMaterial[mesh.indices[3 * i + k]] = s.triangleMaterial[i];
-        s.meshBounds = compute_bounds(mesh);
-        s.materialsOf = scene.mesh;
-    }
-    const bool nothingInView =
-        outside_view(s.meshBounds, u.clipFromWorld * u.worldFromObject, u.nearPlane);
-    s.vertices.resize(mesh.positions.size());
-    pool.parallel_for(
-        nothingInView ? 0 : chunk_count(mesh.positions.size(), kVertexChunk), [&](int c, int) {
-            const std::size_t first = std::size_t(c) * kVertexChunk;
-            const std::size_t last = std::min(first + kVertexChunk, mesh.positions.size());
-            run_vertex_stage(mesh, u, s.vertexMaterial, first, last, s.vertices.data() + first);
-        });
+    const bool inView = s.transform_vertices(scene, u, pool);
     stats.times.vertexMs = ms_since(t);
 
     // ---- Primitive setup and binning
     t = Clock::now();
-    const int tilesX = (drawn.width + kTileSize - 1) / kTileSize;
-    const int tilesY = (drawn.height + kTileSize - 1) / kTileSize;
-    const int tileCount = tilesX * tilesY;
-    const int chunks = nothingInView ? 0 : chunk_count(mesh.triangle_count(), kTriangleChunk);
-    if (nothingInView) stats.trianglesDropped = mesh.triangle_count();
-    s.chunkTriangles.resize(chunks);
-    s.chunkStorage.resize(chunks);
-    s.chunkCounts.assign(chunks, SetupCounts{});
-    s.bins.resize(chunks);
-    s.tileStars.resize(std::size_t(tileCount));
-    // One more job than chunks: the star field's, placing each star in its tile.
-    pool.parallel_for(chunks + 1, [&](int c, int) {
-        if (c == chunks) {
-            const Clock::time_point starsStart = Clock::now();
-            place_star_field(scene.stars, u, tilesX, s.stars, s.tileStars);
-            stats.times.starsMs = ms_since(starsStart);
-            return;
-        }
-        const std::size_t first = std::size_t(c) * kTriangleChunk;
-        const std::size_t last = std::min(first + kTriangleChunk, mesh.triangle_count());
-        // The chunk's containers and counts are worked on as locals and put back at the end:
-        // neighbouring chunks' vector and deque headers share cache lines, and two threads
-        // growing them in place fought over those lines on every triangle (setup on the 100k
-        // sphere ran no faster on 2 threads than on 1). Moving keeps the elements where they are.
-        std::vector<RasterTriangle> tris = std::move(s.chunkTriangles[c]);
-        SetupStorage storage = std::move(s.chunkStorage[c]);
-        SetupCounts counts;
-        tris.clear();
-        run_primitive_setup(mesh, u, s.vertices, s.triangleMaterial, first, last, tris, storage,
-                            counts);
-        std::vector<std::vector<const RasterTriangle*>>& bins = s.bins[c];
-        bins.resize(tileCount);
-        for (auto& bin : bins) bin.clear();
-        for (const RasterTriangle& r : tris)
-            for (int ty = r.minY / kTileSize; ty <= r.maxY / kTileSize; ++ty)
-                for (int tx = r.minX / kTileSize; tx <= r.maxX / kTileSize; ++tx)
-                    bins[std::size_t(ty) * tilesX + tx].push_back(&r);
-        s.chunkTriangles[c] = std::move(tris);
-        s.chunkStorage[c] = std::move(storage);
-        s.chunkCounts[c] = counts;
-    });
+    TileGrid grid;
+    grid.tilesX = (drawn.width + kTileSize - 1) / kTileSize;
+    grid.tilesY = (drawn.height + kTileSize - 1) / kTileSize;
+    grid.count = grid.tilesX * grid.tilesY;
+    grid.chunks = inView ? chunk_count(mesh.triangle_count(), kTriangleChunk) : 0;
+    if (!inView) stats.trianglesDropped = mesh.triangle_count();
+    s.set_up_and_bin(scene, u, grid, pool, stats);
     // The binning view: each tile's triangles, against the most any tile holds.
     const bool binsWanted = (request.views | request.thumbnails) & view_bit(View::Bins);
-    s.tileTriangles.assign(binsWanted ? std::size_t(tileCount) : 0, 0);
-    for (int c = 0; c < chunks && binsWanted; ++c)
-        for (int tile = 0; tile < tileCount; ++tile)
+    s.tileTriangles.assign(binsWanted ? std::size_t(grid.count) : 0, 0);
+    for (int c = 0; c < grid.chunks && binsWanted; ++c)
+        for (int tile = 0; tile < grid.count; ++tile)
             s.tileTriangles[std::size_t(tile)] += std::uint32_t(s.bins[c][tile].size());
     const std::uint32_t mostBinned =
         binsWanted ? *std::max_element(s.tileTriangles.begin(), s.tileTriangles.end()) : 0;
-    for (const SetupCounts& c : s.chunkCounts) {
-        stats.trianglesCulled += c.culled;
-        stats.trianglesClipped += c.clipped;
-        stats.trianglesDropped += c.dropped;
-        stats.trianglesDrawn += c.drawn;
-    }
     stats.times.setupMs = ms_since(t);
 
     // ---- Rasterization, pixel stage, output merge, resolve
     t = Clock::now();
-    s.tileShaded.assign(tileCount, 0);
-    s.tileDepth.assign(tileCount, DepthRange{});
-    s.tileThumbnailDepth.assign(tileCount, DepthRange{});
+    s.tileShaded.assign(grid.count, 0);
+    s.tileDepth.assign(grid.count, DepthRange{});
+    s.tileThumbnailDepth.assign(grid.count, DepthRange{});
     // Jobs number the tiles column by column. The pool gives each thread a run of consecutive
     // jobs, so a thread draws a band of columns, mostly the same band every frame (its part of
     // the images stays in its core's cache instead of moving between cores), and threads helping
@@ -451,78 +578,29 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     // cache line at their border in every row). Row-major order with items handed out one by one
     // ran 2 threads only 1.35x faster than 1 on the built-in scene, Gouraud 1.05x.
     // Each job's time this frame splits the jobs between the threads next frame.
-    const bool costKnown = s.jobCost.size() == std::size_t(tileCount);
-    s.nextJobCost.assign(std::size_t(tileCount), 0.0f);
+    const bool costKnown = s.jobCost.size() == std::size_t(grid.count);
+    s.nextJobCost.assign(std::size_t(grid.count), 0.0f);
+    // Supersampled tiles and float copies want every pixel of the tile in its storage.
+    const TilePass pass{.u = u,
+                        .request = request,
+                        .format = format,
+                        .frame = frame,
+                        .grid = grid,
+                        .drawnWidth = drawn.width,
+                        .drawnHeight = drawn.height,
+                        .samples = samples,
+                        .buffers = buffers,
+                        .wholeTiles = samples > 1 || request.floats,
+                        .binsWanted = binsWanted,
+                        .mostBinned = mostBinned,
+                        .inspected = inspecting ? *request.inspect * samples : glm::ivec2(-1),
+                        .trace = trace};
     pool.parallel_for(
-        tileCount,
-        [&](int job, int thread) {
-            const Clock::time_point jobStart = Clock::now();
-            const int tile = (job % tilesY) * tilesX + job / tilesY;
-            const int x0 = (tile % tilesX) * kTileSize;
-            const int y0 = (tile / tilesX) * kTileSize;
-            const int x1 = std::min(x0 + kTileSize, drawn.width);
-            const int y1 = std::min(y0 + kTileSize, drawn.height);
-            TileScratch& scratch = s.scratch[std::size_t(thread)];
-            TileVisibility& visibility = scratch.visibility;
-            visibility.reset(x0, y0, x1, y1);
-            const std::vector<PlacedStar>& stars = s.tileStars[std::size_t(tile)];
-            bool empty = stars.empty() && !wholeTiles;  // background only: no span to draw
-            for (int c = 0; c < chunks && empty; ++c) empty = s.bins[c][tile].empty();
-            if (!empty) {
-                scratch.drawn.prepare(visibility, buffers);
-                if (wholeTiles) visibility.cover_all();
-                for (int c = 0; c < chunks; ++c) {
-                    const auto& bin = s.bins[c][tile];
-                    rasterize_into(bin.data(), bin.size(), visibility, scratch.drawn);
-                }
-                for (const PlacedStar& star : stars)
-                    visibility.cover(star.x, star.y, star.x, star.y);
-                const bool here =
-                    inspected.x >= x0 && inspected.x < x1 && inspected.y >= y0 && inspected.y < y1;
-                TileVisibility::Group group;
-                const int groupX = x0 + (inspected.x - x0) / kLanes * kLanes;
-                if (here) group = visibility.groups[visibility.group(groupX, inspected.y)];
-                s.tileShaded[tile] = shade_tile(u, visibility, scratch.drawn);
-                if (here && group.triangle[inspected.x - groupX])
-                    trace_fragment(u, visibility, group, inspected.x - groupX, trace.emplace());
-                draw_stars(stars, visibility, scratch.drawn);
-            }
-
-            // Resolve: the tile's pixels into every image asked for, while they are in cache.
-            PixelRect pixels = pixels_of(scratch.drawn, x0, y0, x1, y1, visibility.row_stride(),
-                                         u.background, &visibility);
-            if (binsWanted) {
-                pixels.binned = true;
-                pixels.binShare =
-                    mostBinned ? float(s.tileTriangles[std::size_t(tile)]) / float(mostBinned)
-                               : 0.0f;
-            }
-            if (samples > 1) pixels = downsample(pixels, samples, scratch.reduced);
-            if (request.floats) copy_floats(pixels, frame.floats);
-            for (int v = 0; v < kViewCount; ++v) {
-                if (request.views & view_bit(View(v)))
-                    resolve_rect(pixels, format, View(v), frame.views[v], s.tileDepth[tile]);
-                if (request.thumbnails & view_bit(View(v)))
-                    resolve_rect(pixels, format, View(v), frame.thumbnails[v],
-                                 s.tileThumbnailDepth[tile]);
-            }
-            s.nextJobCost[std::size_t(job)] = float(ms_since(jobStart));
-        },
+        grid.count, [&](int job, int thread) { s.draw_tile(pass, job, thread); },
         costKnown ? &s.jobCost : nullptr);
     std::swap(s.jobCost, s.nextJobCost);
     for (std::uint64_t n : s.tileShaded) stats.pixelsShaded += n;
-    // The depth view's grey levels, once the tiles' ranges are known.
-    const auto finish = [&](Image8& image, const std::vector<DepthRange>& ranges) {
-        DepthRange range;
-        for (const DepthRange& r : ranges) range.add(r);
-        constexpr int kRows = 64;
-        pool.parallel_for(chunk_count(std::size_t(image.height), kRows), [&](int c, int) {
-            finish_depth(image, range, c * kRows, std::min(image.height, (c + 1) * kRows));
-        });
-    };
-    if (request.views & view_bit(View::Depth)) finish(frame.views[int(View::Depth)], s.tileDepth);
-    if (request.thumbnails & view_bit(View::Depth))
-        finish(frame.thumbnails[int(View::Depth)], s.tileThumbnailDepth);
+    s.finish_depth_views(request, frame, pool);
     stats.times.rasterMs = ms_since(t);
     frame.inspection = PixelInspection{};
     if (inspecting) {
