@@ -2,7 +2,6 @@
 // screenshot state holds it, with the same keys (docs/lighting.md lists them).
 #pragma once
 
-#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 

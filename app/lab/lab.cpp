@@ -433,11 +433,17 @@ void Lab::draw_view_image(const ViewTexture& t, const Rect& area, Rect& shown) {
                       "rendering...");
         return;
     }
+    draw_opaque_image(t, ImVec2(shown.x, shown.y), ImVec2(shown.x + shown.w, shown.y + shown.h),
+                      0.0f);
+}
+
+void Lab::draw_opaque_image(const ViewTexture& t, const ImVec2& from, const ImVec2& to, float u0) {
+    ImDrawList* draw = ImGui::GetWindowDrawList();
     // The image is opaque: drawn without blending, so a software OpenGL (llvmpipe under Xvfb,
     // whose threads share the cores with the rasterizer) does not read back what lies under it.
     draw->AddCallback([](const ImDrawList*, const ImDrawCmd*) { glDisable(GL_BLEND); }, nullptr);
-    draw->AddImage(ImTextureID(std::uintptr_t(t.id())), ImVec2(shown.x, shown.y),
-                   ImVec2(shown.x + shown.w, shown.y + shown.h));
+    draw->AddImage(ImTextureID(std::uintptr_t(t.id())), from, to, ImVec2(u0, 0.0f),
+                   ImVec2(1.0f, 1.0f));
     draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
 }
 
@@ -463,11 +469,11 @@ void Lab::draw_views(bool& changed) {
     // The main view's aspect (side by side, each side is half of it): the thumbnails' height
     // follows it, and the view's height the thumbnails'.
     const float sides = layout_ == Layout::Single && compare_ == Compare::SideBySide ? 2.0f : 1.0f;
-    const float aspect =
+    const float viewAspect =
         shown_.height > 0 ? sides * float(shown_.width) / float(shown_.height) : 16.0f / 9.0f;
     const float thumbH =
         showThumbnails_
-            ? std::clamp(thumbW / aspect, std::min(px(20.0f), all.h * 0.3f), all.h * 0.3f)
+            ? std::clamp(thumbW / viewAspect, std::min(px(20.0f), all.h * 0.3f), all.h * 0.3f)
             : 0.0f;
     // Two lines under each thumbnail: its place and stage in the pipeline, then the view.
     const float labelH = showThumbnails_ ? 2.0f * ImGui::GetTextLineHeightWithSpacing() : 0.0f;
@@ -584,12 +590,8 @@ void Lab::draw_comparison(const Rect& viewport, ImDrawList* draw) {
         draw_view_image(a, viewport, shown);
         if (haveB) {
             const float x = shown.x + wipe_ * shown.w;
-            draw->AddCallback([](const ImDrawList*, const ImDrawCmd*) { glDisable(GL_BLEND); },
-                              nullptr);
-            draw->AddImage(ImTextureID(std::uintptr_t(compareTexture_->id())), ImVec2(x, shown.y),
-                           ImVec2(shown.x + shown.w, shown.y + shown.h), ImVec2(wipe_, 0.0f),
-                           ImVec2(1.0f, 1.0f));
-            draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+            draw_opaque_image(*compareTexture_, ImVec2(x, shown.y),
+                              ImVec2(shown.x + shown.w, shown.y + shown.h), wipe_);
             draw->AddLine(ImVec2(x, shown.y), ImVec2(x, shown.y + shown.h), white, px(2.0f));
             draw->AddCircleFilled(ImVec2(x, shown.y + shown.h * 0.5f), px(7.0f), white);
             layoutRects_["wipe_divider"] = {x - px(7), shown.y, px(14), shown.h};
@@ -888,8 +890,7 @@ void Lab::poll_load() {
         warnings_ = out->mesh->warnings;
         stone::open_mesh(scene_, std::make_shared<const stone::Mesh>(std::move(out->mesh->mesh)),
                          absolute, aspect());
-        orbit_ = orbit_from_camera(scene_.camera);
-        homeCamera_ = scene_.camera;
+        adopt_camera();
     }
     for (const std::string& w : warnings_) std::fprintf(stderr, "warning: %s\n", w.c_str());
     status_ = "loaded " + out->path + " (" + mesh_size_text(*scene_.mesh) +
@@ -904,9 +905,13 @@ void Lab::poll_load() {
 
 void Lab::adopt_scene(stone::Scene scene, const std::optional<stone::RenderSettings>& settings) {
     scene_ = std::move(scene);
+    adopt_camera();
+    if (settings) stone::copy_scene_settings(*settings, settings_);
+}
+
+void Lab::adopt_camera() {
     orbit_ = orbit_from_camera(scene_.camera);
     homeCamera_ = scene_.camera;
-    if (settings) stone::copy_scene_settings(*settings, settings_);
 }
 
 stone::Scene Lab::shown_scene() const {
@@ -950,8 +955,7 @@ float Lab::aspect() const {
 
 void Lab::frame_mesh() {
     stone::frame_mesh(scene_, aspect());
-    orbit_ = orbit_from_camera(scene_.camera);
-    homeCamera_ = scene_.camera;
+    adopt_camera();
 }
 
 // ---- 5. Screenshots ----------------------------------------------------------------------------

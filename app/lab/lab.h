@@ -110,6 +110,9 @@ class Lab {
     std::vector<KeyPress> keyPresses_;  // since the last frame, in order
     void draw_views(bool& changed);
     void draw_view_image(const ViewTexture& texture, const Rect& area, Rect& shown);
+    // The texture from `from` to `to` (screen), its columns from u0 to 1, drawn without blending.
+    void draw_opaque_image(const ViewTexture& texture, const ImVec2& from, const ImVec2& to,
+                           float u0);
     void draw_overlays(const Rect& shown);
     // The main viewport while comparing (compare_ not Off): side A and B, or their difference.
     void draw_comparison(const Rect& viewport, ImDrawList* draw);
@@ -137,6 +140,7 @@ class Lab {
     // The scene as shown: the orbited camera.
     stone::Scene shown_scene() const;
     void frame_mesh();     // F: stone::frame_mesh, and the orbit and home view follow
+    void adopt_camera();   // the scene's camera becomes the orbit and the home view
     float aspect() const;  // of the frame drawn
     void poll_accuracy();
     void write_screenshot(const std::string& path);

@@ -1,8 +1,10 @@
 // The pixel inspector's account of a pixel, from the pixel stage's trace of its fragment
 // (trace_fragment): the terms come from the shading code that drew the pixel, read off its lanes.
+#include <cstring>
 #include <glm/geometric.hpp>
 
 #include "pipeline.h"
+#include "resolve_rect.h"
 #include "stone/color.h"
 
 namespace stone {
@@ -33,12 +35,12 @@ struct Reader {
     glm::vec3 unit(const Vec3Packet& p) const { return safe_normalize((*this)(p)); }
 };
 
+// The value as the colour view writes it (resolve's own encoding).
 std::array<std::uint8_t, 3> output_bytes(glm::vec3 value, bool linear) {
-    if (linear)
-        return {linear_to_srgb_byte(value.x), linear_to_srgb_byte(value.y),
-                linear_to_srgb_byte(value.z)};
-    const PackedColor p = pack_color(value);
-    return {std::uint8_t(p >> 16), std::uint8_t(p >> 8), std::uint8_t(p)};
+    const std::uint32_t word = color_word(value, linear);
+    std::uint8_t rgba[4];
+    std::memcpy(rgba, &word, 4);
+    return {rgba[0], rgba[1], rgba[2]};
 }
 
 }  // namespace
@@ -95,7 +97,7 @@ PixelInspection inspection_of(const Scene& scene, const FrameUniforms& u,
     const bool flat = u.shading == ShadingModel::Flat;
     const Reader read{gouraud, flat ? 0 : lane, {b[0], b[1], b[2]}};
     const LightSet& lights = scene.lights;
-    out.diffuseSum = u.lights.ambient;
+    glm::vec3 diffuse = u.lights.ambient;  // the Blinn-Phong models' sum before the clamp
     for (const LightTracePacket& l : f.shading.lights) {
         LightTerms terms;
         terms.kind = l.kind;
@@ -121,13 +123,11 @@ PixelInspection inspection_of(const Scene& scene, const FrameUniforms& u,
         terms.highlight = read(l.highlight);
         terms.diffuse = read(l.diffuse);
         terms.specular = read(l.specular);
-        out.diffuseSum += terms.diffuse;
-        out.specularSum += terms.specular;
+        diffuse += terms.diffuse;
         out.lights.push_back(terms);
     }
-    if (u.shading == ShadingModel::Pbr) {
-        out.diffuseSum = out.diffuseClamped = glm::vec3(0.0f);
-    } else {
+    if (u.shading != ShadingModel::Pbr) {
+        out.diffuseSum = diffuse;
         out.diffuseClamped = get_lane(f.diffuse, lane);
         out.specularSum = get_lane(f.specular, lane);
     }

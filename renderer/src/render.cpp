@@ -165,6 +165,15 @@ void size_image(Image8& image, bool wanted, int width, int height) {
     image.rgba.resize(4 * std::size_t(image.width) * std::size_t(image.height));
 }
 
+// The pixel FrameRequest::inspect names, when it lies in the frame.
+std::optional<glm::ivec2> inspected_pixel(const FrameRequest& request,
+                                          const RenderSettings& settings) {
+    if (!request.inspect) return std::nullopt;
+    const glm::ivec2 p = *request.inspect;
+    if (p.x < 0 || p.y < 0 || p.x >= settings.width || p.y >= settings.height) return std::nullopt;
+    return p;
+}
+
 // The inspected pixel's colour as the colour image holds it (when it was asked for).
 void set_inspected_color(PixelInspection& inspection, const Frame& frame, glm::ivec2 pixel,
                          const RenderSettings& settings) {
@@ -314,12 +323,11 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
     // The drawn pixel under the inspected pixel's centre.
     FrameRequest drawnRequest = request;
     if (request.inspect) {
-        const glm::ivec2 p = *request.inspect;
-        const bool inside = p.x >= 0 && p.y >= 0 && p.x < settings.width && p.y < settings.height;
+        const std::optional<glm::ivec2> p = inspected_pixel(request, settings);
         drawnRequest.inspect =
-            inside ? glm::ivec2(int((double(p.x) + 0.5) * drawn.width / settings.width),
-                                int((double(p.y) + 0.5) * drawn.height / settings.height))
-                   : glm::ivec2(-1);
+            p ? glm::ivec2(int((double(p->x) + 0.5) * drawn.width / settings.width),
+                           int((double(p->y) + 0.5) * drawn.height / settings.height))
+              : glm::ivec2(-1);
     }
     RenderStats stats = render(scene, drawn, drawnRequest, s.scaled);
     const Clock::time_point t = Clock::now();
@@ -537,9 +545,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
                              scene.camera.nearPlane, scene.camera.farPlane};
     size_outputs(request, settings, format, buffers, frame);
     // The inspected pixel's first sample, in the drawn frame (outside it: none).
-    const bool inspecting = request.inspect && request.inspect->x >= 0 && request.inspect->y >= 0 &&
-                            request.inspect->x < settings.width &&
-                            request.inspect->y < settings.height;
+    const std::optional<glm::ivec2> inspected = inspected_pixel(request, settings);
     std::optional<FragmentTrace> trace;
 
     // ---- Vertex stage
@@ -593,7 +599,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
                         .wholeTiles = samples > 1 || request.floats,
                         .binsWanted = binsWanted,
                         .mostBinned = mostBinned,
-                        .inspected = inspecting ? *request.inspect * samples : glm::ivec2(-1),
+                        .inspected = inspected ? *inspected * samples : glm::ivec2(-1),
                         .trace = trace};
     pool.parallel_for(
         grid.count, [&](int job, int thread) { s.draw_tile(pass, job, thread); },
@@ -603,10 +609,10 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     s.finish_depth_views(request, frame, pool);
     stats.times.rasterMs = ms_since(t);
     frame.inspection = PixelInspection{};
-    if (inspecting) {
-        frame.inspection = inspection_of(scene, u, trace ? &*trace : nullptr, request.inspect->x,
-                                         request.inspect->y);
-        set_inspected_color(frame.inspection, frame, *request.inspect, settings);
+    if (inspected) {
+        frame.inspection =
+            inspection_of(scene, u, trace ? &*trace : nullptr, inspected->x, inspected->y);
+        set_inspected_color(frame.inspection, frame, *inspected, settings);
     }
 
     stats.times.totalMs = ms_since(frameStart);

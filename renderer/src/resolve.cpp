@@ -196,6 +196,10 @@ void view_size(int frameWidth, int frameHeight, int width, int height, int& outW
     outHeight = height > 0 && height < frameHeight ? height : frameHeight;
 }
 
+std::uint32_t color_word(glm::vec3 color, bool linear) {
+    return linear ? srgb_rgba(color) : rgba(color);
+}
+
 void resolve_rect(const PixelRect& r, const FrameFormat& frame, View view, Image8& image,
                   DepthRange& range) {
     const bool fullSize = image.width == frame.width && image.height == frame.height;
@@ -208,11 +212,12 @@ void resolve_rect(const PixelRect& r, const FrameFormat& frame, View view, Image
                          (view == View::Overdraw && r.overdraw) ||
                          (view == View::Lighting && r.lighting) || (view == View::Uv && r.uv) ||
                          (view == View::Setup && r.setup) || (view == View::Bins && r.binned);
+    // The binning view's one colour for the whole rectangle.
     std::uint8_t bins[4] = {0, 0, 0, 255};
-    magma(r.binShare, bins);
+    if (view == View::Bins) magma(r.binShare, bins);
     std::uint32_t binWord;
     std::memcpy(&binWord, bins, 4);
-    const auto encode = [&](glm::vec3 c) { return frame.linearColor ? srgb_rgba(c) : rgba(c); };
+    const auto encode = [&](glm::vec3 c) { return color_word(c, frame.linearColor); };
     // The word for frame pixel (x, y) of the rectangle.
     const auto word = [&](int x, int y) -> std::uint32_t {
         if (!written) return kBlack;

@@ -58,6 +58,10 @@ struct DepthRange {
     }
 };
 
+// A colour value as the colour view writes it: opaque 8-bit RGBA (bytes R, G, B, A in memory
+// order) in one word, clamped, and sRGB-encoded when the frame holds linear light.
+std::uint32_t color_word(glm::vec3 color, bool linear);
+
 // Writes the pixels of `image` (frame-sized, or a thumbnail as view_size makes it) whose samples
 // lie in `rect`. The depth view is written in two steps: here each pixel gets its eye distance
 // (drawn pixels widen `range`), and finish_depth turns distances into grey levels once the range

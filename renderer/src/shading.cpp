@@ -375,26 +375,25 @@ void pbr_lanes(const FrameLights& lights, const SurfacePacket& s, glm::vec3 came
         const Lanes fresnel = schlick_weight(VoH);
         // Radiance is scaled by pi so intensity 1 on a white Lambert surface reflects 1.
         const Lanes scale = lit ? kPi * NoL * in.weight : splat(0.0f);
+        // A channel's diffuse and specular reflectance, then its outgoing radiance.
+        const auto diffusePart = [&](Lanes diffuseC) { return diffuseC * Fd_Lambert(); };
+        const auto specularPart = [&](Lanes f0C) {
+            return specular * (f0C + (1.0f - f0C) * fresnel);
+        };
         const auto channel = [&](Lanes diffuseC, Lanes f0C, float radiance) {
-            const Lanes fr = specular * (f0C + (1.0f - f0C) * fresnel);
-            return (diffuseC * Fd_Lambert() + fr) * scale * radiance;
+            return (diffusePart(diffuseC) + specularPart(f0C)) * scale * radiance;
         };
         out.x += channel(diffuseColor.x, f0.x, in.radiance.x);
         out.y += channel(diffuseColor.y, f0.y, in.radiance.y);
         out.z += channel(diffuseColor.z, f0.z, in.radiance.z);
-        if (Traced) {
-            const auto reflected = [&](Lanes diffuseC, Lanes f0C, float radiance,
-                                       bool diffusePart) {
-                const Lanes part = diffusePart ? diffuseC * Fd_Lambert()
-                                               : specular * (f0C + (1.0f - f0C) * fresnel);
-                return part * scale * radiance;
+        if (Traced) {  // each lobe's share of the light's radiance
+            const auto lobe = [&](const auto& part, const Vec3Packet& c) {
+                return Vec3Packet{part(c.x) * scale * in.radiance.x,
+                                  part(c.y) * scale * in.radiance.y,
+                                  part(c.z) * scale * in.radiance.z};
             };
-            const auto lobe = [&](bool diffusePart) {
-                return Vec3Packet{reflected(diffuseColor.x, f0.x, in.radiance.x, diffusePart),
-                                  reflected(diffuseColor.y, f0.y, in.radiance.y, diffusePart),
-                                  reflected(diffuseColor.z, f0.z, in.radiance.z, diffusePart)};
-            };
-            record_light(*trace, in, NoL, hn, NoH, specular, lobe(true), lobe(false));
+            record_light(*trace, in, NoL, hn, NoH, specular, lobe(diffusePart, diffuseColor),
+                         lobe(specularPart, f0));
         }
         const Lanes incoming = lit ? NoL * in.weight : splat(0.0f);
         arriving.x += in.radiance.x * incoming;
