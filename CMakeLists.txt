@@ -48,72 +48,19 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(Threads REQUIRED)
 
-# ---- The renderer library: sources in pipeline order -------------------------------------------
-add_library(renderer STATIC
-  # maths and resources
-  renderer/src/color.cpp
-  renderer/src/mesh.cpp
-  renderer/src/mesh_shapes.cpp
-  renderer/src/mesh_lod.cpp
-  renderer/src/polygon.cpp
-  renderer/src/mesh_normals.cpp
-  renderer/src/mesh_obj.cpp
-  renderer/src/mesh_polygons.cpp
-  renderer/src/mesh_off.cpp
-  renderer/src/mesh_openmesh.cpp
-  renderer/src/mesh_gltf.cpp
-  renderer/src/ply_check.cpp
-  renderer/src/mesh_io.cpp
-  renderer/src/texture.cpp
-  renderer/src/file_io.cpp
-  renderer/src/image_io.cpp
-  renderer/src/scene.cpp
-  renderer/src/scene_io.cpp
-  # lighting
-  renderer/src/shading.cpp
-  # pipeline: vertex -> setup -> raster/pixel/merge -> stars -> resolve
-  renderer/src/thread_pool.cpp
-  renderer/src/framebuffer.cpp
-  renderer/src/vertex_stage.cpp
-  renderer/src/primitive_setup.cpp
-  renderer/src/rasterizer.cpp
-  renderer/src/pixel_stage.cpp
-  renderer/src/inspect.cpp
-  renderer/src/star_field.cpp
-  renderer/src/point_sprites.cpp
-  renderer/src/render.cpp
-  renderer/src/resolve.cpp
-  # accuracy: the reference renderer and image metrics
-  renderer/src/accuracy.cpp
-  renderer/src/quality.cpp
-  renderer/src/reference_render.cpp
-  renderer/src/image_metrics.cpp
-  renderer/src/ladder_plot.cpp
-  renderer/src/flip.cpp
-)
-target_include_directories(renderer PUBLIC renderer/include PRIVATE renderer/src)
-target_compile_definitions(renderer PRIVATE STONE_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets")
-# sqrt inlines instead of calling libm to set errno, and comparisons may be evaluated on every lane
-# (no floating-point traps): both let the per-lane loops vectorise. Nothing reads errno or traps.
-target_compile_options(renderer PRIVATE -fno-math-errno -fno-trapping-math)
-# The vertex stage's lanes round as glm's scalar maths and primitive setup's scalar snapping do
-# (see transform_vertices): no multiply-adds fused in its x86-64-v3 build.
-set_source_files_properties(renderer/src/vertex_stage.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-target_link_libraries(renderer
-  PUBLIC glm::glm Threads::Threads stone_sanitizers
-  PRIVATE stone_warnings OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json PkgConfig::STB
-          TinyGLTF::TinyGLTF)
+# ---- The renderer: model, assets, pipeline, measure (renderer/CMakeLists.txt) ---------------
+add_subdirectory(renderer)
 
 # ---- Front ends --------------------------------------------------------------------------------
 add_executable(stonelab-cli app/cli/main.cpp app/cli/accuracy.cpp app/cli/bench_suite.cpp
                             app/cli/host.cpp app/cli/soak.cpp)
 target_include_directories(stonelab-cli PRIVATE app/common)
 target_compile_definitions(stonelab-cli PRIVATE STONE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(stonelab-cli PRIVATE renderer stone_warnings nlohmann_json::nlohmann_json
-                                           PkgConfig::STB)
+target_link_libraries(stonelab-cli PRIVATE stone_assets stone_measure stone_warnings
+                                           nlohmann_json::nlohmann_json PkgConfig::STB)
 
 add_executable(stone-circle-gen app/gen/stone_circle_gen.cpp)
-target_link_libraries(stone-circle-gen PRIVATE renderer stone_warnings)
+target_link_libraries(stone-circle-gen PRIVATE stone_assets stone_warnings)
 
 if(STONE_BUILD_LAB)
   add_subdirectory(third_party)
@@ -125,7 +72,7 @@ if(STONE_BUILD_LAB)
     app/lab/async_load.cpp
     app/lab/accuracy_job.cpp)
   target_include_directories(lab_core PUBLIC app/lab)
-  target_link_libraries(lab_core PUBLIC renderer PRIVATE stone_warnings)
+  target_link_libraries(lab_core PUBLIC stone_assets stone_measure PRIVATE stone_warnings)
 
   add_executable(stonelab
     app/lab/main.cpp

@@ -3,7 +3,7 @@
 
 #include <utility>
 
-#include "stone/render.h"
+#include "stone/pipeline/render.h"
 
 namespace stone::test {
 

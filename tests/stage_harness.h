@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "pipeline.h"
-#include "stone/mesh.h"
+#include "pipeline/pipeline.h"
+#include "stone/model/mesh.h"
 
 namespace stone::test {
 

@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "format.h"
-#include "stone/error.h"
-#include "stone/file_io.h"
+#include "stone/assets/file_io.h"
+#include "stone/model/error.h"
 
 namespace {
 

@@ -9,9 +9,9 @@
 #include <random>
 
 #include "arguments.h"
-#include "stone/error.h"
-#include "stone/render.h"
-#include "stone/scene_io.h"
+#include "stone/assets/scene_io.h"
+#include "stone/model/error.h"
+#include "stone/pipeline/render.h"
 
 namespace {
 

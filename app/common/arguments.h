@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "stone/error.h"
+#include "stone/model/error.h"
 
 namespace app {
 

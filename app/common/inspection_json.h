@@ -5,8 +5,8 @@
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
-#include "stone/inspect.h"
-#include "stone/lights.h"
+#include "stone/model/lights.h"
+#include "stone/pipeline/inspect.h"
 
 namespace app {
 

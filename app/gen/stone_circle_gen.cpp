@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "stone/color.h"
-#include "stone/file_io.h"
-#include "stone/image_io.h"
+#include "stone/assets/file_io.h"
+#include "stone/assets/image_io.h"
+#include "stone/model/color.h"
 
 namespace {
 

@@ -4,9 +4,9 @@
 #include <chrono>
 #include <cmath>
 
-#include "stone/accuracy.h"
-#include "stone/ladder_plot.h"
-#include "stone/quality.h"
+#include "stone/measure/accuracy.h"
+#include "stone/measure/ladder_plot.h"
+#include "stone/measure/quality.h"
 
 namespace lab {
 

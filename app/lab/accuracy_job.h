@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "stone/render.h"
-#include "stone/resolve.h"
-#include "stone/scene.h"
+#include "stone/model/scene.h"
+#include "stone/pipeline/render.h"
+#include "stone/pipeline/resolve.h"
 
 namespace lab {
 

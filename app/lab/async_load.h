@@ -7,7 +7,7 @@
 #include <string>
 #include <thread>
 
-#include "stone/scene_io.h"
+#include "stone/assets/scene_io.h"
 
 namespace lab {
 

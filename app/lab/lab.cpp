@@ -25,13 +25,13 @@
 #include <nlohmann/json.hpp>
 
 #include "inspection_json.h"
-#include "stone/error.h"
-#include "stone/file_io.h"
-#include "stone/image_io.h"
-#include "stone/math.h"
-#include "stone/quality.h"
-#include "stone/scene_io.h"
-#include "stone/shading.h"
+#include "stone/assets/file_io.h"
+#include "stone/assets/image_io.h"
+#include "stone/assets/scene_io.h"
+#include "stone/measure/quality.h"
+#include "stone/model/error.h"
+#include "stone/model/math.h"
+#include "stone/pipeline/shading.h"
 
 namespace lab {
 namespace fs = std::filesystem;

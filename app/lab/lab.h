@@ -20,8 +20,8 @@
 #include "file_dialog.h"
 #include "orbit_camera.h"
 #include "render_worker.h"
-#include "stone/accuracy.h"
-#include "stone/scene.h"
+#include "stone/measure/accuracy.h"
+#include "stone/model/scene.h"
 #include "view_texture.h"
 
 struct GLFWwindow;

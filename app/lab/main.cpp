@@ -18,8 +18,8 @@
 
 #include "arguments.h"
 #include "lab.h"
-#include "stone/error.h"
-#include "stone/scene_io.h"
+#include "stone/assets/scene_io.h"
+#include "stone/model/error.h"
 
 namespace {
 

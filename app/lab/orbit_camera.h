@@ -3,7 +3,7 @@
 // otherwise: a z-up scene orbits about z).
 #pragma once
 
-#include "stone/scene.h"
+#include "stone/model/scene.h"
 
 namespace lab {
 

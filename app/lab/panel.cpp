@@ -11,10 +11,10 @@
 #include <thread>
 
 #include "lab.h"
-#include "stone/accuracy.h"
-#include "stone/math.h"
-#include "stone/quality.h"
-#include "stone/scene_io.h"
+#include "stone/assets/scene_io.h"
+#include "stone/measure/accuracy.h"
+#include "stone/measure/quality.h"
+#include "stone/model/math.h"
 
 namespace lab {
 namespace {

@@ -1,6 +1,6 @@
 #include "render_worker.h"
 
-#include "stone/error.h"
+#include "stone/model/error.h"
 
 namespace lab {
 

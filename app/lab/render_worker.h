@@ -11,9 +11,9 @@
 #include <string>
 #include <thread>
 
-#include "stone/image_metrics.h"
-#include "stone/render.h"
-#include "stone/resolve.h"
+#include "stone/measure/image_metrics.h"
+#include "stone/pipeline/render.h"
+#include "stone/pipeline/resolve.h"
 
 namespace lab {
 

@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-#include "stone/resolve.h"
+#include "stone/pipeline/resolve.h"
 
 namespace lab {
 

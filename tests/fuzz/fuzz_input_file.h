@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <string>
 
-#include "stone/error.h"
-#include "stone/mesh_io.h"
+#include "stone/assets/mesh_io.h"
+#include "stone/model/error.h"
 
 namespace stone::fuzz {
 

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <memory>
 
-#include "stone/render.h"
+#include "stone/pipeline/render.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     constexpr std::size_t kVertexBytes = 3 * sizeof(float);

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string>
 
-#include "stone/error.h"
-#include "stone/scene_io.h"
+#include "stone/assets/scene_io.h"
+#include "stone/model/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);

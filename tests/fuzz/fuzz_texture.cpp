@@ -3,8 +3,8 @@
 #include <string>
 
 #include "fuzz_input_file.h"
-#include "stone/error.h"
-#include "stone/image_io.h"
+#include "stone/assets/image_io.h"
+#include "stone/model/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string path = stone::fuzz::write_input(data, size, ".png");

@@ -1,0 +1,42 @@
+// One rung of the speed/accuracy ladder measured: its median frame time and its error against
+// the reference renderer. Shared by `stonelab-cli accuracy` and the lab's accuracy panel.
+#pragma once
+
+#include <cstdint>
+
+#include "stone/measure/flip.h"
+#include "stone/measure/image_metrics.h"
+#include "stone/measure/reference_render.h"
+
+namespace stone {
+
+// The reference a setting is scored against: the scene's model in double precision (flat and
+// Gouraud against per-sample Blinn-Phong, the model they approximate), with the setting's
+// supersampling (1x or 4x4: a 2x2 rung is scored against 4x4, the closer to the true pixel).
+Image8 reference_for(const Scene& scene, const RenderSettings& settings);
+
+struct RungMeasurement {
+    double medianMs = 0.0;  // of `frames` renders after one warm-up
+    Image8 image;           // the rung's colour output
+    ImageError error;       // against the reference
+    FlipResult flip;        // against the reference
+};
+
+// Renders with the star field off (the reference draws none).
+RungMeasurement measure_rung(Renderer& renderer, const Scene& scene, const RenderSettings& settings,
+                             int frames, const Image8& reference);
+
+// What back-face culling saves on a scene: frames with it and without it, alternating (so drift
+// in the host's speed falls on both alike), after one warm-up of each.
+struct CullingGain {
+    double onMs = 0.0;                 // median frame time with culling
+    double offMs = 0.0;                // and without
+    std::uint64_t culled = 0;          // triangles culled with it on
+    std::uint64_t pixelsShadedOn = 0;  // pixels shaded with it on
+    std::uint64_t pixelsShadedOff = 0;
+};
+
+CullingGain measure_culling_gain(Renderer& renderer, const Scene& scene,
+                                 const RenderSettings& settings, int rounds);
+
+}  // namespace stone

@@ -1,0 +1,44 @@
+// The speed/accuracy ladder judged and drawn: which rungs make the Pareto front, which are
+// dominated beyond the timing noise, and the plot of time against error. Shared by
+// `stonelab-cli accuracy` and the lab's accuracy panel, so both show the same judgement and plot.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "stone/model/image.h"
+
+namespace stone {
+
+struct LadderPoint {
+    std::string name;
+    double medianMs = 0.0;  // of the timing rounds
+    double p25Ms = 0.0;     // the rounds' 25th and 75th percentiles: the interval
+    double p75Ms = 0.0;
+    double error = -1.0;  // mean FLIP against the reference; < 0: not comparable, not judged
+    // Set by judge_ladder.
+    bool pareto = false;
+    std::string dominatedBy;    // a more accurate rung, faster beyond both intervals
+    std::string withinNoiseOf;  // a more accurate rung, no slower beyond the intervals
+};
+
+// The q-quantile (0..1) of `v` (not empty), linear between order statistics.
+double quantile(std::vector<double> v, double q);
+
+// A point is dominated when another is more accurate and faster beyond both intervals (its 75th
+// percentile below this one's 25th); a more accurate point with a lower median inside the
+// intervals leaves it "within noise" of that one. The rest make the Pareto front.
+void judge_ladder(std::vector<LadderPoint>& points);
+
+// 720x440: time on a logarithmic axis (grid at 1, 2 and 5 of each decade), error linear from 0;
+// each comparable point with its interval as a bar and its label beside it, moved until it
+// overlaps no other; the front joined in green, its points green, dominated ones red, the others
+// white. `errorAxis` names the error axis.
+Image8 ladder_plot(const std::vector<LadderPoint>& points, const std::string& errorAxis);
+
+// Text in 8-pixel-high strokes, top-left at (x, y); and filled rectangles (inclusive corners,
+// clipped), in 0xRRGGBB: what the plot is drawn with, for captions beside it.
+void draw_text(Image8& image, float x, float y, const std::string& text, std::uint32_t rgb);
+void fill_rect(Image8& image, int x0, int y0, int x1, int y1, std::uint32_t rgb);
+
+}  // namespace stone

@@ -1,0 +1,38 @@
+// The speed/accuracy ladder's named presets: each fixes every setting that trades time for error
+// (shading model, texture filter, interpolation, vertex snapping, supersampling, render scale).
+// `stonelab-cli accuracy` measures what each costs and how wrong it is.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "stone/model/scene.h"
+#include "stone/pipeline/render.h"
+
+namespace stone {
+
+struct QualityPreset {
+    const char* name;
+    const char* summary;
+    ShadingModel shading;
+    TextureFilter filter;
+    bool perspectiveCorrect;
+    int subpixelBits;
+    int supersample;
+    bool fastMath;
+    float renderScale;
+};
+
+// fast:     Gouraud, nearest texels, affine interpolation, 4 subpixel bits, 1 sample, fast maths,
+//           half the pixels on each axis (render scale 0.5)
+// balanced: Phong, bilinear, perspective-correct, 8 subpixel bits, 1 sample
+// exact:    balanced with 4x4 supersampling
+const std::vector<QualityPreset>& quality_presets();
+
+// Null when `name` is not a preset.
+const QualityPreset* find_quality_preset(const std::string& name);
+
+// Sets the scene's shading model and the settings the preset fixes; leaves the rest.
+void apply_quality_preset(const QualityPreset& preset, Scene& scene, RenderSettings& settings);
+
+}  // namespace stone

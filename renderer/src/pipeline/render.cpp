@@ -1,0 +1,622 @@
+// The draw function. It reads like the pipeline in DESIGN.md:
+//   vertex stage -> primitive setup + binning (and the star field's placing) -> per tile, in
+//   parallel, in the tile's own storage: rasterization, pixel stage, output merge, the tile's
+//   stars, and the resolve into each image the frame asks for -> the depth view's grey levels.
+// Triangles are set up in fixed-size chunks whose results are kept in chunk order, and each tile
+// draws its triangles in that order, so the image is the same for any thread count.
+#include "stone/pipeline/render.h"
+
+#include <chrono>
+#include <cmath>
+#include <glm/matrix.hpp>
+#include <memory>
+
+#include "pipeline.h"
+#include "point_sprites.h"
+#include "resolve_rect.h"
+#include "stone/model/color.h"
+#include "stone/model/error.h"
+#include "thread_pool.h"
+
+namespace stone {
+
+namespace {
+
+constexpr std::size_t kVertexChunk = 8192;
+constexpr std::size_t kTriangleChunk = 8192;
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+int chunk_count(std::size_t n, std::size_t chunk) {
+    return int((n + chunk - 1) / chunk);
+}
+
+FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) {
+    FrameUniforms u;
+    const float aspect = float(settings.width) / float(settings.height);
+    u.clipFromWorld = clip_from_view(scene.camera, aspect) * view_from_world(scene.camera);
+    u.worldFromObject = scene.worldFromObject;
+    u.worldNormalFromObject = glm::transpose(glm::inverse(glm::mat3(scene.worldFromObject)));
+    u.cameraPosition = scene.camera.eye;
+    u.lights = resolve_lights(scene.lights, settings.timeSeconds);
+    u.shading = scene.shading;
+    u.background =
+        scene.shading == ShadingModel::Pbr ? srgb_to_linear(scene.background) : scene.background;
+    u.settings = settings;
+    u.nearPlane = scene.camera.nearPlane;
+    u.farPlane = scene.camera.farPlane;
+    u.materials = frame_materials(scene, settings);
+    return u;
+}
+
+// A mesh whose bounding box lies wholly beyond one plane of the view volume (the sides, the far
+// plane, or behind the near plane) has nothing to draw: the vertex stage and primitive setup are
+// skipped. The planes are linear in clip space, so the box's corners beyond one put every point
+// of the mesh beyond it; the margin covers the rounding of the vertex stage's float transforms.
+bool outside_view(const Bounds& b, const glm::mat4& clipFromObject, float nearPlane) {
+    bool beyond[6] = {true, true, true, true, true, true};
+    const glm::dmat4 m(clipFromObject);
+    for (int corner = 0; corner < 8; ++corner) {
+        const glm::dvec4 c =
+            m * glm::dvec4(corner & 1 ? b.max.x : b.min.x, corner & 2 ? b.max.y : b.min.y,
+                           corner & 4 ? b.max.z : b.min.z, 1.0);
+        const double margin = 1e-5 * (std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z) +
+                                      std::fabs(c.w) + double(nearPlane));
+        beyond[0] &= c.x + c.w < -margin;
+        beyond[1] &= c.w - c.x < -margin;
+        beyond[2] &= c.y + c.w < -margin;
+        beyond[3] &= c.w - c.y < -margin;
+        beyond[4] &= c.w - c.z < -margin;  // past the far plane
+        beyond[5] &= c.w - double(nearPlane) < -margin;
+    }
+    return std::find(std::begin(beyond), std::end(beyond), true) != std::end(beyond);
+}
+
+// What one worker draws a tile in, reused tile after tile: its visibility, its own storage, and
+// (when supersampling) that storage reduced to output pixels.
+struct TileScratch {
+    TileVisibility visibility;
+    TileBuffers drawn;
+    TileBuffers reduced;
+};
+
+// Pixels [x0, x1) x [y0, y1) as `b` holds them, rows `stride` apart; with `spans`, only in the
+// tile's spans.
+PixelRect pixels_of(const TileBuffers& b, int x0, int y0, int x1, int y1, std::size_t stride,
+                    glm::vec3 background, const TileVisibility* spans) {
+    const auto data = [](const auto& v) { return v.empty() ? nullptr : v.data(); };
+    return {.x0 = x0,
+            .y0 = y0,
+            .x1 = x1,
+            .y1 = y1,
+            .stride = stride,
+            .color = b.color.data(),
+            .depth = b.depth.data(),
+            .normal = data(b.normal),
+            .overdraw = data(b.overdraw),
+            .lighting = data(b.lighting),
+            .uv = data(b.uv),
+            .setup = data(b.setup),
+            .spanBegin = spans ? spans->spanBegin.data() : nullptr,
+            .spanEnd = spans ? spans->spanEnd.data() : nullptr,
+            .background = background};
+}
+
+// `big` (every row held whole) reduced by `k` per axis into `small`: colour averaged over each
+// k x k block, every other value taken from the block's first sample. Returns the reduced pixels,
+// in output coordinates.
+PixelRect downsample(const PixelRect& big, int k, TileBuffers& small) {
+    const int w = (big.x1 - big.x0) / k, h = (big.y1 - big.y0) / k;
+    const std::size_t n = std::size_t(w) * std::size_t(h);
+    small.color.resize(n);
+    small.depth.resize(n);
+    small.normal.resize(big.normal ? n : 0);
+    small.overdraw.resize(big.overdraw ? n : 0);
+    small.lighting.resize(big.lighting ? n : 0);
+    small.uv.resize(big.uv ? n : 0);
+    small.setup.resize(big.setup ? n : 0);
+    const float norm = 1.0f / float(k * k);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = std::size_t(y) * w + x;
+            const std::size_t first = std::size_t(y) * k * big.stride + std::size_t(x) * k;
+            glm::vec3 sum(0.0f);
+            for (int dy = 0; dy < k; ++dy)
+                for (int dx = 0; dx < k; ++dx) sum += big.color[first + dy * big.stride + dx];
+            small.color[i] = sum * norm;
+            small.depth[i] = big.depth[first];
+            if (big.normal) small.normal[i] = big.normal[first];
+            if (big.overdraw) small.overdraw[i] = big.overdraw[first];
+            if (big.lighting) small.lighting[i] = big.lighting[first];
+            if (big.uv) small.uv[i] = big.uv[first];
+            if (big.setup) small.setup[i] = big.setup[first];
+        }
+    PixelRect reduced = pixels_of(small, big.x0 / k, big.y0 / k, big.x1 / k, big.y1 / k,
+                                  std::size_t(w), big.background, nullptr);
+    reduced.binned = big.binned;
+    reduced.binShare = big.binShare;
+    return reduced;
+}
+
+// The rectangle's values (every row held whole) copied into the frame's float buffers.
+void copy_floats(const PixelRect& r, Framebuffer& fb) {
+    for (int y = r.y0; y < r.y1; ++y) {
+        const std::size_t from = std::size_t(y - r.y0) * r.stride, n = std::size_t(r.x1 - r.x0);
+        const std::size_t to = std::size_t(y) * fb.width + r.x0;
+        std::copy_n(r.color + from, n, fb.color.begin() + to);
+        std::copy_n(r.depth + from, n, fb.depth.begin() + to);
+        if (!fb.normal.empty()) std::copy_n(r.normal + from, n, fb.normal.begin() + to);
+        if (!fb.overdraw.empty()) std::copy_n(r.overdraw + from, n, fb.overdraw.begin() + to);
+        if (!fb.lighting.empty()) std::copy_n(r.lighting + from, n, fb.lighting.begin() + to);
+        if (!fb.uv.empty()) std::copy_n(r.uv + from, n, fb.uv.begin() + to);
+        if (!fb.setup.empty()) std::copy_n(r.setup + from, n, fb.setup.begin() + to);
+    }
+}
+
+// `image` sized for a view that is asked for, empty when it is not (its memory kept for the
+// next frame that asks: freeing and allocating images as views come and go fragments the heap).
+void size_image(Image8& image, bool wanted, int width, int height) {
+    image.width = wanted ? width : 0;
+    image.height = wanted ? height : 0;
+    image.rgba.resize(4 * std::size_t(image.width) * std::size_t(image.height));
+}
+
+// The pixel FrameRequest::inspect names, when it lies in the frame.
+std::optional<glm::ivec2> inspected_pixel(const FrameRequest& request,
+                                          const RenderSettings& settings) {
+    if (!request.inspect) return std::nullopt;
+    const glm::ivec2 p = *request.inspect;
+    if (p.x < 0 || p.y < 0 || p.x >= settings.width || p.y >= settings.height) return std::nullopt;
+    return p;
+}
+
+// The inspected pixel's colour as the colour image holds it (when it was asked for).
+void set_inspected_color(PixelInspection& inspection, const Frame& frame, glm::ivec2 pixel,
+                         const RenderSettings& settings) {
+    const Image8& image = frame.view(View::Color);
+    if (!inspection.inside || image.width != settings.width || image.height != settings.height)
+        return;
+    const std::size_t i = 4 * (std::size_t(pixel.y) * std::size_t(image.width) + pixel.x);
+    inspection.color = {image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]};
+}
+
+}  // namespace
+
+std::vector<FrameMaterial> frame_materials(const Scene& scene, const RenderSettings& settings) {
+    const bool pbr = scene.shading == ShadingModel::Pbr;
+    std::vector<FrameMaterial> out;
+    for (const Material& original : scene.mesh->materials) {
+        const Material m = apply_override(original, scene.materialOverride);
+        out.push_back({pbr ? srgb_to_linear(m.baseColor) : m.baseColor,
+                       settings.textures ? m.texture.get() : nullptr, m.specularIntensity,
+                       m.specularPower, m.metallic, m.roughness,
+                       pbr && settings.textures ? m.metallicRoughnessTexture.get() : nullptr});
+    }
+    return out;
+}
+
+void check_frame_size(int width, int height) {
+    if (width < 1 || height < 1 || width > kMaxFramebufferSide || height > kMaxFramebufferSide)
+        throw Error("image size must be between 1x1 and " + std::to_string(kMaxFramebufferSide) +
+                    "x" + std::to_string(kMaxFramebufferSide) + " (got " + std::to_string(width) +
+                    "x" + std::to_string(height) + ")");
+}
+
+namespace {
+
+// The frame's tiles: kTileSize squares over the drawn frame, and the setup chunks binned into them.
+struct TileGrid {
+    int tilesX = 0, tilesY = 0, count = 0;
+    int chunks = 0;  // setup chunks (0 when nothing is in view)
+};
+
+// What every tile of a frame reads: the frame-wide choices the tile loop shares.
+struct TilePass {
+    const FrameUniforms& u;
+    const FrameRequest& request;
+    const FrameFormat& format;
+    Frame& frame;
+    TileGrid grid;
+    int drawnWidth, drawnHeight;
+    int samples;
+    std::uint32_t buffers;  // DebugBuffer bits the views need
+    bool wholeTiles;        // every pixel of a tile in its storage (supersampling, floats)
+    bool binsWanted;
+    std::uint32_t mostBinned;  // the busiest tile's triangles (the bins view)
+    glm::ivec2 inspected;      // the inspected drawn pixel; -1 = none
+    std::optional<FragmentTrace>& trace;
+};
+
+// Throws stone::Error for settings outside their documented ranges and a scene without a mesh.
+void check_render_settings(const Scene& scene, const RenderSettings& settings) {
+    check_frame_size(settings.width, settings.height);
+    if (!scene.mesh) throw Error("scene has no mesh");
+    if (settings.subpixelBits != 4 && settings.subpixelBits != 8)
+        throw Error("subpixel bits must be 4 or 8 (got " + std::to_string(settings.subpixelBits) +
+                    ")");
+    if (settings.supersample != 1 && settings.supersample != 2 && settings.supersample != 4)
+        throw Error("supersampling must be 1, 2 or 4 samples per axis (got " +
+                    std::to_string(settings.supersample) + ")");
+    if (!(settings.renderScale >= 1.0f / 16.0f && settings.renderScale <= 1.0f))
+        throw Error("render scale must be between 1/16 and 1 (got " +
+                    std::to_string(settings.renderScale) + ")");
+    if (!(settings.pointSize >= 1.0f && settings.pointSize <= 64.0f))
+        throw Error("point size must be between 1 and 64 pixels (got " +
+                    std::to_string(settings.pointSize) + ")");
+}
+
+// Each image the request asks for sized (the others emptied), and the float buffers.
+void size_outputs(const FrameRequest& request, const RenderSettings& settings,
+                  const FrameFormat& format, std::uint32_t buffers, Frame& frame) {
+    int thumbnailWidth = 0, thumbnailHeight = 0;
+    view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
+              thumbnailWidth, thumbnailHeight);
+    for (int v = 0; v < kViewCount; ++v) {
+        size_image(frame.views[v], request.views & view_bit(View(v)), settings.width,
+                   settings.height);
+        size_image(frame.thumbnails[v], request.thumbnails & view_bit(View(v)), thumbnailWidth,
+                   thumbnailHeight);
+    }
+    if (request.floats) {
+        frame.floats.resize(settings.width, settings.height, buffers);
+        frame.floats.linearColor = format.linearColor;
+        frame.floats.nearPlane = format.nearPlane;
+        frame.floats.farPlane = format.farPlane;
+    } else {
+        frame.floats.resize(0, 0, 0);
+    }
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+    std::unique_ptr<ThreadPool> pool;
+    int poolThreads = -1;  // settings.threads the pool was made for
+    std::vector<ClipVertex> vertices;
+    // Each triangle's and each vertex's material, for the mesh `materialsOf` (worked out again
+    // only when the mesh changes: for a dense mesh it is a serial pass as long as a thread's share
+    // of the vertex stage).
+    std::weak_ptr<const Mesh> materialsOf;
+    Bounds meshBounds;  // of `materialsOf`
+    std::vector<std::uint32_t> vertexMaterial;
+    std::vector<std::uint32_t> triangleMaterial;
+    std::vector<std::vector<RasterTriangle>> chunkTriangles;
+    std::vector<SetupStorage> chunkStorage;
+    std::vector<SetupCounts> chunkCounts;
+    // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
+    std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
+    StarSet stars;
+    std::vector<std::vector<PlacedStar>> tileStars;  // [tile]: the stars landing in it, in order
+    std::vector<std::uint64_t> tileShaded;
+    std::vector<std::uint32_t> tileTriangles;  // [tile]: triangles binned to it (the bins view)
+    std::vector<float> jobCost, nextJobCost;   // ms per job of the tile loop, last frame and this
+    // [tile]: the eye distances of the depth view's and the depth thumbnail's pixels in the tile.
+    std::vector<DepthRange> tileDepth, tileThumbnailDepth;
+    // [thread of the pool]: where it draws its tiles, reused tile after tile and frame after frame
+    // (kept when the pool is remade, so its memory is not allocated again).
+    std::vector<TileScratch> scratch;
+    Frame scaled;  // the frame drawn at the render scale, before its images are upscaled
+
+    // The steps of a frame, in order (render() is their outline).
+    bool transform_vertices(const Scene& scene, const FrameUniforms& u, ThreadPool& pool);
+    void set_up_and_bin(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
+                        ThreadPool& pool, RenderStats& stats);
+    void draw_tile(const TilePass& pass, int job, int thread);
+    void finish_depth_views(const FrameRequest& request, Frame& frame, ThreadPool& pool) const;
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+
+Renderer::~Renderer() = default;
+
+RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& settings,
+                                    const FrameRequest& request, Frame& frame) {
+    Impl& s = *impl_;
+    RenderSettings drawn = settings;
+    drawn.renderScale = 1.0f;
+    drawn.width = std::max(1, int(std::lround(double(settings.width) * settings.renderScale)));
+    drawn.height = std::max(1, int(std::lround(double(settings.height) * settings.renderScale)));
+    // The drawn pixel under the inspected pixel's centre.
+    FrameRequest drawnRequest = request;
+    if (request.inspect) {
+        const std::optional<glm::ivec2> p = inspected_pixel(request, settings);
+        drawnRequest.inspect =
+            p ? glm::ivec2(int((double(p->x) + 0.5) * drawn.width / settings.width),
+                           int((double(p->y) + 0.5) * drawn.height / settings.height))
+              : glm::ivec2(-1);
+    }
+    RenderStats stats = render(scene, drawn, drawnRequest, s.scaled);
+    const Clock::time_point t = Clock::now();
+    int thumbnailWidth = 0, thumbnailHeight = 0;
+    view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
+              thumbnailWidth, thumbnailHeight);
+    // Each requested image at its size from the drawn one, in two bands of rows per thread (a
+    // band works out its column weights and the source rows it reads once).
+    const auto upscale = [&](const Image8& from, Image8& to, bool wanted, int w, int h) {
+        size_image(to, wanted, w, h);
+        if (!wanted) return;
+        const int bands = std::min(h, 2 * s.pool->size());
+        s.pool->parallel_for(bands, [&](int c, int) {
+            upscale_bilinear(from, to, int(std::int64_t(h) * c / bands),
+                             int(std::int64_t(h) * (c + 1) / bands));
+        });
+    };
+    for (int v = 0; v < kViewCount; ++v) {
+        upscale(s.scaled.views[v], frame.views[v], request.views & view_bit(View(v)),
+                settings.width, settings.height);
+        upscale(s.scaled.thumbnails[v], frame.thumbnails[v], request.thumbnails & view_bit(View(v)),
+                thumbnailWidth, thumbnailHeight);
+    }
+    std::swap(frame.floats, s.scaled.floats);
+    frame.inspection = s.scaled.inspection;
+    if (request.inspect) {
+        frame.inspection.x = request.inspect->x;
+        frame.inspection.y = request.inspect->y;
+        set_inspected_color(frame.inspection, frame, *request.inspect, settings);
+    }
+    stats.times.totalMs += ms_since(t);
+    return stats;
+}
+
+bool Renderer::Impl::transform_vertices(const Scene& scene, const FrameUniforms& u,
+                                        ThreadPool& pool) {
+    const Mesh& mesh = *scene.mesh;
+    if (materialsOf.lock() != scene.mesh) {
+        triangle_materials(mesh, triangleMaterial);
+        vertexMaterial.assign(mesh.positions.size(), 0);
+        for (std::size_t i = 0; i < mesh.triangle_count(); ++i)
+            for (int k = 0; k < 3; ++k)
+                vertexMaterial[mesh.indices[3 * i + k]] = triangleMaterial[i];
+        meshBounds = compute_bounds(mesh);
+        materialsOf = scene.mesh;
+    }
+    const bool nothingInView =
+        outside_view(meshBounds, u.clipFromWorld * u.worldFromObject, u.nearPlane);
+    vertices.resize(mesh.positions.size());
+    pool.parallel_for(
+        nothingInView ? 0 : chunk_count(mesh.positions.size(), kVertexChunk), [&](int c, int) {
+            const std::size_t first = std::size_t(c) * kVertexChunk;
+            const std::size_t last = std::min(first + kVertexChunk, mesh.positions.size());
+            run_vertex_stage(mesh, u, vertexMaterial, first, last, vertices.data() + first);
+        });
+    return !nothingInView;
+}
+
+void Renderer::Impl::set_up_and_bin(const Scene& scene, const FrameUniforms& u,
+                                    const TileGrid& grid, ThreadPool& pool, RenderStats& stats) {
+    const Mesh& mesh = *scene.mesh;
+    const int chunks = grid.chunks;
+    chunkTriangles.resize(chunks);
+    chunkStorage.resize(chunks);
+    chunkCounts.assign(chunks, SetupCounts{});
+    bins.resize(chunks);
+    tileStars.resize(std::size_t(grid.count));
+    // One more job than chunks: the star field's, placing each star in its tile.
+    pool.parallel_for(chunks + 1, [&](int c, int) {
+        if (c == chunks) {
+            const Clock::time_point starsStart = Clock::now();
+            place_star_field(scene.stars, u, grid.tilesX, stars, tileStars);
+            stats.times.starsMs = ms_since(starsStart);
+            return;
+        }
+        const std::size_t first = std::size_t(c) * kTriangleChunk;
+        const std::size_t last = std::min(first + kTriangleChunk, mesh.triangle_count());
+        // The chunk's containers and counts are worked on as locals and put back at the end:
+        // neighbouring chunks' vector and deque headers share cache lines, and two threads
+        // growing them in place fought over those lines on every triangle (setup on the 100k
+        // sphere ran no faster on 2 threads than on 1). Moving keeps the elements where they are.
+        std::vector<RasterTriangle> tris = std::move(chunkTriangles[c]);
+        SetupStorage storage = std::move(chunkStorage[c]);
+        SetupCounts counts;
+        tris.clear();
+        run_primitive_setup(mesh, u, vertices, triangleMaterial, first, last, tris, storage,
+                            counts);
+        std::vector<std::vector<const RasterTriangle*>>& chunkBins = bins[c];
+        chunkBins.resize(grid.count);
+        for (auto& bin : chunkBins) bin.clear();
+        for (const RasterTriangle& r : tris)
+            for (int ty = r.minY / kTileSize; ty <= r.maxY / kTileSize; ++ty)
+                for (int tx = r.minX / kTileSize; tx <= r.maxX / kTileSize; ++tx)
+                    chunkBins[std::size_t(ty) * grid.tilesX + tx].push_back(&r);
+        chunkTriangles[c] = std::move(tris);
+        chunkStorage[c] = std::move(storage);
+        chunkCounts[c] = counts;
+    });
+    for (const SetupCounts& c : chunkCounts) {
+        stats.trianglesCulled += c.culled;
+        stats.trianglesClipped += c.clipped;
+        stats.trianglesDropped += c.dropped;
+        stats.trianglesDrawn += c.drawn;
+    }
+}
+
+void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
+    const Clock::time_point jobStart = Clock::now();
+    const TileGrid& grid = pass.grid;
+    const int tile = (job % grid.tilesY) * grid.tilesX + job / grid.tilesY;
+    const int x0 = (tile % grid.tilesX) * kTileSize;
+    const int y0 = (tile / grid.tilesX) * kTileSize;
+    const int x1 = std::min(x0 + kTileSize, pass.drawnWidth);
+    const int y1 = std::min(y0 + kTileSize, pass.drawnHeight);
+    TileScratch& tileScratch = scratch[std::size_t(thread)];
+    TileVisibility& visibility = tileScratch.visibility;
+    visibility.reset(x0, y0, x1, y1);
+    const std::vector<PlacedStar>& starsHere = tileStars[std::size_t(tile)];
+    bool empty = starsHere.empty() && !pass.wholeTiles;  // background only: no span to draw
+    for (int c = 0; c < grid.chunks && empty; ++c) empty = bins[c][tile].empty();
+    if (!empty) {
+        tileScratch.drawn.prepare(visibility, pass.buffers);
+        if (pass.wholeTiles) visibility.cover_all();
+        for (int c = 0; c < grid.chunks; ++c) {
+            const auto& bin = bins[c][tile];
+            rasterize_into(bin.data(), bin.size(), visibility, tileScratch.drawn);
+        }
+        for (const PlacedStar& star : starsHere) visibility.cover(star.x, star.y, star.x, star.y);
+        const glm::ivec2 at = pass.inspected;
+        const bool here = at.x >= x0 && at.x < x1 && at.y >= y0 && at.y < y1;
+        TileVisibility::Group group;
+        const int groupX = x0 + (at.x - x0) / kLanes * kLanes;
+        if (here) group = visibility.groups[visibility.group(groupX, at.y)];
+        tileShaded[tile] = shade_tile(pass.u, visibility, tileScratch.drawn);
+        if (here && group.triangle[at.x - groupX])
+            trace_fragment(pass.u, visibility, group, at.x - groupX, pass.trace.emplace());
+        draw_stars(starsHere, visibility, tileScratch.drawn);
+    }
+
+    // Resolve: the tile's pixels into every image asked for, while they are in cache.
+    PixelRect pixels = pixels_of(tileScratch.drawn, x0, y0, x1, y1, visibility.row_stride(),
+                                 pass.u.background, &visibility);
+    if (pass.binsWanted) {
+        pixels.binned = true;
+        pixels.binShare = pass.mostBinned
+                              ? float(tileTriangles[std::size_t(tile)]) / float(pass.mostBinned)
+                              : 0.0f;
+    }
+    if (pass.samples > 1) pixels = downsample(pixels, pass.samples, tileScratch.reduced);
+    const FrameRequest& request = pass.request;
+    if (request.floats) copy_floats(pixels, pass.frame.floats);
+    for (int v = 0; v < kViewCount; ++v) {
+        if (request.views & view_bit(View(v)))
+            resolve_rect(pixels, pass.format, View(v), pass.frame.views[v], tileDepth[tile]);
+        if (request.thumbnails & view_bit(View(v)))
+            resolve_rect(pixels, pass.format, View(v), pass.frame.thumbnails[v],
+                         tileThumbnailDepth[tile]);
+    }
+    nextJobCost[std::size_t(job)] = float(ms_since(jobStart));
+}
+
+void Renderer::Impl::finish_depth_views(const FrameRequest& request, Frame& frame,
+                                        ThreadPool& pool) const {
+    // The depth view's grey levels, once the tiles' ranges are known.
+    const auto finish = [&](Image8& image, const std::vector<DepthRange>& ranges) {
+        DepthRange range;
+        for (const DepthRange& r : ranges) range.add(r);
+        constexpr int kRows = 64;
+        pool.parallel_for(chunk_count(std::size_t(image.height), kRows), [&](int c, int) {
+            finish_depth(image, range, c * kRows, std::min(image.height, (c + 1) * kRows));
+        });
+    };
+    if (request.views & view_bit(View::Depth)) finish(frame.views[int(View::Depth)], tileDepth);
+    if (request.thumbnails & view_bit(View::Depth))
+        finish(frame.thumbnails[int(View::Depth)], tileThumbnailDepth);
+}
+
+RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
+                             const FrameRequest& request, Frame& frame) {
+    const Clock::time_point frameStart = Clock::now();
+    check_render_settings(scene, settings);
+    Impl& s = *impl_;
+    if (!scene.mesh->points.empty()) {
+        Scene squares;
+        return render(with_point_sprites(scene, settings, squares), settings, request, frame);
+    }
+    if (settings.renderScale < 1.0f) return render_scaled(scene, settings, request, frame);
+    const int samples = settings.supersample;
+    if (settings.width * samples > kMaxFramebufferSide ||
+        settings.height * samples > kMaxFramebufferSide)
+        throw Error(std::to_string(samples) + "x" + std::to_string(samples) + " supersampling of " +
+                    std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+                    " exceeds the largest frame (" + std::to_string(kMaxFramebufferSide) +
+                    " per side)");
+    // Supersampling draws a frame `samples` times the size; each tile reduces its own pixels
+    // (tiles are a multiple of `samples` pixels wide and high, and so is the frame drawn).
+    RenderSettings drawn = settings;
+    drawn.width *= samples;
+    drawn.height *= samples;
+    drawn.supersample = 1;
+    const Mesh& mesh = *scene.mesh;
+    if (!s.pool || s.poolThreads != settings.threads) {
+        s.pool = std::make_unique<ThreadPool>(settings.threads);
+        s.poolThreads = settings.threads;
+    }
+    ThreadPool& pool = *s.pool;
+    if (s.scratch.size() < std::size_t(pool.size())) s.scratch.resize(std::size_t(pool.size()));
+    const FrameUniforms u = make_uniforms(scene, drawn);
+    RenderStats stats;
+    stats.trianglesIn = mesh.triangle_count();
+
+    // ---- The frame's outputs (the tiles write every pixel of each)
+    const std::uint32_t buffers = buffers_for_views(request.views | request.thumbnails);
+    const FrameFormat format{settings.width, settings.height, scene.shading == ShadingModel::Pbr,
+                             scene.camera.nearPlane, scene.camera.farPlane};
+    size_outputs(request, settings, format, buffers, frame);
+    // The inspected pixel's first sample, in the drawn frame (outside it: none).
+    const std::optional<glm::ivec2> inspected = inspected_pixel(request, settings);
+    std::optional<FragmentTrace> trace;
+
+    // ---- Vertex stage
+    Clock::time_point t = Clock::now();
+    const bool inView = s.transform_vertices(scene, u, pool);
+    stats.times.vertexMs = ms_since(t);
+
+    // ---- Primitive setup and binning
+    t = Clock::now();
+    TileGrid grid;
+    grid.tilesX = (drawn.width + kTileSize - 1) / kTileSize;
+    grid.tilesY = (drawn.height + kTileSize - 1) / kTileSize;
+    grid.count = grid.tilesX * grid.tilesY;
+    grid.chunks = inView ? chunk_count(mesh.triangle_count(), kTriangleChunk) : 0;
+    if (!inView) stats.trianglesDropped = mesh.triangle_count();
+    s.set_up_and_bin(scene, u, grid, pool, stats);
+    // The binning view: each tile's triangles, against the most any tile holds.
+    const bool binsWanted = (request.views | request.thumbnails) & view_bit(View::Bins);
+    s.tileTriangles.assign(binsWanted ? std::size_t(grid.count) : 0, 0);
+    for (int c = 0; c < grid.chunks && binsWanted; ++c)
+        for (int tile = 0; tile < grid.count; ++tile)
+            s.tileTriangles[std::size_t(tile)] += std::uint32_t(s.bins[c][tile].size());
+    const std::uint32_t mostBinned =
+        binsWanted ? *std::max_element(s.tileTriangles.begin(), s.tileTriangles.end()) : 0;
+    stats.times.setupMs = ms_since(t);
+
+    // ---- Rasterization, pixel stage, output merge, resolve
+    t = Clock::now();
+    s.tileShaded.assign(grid.count, 0);
+    s.tileDepth.assign(grid.count, DepthRange{});
+    s.tileThumbnailDepth.assign(grid.count, DepthRange{});
+    // Jobs number the tiles column by column. The pool gives each thread a run of consecutive
+    // jobs, so a thread draws a band of columns, mostly the same band every frame (its part of
+    // the images stays in its core's cache instead of moving between cores), and threads helping
+    // each other draw tiles one above the other, never side by side (side-by-side tiles share a
+    // cache line at their border in every row). Row-major order with items handed out one by one
+    // ran 2 threads only 1.35x faster than 1 on the built-in scene, Gouraud 1.05x.
+    // Each job's time this frame splits the jobs between the threads next frame.
+    const bool costKnown = s.jobCost.size() == std::size_t(grid.count);
+    s.nextJobCost.assign(std::size_t(grid.count), 0.0f);
+    // Supersampled tiles and float copies want every pixel of the tile in its storage.
+    const TilePass pass{.u = u,
+                        .request = request,
+                        .format = format,
+                        .frame = frame,
+                        .grid = grid,
+                        .drawnWidth = drawn.width,
+                        .drawnHeight = drawn.height,
+                        .samples = samples,
+                        .buffers = buffers,
+                        .wholeTiles = samples > 1 || request.floats,
+                        .binsWanted = binsWanted,
+                        .mostBinned = mostBinned,
+                        .inspected = inspected ? *inspected * samples : glm::ivec2(-1),
+                        .trace = trace};
+    pool.parallel_for(
+        grid.count, [&](int job, int thread) { s.draw_tile(pass, job, thread); },
+        costKnown ? &s.jobCost : nullptr);
+    std::swap(s.jobCost, s.nextJobCost);
+    for (std::uint64_t n : s.tileShaded) stats.pixelsShaded += n;
+    s.finish_depth_views(request, frame, pool);
+    stats.times.rasterMs = ms_since(t);
+    frame.inspection = PixelInspection{};
+    if (inspected) {
+        frame.inspection =
+            inspection_of(scene, u, trace ? &*trace : nullptr, inspected->x, inspected->y);
+        set_inspected_color(frame.inspection, frame, *inspected, settings);
+    }
+
+    stats.times.totalMs = ms_since(frameStart);
+    return stats;
+}
+
+}  // namespace stone

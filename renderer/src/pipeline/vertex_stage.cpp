@@ -1,0 +1,155 @@
+// Vertex stage: object -> world -> clip, world normal, UV; Gouraud lighting evaluated here in
+// world space and carried to the pixels as the vertex's light colour.
+#include <algorithm>
+#include <glm/geometric.hpp>
+
+#include "pipeline.h"
+#include "stone/model/math.h"
+
+namespace stone {
+
+namespace {
+
+// Gouraud light for vertices [first, first + count) (count <= kLanes, one material), as one
+// packet: eight vertices cost about what one does.
+void light_vertices(const FrameUniforms& u, const FrameMaterial& m, ClipVertex* out, int count) {
+    SurfacePacket s{};  // unused lanes stay zero
+    for (int i = 0; i < count; ++i) {
+        const float* a = out[i].attr.data();
+        set_lane(s.position, i, {a[kAttrWorldPos], a[kAttrWorldPos + 1], a[kAttrWorldPos + 2]});
+        set_lane(s.normal, i, {a[kAttrNormal], a[kAttrNormal + 1], a[kAttrNormal + 2]});
+    }
+    set_material(s, m, u.settings);
+    Vec3Packet diffuse, specular;
+    shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
+    for (int i = 0; i < count; ++i) {
+        float* a = out[i].attr.data();
+        a[kAttrDiffuse] = diffuse.x[i];
+        a[kAttrDiffuse + 1] = diffuse.y[i];
+        a[kAttrDiffuse + 2] = diffuse.z[i];
+        a[kAttrSpecular] = specular.x[i];
+        a[kAttrSpecular + 1] = specular.y[i];
+        a[kAttrSpecular + 2] = specular.z[i];
+    }
+}
+
+// Row r of m applied to (p, 1) on every lane, in glm's order of operations for a mat4 times a
+// vec4: (c0 x + c1 y) + (c2 z + c3 w), w = 1 making c3 w exactly c3.
+Lanes transform_row(const glm::mat4& m, int r, const Vec3Packet& p) {
+    return (m[0][r] * p.x + m[1][r] * p.y) + (m[2][r] * p.z + m[3][r]);
+}
+
+// The first `count` of kLanes vec3s from `in`, the rest repeating the last one.
+Vec3Packet load_vertices(const glm::vec3* in, int count) {
+    if (count == kLanes) return load_interleaved(in);
+    glm::vec3 padded[kLanes];
+    for (int i = 0; i < kLanes; ++i) padded[i] = in[std::min(i, count - 1)];
+    return load_interleaved(padded);
+}
+
+// finish_clip_vertex for half `half` of the packet `clip` (lanes 4 half to 4 half + 3): its
+// formulas (ClipPlanes::outcode, viewport_outcode, screen_point) on four lanes of doubles.
+void finish_clip_lanes(const FrameUniforms& u, const ClipPlanes& planes, const Lanes clip[4],
+                       int half, ScreenVertex* screen, std::uint8_t* outcodes,
+                       std::uint8_t* viewportOutcodes, bool* finiteOut) {
+    const auto row = [&](int r) {
+        return __builtin_convertvector(half_of(clip[r], half), Doubles4);
+    };
+    const Doubles4 x = row(0), y = row(1), z = row(2), w = row(3);
+    // Comparisons of doubles give long lanes in GCC, long long lanes in Clang: cast to Longs4.
+    const auto finite_lanes = [](Doubles4 v) {
+        return Longs4((v >= -3.4028235e38) & (v <= 3.4028235e38));  // false for NaN too
+    };
+    const Longs4 finite = finite_lanes(x) & finite_lanes(y) & finite_lanes(z) & finite_lanes(w);
+    const Longs4 outcode = finite ? Longs4(planes.outcode(x, y, z, w)) : Longs4{} + 0x3F;
+    const Longs4 viewportOut = finite ? Longs4(viewport_outcode(x, y, w)) : Longs4{};
+    const Longs4 inside = Longs4(outcode == 0);
+    const ScreenPoint<Doubles4> p =
+        screen_point(x, y, z, inside ? w : Doubles4{} + 1.0, u.settings.width, u.settings.height,
+                     u.settings.subpixelBits);
+    const std::int32_t step = kSubpixelOne >> u.settings.subpixelBits;
+    const auto lanes_inside = [&](Doubles4 v) { return inside ? v : Doubles4{}; };
+    const Ints4 sx = __builtin_convertvector(lanes_inside(p.x), Ints4) * step;
+    const Ints4 sy = __builtin_convertvector(lanes_inside(p.y), Ints4) * step;
+    const Floats4 sz = __builtin_convertvector(lanes_inside(p.z), Floats4);
+    const Floats4 sw = __builtin_convertvector(lanes_inside(p.invW), Floats4);
+    for (int i = 0; i < 4; ++i) {
+        screen[i] = {sx[i], sy[i], saturate(sz[i]), sw[i]};
+        outcodes[i] = std::uint8_t(outcode[i]);
+        viewportOutcodes[i] = std::uint8_t(viewportOut[i]);
+        finiteOut[i] = finite[i] != 0;
+    }
+}
+
+// Vertices [first, first + count) of the mesh (count <= kLanes) to world and clip space, with
+// finish_clip_vertex's outcodes and snapped positions, one lane per vertex. This file is built
+// without fused multiply-adds, so every lane rounds as glm's and finish_clip_vertex's scalar
+// arithmetic does: primitive setup snaps the unmodified corners of a clipped triangle again with
+// to_screen, and they must land where the neighbouring unclipped triangles put them.
+STONE_PACKET_CLONES
+void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlanes& planes,
+                        std::size_t first, int count, ClipVertex* out) {
+    const Vec3Packet position = load_vertices(&mesh.positions[first], count);
+    const Vec3Packet normal = load_vertices(&mesh.normals[first], count);
+    const glm::mat4& w = u.worldFromObject;
+    const Vec3Packet world{transform_row(w, 0, position), transform_row(w, 1, position),
+                           transform_row(w, 2, position)};
+    const glm::mat3& nm = u.worldNormalFromObject;
+    const Vec3Packet worldNormal =
+        normalize_lanes({nm[0][0] * normal.x + nm[1][0] * normal.y + nm[2][0] * normal.z,
+                         nm[0][1] * normal.x + nm[1][1] * normal.y + nm[2][1] * normal.z,
+                         nm[0][2] * normal.x + nm[1][2] * normal.y + nm[2][2] * normal.z},
+                        broadcast({0.0f, 0.0f, 1.0f}));
+    const glm::mat4& c = u.clipFromWorld;
+    const Lanes clip[4] = {transform_row(c, 0, world), transform_row(c, 1, world),
+                           transform_row(c, 2, world), transform_row(c, 3, world)};
+
+    ScreenVertex screen[kLanes];
+    std::uint8_t outcode[kLanes], viewportOut[kLanes];
+    bool finite[kLanes];
+    for (int half = 0; half < 2; ++half)
+        finish_clip_lanes(u, planes, clip, half, screen + 4 * half, outcode + 4 * half,
+                          viewportOut + 4 * half, finite + 4 * half);
+
+    for (int i = 0; i < count; ++i) {
+        ClipVertex& v = out[i];
+        const glm::vec2 uv = mesh.uvs[first + std::size_t(i)];
+        v.clip = {clip[0][i], clip[1][i], clip[2][i], clip[3][i]};
+        v.attr[kAttrWorldPos + 0] = world.x[i];
+        v.attr[kAttrWorldPos + 1] = world.y[i];
+        v.attr[kAttrWorldPos + 2] = world.z[i];
+        v.attr[kAttrNormal + 0] = worldNormal.x[i];
+        v.attr[kAttrNormal + 1] = worldNormal.y[i];
+        v.attr[kAttrNormal + 2] = worldNormal.z[i];
+        v.attr[kAttrUv + 0] = uv.x;
+        v.attr[kAttrUv + 1] = uv.y;
+        for (int k = 0; k < 3; ++k) v.attr[kAttrDiffuse + k] = v.attr[kAttrSpecular + k] = 0.0f;
+        v.screen = screen[i];
+        v.outcode = outcode[i];
+        v.viewportOut = viewportOut[i];
+        v.finite = finite[i];
+    }
+}
+
+}  // namespace
+
+void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
+                      const std::vector<std::uint32_t>& vertexMaterial, std::size_t first,
+                      std::size_t last, ClipVertex* out) {
+    const ClipPlanes planes = clip_planes_for(u);
+    for (std::size_t i = first; i < last; i += kLanes)
+        transform_vertices(mesh, u, planes, i, int(std::min<std::size_t>(kLanes, last - i)),
+                           out + (i - first));
+    if (u.shading != ShadingModel::Gouraud) return;
+    // Runs of up to kLanes consecutive vertices that share a material, one packet each.
+    for (std::size_t i = first; i < last;) {
+        const std::uint32_t material = vertexMaterial[i];
+        std::size_t end = i + 1;
+        while (end < last && end - i < std::size_t(kLanes) && vertexMaterial[end] == material)
+            ++end;
+        light_vertices(u, u.materials[material], out + (i - first), int(end - i));
+        i = end;
+    }
+}
+
+}  // namespace stone

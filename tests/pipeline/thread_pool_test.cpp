@@ -1,0 +1,84 @@
+#include "pipeline/thread_pool.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <random>
+#include <thread>
+#include <vector>
+
+namespace stone {
+namespace {
+
+// Each item runs exactly once, whatever the pool size and item count (counts below, at and above
+// the pool's size, so some runs are empty and some threads must help with others' runs).
+TEST(ThreadPool, RunsEveryItemExactlyOnce) {
+    for (int threads : {1, 2, 3, 7})
+        for (int count : {0, 1, 2, 5, 7, 64, 241, 1000}) {
+            ThreadPool pool(threads);
+            std::vector<std::atomic<int>> runs(static_cast<std::size_t>(count));
+            pool.parallel_for(count, [&](int i, int) { runs[std::size_t(i)]++; });
+            for (int i = 0; i < count; ++i)
+                ASSERT_EQ(runs[std::size_t(i)].load(), 1)
+                    << "item " << i << " of " << count << ", " << threads << " threads";
+        }
+}
+
+// The same with the runs cut by cost: even, random, all on one item, all zero, negative.
+TEST(ThreadPool, RunsEveryItemExactlyOnceWhateverTheCosts) {
+    std::mt19937 random(7);
+    for (int threads : {2, 3, 7})
+        for (int count : {2, 5, 64, 241}) {
+            std::vector<std::vector<float>> costs(5, std::vector<float>(std::size_t(count), 1.0f));
+            for (float& c : costs[1]) c = std::uniform_real_distribution<float>(0.0f, 5.0f)(random);
+            std::fill(costs[2].begin(), costs[2].end(), 0.0f);
+            costs[2][std::size_t(count) / 2] = 100.0f;
+            std::fill(costs[3].begin(), costs[3].end(), 0.0f);
+            std::fill(costs[4].begin(), costs[4].end(), -1.0f);
+            ThreadPool pool(threads);
+            for (const std::vector<float>& cost : costs) {
+                std::vector<std::atomic<int>> runs(static_cast<std::size_t>(count));
+                pool.parallel_for(
+                    count, [&](int i, int) { runs[std::size_t(i)]++; }, &cost);
+                for (int i = 0; i < count; ++i)
+                    ASSERT_EQ(runs[std::size_t(i)].load(), 1)
+                        << "item " << i << " of " << count << ", " << threads << " threads";
+            }
+        }
+}
+
+// Loop after loop on one pool: a worker that wakes late for one loop must not run items of the
+// next with the old body, and every loop returns only when all its items are done.
+TEST(ThreadPool, BackToBackLoopsStayApart) {
+    ThreadPool pool(4);
+    for (int loop = 0; loop < 2000; ++loop) {
+        std::vector<int> owner(37, -1);
+        pool.parallel_for(37, [&](int i, int) { owner[std::size_t(i)] = loop; });
+        for (int v : owner) ASSERT_EQ(v, loop);
+    }
+}
+
+// When one thread's run is stuck, the others take what is left of it. Item 0 (the caller's run
+// is 0..9) waits until every other item is done: with a thread that only ran its own run, items
+// 1..9 would queue behind it and the wait would time out.
+TEST(ThreadPool, IdleThreadsTakeOverTheRestOfAStuckRun) {
+    ThreadPool pool(2);
+    std::atomic<int> done{0};
+    bool othersFinished = false;
+    pool.parallel_for(20, [&](int i, int) {
+        if (i == 0) {
+            const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+            while (done.load() < 19 && std::chrono::steady_clock::now() < giveUp)
+                std::this_thread::yield();
+            othersFinished = done.load() == 19;
+        }
+        ++done;
+    });
+    EXPECT_EQ(done.load(), 20);
+    EXPECT_TRUE(othersFinished);
+}
+
+}  // namespace
+}  // namespace stone
