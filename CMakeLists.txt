@@ -44,6 +44,7 @@ find_package(glm REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(Threads REQUIRED)
@@ -56,7 +57,7 @@ add_executable(stonelab-cli app/cli/main.cpp app/cli/accuracy.cpp app/cli/bench_
                             app/cli/host.cpp app/cli/soak.cpp)
 target_include_directories(stonelab-cli PRIVATE app/common)
 target_compile_definitions(stonelab-cli PRIVATE STONE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(stonelab-cli PRIVATE stone_assets stone_measure stone_warnings
+target_link_libraries(stonelab-cli PRIVATE stone_assets stone_measure stone_warnings CLI11::CLI11
                                            nlohmann_json::nlohmann_json PkgConfig::STB)
 
 add_executable(stone-circle-gen app/gen/stone_circle_gen.cpp)
@@ -82,7 +83,7 @@ if(STONE_BUILD_LAB)
     app/lab/view_texture.cpp)
   target_include_directories(stonelab PRIVATE app/common)
   target_compile_definitions(stonelab PRIVATE STONE_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(stonelab PRIVATE lab_core stone_warnings imgui_glfw_gl3
+  target_link_libraries(stonelab PRIVATE lab_core stone_warnings CLI11::CLI11 imgui_glfw_gl3
                                          nlohmann_json::nlohmann_json)
 endif()
 

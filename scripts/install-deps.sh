@@ -4,7 +4,7 @@
 set -eu
 
 PACKAGES="build-essential cmake pkg-config \
-libglm-dev libopenmesh-dev libstb-dev nlohmann-json3-dev libtinygltf-dev \
+libglm-dev libopenmesh-dev libstb-dev nlohmann-json3-dev libtinygltf-dev libcli11-dev \
 libimgui-dev libglfw3-dev libgl-dev libgl1-mesa-dri \
 libgtest-dev assimp-testmodels \
 clang libclang-rt-14-dev \

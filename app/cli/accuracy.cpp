@@ -186,41 +186,35 @@ stone::Image8 with_color_bar(const stone::Image8& heatmap) {
 
 }  // namespace
 
-int run_accuracy(const std::vector<std::string>& args) {
-    std::string outDir = "accuracy";
-    std::string modelPath = "/usr/share/assimp/models/OBJ/spider.obj";
-    bool asJson = false;
-    int width = 640, height = 360, frames = 3, rounds = 7, threads = 0;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        const auto value = [&]() -> const std::string& {
-            if (i + 1 >= args.size()) throw Error(a + " needs a value");
-            return args[++i];
-        };
-        if (a == "--out")
-            outDir = value();
-        else if (a == "--json")
-            asJson = true;
-        else if (a == "--model")
-            modelPath = value();
-        else if (a == "--size")
-            app::parse_size(a, value(), width, height, 4096);
-        else if (a == "--frames")
-            frames = app::parse_int(a, value(), 1, 1000);
-        else if (a == "--rounds")
-            rounds = app::parse_int(a, value(), 1, 1000);
-        else if (a == "--threads")
-            threads = app::parse_int(a, value(), 0, 256);
-        else
-            throw Error(
-                "accuracy: unknown option '" + a +
-                "' (options: --out DIR, --json, --model FILE, --size WxH, --frames N, --rounds N, "
-                "--threads N)");
-    }
+void app::add_accuracy(CLI::App& cli, AccuracyCommand& c) {
+    c.command = cli.add_subcommand(
+        "accuracy",
+        "the speed/accuracy ladder against the reference renderer: a table, JSON, "
+        "plots and FLIP heatmaps");
+    c.command->add_option("--out", c.outDir, "the report's folder (default accuracy)")
+        ->type_name("DIR");
+    c.command->add_flag("--json", c.asJson, "the results as JSON on stdout");
+    c.command
+        ->add_option("--model", c.modelPath, "the third scene's mesh (default: assimp's spider)")
+        ->type_name("FILE");
+    app::add_size(*c.command, "--size", c.width, c.height, 4096, "frame size (default 640x360)");
+    app::add_int(*c.command, "--frames", c.frames, 1, 1000,
+                 "frames per rung per round (default 3)");
+    app::add_int(*c.command, "--rounds", c.rounds, 1, 1000,
+                 "rounds over all rungs, interleaved (default 7)");
+    app::add_int(*c.command, "--threads", c.threads, 0, 256,
+                 "worker threads (0 = one per hardware thread)");
+}
+
+int app::run_accuracy(const AccuracyCommand& c) {
+    const std::string& outDir = c.outDir;
+    const bool asJson = c.asJson;
+    const int width = c.width, height = c.height, frames = c.frames, rounds = c.rounds,
+              threads = c.threads;
     std::filesystem::create_directories(outDir);
 
     std::vector<NamedScene> scenes = {circle_scene(), sphere_scene(),
-                                      model_scene(modelPath, float(width) / float(height))};
+                                      model_scene(c.modelPath, float(width) / float(height))};
     const std::vector<Rung> rungs = ladder();
     std::vector<Result> results;
     for (const NamedScene& named : scenes) {

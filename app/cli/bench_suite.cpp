@@ -47,19 +47,15 @@ json run_case(const std::string& self, const Case& c, bool quick) {
 
 }  // namespace
 
-int run_bench_suite(const std::string& self, const std::vector<std::string>& args) {
-    std::string outDir;
-    bool quick = false;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--out" && i + 1 < args.size())
-            outDir = args[++i];
-        else if (args[i] == "--quick")
-            quick = true;
-        else
-            throw Error("bench-suite: unknown option '" + args[i] +
-                        "' (options: --out DIR, --quick)");
-    }
-    if (outDir.empty()) throw Error("bench-suite: --out DIR is required");
+void app::add_bench_suite(CLI::App& cli, BenchSuiteCommand& c) {
+    c.command = cli.add_subcommand("bench-suite", "the benchmark report (Markdown + JSON)");
+    c.command->add_option("--out", c.outDir, "the report's folder")->type_name("DIR")->required();
+    c.command->add_flag("--quick", c.quick, "fewer frames a case (a smoke run)");
+}
+
+int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
+    const std::string& outDir = c.outDir;
+    const bool quick = c.quick;
     std::filesystem::create_directories(outDir);
 
     // The cases the targets read (an empty frame, the built-in scene on 1 and on 2 threads, the

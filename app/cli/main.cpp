@@ -1,8 +1,6 @@
-// stonelab-cli: the headless front end. Subcommands:
-//   render  draw a scene (or a mesh) to a PNG, any view
-//   inspect explain one pixel: its surface and each light's terms (the pixel inspector)
-//   info    describe a mesh file: counts, attributes, materials, textures, bounds, warnings
-// Every failure prints one "error: ..." line on stderr and exits non-zero.
+// stonelab-cli: the headless front end. Subcommands render, inspect, bench, bench-suite, soak,
+// compare, accuracy and info (each with --help). Every failure prints one "error: ..." line on
+// stderr and exits 1, or 2 for a usage error.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -14,6 +12,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -40,283 +39,301 @@
 
 namespace {
 
-using app::parse_int;
-using app::parse_number;
-using app::parse_size;
 using stone::Error;
 
-const char* kUsage =
-    "usage: stonelab-cli <command> [options]\n"
-    "\n"
-    "commands:\n"
-    "  render --out FILE.png [scene options] [--view VIEW]\n"
-    "                        VIEW, in pipeline order: setup (primitive setup), bins (binning),\n"
-    "                        overdraw (rasterizer), normals, lighting, uv (pixel stage), depth\n"
-    "                        (output merge), color (the output, the default)\n"
-    "  inspect --x X --y Y [scene options] [--json]   why pixel X,Y (from the top left) has its\n"
-    "                        colour: the surface, each light's terms, the sum and the clamp\n"
-    "  bench [scene options] [--frames N] [--warmup N] [--view VIEW] [--json]\n"
-    "  bench-suite --out DIR [--quick]   the benchmark report (Markdown + JSON)\n"
-    "  soak [--frames N] [--size WxH] [--seed S] [--no-memory-check]   random parameters\n"
-    "  compare A.png B.png [--json] [--heatmap OUT.png]   PSNR, max and mean abs error, FLIP\n"
-    "  accuracy [--out DIR] [--json] [--size WxH] [--frames N] [--model FILE] [--threads N]\n"
-    "                        the speed/accuracy ladder against the reference renderer\n"
-    "  info MESH [--json]\n"
-    "  --version             the version and the assets folder in use\n"
-    "\n"
-    "scene options:\n"
-    "  --scene FILE          scene JSON (default: the built-in Stone Circle)\n"
-    "  --mesh FILE           replace the scene's mesh (.obj .ply .off .stl .gltf .glb) at the\n"
-    "                        origin with its own materials, framed (--eye/--target move it), as\n"
-    "                        the lab opens one\n"
-    "  --sphere N            replace the mesh with a UV sphere of about N triangles covering\n"
-    "                        ~31% of the frame (the benchmark sphere)\n"
-    "  --lod SHARE           decimate the mesh to that share of its triangles (0..1]\n"
-    "  --size WxH            image size (default 1280x720)\n"
-    "  --shading MODEL       flat | gouraud | phong | pbr\n"
-    "  --eye X,Y,Z --target X,Y,Z --fov DEG --near N --far F\n"
-    "  --time SECONDS        animation time (point-light pulse)\n"
-    "  --threads N           worker threads (0 = one per hardware thread)\n"
-    "  --filter nearest|bilinear|trilinear   --wrap repeat|clamp   --affine   --no-texture\n"
-    "  --no-cull             draw back faces\n"
-    "  --no-stars            hide the star field\n"
-    "  --preset fast|balanced|exact   the ladder's presets (later options override them)\n"
-    "  --subpixel-bits 4|8   vertex snapping grid (default 8: 16.8 fixed point)\n"
-    "  --supersample 1|2|4   samples per pixel per axis\n"
-    "  --point-size PIXELS   a point cloud's points (a file with vertices and no faces): squares\n"
-    "                        this many pixels across (default 3)\n"
-    "  --render-scale S      draw at S (1/16 to 1) of the size per axis, upscaled bilinearly\n"
-    "  --fast-math           approximate specular power (Schlick's rational)\n"
-    "  --general-pixel-stage the unspecialised pixel stage (same image, for comparison)\n"
-    "\n"
-    "views: color normals depth overdraw lighting uv\n";
-
-// ---- Argument parsing --------------------------------------------------------------------------
-
-class Args {
-  public:
-    Args(int argc, char** argv, int first) {
-        for (int i = first; i < argc; ++i) items_.emplace_back(argv[i]);
-    }
-    bool done() const { return pos_ >= items_.size(); }
-    std::string next() { return items_[pos_++]; }
-    std::string value(const std::string& flag) {
-        if (done()) throw Error(flag + " needs a value");
-        return next();
-    }
-
-  private:
-    std::vector<std::string> items_;
-    std::size_t pos_ = 0;
-};
-
-glm::vec3 parse_vec3(const std::string& flag, const std::string& text) {
-    glm::vec3 v(0.0f);
-    std::size_t start = 0;
-    for (int i = 0; i < 3; ++i) {
-        const std::size_t comma = text.find(',', start);
-        if ((i < 2) != (comma != std::string::npos))
-            throw Error(flag + " expects X,Y,Z (got '" + text + "')");
-        v[i] = parse_number(flag, text.substr(start, comma == std::string::npos ? std::string::npos
-                                                                                : comma - start));
-        start = comma + 1;
-    }
-    return v;
-}
+// ---- Scene options -----------------------------------------------------------------------------
 
 // Options every scene-drawing command takes.
-struct SceneOptions {
-    std::string scenePath;
-    std::string meshPath;
-    std::size_t sphereTriangles = 0;
-    float lod = 1.0f;
-    std::optional<stone::ShadingModel> shading;
-    std::optional<glm::vec3> eye, target;
-    std::optional<float> fov, nearPlane, farPlane;
-    bool noStars = false;
-    // The render-setting options in the order given: applied over the scene file's settings
-    // section, so an option wins over the file and a later option over an earlier one.
-    using SettingEdit = std::function<void(stone::RenderSettings&)>;
-    std::vector<SettingEdit> settingEdits;
-
-    // Consumes `flag` (and its value) if it is a scene option.
-    bool parse(const std::string& flag, Args& args) {
-        using S = stone::RenderSettings;
-        auto edit = [&](SettingEdit e) { settingEdits.push_back(std::move(e)); };
-        if (flag == "--scene")
-            scenePath = args.value(flag);
-        else if (flag == "--mesh")
-            meshPath = args.value(flag);
-        else if (flag == "--lod") {
-            lod = parse_number(flag, args.value(flag));
-            if (!(lod > 0.0f && lod <= 1.0f))
-                throw Error("--lod expects a share of the triangles in (0, 1] (got " +
-                            std::to_string(lod) + ")");
-        } else if (flag == "--sphere")
-            sphereTriangles = std::size_t(parse_int(flag, args.value(flag), 8, 20'000'000));
-        else if (flag == "--size") {
-            int w = 0, h = 0;
-            parse_size(flag, args.value(flag), w, h);
-            edit([w, h](S& s) { s.width = w, s.height = h; });
-        } else if (flag == "--shading") {
-            const std::string name = args.value(flag);
-            shading = stone::parse_shading_model(name);
-            if (!shading)
-                throw Error("--shading must be flat, gouraud, phong or pbr (got '" + name + "')");
-        } else if (flag == "--eye")
-            eye = parse_vec3(flag, args.value(flag));
-        else if (flag == "--target")
-            target = parse_vec3(flag, args.value(flag));
-        else if (flag == "--fov")
-            fov = parse_number(flag, args.value(flag));
-        else if (flag == "--near")
-            nearPlane = parse_number(flag, args.value(flag));
-        else if (flag == "--far")
-            farPlane = parse_number(flag, args.value(flag));
-        else if (flag == "--time") {
-            const float t = parse_number(flag, args.value(flag));
-            edit([t](S& s) { s.timeSeconds = t; });
-        } else if (flag == "--threads") {
-            const int n = parse_int(flag, args.value(flag), 0, 256);
-            edit([n](S& s) { s.threads = n; });
-        } else if (flag == "--no-cull")
-            edit([](S& s) { s.backfaceCulling = false; });
-        else if (flag == "--no-stars")
-            noStars = true;
-        else if (flag == "--affine")
-            edit([](S& s) { s.perspectiveCorrect = false; });
-        else if (flag == "--no-texture")
-            edit([](S& s) { s.textures = false; });
-        else if (flag == "--fast-math")
-            edit([](S& s) { s.fastMath = true; });
-        else if (flag == "--general-pixel-stage")
-            edit([](S& s) { s.specialisePixelStage = false; });
-        else if (flag == "--preset") {
-            const std::string name = args.value(flag);
-            const stone::QualityPreset* p = stone::find_quality_preset(name);
-            if (!p) throw Error("--preset must be fast, balanced or exact (got '" + name + "')");
-            shading = p->shading;
-            edit([p](S& s) {
-                stone::Scene ignored;
-                stone::apply_quality_preset(*p, ignored, s);
-            });
-        } else if (flag == "--subpixel-bits") {
-            const int bits = parse_int(flag, args.value(flag), 4, 8);
-            if (bits != 4 && bits != 8) throw Error("--subpixel-bits must be 4 or 8");
-            edit([bits](S& s) { s.subpixelBits = bits; });
-        } else if (flag == "--render-scale") {
-            const float scale = parse_number(flag, args.value(flag));
-            if (!(scale >= 1.0f / 16.0f && scale <= 1.0f))
-                throw Error("--render-scale must be between 0.0625 and 1 (got " +
-                            std::to_string(scale) + ")");
-            edit([scale](S& s) { s.renderScale = scale; });
-        } else if (flag == "--point-size") {
-            const float size = parse_number(flag, args.value(flag));
-            if (!(size >= 1.0f && size <= 64.0f))
-                throw Error("--point-size must be between 1 and 64 pixels (got " +
-                            std::to_string(size) + ")");
-            edit([size](S& s) { s.pointSize = size; });
-        } else if (flag == "--supersample") {
-            const int n = parse_int(flag, args.value(flag), 1, 4);
-            if (n == 3) throw Error("--supersample must be 1, 2 or 4 (got 3)");
-            edit([n](S& s) { s.supersample = n; });
-        } else if (flag == "--filter") {
-            const std::string v = args.value(flag);
-            const auto filter = stone::parse_texture_filter(v);
-            if (!filter)
-                throw Error("--filter must be nearest, bilinear or trilinear (got '" + v + "')");
-            edit([f = *filter](S& s) { s.filter = f; });
-        } else if (flag == "--wrap") {
-            const std::string v = args.value(flag);
-            const auto wrap = stone::parse_texture_wrap(v);
-            if (!wrap) throw Error("--wrap must be repeat or clamp (got '" + v + "')");
-            edit([w = *wrap](S& s) { s.wrap = w; });
-        } else
-            return false;
-        return true;
-    }
-
+class SceneOptions {
+  public:
     struct Drawing {
         stone::Scene scene;
         stone::RenderSettings settings;
     };
 
-    // Loads the scene and applies the overrides; warnings go to stderr.
+    void add_to(CLI::App& command) {
+        command_ = &command;
+        command
+            .add_option("--scene", scenePath_, "scene JSON (default: the built-in Stone Circle)")
+            ->type_name("FILE");
+        command
+            .add_option("--mesh", meshPath_,
+                        "replace the scene's mesh (.obj .ply .off .stl .gltf .glb) at the origin "
+                        "with its own materials, framed (--eye/--target move it), as the lab "
+                        "opens one")
+            ->type_name("FILE");
+        app::add_int(command, "--sphere", sphereTriangles_, 8, 20'000'000,
+                     "replace the mesh with a UV sphere of about N triangles covering ~31% of "
+                     "the frame (the benchmark sphere)");
+        command
+            .add_option_function<std::string>(
+                "--lod",
+                [this](const std::string& text) {
+                    lod_ = app::parse_number("--lod", text);
+                    if (!(lod_ > 0.0f && lod_ <= 1.0f))
+                        throw CLI::ValidationError(
+                            "--lod",
+                            "expects a share of the triangles in (0, 1] (got " + text + ")");
+                },
+                "decimate the mesh to that share of its triangles (0..1]")
+            ->type_name("SHARE");
+        add_settings(command);
+        add_scene_edits(command);
+    }
+
+    // The scene file (or the built-in scene) with the options over it: render settings first
+    // (their order on the command line kept, so a later option overrides an earlier one and a
+    // preset), then the mesh, then the camera and shading. Warnings go to stderr.
     Drawing build() const {
         stone::LoadedScene loaded =
-            stone::load_scene(scenePath.empty() ? stone::builtin_scene_path() : scenePath);
+            stone::load_scene(scenePath_.empty() ? stone::builtin_scene_path() : scenePath_);
         for (const std::string& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
         Drawing d{std::move(loaded.scene), loaded.settings.value_or(stone::RenderSettings{})};
-        for (const SettingEdit& e : settingEdits) e(d.settings);
+        for (const Edit* e : edits_in_order())
+            if (e->settings) e->settings(d.settings);
         stone::Scene& scene = d.scene;
         const float aspect = float(d.settings.width) / float(d.settings.height);
-        if (!meshPath.empty()) {
-            stone::LoadedMesh mesh = stone::load_mesh(meshPath);
+        if (!meshPath_.empty()) {
+            stone::LoadedMesh mesh = stone::load_mesh(meshPath_);
             for (const std::string& w : mesh.warnings) std::cerr << "warning: " << w << "\n";
             stone::open_mesh(scene, std::make_shared<const stone::Mesh>(std::move(mesh.mesh)),
-                             meshPath, aspect);
+                             meshPath_, aspect);
         }
-        if (sphereTriangles > 0) {
+        if (sphereTriangles_ > 0) {
             // The benchmark sphere: radius 1, seen from 3.05 units so it covers ~31% of a 16:9
             // frame at the scene's 45 degree field of view.
-            scene.mesh =
-                std::make_shared<const stone::Mesh>(stone::make_uv_sphere(sphereTriangles));
+            scene.mesh = std::make_shared<const stone::Mesh>(
+                stone::make_uv_sphere(std::size_t(sphereTriangles_)));
             scene.meshPath = "sphere";
             scene.camera.eye = {0.0f, 0.0f, 3.05f};
             scene.camera.target = {0.0f, 0.0f, 0.0f};
             scene.camera.fovYDegrees = 45.0f;
         }
-        if (lod < 1.0f)
+        if (lod_ < 1.0f)
             scene.mesh =
-                std::make_shared<const stone::Mesh>(stone::decimate_mesh(*scene.mesh, lod));
-        if (shading) scene.shading = *shading;
-        if (eye) scene.camera.eye = *eye;
-        if (target) scene.camera.target = *target;
-        if (fov) scene.camera.fovYDegrees = *fov;
-        if (nearPlane) scene.camera.nearPlane = *nearPlane;
-        if (farPlane) scene.camera.farPlane = *farPlane;
-        if (noStars) scene.stars.enabled = false;
+                std::make_shared<const stone::Mesh>(stone::decimate_mesh(*scene.mesh, lod_));
+        for (const Edit* e : edits_in_order())
+            if (e->scene) e->scene(scene);
         return d;
     }
+
+  private:
+    using SettingEdit = std::function<void(stone::RenderSettings&)>;
+    using SceneEdit = std::function<void(stone::Scene&)>;
+    struct Edit {
+        SettingEdit settings;
+        SceneEdit scene;
+    };
+
+    // An option whose text becomes an edit (parse throws CLI::ValidationError on a bad value).
+    void add_edit(CLI::App& command, const std::string& flag, const std::string& type,
+                  const std::string& help, std::function<Edit(const std::string&)> parse) {
+        command
+            .add_option_function<std::string>(
+                flag, [this, flag, parse](const std::string& text) { edits_[flag] = parse(text); },
+                help)
+            ->type_name(type);
+    }
+    void add_flag_edit(CLI::App& command, const std::string& flag, const std::string& help,
+                       Edit edit) {
+        command.add_flag_callback(
+            flag, [this, flag, edit] { edits_[flag] = edit; }, help);
+    }
+
+    void add_settings(CLI::App& command) {
+        using S = stone::RenderSettings;
+        auto setting = [](SettingEdit e) { return Edit{std::move(e), {}}; };
+        add_edit(command, "--size", "WxH", "image size (default 1280x720)", [=](const auto& t) {
+            int w = 0, h = 0;
+            app::parse_size("--size", t, w, h, 16384);
+            return setting([w, h](S& s) { s.width = w, s.height = h; });
+        });
+        add_edit(command, "--time", "SECONDS", "animation time (the point light's pulse)",
+                 [=](const auto& t) {
+                     const float v = app::parse_number("--time", t);
+                     return setting([v](S& s) { s.timeSeconds = v; });
+                 });
+        add_edit(command, "--threads", "N", "worker threads (0 = one per hardware thread)",
+                 [=](const auto& t) {
+                     const int n = app::parse_int("--threads", t, 0, 256);
+                     return setting([n](S& s) { s.threads = n; });
+                 });
+        add_edit(command, "--filter", "NAME", "texture filter: nearest, bilinear or trilinear",
+                 [=](const auto& t) {
+                     const auto f = stone::parse_texture_filter(t);
+                     if (!f)
+                         throw CLI::ValidationError(
+                             "--filter",
+                             "must be nearest, bilinear or trilinear (got '" + t + "')");
+                     return setting([f = *f](S& s) { s.filter = f; });
+                 });
+        add_edit(command, "--wrap", "NAME", "texture wrap: repeat or clamp", [=](const auto& t) {
+            const auto w = stone::parse_texture_wrap(t);
+            if (!w)
+                throw CLI::ValidationError("--wrap", "must be repeat or clamp (got '" + t + "')");
+            return setting([w = *w](S& s) { s.wrap = w; });
+        });
+        add_edit(command, "--preset", "NAME",
+                 "the ladder's presets: fast, balanced or exact (a later option overrides it)",
+                 [=](const auto& t) {
+                     const stone::QualityPreset* p = stone::find_quality_preset(t);
+                     if (!p)
+                         throw CLI::ValidationError(
+                             "--preset", "must be fast, balanced or exact (got '" + t + "')");
+                     return Edit{[p](S& s) {
+                                     stone::Scene ignored;
+                                     stone::apply_quality_preset(*p, ignored, s);
+                                 },
+                                 [p](stone::Scene& scene) { scene.shading = p->shading; }};
+                 });
+        add_edit(command, "--subpixel-bits", "4|8",
+                 "vertex snapping grid (default 8: 16.8 fixed point)", [=](const auto& t) {
+                     const int bits = app::parse_int("--subpixel-bits", t, 4, 8);
+                     if (bits != 4 && bits != 8)
+                         throw CLI::ValidationError("--subpixel-bits",
+                                                    "must be 4 or 8 (got " + t + ")");
+                     return setting([bits](S& s) { s.subpixelBits = bits; });
+                 });
+        add_edit(command, "--supersample", "1|2|4", "samples per pixel per axis",
+                 [=](const auto& t) {
+                     const int n = app::parse_int("--supersample", t, 1, 4);
+                     if (n == 3)
+                         throw CLI::ValidationError("--supersample", "must be 1, 2 or 4 (got 3)");
+                     return setting([n](S& s) { s.supersample = n; });
+                 });
+        add_edit(command, "--render-scale", "S",
+                 "draw at S (1/16 to 1) of the size per axis, upscaled bilinearly",
+                 [=](const auto& t) {
+                     const float v = app::parse_number("--render-scale", t);
+                     if (!(v >= 1.0f / 16.0f && v <= 1.0f))
+                         throw CLI::ValidationError("--render-scale",
+                                                    "must be between 0.0625 and 1 (got " + t + ")");
+                     return setting([v](S& s) { s.renderScale = v; });
+                 });
+        add_edit(command, "--point-size", "PIXELS",
+                 "a point cloud's points (a file with vertices and no faces): squares this many "
+                 "pixels across (default 3)",
+                 [=](const auto& t) {
+                     const float v = app::parse_number("--point-size", t);
+                     if (!(v >= 1.0f && v <= 64.0f))
+                         throw CLI::ValidationError(
+                             "--point-size", "must be between 1 and 64 pixels (got " + t + ")");
+                     return setting([v](S& s) { s.pointSize = v; });
+                 });
+        add_flag_edit(command, "--no-cull", "draw back faces",
+                      setting([](S& s) { s.backfaceCulling = false; }));
+        add_flag_edit(command, "--affine", "affine (not perspective-correct) interpolation",
+                      setting([](S& s) { s.perspectiveCorrect = false; }));
+        add_flag_edit(command, "--no-texture", "ignore the materials' textures",
+                      setting([](S& s) { s.textures = false; }));
+        add_flag_edit(command, "--fast-math", "approximate specular power (Schlick's rational)",
+                      setting([](S& s) { s.fastMath = true; }));
+        add_flag_edit(command, "--general-pixel-stage",
+                      "the unspecialised pixel stage (the same image, for comparison)",
+                      setting([](S& s) { s.specialisePixelStage = false; }));
+    }
+
+    void add_scene_edits(CLI::App& command) {
+        auto scene_edit = [](SceneEdit e) { return Edit{{}, std::move(e)}; };
+        add_edit(command, "--shading", "MODEL", "flat, gouraud, phong or pbr", [=](const auto& t) {
+            const auto m = stone::parse_shading_model(t);
+            if (!m)
+                throw CLI::ValidationError("--shading",
+                                           "must be flat, gouraud, phong or pbr (got '" + t + "')");
+            return scene_edit([m = *m](stone::Scene& s) { s.shading = m; });
+        });
+        using Camera = stone::Camera;
+        const auto vec3 = [this, &command, scene_edit](const std::string& flag,
+                                                       const std::string& help,
+                                                       glm::vec3 Camera::*field) {
+            add_edit(command, flag, "X,Y,Z", help, [flag, field, scene_edit](const std::string& t) {
+                const glm::vec3 v = app::parse_vec3(flag, t);
+                return scene_edit([v, field](stone::Scene& s) { s.camera.*field = v; });
+            });
+        };
+        vec3("--eye", "camera position", &Camera::eye);
+        vec3("--target", "the point the camera looks at", &Camera::target);
+        const auto number = [this, &command, scene_edit](const std::string& flag,
+                                                         const std::string& help,
+                                                         float Camera::*field) {
+            add_edit(command, flag, "X", help, [flag, field, scene_edit](const std::string& t) {
+                const float v = app::parse_number(flag, t);
+                return scene_edit([v, field](stone::Scene& s) { s.camera.*field = v; });
+            });
+        };
+        number("--fov", "vertical field of view in degrees", &Camera::fovYDegrees);
+        number("--near", "near plane distance", &Camera::nearPlane);
+        number("--far", "far plane distance", &Camera::farPlane);
+        add_flag_edit(command, "--no-stars", "hide the star field",
+                      scene_edit([](stone::Scene& s) { s.stars.enabled = false; }));
+    }
+
+    std::vector<const Edit*> edits_in_order() const {
+        std::vector<const Edit*> in;
+        for (const CLI::Option* option : command_->parse_order()) {
+            const auto e = edits_.find(option->get_name());
+            if (e != edits_.end()) in.push_back(&e->second);
+        }
+        return in;
+    }
+
+    const CLI::App* command_ = nullptr;
+    std::string scenePath_;
+    std::string meshPath_;
+    int sphereTriangles_ = 0;
+    float lod_ = 1.0f;
+    std::map<std::string, Edit> edits_;  // by option name
 };
 
-stone::View parse_view_option(const std::string& name) {
-    const auto v = stone::parse_view(name);
-    if (!v)
-        throw Error(
-            "--view must be setup, bins, overdraw, normals, lighting, uv, depth or color "
-            "(got '" +
-            name + "')");
-    return *v;
+const char* kViewHelp =
+    "in pipeline order: setup (primitive setup), bins (binning), overdraw (rasterizer), normals, "
+    "lighting, uv (pixel stage), depth (output merge), color (the output, the default)";
+
+CLI::Option* add_view(CLI::App& command, stone::View& view) {
+    return command
+        .add_option_function<std::string>(
+            "--view",
+            [&view](const std::string& name) {
+                const auto v = stone::parse_view(name);
+                if (!v)
+                    throw CLI::ValidationError(
+                        "--view",
+                        "must be setup, bins, overdraw, normals, lighting, uv, depth or color "
+                        "(got '" +
+                            name + "')");
+                view = *v;
+            },
+            kViewHelp)
+        ->type_name("VIEW");
 }
 
 // ---- render ------------------------------------------------------------------------------------
 
-int command_render(Args& args) {
+struct RenderCommand {
+    CLI::App* command = nullptr;
     SceneOptions options;
     std::string out;
     stone::View view = stone::View::Color;
-    while (!args.done()) {
-        const std::string flag = args.next();
-        if (options.parse(flag, args)) continue;
-        if (flag == "--out")
-            out = args.value(flag);
-        else if (flag == "--view")
-            view = parse_view_option(args.value(flag));
-        else
-            throw Error("render: unknown option '" + flag + "'");
-    }
-    if (out.empty()) throw Error("render: --out FILE.png is required");
-    const auto [scene, settings] = options.build();
+};
+
+void add_render(CLI::App& cli, RenderCommand& c) {
+    c.command = cli.add_subcommand("render", "draw a scene (or a mesh) to a PNG, any view");
+    c.options.add_to(*c.command);
+    c.command->add_option("--out", c.out, "the PNG to write")->type_name("FILE.png")->required();
+    add_view(*c.command, c.view);
+}
+
+int run_render(const RenderCommand& c) {
+    const auto [scene, settings] = c.options.build();
     stone::Renderer renderer;
     stone::Frame frame;
     const stone::RenderStats stats =
-        renderer.render(scene, settings, {.views = stone::view_bit(view)}, frame);
-    stone::write_png(out, frame.view(view));
+        renderer.render(scene, settings, {.views = stone::view_bit(c.view)}, frame);
+    stone::write_png(c.out, frame.view(c.view));
     std::printf("triangles in %llu / culled %llu / clipped %llu / drawn %llu, %.2f ms -> %s\n",
                 (unsigned long long)stats.trianglesIn, (unsigned long long)stats.trianglesCulled,
                 (unsigned long long)stats.trianglesClipped,
-                (unsigned long long)stats.trianglesDrawn, stats.times.totalMs, out.c_str());
+                (unsigned long long)stats.trianglesDrawn, stats.times.totalMs, c.out.c_str());
     return 0;
 }
 
@@ -365,32 +382,35 @@ void print_inspection(const stone::PixelInspection& p) {
                 p.fragmentColor[0], p.fragmentColor[1], p.fragmentColor[2]);
 }
 
-int command_inspect(Args& args) {
+struct InspectCommand {
+    CLI::App* command = nullptr;
     SceneOptions options;
-    std::optional<int> x, y;
+    int x = 0, y = 0;
     bool asJson = false;
-    while (!args.done()) {
-        const std::string flag = args.next();
-        if (options.parse(flag, args)) continue;
-        if (flag == "--x")
-            x = parse_int(flag, args.value(flag), 0, 16383);
-        else if (flag == "--y")
-            y = parse_int(flag, args.value(flag), 0, 16383);
-        else if (flag == "--json")
-            asJson = true;
-        else
-            throw Error("inspect: unknown option '" + flag + "'");
-    }
-    if (!x || !y) throw Error("inspect: --x X and --y Y are required");
-    const auto [scene, settings] = options.build();
-    if (*x >= settings.width || *y >= settings.height)
-        throw Error("inspect: pixel " + std::to_string(*x) + "," + std::to_string(*y) +
+};
+
+void add_inspect(CLI::App& cli, InspectCommand& c) {
+    c.command = cli.add_subcommand(
+        "inspect",
+        "explain one pixel: its surface, each light's terms, the sum and the clamp (the pixel "
+        "inspector)");
+    c.options.add_to(*c.command);
+    app::add_int(*c.command, "--x", c.x, 0, 16383, "the pixel's column, from the left")->required();
+    app::add_int(*c.command, "--y", c.y, 0, 16383, "the pixel's row, from the top")->required();
+    c.command->add_flag("--json", c.asJson, "the inspection as JSON (docs/lighting.md's keys)");
+}
+
+int run_inspect(const InspectCommand& c) {
+    const int x = c.x, y = c.y;
+    const auto [scene, settings] = c.options.build();
+    if (x >= settings.width || y >= settings.height)
+        throw Error("inspect: pixel " + std::to_string(x) + "," + std::to_string(y) +
                     " is outside the " + std::to_string(settings.width) + "x" +
                     std::to_string(settings.height) + " image");
     stone::Renderer renderer;
     stone::Frame frame;
-    renderer.render(scene, settings, {.inspect = glm::ivec2(*x, *y)}, frame);
-    if (asJson)
+    renderer.render(scene, settings, {.inspect = glm::ivec2(x, y)}, frame);
+    if (c.asJson)
         std::cout << app::inspection_json(frame.inspection).dump(2) << "\n";
     else
         print_inspection(frame.inspection);
@@ -412,28 +432,31 @@ double peak_rss_mb() {
     return double(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
 }
 
-int command_bench(Args& args) {
+struct BenchCommand {
+    CLI::App* command = nullptr;
     SceneOptions options;
     int frames = 30;
     int warmup = 3;
     bool asJson = false;
     stone::View view = stone::View::Color;
-    while (!args.done()) {
-        const std::string flag = args.next();
-        if (options.parse(flag, args)) continue;
-        if (flag == "--frames")
-            frames = parse_int(flag, args.value(flag), 1, 100000);
-        else if (flag == "--warmup")
-            warmup = parse_int(flag, args.value(flag), 0, 100000);
-        else if (flag == "--json")
-            asJson = true;
-        else if (flag == "--view")
-            view = parse_view_option(args.value(flag));
-        else
-            throw Error("bench: unknown option '" + flag + "'");
-    }
-    const auto [scene, settings] = options.build();
-    const stone::FrameRequest request{.views = stone::view_bit(view)};
+};
+
+void add_bench(CLI::App& cli, BenchCommand& c) {
+    c.command = cli.add_subcommand(
+        "bench", "time whole frames (each ending in the 8-bit image) with the host's floor");
+    c.options.add_to(*c.command);
+    app::add_int(*c.command, "--frames", c.frames, 1, 100000, "frames timed (default 30)");
+    app::add_int(*c.command, "--warmup", c.warmup, 0, 100000,
+                 "frames drawn first, untimed (default 3)");
+    add_view(*c.command, c.view);
+    c.command->add_flag("--json", c.asJson, "the figures as JSON");
+}
+
+int run_bench(const BenchCommand& c) {
+    const int frames = c.frames, warmup = c.warmup;
+    const bool asJson = c.asJson;
+    const auto [scene, settings] = c.options.build();
+    const stone::FrameRequest request{.views = stone::view_bit(c.view)};
     stone::Renderer renderer;
     stone::Frame frame;
     stone::RenderStats stats;
@@ -514,22 +537,49 @@ stone::Image8 read_image(const std::string& path) {
     return image;
 }
 
-int command_compare(Args& args) {
+struct CompareCommand {
+    CLI::App* command = nullptr;
     std::vector<std::string> paths;
     std::string heatmap;
     bool asJson = false;
-    while (!args.done()) {
-        const std::string a = args.next();
-        if (a == "--json")
-            asJson = true;
-        else if (a == "--heatmap")
-            heatmap = args.value(a);
-        else if (!a.empty() && a[0] == '-')
-            throw Error("compare: unknown option '" + a + "'");
-        else
-            paths.push_back(a);
-    }
-    if (paths.size() != 2) throw Error("compare: give two images (A.png B.png)");
+    std::optional<float> maxFlip, minPsnr;
+};
+
+void add_compare(CLI::App& cli, CompareCommand& c) {
+    c.command = cli.add_subcommand(
+        "compare",
+        "PSNR, max and mean abs error and mean FLIP of B against A; exits 1 when "
+        "B falls outside --max-flip or --min-psnr");
+    c.command->add_option("images", c.paths, "A.png B.png")
+        ->expected(2)
+        ->required()
+        ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+    c.command->add_option("--heatmap", c.heatmap, "write |A - B| as a heatmap")
+        ->type_name("OUT.png");
+    c.command->add_flag("--json", c.asJson, "the figures as JSON");
+    c.command
+        ->add_option_function<std::string>(
+            "--max-flip",
+            [&c](const std::string& t) {
+                c.maxFlip = app::parse_number("--max-flip", t);
+                if (!(*c.maxFlip >= 0.0f && *c.maxFlip <= 1.0f))
+                    throw CLI::ValidationError("--max-flip",
+                                               "expects a mean FLIP from 0 to 1 (got " + t + ")");
+            },
+            "fail when the mean FLIP is above this (0 to 1)")
+        ->type_name("F");
+    c.command
+        ->add_option_function<std::string>(
+            "--min-psnr",
+            [&c](const std::string& t) { c.minPsnr = app::parse_number("--min-psnr", t); },
+            "fail when the PSNR is below this many dB")
+        ->type_name("DB");
+}
+
+int run_compare(const CompareCommand& c) {
+    const std::vector<std::string>& paths = c.paths;
+    const std::string& heatmap = c.heatmap;
+    const bool asJson = c.asJson;
     const stone::Image8 a = read_image(paths[0]), b = read_image(paths[1]);
     const stone::ImageError e = stone::compare_images(a, b);
     const double flipMean = stone::flip(a, b).mean;
@@ -540,31 +590,39 @@ int command_compare(Args& args) {
                             {"flip_mean", flipMean}};
         j["psnr_db"] = std::isinf(e.psnrDb) ? nlohmann::json(nullptr) : nlohmann::json(e.psnrDb);
         std::cout << j.dump(2) << "\n";
-        return 0;
+    } else {
+        std::printf("PSNR %s dB  max abs error %.6f  mean abs error %.6f  mean FLIP %.6f\n",
+                    std::isinf(e.psnrDb) ? "inf" : std::to_string(e.psnrDb).c_str(), e.maxAbsError,
+                    e.meanAbsError, flipMean);
     }
-    std::printf("PSNR %s dB  max abs error %.6f  mean abs error %.6f  mean FLIP %.6f\n",
-                std::isinf(e.psnrDb) ? "inf" : std::to_string(e.psnrDb).c_str(), e.maxAbsError,
-                e.meanAbsError, flipMean);
+    // Outside the bounds asked for: the figures above, then one error line and status 1.
+    if (c.maxFlip && flipMean > *c.maxFlip)
+        throw Error("compare: mean FLIP " + std::to_string(flipMean) + " is above --max-flip " +
+                    std::to_string(*c.maxFlip));
+    if (c.minPsnr && e.psnrDb < *c.minPsnr)
+        throw Error("compare: PSNR " + std::to_string(e.psnrDb) + " dB is below --min-psnr " +
+                    std::to_string(*c.minPsnr));
     return 0;
 }
 
 // ---- info --------------------------------------------------------------------------------------
 
-int command_info(Args& args) {
+struct InfoCommand {
+    CLI::App* command = nullptr;
     std::string path;
     bool asJson = false;
-    while (!args.done()) {
-        const std::string a = args.next();
-        if (a == "--json")
-            asJson = true;
-        else if (!a.empty() && a[0] == '-')
-            throw Error("info: unknown option '" + a + "'");
-        else if (path.empty())
-            path = a;
-        else
-            throw Error("info: one mesh at a time (got '" + path + "' and '" + a + "')");
-    }
-    if (path.empty()) throw Error("info: give a mesh file");
+};
+
+void add_info(CLI::App& cli, InfoCommand& c) {
+    c.command = cli.add_subcommand(
+        "info", "describe a mesh file: counts, attributes, materials, textures, bounds, warnings");
+    c.command->add_option("mesh", c.path, "the mesh file")->required();
+    c.command->add_flag("--json", c.asJson, "the description as JSON");
+}
+
+int run_info(const InfoCommand& c) {
+    const std::string& path = c.path;
+    const bool asJson = c.asJson;
     const stone::LoadedMesh loaded = stone::load_mesh(path);
     const stone::Mesh& mesh = loaded.mesh;
     const stone::Bounds b = stone::compute_bounds(mesh);
@@ -620,31 +678,43 @@ int command_info(Args& args) {
 int main(int argc, char** argv) {
     // Past a file size limit a write fails (EFBIG) and is reported, instead of killing the process.
     std::signal(SIGXFSZ, SIG_IGN);
-    if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-        std::fputs(kUsage, argc < 2 ? stderr : stdout);
-        return argc < 2 ? 2 : 0;
-    }
-    const std::string command = argv[1];
-    if (command == "--version") {
-        std::printf("stonelab-cli %s (assets: %s)\n", STONE_VERSION, stone::asset_dir().c_str());
-        return 0;
-    }
+    CLI::App cli("stonelab-cli: the headless front end of Raster Surface Stone", "stonelab-cli");
+    cli.set_version_flag(
+        "--version",
+        std::string("stonelab-cli ") + STONE_VERSION + " (assets: " + stone::asset_dir() + ")",
+        "the version and the assets folder in use");
+    cli.require_subcommand(1);
+    app::take_last_values(cli);
+    RenderCommand render;
+    InspectCommand inspect;
+    BenchCommand bench;
+    app::BenchSuiteCommand benchSuite;
+    app::SoakCommand soak;
+    CompareCommand compare;
+    app::AccuracyCommand accuracy;
+    InfoCommand info;
+    add_render(cli, render);
+    add_inspect(cli, inspect);
+    add_bench(cli, bench);
+    app::add_bench_suite(cli, benchSuite);
+    app::add_soak(cli, soak);
+    add_compare(cli, compare);
+    app::add_accuracy(cli, accuracy);
+    add_info(cli, info);
+    if (const int status = app::parse_command_line(cli, argc, argv); status >= 0) return status;
     try {
-        Args args(argc, argv, 2);
-        if (command == "render") return command_render(args);
-        if (command == "info") return command_info(args);
-        if (command == "inspect") return command_inspect(args);
-        if (command == "bench") return command_bench(args);
-        if (command == "compare") return command_compare(args);
-        if (command == "accuracy")
-            return run_accuracy(std::vector<std::string>(argv + 2, argv + argc));
-        if (command == "soak") return run_soak(std::vector<std::string>(argv + 2, argv + argc));
-        if (command == "bench-suite")
-            return run_bench_suite(std::filesystem::read_symlink("/proc/self/exe").string(),
-                                   std::vector<std::string>(argv + 2, argv + argc));
-        throw Error("unknown command '" + command + "' (try --help)");
+        if (render.command->parsed()) return run_render(render);
+        if (inspect.command->parsed()) return run_inspect(inspect);
+        if (bench.command->parsed()) return run_bench(bench);
+        if (benchSuite.command->parsed())
+            return app::run_bench_suite(std::filesystem::read_symlink("/proc/self/exe").string(),
+                                        benchSuite);
+        if (soak.command->parsed()) return app::run_soak(soak);
+        if (compare.command->parsed()) return run_compare(compare);
+        if (accuracy.command->parsed()) return app::run_accuracy(accuracy);
+        return run_info(info);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
-        return 1;
+        return app::kExitFailure;
     }
 }

@@ -128,26 +128,24 @@ bool all_finite(const std::vector<T>& v) {
 
 }  // namespace
 
-int run_soak(const std::vector<std::string>& args) {
-    int frames = 10000, maxWidth = 160, maxHeight = 120;
-    unsigned seed = 1;
-    bool checkMemory = true;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        const bool hasValue = i + 1 < args.size();
-        if (a == "--no-memory-check")
-            checkMemory = false;  // under AddressSanitizer, whose quarantine keeps freed memory
-        else if (a == "--frames" && hasValue)
-            frames = app::parse_int(a, args[++i], 1, 100'000'000);
-        else if (a == "--seed" && hasValue)
-            seed = unsigned(app::parse_int(a, args[++i], 0, 2'000'000'000));
-        else if (a == "--size" && hasValue)
-            app::parse_size(a, args[++i], maxWidth, maxHeight, 4096);
-        else
-            throw Error(
-                "soak: unknown or malformed option '" + a +
-                "' (options: --frames N, --size WxH (largest frame), --seed S, --no-memory-check)");
-    }
+void app::add_soak(CLI::App& cli, SoakCommand& c) {
+    c.command = cli.add_subcommand(
+        "soak",
+        "render many frames with every parameter random; fail on a NaN, a crash or "
+        "growing memory");
+    app::add_int(*c.command, "--frames", c.frames, 1, 100'000'000, "frames (default 10000)");
+    app::add_size(*c.command, "--size", c.maxWidth, c.maxHeight, 4096,
+                  "the largest frame (default 160x120)");
+    app::add_int(*c.command, "--seed", c.seed, 0, 2'000'000'000, "the random seed (default 1)");
+    c.command->add_flag_callback(
+        "--no-memory-check", [&c] { c.checkMemory = false; },
+        "skip the memory check (AddressSanitizer's quarantine keeps freed memory)");
+}
+
+int app::run_soak(const SoakCommand& c) {
+    const int frames = c.frames, maxWidth = c.maxWidth, maxHeight = c.maxHeight;
+    const unsigned seed = unsigned(c.seed);
+    const bool checkMemory = c.checkMemory;
     // One malloc arena: the random thread counts make a new pool of threads for most frames, and
     // glibc gives threads arenas of their own, whose freed memory stays resident spread over
     // them (bounded: +4 to +6% over 10,000 frames, +4% over 20,000) and would hide a leak's

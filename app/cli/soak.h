@@ -3,7 +3,18 @@
 // growing after warm-up.
 #pragma once
 
-#include <string>
-#include <vector>
+#include <CLI/CLI.hpp>
 
-int run_soak(const std::vector<std::string>& args);
+namespace app {
+
+struct SoakCommand {
+    CLI::App* command = nullptr;
+    int frames = 10000, maxWidth = 160, maxHeight = 120, seed = 1;
+    bool checkMemory = true;
+};
+
+void add_soak(CLI::App& cli, SoakCommand& c);
+// Returns the exit status.
+int run_soak(const SoakCommand& c);
+
+}  // namespace app

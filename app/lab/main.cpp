@@ -1,6 +1,6 @@
 // stonelab: the lab window. GLFW + OpenGL 3.3 core + Dear ImGui around the CPU rasterizer.
 //   stonelab [MESH] [--scene FILE] [--size WxH] [--frames N --screenshot FILE.png] [--paused]
-// Bad arguments or an unreadable starting file exit 1 with one "error: ..." line.
+// Bad arguments exit 2 and an unreadable starting file 1, each with one "error: ..." line.
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
@@ -11,7 +11,6 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <string>
 #include <thread>
@@ -25,23 +24,6 @@ namespace {
 
 using stone::Error;
 
-const char* kUsage =
-    "usage: stonelab [MESH] [options]\n"
-    "  MESH                  open this mesh (.obj .ply .off .stl .gltf .glb) in the built-in\n"
-    "                        scene's lights\n"
-    "  --scene FILE          open a scene JSON instead of the built-in Stone Circle\n"
-    "  --size WxH            window size (default 1600x900)\n"
-    "  --paused              start with animation (the point-light pulse) stopped\n"
-    "  --screenshot FILE     where F12 (and --frames) writes a PNG of the window, plus FILE.json\n"
-    "                        with the layout and state\n"
-    "  --frames N            run N frames, wait for the current frame, write --screenshot, exit\n"
-    "  --ui-scale S          size of text and controls (default: the display's content scale,\n"
-    "                        e.g. 2 on a HiDPI display; from 0.5 to 4)\n"
-    "  --frame-budget MS     while you drag, orbit or the scene animates, draw with fewer samples\n"
-    "                        and a lower render scale where a frame would take longer (default\n"
-    "                        30; 0 = off)\n"
-    "  --version             the version and the assets folder in use\n";
-
 struct Options {
     std::string meshPath;
     std::string scenePath;
@@ -54,44 +36,29 @@ struct Options {
     bool paused = false;
 };
 
-Options parse_options(int argc, char** argv) {
-    Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) throw Error(a + " needs a value");
-            return argv[++i];
-        };
-        if (a == "--scene")
-            o.scenePath = value();
-        else if (a == "--screenshot")
-            o.screenshotPath = value();
-        else if (a == "--frames")
-            o.frames = app::parse_int(a, value(), 1, 1000000);
-        else if (a == "--paused")
-            o.paused = true;
-        else if (a == "--ui-scale") {
-            o.uiScale = app::parse_number(a, value());
-            if (!(o.uiScale >= 0.5f && o.uiScale <= 4.0f))
-                throw Error("--ui-scale expects a scale from 0.5 to 4 (got " +
-                            std::to_string(o.uiScale) + ")");
-        } else if (a == "--frame-budget") {
-            o.frameBudgetMs = app::parse_number(a, value());
-            if (!(o.frameBudgetMs >= 0.0f && o.frameBudgetMs <= 10000.0f))
-                throw Error("--frame-budget expects milliseconds from 0 to 10000 (got " +
-                            std::to_string(o.frameBudgetMs) + ")");
-        } else if (a == "--size")
-            app::parse_size(a, value(), o.width, o.height);
-        else if (!a.empty() && a[0] == '-')
-            throw Error("unknown option '" + a + "' (try --help)");
-        else if (o.meshPath.empty())
-            o.meshPath = a;
-        else
-            throw Error("one mesh at a time (got '" + o.meshPath + "' and '" + a + "')");
-    }
-    if (o.frames > 0 && o.screenshotPath.empty())
-        throw Error("--frames needs --screenshot FILE.png");
-    return o;
+void add_options(CLI::App& cli, Options& o) {
+    cli.add_option("mesh", o.meshPath,
+                   "open this mesh (.obj .ply .off .stl .gltf .glb) in the built-in scene's lights")
+        ->type_name("MESH");
+    cli.add_option("--scene", o.scenePath, "open a scene JSON instead of the built-in Stone Circle")
+        ->type_name("FILE");
+    app::add_size(cli, "--size", o.width, o.height, 16384, "window size (default 1600x900)");
+    cli.add_flag("--paused", o.paused, "start with animation (the point light's pulse) stopped");
+    CLI::Option* screenshot =
+        cli.add_option("--screenshot", o.screenshotPath,
+                       "where F12 (and --frames) writes a PNG of the window, plus FILE.json with "
+                       "the layout and state")
+            ->type_name("FILE.png");
+    app::add_int(cli, "--frames", o.frames, 1, 1000000,
+                 "run N frames, wait for the current frame, write --screenshot, exit")
+        ->needs(screenshot);
+    app::add_number(cli, "--ui-scale", o.uiScale, 0.5f, 4.0f,
+                    "size of text and controls (default: the display's content scale, e.g. 2 on "
+                    "a HiDPI display; from 0.5 to 4)");
+    app::add_number(cli, "--frame-budget", o.frameBudgetMs, 0.0f, 10000.0f,
+                    "while you drag, orbit or the scene animates, draw with fewer samples and a "
+                    "lower render scale where a frame would take longer (milliseconds, default "
+                    "30; 0 = off)");
 }
 
 // The starting scene: the scene file (or the built-in one) with the mesh replaced if one is given,
@@ -236,18 +203,19 @@ int run(const Options& options) {
 int main(int argc, char** argv) {
     // Past a file size limit a write fails (EFBIG) and is reported, instead of killing the lab.
     std::signal(SIGXFSZ, SIG_IGN);
-    if (argc > 1 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) {
-        std::fputs(kUsage, stdout);
-        return 0;
-    }
-    if (argc > 1 && !std::strcmp(argv[1], "--version")) {
-        std::printf("stonelab %s (assets: %s)\n", STONE_VERSION, stone::asset_dir().c_str());
-        return 0;
-    }
+    CLI::App cli("stonelab: the lighting lab around the CPU rasterizer", "stonelab");
+    cli.set_version_flag(
+        "--version",
+        std::string("stonelab ") + STONE_VERSION + " (assets: " + stone::asset_dir() + ")",
+        "the version and the assets folder in use");
+    app::take_last_values(cli);
+    Options options;
+    add_options(cli, options);
+    if (const int status = app::parse_command_line(cli, argc, argv); status >= 0) return status;
     try {
-        return run(parse_options(argc, argv));
+        return run(options);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
-        return 1;
+        return app::kExitFailure;
     }
 }

@@ -61,18 +61,31 @@ TEST(Cli, EveryViewAndShadingModelRenders) {
     }
 }
 
+// A usage error (a malformed, missing or unknown option or command) exits 2, a failure while
+// running (a file that cannot be read or written, a camera the renderer refuses) 1.
 TEST(Cli, FailsCleanlyOnBadArguments) {
     stone::test::TempDir dir;
     const std::string out = " --out " + dir.file("x.png");
-    for (const std::string& args : std::vector<std::string>{
-             std::string("render"), "render --size 0x10" + out, "render --size axb" + out,
-             "render --shading toon" + out, "render --view sideways" + out, "render --fov" + out,
-             "render --eye 1,2" + out, "render --fov nan" + out, "render --near -1" + out,
-             "render --mesh /nonexistent.obj" + out, "render --scene /nonexistent.json" + out,
-             "render --bogus" + out, "frobnicate", "info", "info /nonexistent.obj",
-             std::string("render --out /nonexistent-dir/x.png")}) {
+    for (const auto& [args, status] :
+         std::vector<std::pair<std::string, int>>{{"render", 2},
+                                                  {"render --size 0x10" + out, 2},
+                                                  {"render --size axb" + out, 2},
+                                                  {"render --shading toon" + out, 2},
+                                                  {"render --view sideways" + out, 2},
+                                                  {"render --fov" + out, 2},
+                                                  {"render --eye 1,2" + out, 2},
+                                                  {"render --fov nan" + out, 2},
+                                                  {"render --bogus" + out, 2},
+                                                  {"frobnicate", 2},
+                                                  {"info", 2},
+                                                  {"compare " + dir.file("x.png"), 2},
+                                                  {"render --near -1" + out, 1},
+                                                  {"render --mesh /nonexistent.obj" + out, 1},
+                                                  {"render --scene /nonexistent.json" + out, 1},
+                                                  {"info /nonexistent.obj", 1},
+                                                  {"render --out /nonexistent-dir/x.png", 1}}) {
         const CliResult r = run(args);
-        EXPECT_NE(r.status, 0) << args;
+        EXPECT_EQ(r.status, status) << args << " -> " << r.err;
         EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << " -> " << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << " -> " << r.err;
     }
@@ -134,7 +147,7 @@ TEST(Cli, PointCloudsRenderWithThePointSize) {
     }
     EXPECT_GT(lit[0], 0u);
     EXPECT_GT(lit[1], lit[0] * 10);
-    EXPECT_EQ(run("render --point-size 0 --out x.png").status, 1);
+    EXPECT_EQ(run("render --point-size 0 --out x.png").status, 2);
 }
 
 TEST(Cli, InspectExplainsThePixelRenderWrites) {
@@ -272,7 +285,7 @@ TEST(Cli, BenchSphereHasTheAskedTriangleCount) {
     ASSERT_EQ(r.status, 0) << r.err;
     const auto triangles = nlohmann::json::parse(r.out)["triangles"].get<double>();
     EXPECT_NEAR(triangles, 20000.0, 1000.0);
-    EXPECT_EQ(run("bench --sphere 3").status, 1);
+    EXPECT_EQ(run("bench --sphere 3").status, 2);
 }
 
 // Determinism: the same scene gives the same bytes run after run, whatever the thread count.
@@ -333,6 +346,65 @@ TEST(Cli, CompareScoresTwoRendersAndRefusesMismatchedSizes) {
     const CliResult mismatch = run("compare " + dir.file("a.png") + " " + dir.file("c.png"));
     EXPECT_EQ(mismatch.status, 1);
     EXPECT_NE(mismatch.err.find("error: images differ in size"), std::string::npos);
+
+    // Bounds: the figures still print; an image outside a bound exits 1 naming it, inside 0.
+    const double flip = j["flip_mean"].get<double>(), psnr = j["psnr_db"].get<double>();
+    const std::string ab = " " + dir.file("a.png") + " " + dir.file("b.png");
+    const auto bounded = [&](const std::string& bounds) { return run("compare" + bounds + ab); };
+    const CliResult tooBlurry = bounded(" --max-flip " + std::to_string(flip * 0.5));
+    EXPECT_EQ(tooBlurry.status, 1);
+    EXPECT_NE(tooBlurry.out.find("mean FLIP"), std::string::npos);
+    EXPECT_NE(tooBlurry.err.find("above --max-flip"), std::string::npos) << tooBlurry.err;
+    const CliResult tooNoisy = bounded(" --min-psnr " + std::to_string(psnr + 1.0));
+    EXPECT_EQ(tooNoisy.status, 1);
+    EXPECT_NE(tooNoisy.err.find("below --min-psnr"), std::string::npos) << tooNoisy.err;
+    EXPECT_EQ(bounded(" --max-flip " + std::to_string(flip * 2.0) + " --min-psnr " +
+                      std::to_string(psnr - 1.0))
+                  .status,
+              0);
+    EXPECT_EQ(bounded(" --max-flip 2").status, 2);
+    EXPECT_EQ(bounded(" --min-psnr abc").status, 2);
+}
+
+// Every subcommand explains itself: --help prints its own options on stdout and exits 0.
+TEST(Cli, EverySubcommandHasItsOwnHelp) {
+    for (const auto& [command, option] :
+         std::vector<std::pair<std::string, std::string>>{{"render", "--view"},
+                                                          {"inspect", "--x"},
+                                                          {"bench", "--warmup"},
+                                                          {"bench-suite", "--quick"},
+                                                          {"soak", "--no-memory-check"},
+                                                          {"compare", "--max-flip"},
+                                                          {"accuracy", "--rounds"},
+                                                          {"info", "--json"}}) {
+        const CliResult r = run(command + " --help");
+        EXPECT_EQ(r.status, 0) << command << ": " << r.err;
+        EXPECT_NE(r.out.find("stonelab-cli " + command), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find(option), std::string::npos) << command << ": " << r.out;
+    }
+    const CliResult top = run("--help");
+    EXPECT_EQ(top.status, 0);
+    EXPECT_NE(top.out.find("bench-suite"), std::string::npos) << top.out;
+    const CliResult bare = run("");
+    EXPECT_EQ(bare.status, 2);
+    EXPECT_NE(bare.err.find("render"), std::string::npos) << bare.err;
+}
+
+// Options apply in the order given: a later one overrides an earlier one and a preset.
+TEST(Cli, ALaterOptionOverridesAnEarlierOneAndAPreset) {
+    stone::test::TempDir dir;
+    const auto render = [&](const std::string& options, const std::string& name) {
+        const CliResult r = run("render " + options + " --out " + dir.file(name));
+        EXPECT_EQ(r.status, 0) << options << ": " << r.err;
+        return stone::test::read_file(dir.file(name));
+    };
+    EXPECT_EQ(render("--size 32x16 --size 64x36", "a.png"), render("--size 64x36", "b.png"));
+    const std::string preset = render("--size 64x36 --preset balanced", "c.png");
+    EXPECT_EQ(render("--size 64x36 --filter nearest --preset balanced", "d.png"), preset);
+    EXPECT_NE(render("--size 64x36 --preset balanced --filter nearest", "e.png"), preset);
+    const std::string fast = render("--size 64x36 --preset fast", "f.png");
+    EXPECT_EQ(render("--size 64x36 --shading phong --preset fast", "g.png"), fast);
+    EXPECT_NE(render("--size 64x36 --preset fast --shading phong", "h.png"), fast);
 }
 
 // The ladder end to end at a small size: every rung of every scene in the JSON with the
@@ -405,7 +477,7 @@ TEST(Cli, PresetsAndLadderOptionsRender) {
          {"--preset turbo", "--subpixel-bits 6", "--supersample 3", "--lod 0", "--lod 2"}) {
         const CliResult r =
             run(std::string("render --size 64x36 ") + bad + " --out " + dir.file("q.png"));
-        EXPECT_EQ(r.status, 1) << bad;
+        EXPECT_EQ(r.status, 2) << bad;
         EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << bad << r.err;
     }
 }

@@ -232,11 +232,12 @@ TEST_F(LabGui, StartsOnTheBuiltinSceneShowingTheOutputAndTheDebugViews) {
 TEST_F(LabGui, RefusesBadArgumentsAndABadStartingFileWithOneErrorLine) {
     const std::string bad = dir_.write("bad.obj", std::string("\x00\x01garbage\xff", 10));
     const std::string err = dir_.file("err");
-    for (const std::string& args : {std::string("--size 0x0"), std::string("--frames 2"),
-                                    "'" + bad + "'", std::string("--bogus")}) {
+    // A usage error exits 2, a file that cannot be opened 1.
+    for (const auto& [args, status] : std::vector<std::pair<std::string, int>>{
+             {"--size 0x0", 2}, {"--frames 2", 2}, {"'" + bad + "'", 1}, {"--bogus", 2}}) {
         const std::string cmd = std::string(STONE_LAB) + " " + args + " 2>" + err;
         const int raw = std::system(cmd.c_str());
-        EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 1) << args;
+        EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, status) << args;
         std::ifstream in(err);
         std::string line;
         std::getline(in, line);
