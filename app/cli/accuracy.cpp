@@ -184,6 +184,158 @@ stone::Image8 with_color_bar(const stone::Image8& heatmap) {
     return out;
 }
 
+// A rung ready to time: its own renderer (its caches stay warm between rounds), scene and
+// settings.
+struct Prepared {
+    stone::Scene scene;
+    stone::RenderSettings settings;
+    std::unique_ptr<stone::Renderer> renderer;
+};
+
+// The scene's references, then each rung's image and errors against them (images and heatmaps
+// written to outDir); appends one Result a rung and returns the rungs ready to time.
+std::vector<Prepared> measure_errors(const NamedScene& named, const stone::RenderSettings& base,
+                                     const std::vector<Rung>& rungs, const std::string& outDir,
+                                     std::vector<Result>& results) {
+    std::fprintf(stderr, "accuracy: %s references\n", named.name.c_str());
+    stone::Scene blinn = named.scene;
+    blinn.shading = stone::ShadingModel::Phong;
+    stone::Scene pbr = named.scene;
+    pbr.shading = stone::ShadingModel::Pbr;
+    const stone::Image8 ref1 = stone::render_reference(blinn, base, 1);
+    const stone::Image8 ref4 = stone::render_reference(blinn, base, 4);
+    const stone::Image8 refPbr = stone::render_reference(pbr, base, 1);
+    stone::write_png(outDir + "/" + named.name + "-reference.png", ref1);
+    stone::write_png(outDir + "/" + named.name + "-reference-4x4.png", ref4);
+
+    std::vector<Prepared> prepared;
+    for (const Rung& rung : rungs) {
+        std::fprintf(stderr, "accuracy: %s %s\n", named.name.c_str(), rung.name.c_str());
+        Prepared p{named.scene, base, std::make_unique<stone::Renderer>()};
+        rung.apply(p.scene, p.settings);
+        const bool isPbr = p.scene.shading == stone::ShadingModel::Pbr;
+        const bool super = p.settings.supersample > 1;
+        const stone::Image8& ref = isPbr ? refPbr : (super ? ref4 : ref1);
+        const stone::RungMeasurement m =
+            stone::measure_rung(*p.renderer, p.scene, p.settings, 1, ref);
+        Result r;
+        r.scene = named.name;
+        r.ladder.name = rung.name;
+        r.error = m.error;
+        r.flipMean = m.flip.mean;
+        r.reference = isPbr ? "pbr 1x" : (super ? "4x4" : "1x");
+        if (!isPbr) r.ladder.error = super ? m.flip.mean : stone::flip(ref4, m.image).mean;
+        const std::string stem = outDir + "/" + named.name + "-" + rung.name;
+        stone::write_png(stem + ".png", m.image);
+        stone::write_png(stem + "-flip.png", with_color_bar(stone::flip_heatmap(m.flip)));
+        results.push_back(r);
+        prepared.push_back(std::move(p));
+    }
+    return prepared;
+}
+
+// Timing, interleaved: every round runs each rung for `frames` frames in turn, so a slow spell of
+// the host falls on every rung alike; a round's figure is its frames' median, a rung's the median
+// of its rounds with their 25th and 75th percentiles. `timed` are the rungs' Results.
+void time_rungs(std::vector<Prepared>& prepared, int frames, int rounds, Result* timed) {
+    for (int round = 0; round < rounds; ++round)
+        for (std::size_t i = 0; i < prepared.size(); ++i) {
+            Prepared& p = prepared[i];
+            std::vector<double> ms;
+            stone::Frame frame;
+            for (int f = 0; f < frames; ++f)
+                ms.push_back(p.renderer->render(p.scene, p.settings, {}, frame).times.totalMs);
+            timed[i].roundMs.push_back(stone::quantile(ms, 0.5));
+        }
+    for (std::size_t i = 0; i < prepared.size(); ++i) {
+        Result& r = timed[i];
+        r.ladder.medianMs = stone::quantile(r.roundMs, 0.5);
+        r.ladder.p25Ms = stone::quantile(r.roundMs, 0.25);
+        r.ladder.p75Ms = stone::quantile(r.roundMs, 0.75);
+    }
+}
+
+// One scene's rungs measured, timed, judged and plotted.
+void measure_scene(const NamedScene& named, const app::AccuracyCommand& c,
+                   const std::vector<Rung>& rungs, std::vector<Result>& results) {
+    stone::RenderSettings base;
+    base.width = c.width;
+    base.height = c.height;
+    base.threads = c.threads;
+    base.timeSeconds = 2.0f;  // the pulse at its widest
+    const std::size_t first = results.size();
+    std::vector<Prepared> prepared = measure_errors(named, base, rungs, c.outDir, results);
+    std::fprintf(stderr, "accuracy: %s timing, %d rounds\n", named.name.c_str(), c.rounds);
+    time_rungs(prepared, c.frames, c.rounds, &results[first]);
+    judge(results, first);
+    std::vector<const Result*> rows;
+    for (std::size_t i = first; i < results.size(); ++i)
+        if (results[i].ladder.error >= 0) rows.push_back(&results[i]);
+    stone::write_png(c.outDir + "/" + named.name + "-pareto.png", plot(rows));
+}
+
+json result_json(const Result& r) {
+    json row = {
+        {"scene", r.scene},
+        {"name", r.ladder.name},
+        {"median_ms", r.ladder.medianMs},
+        {"p25_ms", r.ladder.p25Ms},
+        {"p75_ms", r.ladder.p75Ms},
+        {"max_abs_error", r.error.maxAbsError},
+        {"mean_abs_error", r.error.meanAbsError},
+        {"flip_mean", r.flipMean},
+        {"reference", r.reference},
+        {"pareto", r.ladder.pareto},
+        {"dominated_by", r.ladder.dominatedBy.empty() ? json(nullptr) : json(r.ladder.dominatedBy)},
+        {"within_noise_of",
+         r.ladder.withinNoiseOf.empty() ? json(nullptr) : json(r.ladder.withinNoiseOf)}};
+    row["psnr_db"] = std::isinf(r.error.psnrDb) ? json(nullptr) : json(r.error.psnrDb);
+    row["flip_mean_vs_supersampled"] = r.ladder.error < 0 ? json(nullptr) : json(r.ladder.error);
+    return row;
+}
+
+// The Markdown report: how it was measured, then a table a scene.
+std::string report_markdown(const app::AccuracyCommand& c, const std::vector<NamedScene>& scenes,
+                            const std::vector<Result>& results) {
+    std::ostringstream md;
+    md << "# Accuracy ladder\n\n"
+       << c.width << "x" << c.height << ". Timing interleaved: " << c.rounds
+       << " rounds, each running every rung for " << c.frames
+       << " frames in turn; a rung's time is the median of its rounds' medians, its interval "
+          "the 25th to 75th percentile of the rounds. Errors against the reference renderer "
+          "(double precision; `1x` one sample per pixel centre, `4x4` supersampled, `pbr 1x` the "
+          "physically based model). \"FLIP vs 4x4\" scores every Blinn-Phong rung against the "
+          "supersampled reference, so aliasing counts. A rung is dominated when another is "
+          "faster beyond both intervals and no less accurate; a more accurate rung within the "
+          "intervals leaves it \"within noise\". Plots: `<scene>-pareto.png` (x: median ms, log "
+          "scale, with the intervals; y: FLIP vs 4x4; green = Pareto front, red = dominated). "
+          "Heatmaps: `<scene>-<rung>-flip.png` (magma, with its colour bar).\n";
+    for (const NamedScene& named : scenes) {
+        md << "\n## " << named.name << "\n\n"
+           << "| rung | median ms | interval ms | PSNR dB | max error | mean FLIP | FLIP vs 4x4 | "
+              "reference | note |\n|---|---:|---:|---:|---:|---:|---:|---|---|\n";
+        for (const Result& r : results) {
+            if (r.scene != named.name) continue;
+            const std::string psnr =
+                std::isinf(r.error.psnrDb) ? "inf" : app::fixed(r.error.psnrDb, 2);
+            std::string note = r.ladder.pareto ? "Pareto front"
+                               : !r.ladder.dominatedBy.empty()
+                                   ? "slower and less accurate than " + r.ladder.dominatedBy
+                                   : "";
+            if (!r.ladder.withinNoiseOf.empty())
+                note += (note.empty() ? "" : "; ") + std::string("within noise of ") +
+                        r.ladder.withinNoiseOf;
+            md << "| " << r.ladder.name << " | " << app::fixed(r.ladder.medianMs, 2) << " | "
+               << app::fixed(r.ladder.p25Ms, 2) << "-" << app::fixed(r.ladder.p75Ms, 2) << " | "
+               << psnr << " | " << app::fixed(r.error.maxAbsError, 4) << " | "
+               << app::fixed(r.flipMean, 5) << " | "
+               << (r.ladder.error < 0 ? "-" : app::fixed(r.ladder.error, 5)) << " | " << r.reference
+               << " | " << note << " |\n";
+        }
+    }
+    return md.str();
+}
+
 }  // namespace
 
 void app::add_accuracy(CLI::App& cli, AccuracyCommand& c) {
@@ -207,156 +359,27 @@ void app::add_accuracy(CLI::App& cli, AccuracyCommand& c) {
 }
 
 int app::run_accuracy(const AccuracyCommand& c) {
-    const std::string& outDir = c.outDir;
-    const bool asJson = c.asJson;
-    const int width = c.width, height = c.height, frames = c.frames, rounds = c.rounds,
-              threads = c.threads;
-    std::filesystem::create_directories(outDir);
-
-    std::vector<NamedScene> scenes = {circle_scene(), sphere_scene(),
-                                      model_scene(c.modelPath, float(width) / float(height))};
+    std::filesystem::create_directories(c.outDir);
+    const std::vector<NamedScene> scenes = {
+        circle_scene(), sphere_scene(), model_scene(c.modelPath, float(c.width) / float(c.height))};
     const std::vector<Rung> rungs = ladder();
     std::vector<Result> results;
-    for (const NamedScene& named : scenes) {
-        stone::RenderSettings base;
-        base.width = width;
-        base.height = height;
-        base.threads = threads;
-        base.timeSeconds = 2.0f;  // the pulse at its widest
-        std::fprintf(stderr, "accuracy: %s references\n", named.name.c_str());
-        stone::Scene blinn = named.scene;
-        blinn.shading = stone::ShadingModel::Phong;
-        stone::Scene pbr = named.scene;
-        pbr.shading = stone::ShadingModel::Pbr;
-        const stone::Image8 ref1 = stone::render_reference(blinn, base, 1);
-        const stone::Image8 ref4 = stone::render_reference(blinn, base, 4);
-        const stone::Image8 refPbr = stone::render_reference(pbr, base, 1);
-        stone::write_png(outDir + "/" + named.name + "-reference.png", ref1);
-        stone::write_png(outDir + "/" + named.name + "-reference-4x4.png", ref4);
+    for (const NamedScene& named : scenes) measure_scene(named, c, rungs, results);
 
-        const std::size_t first = results.size();
-        // Each rung's own renderer (its caches stay warm between rounds), scene and settings.
-        struct Prepared {
-            stone::Scene scene;
-            stone::RenderSettings settings;
-            std::unique_ptr<stone::Renderer> renderer;
-        };
-        std::vector<Prepared> prepared;
-        for (const Rung& rung : rungs) {
-            std::fprintf(stderr, "accuracy: %s %s\n", named.name.c_str(), rung.name.c_str());
-            Prepared p{named.scene, base, std::make_unique<stone::Renderer>()};
-            rung.apply(p.scene, p.settings);
-            const bool isPbr = p.scene.shading == stone::ShadingModel::Pbr;
-            const bool super = p.settings.supersample > 1;
-            const stone::Image8& ref = isPbr ? refPbr : (super ? ref4 : ref1);
-            const stone::RungMeasurement m =
-                stone::measure_rung(*p.renderer, p.scene, p.settings, 1, ref);
-            Result r;
-            r.scene = named.name;
-            r.ladder.name = rung.name;
-            r.error = m.error;
-            r.flipMean = m.flip.mean;
-            r.reference = isPbr ? "pbr 1x" : (super ? "4x4" : "1x");
-            if (!isPbr) r.ladder.error = super ? m.flip.mean : stone::flip(ref4, m.image).mean;
-            const std::string stem = outDir + "/" + named.name + "-" + rung.name;
-            stone::write_png(stem + ".png", m.image);
-            stone::write_png(stem + "-flip.png", with_color_bar(stone::flip_heatmap(m.flip)));
-            results.push_back(r);
-            prepared.push_back(std::move(p));
-        }
-        // Timing, interleaved: every round runs each rung for `frames` frames in turn, so a slow
-        // spell of the host falls on every rung alike; a round's figure is its frames' median.
-        std::fprintf(stderr, "accuracy: %s timing, %d rounds\n", named.name.c_str(), rounds);
-        for (int round = 0; round < rounds; ++round)
-            for (std::size_t i = 0; i < prepared.size(); ++i) {
-                Prepared& p = prepared[i];
-                std::vector<double> ms;
-                stone::Frame frame;
-                for (int f = 0; f < frames; ++f)
-                    ms.push_back(p.renderer->render(p.scene, p.settings, {}, frame).times.totalMs);
-                results[first + i].roundMs.push_back(stone::quantile(ms, 0.5));
-            }
-        for (std::size_t i = first; i < results.size(); ++i) {
-            Result& r = results[i];
-            r.ladder.medianMs = stone::quantile(r.roundMs, 0.5);
-            r.ladder.p25Ms = stone::quantile(r.roundMs, 0.25);
-            r.ladder.p75Ms = stone::quantile(r.roundMs, 0.75);
-        }
-        judge(results, first);
-        std::vector<const Result*> rows;
-        for (std::size_t i = first; i < results.size(); ++i)
-            if (results[i].ladder.error >= 0) rows.push_back(&results[i]);
-        stone::write_png(outDir + "/" + named.name + "-pareto.png", plot(rows));
-    }
-
-    // ---- Report
-    std::ostringstream md;
-    md << "# Accuracy ladder\n\n"
-       << width << "x" << height << ". Timing interleaved: " << rounds
-       << " rounds, each running every rung for " << frames
-       << " frames in turn; a rung's time is the median of its rounds' medians, its interval "
-          "the 25th to 75th percentile of the rounds. Errors against the reference renderer "
-          "(double precision; `1x` one sample per pixel centre, `4x4` supersampled, `pbr 1x` the "
-          "physically based model). \"FLIP vs 4x4\" scores every Blinn-Phong rung against the "
-          "supersampled reference, so aliasing counts. A rung is dominated when another is "
-          "faster beyond both intervals and no less accurate; a more accurate rung within the "
-          "intervals leaves it \"within noise\". Plots: `<scene>-pareto.png` (x: median ms, log "
-          "scale, with the intervals; y: FLIP vs 4x4; green = Pareto front, red = dominated). "
-          "Heatmaps: `<scene>-<rung>-flip.png` (magma, with its colour bar).\n";
+    const std::string md = report_markdown(c, scenes, results);
     json j;
-    j["size"] = {width, height};
-    j["frames"] = frames;
-    j["rounds"] = rounds;
+    j["size"] = {c.width, c.height};
+    j["frames"] = c.frames;
+    j["rounds"] = c.rounds;
     j["rungs"] = json::array();
-    for (const NamedScene& named : scenes) {
-        md << "\n## " << named.name << "\n\n"
-           << "| rung | median ms | interval ms | PSNR dB | max error | mean FLIP | FLIP vs 4x4 | "
-              "reference | note |\n|---|---:|---:|---:|---:|---:|---:|---|---|\n";
-        for (const Result& r : results) {
-            if (r.scene != named.name) continue;
-            const std::string psnr =
-                std::isinf(r.error.psnrDb) ? "inf" : app::fixed(r.error.psnrDb, 2);
-            std::string note = r.ladder.pareto ? "Pareto front"
-                               : !r.ladder.dominatedBy.empty()
-                                   ? "slower and less accurate than " + r.ladder.dominatedBy
-                                   : "";
-            if (!r.ladder.withinNoiseOf.empty())
-                note += (note.empty() ? "" : "; ") + std::string("within noise of ") +
-                        r.ladder.withinNoiseOf;
-            md << "| " << r.ladder.name << " | " << app::fixed(r.ladder.medianMs, 2) << " | "
-               << app::fixed(r.ladder.p25Ms, 2) << "-" << app::fixed(r.ladder.p75Ms, 2) << " | "
-               << psnr << " | " << app::fixed(r.error.maxAbsError, 4) << " | "
-               << app::fixed(r.flipMean, 5) << " | "
-               << (r.ladder.error < 0 ? "-" : app::fixed(r.ladder.error, 5)) << " | " << r.reference
-               << " | " << note << " |\n";
-            json row = {
-                {"scene", r.scene},
-                {"name", r.ladder.name},
-                {"median_ms", r.ladder.medianMs},
-                {"p25_ms", r.ladder.p25Ms},
-                {"p75_ms", r.ladder.p75Ms},
-                {"max_abs_error", r.error.maxAbsError},
-                {"mean_abs_error", r.error.meanAbsError},
-                {"flip_mean", r.flipMean},
-                {"reference", r.reference},
-                {"pareto", r.ladder.pareto},
-                {"dominated_by",
-                 r.ladder.dominatedBy.empty() ? json(nullptr) : json(r.ladder.dominatedBy)},
-                {"within_noise_of",
-                 r.ladder.withinNoiseOf.empty() ? json(nullptr) : json(r.ladder.withinNoiseOf)}};
-            row["psnr_db"] = std::isinf(r.error.psnrDb) ? json(nullptr) : json(r.error.psnrDb);
-            row["flip_mean_vs_supersampled"] =
-                r.ladder.error < 0 ? json(nullptr) : json(r.ladder.error);
-            j["rungs"].push_back(row);
-        }
-    }
-    stone::write_file(outDir + "/accuracy.md", md.str());
-    stone::write_file(outDir + "/accuracy.json", j.dump(2) + "\n");
-    if (asJson)
+    for (const Result& r : results) j["rungs"].push_back(result_json(r));
+    stone::write_file(c.outDir + "/accuracy.md", md);
+    stone::write_file(c.outDir + "/accuracy.json", j.dump(2) + "\n");
+    if (c.asJson)
         std::cout << j.dump(2) << "\n";
     else
-        std::cout << md.str();
+        std::cout << md;
     std::fprintf(stderr, "accuracy: wrote %s/accuracy.md, accuracy.json, plots and heatmaps\n",
-                 outDir.c_str());
+                 c.outDir.c_str());
     return 0;
 }

@@ -45,37 +45,27 @@ json run_case(const std::string& self, const Case& c, bool quick) {
     return j;
 }
 
-}  // namespace
+const char* const kModels[] = {"flat", "gouraud", "phong", "pbr"};
+const char* const kSizes[] = {"640x360", "1280x720", "1920x1080", "3840x2160"};
 
-void app::add_bench_suite(CLI::App& cli, BenchSuiteCommand& c) {
-    c.command = cli.add_subcommand("bench-suite", "the benchmark report (Markdown + JSON)");
-    c.command->add_option("--out", c.outDir, "the report's folder")->type_name("DIR")->required();
-    c.command->add_flag("--quick", c.quick, "fewer frames a case (a smoke run)");
+// The cases the targets read (an empty frame, the built-in scene on 1 and on 2 threads, the
+// 100k sphere) run three times, at the start, the middle and the end of the suite, and their
+// targets take the median of the three: the host's speed drifts over minutes, and one 30-frame
+// run can land in a slow spell.
+std::vector<Case> target_runs(int round) {
+    const std::string n = " #" + std::to_string(round);
+    return {
+        {"empty", "1280x720, 1 thread" + n, std::string(kEmpty) + " --size 1280x720 --threads 1"},
+        {"threads", "1" + n, "--size 1280x720 --threads 1"},
+        {"threads", "2" + n, "--size 1280x720 --threads 2"},
+        {"target sphere", "100k sphere" + n, "--sphere 100000 --size 1280x720"}};
 }
 
-int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
-    const std::string& outDir = c.outDir;
-    const bool quick = c.quick;
-    std::filesystem::create_directories(outDir);
-
-    // The cases the targets read (an empty frame, the built-in scene on 1 and on 2 threads, the
-    // 100k sphere) run three times, at the start, the middle and the end of the suite, and their
-    // targets take the median of the three: the host's speed drifts over minutes, and one 30-frame
-    // run can land in a slow spell.
-    const auto target_runs = [](int round) {
-        const std::string n = " #" + std::to_string(round);
-        return std::vector<Case>{
-            {"empty", "1280x720, 1 thread" + n,
-             std::string(kEmpty) + " --size 1280x720 --threads 1"},
-            {"threads", "1" + n, "--size 1280x720 --threads 1"},
-            {"threads", "2" + n, "--size 1280x720 --threads 2"},
-            {"target sphere", "100k sphere" + n, "--sphere 100000 --size 1280x720"}};
-    };
-    const char* models[] = {"flat", "gouraud", "phong", "pbr"};
-    const char* sizes[] = {"640x360", "1280x720", "1920x1080", "3840x2160"};
+// Every case in the order run.
+std::vector<Case> suite_cases() {
     std::vector<Case> cases = target_runs(1);
-    for (const char* size : sizes)
-        for (const char* model : models)
+    for (const char* size : kSizes)
+        for (const char* model : kModels)
             cases.push_back({"builtin", std::string(size) + " " + model,
                              std::string("--size ") + size + " --shading " + model,
                              std::string(size) == "3840x2160"});
@@ -95,23 +85,28 @@ int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
     for (const char* size : {"320x180", "640x360", "1280x720", "2560x1440"})
         cases.push_back({"pixels", size, std::string("--size ") + size});
     for (const Case& c : target_runs(3)) cases.push_back(c);
+    return cases;
+}
 
-    json results = json::array();
-    for (const Case& c : cases) results.push_back(run_case(self, c, quick));
-    auto find = [&](const std::string& group, const std::string& name) -> const json& {
-        for (const json& r : results)
-            if (r["group"] == group && r["name"] == name) return r;
-        throw Error("bench-suite: missing case " + group + "/" + name);
-    };
+const json& find_case(const json& results, const std::string& group, const std::string& name) {
+    for (const json& r : results)
+        if (r["group"] == group && r["name"] == name) return r;
+    throw Error("bench-suite: missing case " + group + "/" + name);
+}
 
-    std::ostringstream md;
+void write_header(std::ostream& md, const json& results, bool quick) {
     const json& first = results.front();
     md << "# Benchmark report\n\nCPU: " << first["cpu"].get<std::string>() << " ("
        << first["vendor"].get<std::string>() << "). Built by "
        << first["compiler"].get<std::string>() << ".\n\nEvery figure is the median of "
        << (quick ? "3 frames" : "30 frames (8 for the heavy cases: 4K, 1M and 4M triangles)")
        << " after warm-up, in ms per whole frame (up to the 8-bit image), on this machine ("
-       << find("builtin", "1280x720 phong")["threads"].get<int>() << " threads unless stated).\n\n";
+       << find_case(results, "builtin", "1280x720 phong")["threads"].get<int>()
+       << " threads unless stated).\n\n";
+}
+
+// The floor, the built-in scene, the meshes, and the cost against triangles and pixels.
+void write_tables(std::ostream& md, const json& results) {
     md << "## The floor: a frame in which nothing is drawn, and memset in the same process\n\n"
           "| case | empty frame | memset of its 8-bit image | memset of 16 B/px | frame / image "
           "memset |\n|---|---|---|---|---|\n";
@@ -125,11 +120,11 @@ int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
     md << "\n";
     md << "## Built-in Stone Circle\n\n| size | flat | gouraud | phong | pbr | peak RSS MB "
           "|\n|---|---|---|---|---|---|\n";
-    for (const char* size : sizes) {
+    for (const char* size : kSizes) {
         md << "| " << size;
         double rss = 0.0;
-        for (const char* model : models) {
-            const json& r = find("builtin", std::string(size) + " " + model);
+        for (const char* model : kModels) {
+            const json& r = find_case(results, "builtin", std::string(size) + " " + model);
             md << " | " << app::fixed(r["median_ms"].get<double>());
             rss = std::max(rss, r["peak_rss_mb"].get<double>());
         }
@@ -169,6 +164,21 @@ int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
            << r["pixels_shaded"].get<std::size_t>() << " | " << app::fixed(r["median_ms"]) << " | "
            << app::fixed(r["median_ms"].get<double>() * 1e6 / pixels) << " |\n";
     }
+}
+
+struct Target {
+    std::string what;
+    double measured;
+    double limit;
+    bool atLeast;  // measured must be >= limit (else <=)
+    std::string unit;
+};
+
+// The targets' cases (three runs each) as a table, and the targets they are measured against.
+std::vector<Target> measure_targets(std::ostream& md, const json& results) {
+    const auto find = [&](const std::string& group, const std::string& name) -> const json& {
+        return find_case(results, group, name);
+    };
     // The median of a target case's three runs, and the runs as "a / b / c".
     const auto of_runs = [&](const std::string& group, const std::string& name) {
         std::vector<double> v;
@@ -199,20 +209,13 @@ int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
        << "| 100k sphere 1280x720 Phong | " << app::fixed(sphere) << " | " << sphereRuns << " |\n"
        << "\nSpeed-up of 2 threads over 1: " << app::fixed(one / two) << "x\n";
 
-    struct Target {
-        std::string what;
-        double measured;
-        double limit;
-        bool atLeast;  // measured must be >= limit (else <=)
-        std::string unit;
-    };
     const json& million = find("sphere", "1M sphere 1920x1080 phong");
     const double millionOne =
         find("sphere", "1M sphere 1920x1080 phong, 1 thread")["median_ms"].get<double>();
     // The sphere's limit is the vendor's: the target was set where each host stood against
     // llvmpipe (Intel's host has much less memory bandwidth).
-    const bool intel = first["vendor"] == "GenuineIntel";
-    const std::vector<Target> targets = {
+    const bool intel = results.front()["vendor"] == "GenuineIntel";
+    return {
         {"empty 1280x720 frame, 1 thread, against the memset of its image", emptyRatios[1], 3.0,
          false, "x"},
         {"built-in 1280x720 Phong, 2 threads", two, 4.0, false, "ms"},
@@ -225,6 +228,10 @@ int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
          1.8, true, "x"},
         {"built-in, 2 threads vs 1 speed-up", one / two, 1.8, true, "x"},
     };
+}
+
+// The targets table; returns the targets as JSON.
+json write_targets(std::ostream& md, const std::vector<Target>& targets) {
     md << "\n## Targets\n\n| target | limit | measured | met |\n|---|---|---|---|\n";
     json targetJson = json::array();
     for (const Target& t : targets) {
@@ -239,13 +246,36 @@ int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
                               {"met", met}});
     }
 
-    const std::string mdPath = outDir + "/report.md", jsonPath = outDir + "/report.json";
+    return targetJson;
+}
+
+}  // namespace
+
+void app::add_bench_suite(CLI::App& cli, BenchSuiteCommand& c) {
+    c.command = cli.add_subcommand("bench-suite", "the benchmark report (Markdown + JSON)");
+    c.command->add_option("--out", c.outDir, "the report's folder")->type_name("DIR")->required();
+    c.command->add_flag("--quick", c.quick, "fewer frames a case (a smoke run)");
+}
+
+int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
+    std::filesystem::create_directories(c.outDir);
+    json results = json::array();
+    for (const Case& benchCase : suite_cases())
+        results.push_back(run_case(self, benchCase, c.quick));
+
+    std::ostringstream md;
+    write_header(md, results, c.quick);
+    write_tables(md, results);
+    const json targets = write_targets(md, measure_targets(md, results));
+
+    const std::string mdPath = c.outDir + "/report.md", jsonPath = c.outDir + "/report.json";
+    const json& first = results.front();
     stone::write_file(mdPath, md.str());
     stone::write_file(jsonPath, json{{"cpu", first["cpu"]},
                                      {"vendor", first["vendor"]},
                                      {"compiler", first["compiler"]},
                                      {"cases", results},
-                                     {"targets", targetJson}}
+                                     {"targets", targets}}
                                         .dump(2) +
                                     "\n");
     std::fputs(md.str().c_str(), stdout);

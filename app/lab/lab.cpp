@@ -501,7 +501,16 @@ void Lab::draw_views(bool& changed) {
     remember("viewport");
     changed |= viewport_input(viewport);
 
-    if (comparing) {
+    draw_main_views(viewport, cell, draw);
+    if (showThumbnails_)
+        draw_thumbnails(all.x, viewport.y + viewport.h + pad, thumbW, thumbH, labelH, draw);
+    ImGui::End();
+}
+
+// The viewport: the comparison, the one view shown large (or the accuracy heatmap), or the 2x2
+// grid of `cell`s.
+void Lab::draw_main_views(const Rect& viewport, const Rect& cell, ImDrawList* draw) {
+    if (layout_ == Layout::Single && compare_ != Compare::Off) {
         draw_comparison(viewport, draw);
     } else if (layout_ == Layout::Single) {
         Rect shown;
@@ -531,40 +540,42 @@ void Lab::draw_views(bool& changed) {
             if (gridViews_[i] == 0) draw_overlays(shown);
         }
     }
+}
 
-    if (showThumbnails_) {
-        for (int i = 0; i < kViewCount; ++i) {  // in pipeline order
-            const int v = int(stone::kPipelineOrder[i]);
-            const Rect slot{all.x + pad + i * (thumbW + pad), viewport.y + viewport.h + pad, thumbW,
-                            thumbH};
-            ImGui::SetCursorScreenPos(ImVec2(slot.x, slot.y));
-            ImGui::PushID(v);
-            if (ImGui::InvisibleButton("##thumb", ImVec2(slot.w, slot.h + labelH))) {
-                mainView_ = v;
-                layout_ = Layout::Single;
-            }
-            if (ImGui::IsItemHovered())
-                ImGui::SetTooltip("%s. Click to enlarge into the main viewport",
-                                  view_label(stone::View(v)).c_str());
-            ImGui::PopID();
-            Rect shown;
-            draw_view_image(*thumbnailTextures_[v], slot, shown);
-            layoutRects_[std::string("thumb_") + stone::to_string(stone::View(v))] = shown;
-            const bool active = layout_ == Layout::Single && mainView_ == v;
-            draw->AddRect(ImVec2(slot.x - 1, slot.y - 1),
-                          ImVec2(slot.x + slot.w + 1, slot.y + slot.h + 1),
-                          active ? IM_COL32(255, 200, 60, 255) : IM_COL32(90, 90, 90, 255));
-            draw->PushClipRect(ImVec2(slot.x, slot.y + slot.h),
-                               ImVec2(slot.x + slot.w, slot.y + slot.h + labelH + px(2)), true);
-            const std::string stage = std::to_string(i + 1) + " " + stone::stage_of(stone::View(v));
-            draw->AddText(ImVec2(slot.x, slot.y + slot.h + px(2)), IM_COL32(220, 220, 220, 255),
-                          stage.c_str());
-            draw->AddText(ImVec2(slot.x, slot.y + slot.h + px(2) + labelH * 0.5f),
-                          IM_COL32(160, 160, 160, 255), stone::to_string(stone::View(v)));
-            draw->PopClipRect();
+// Every view of the same frame in pipeline order along the bottom, from (x, y), each labelled
+// with its place and stage; a click enlarges one.
+void Lab::draw_thumbnails(float x, float y, float thumbW, float thumbH, float labelH,
+                          ImDrawList* draw) {
+    const float pad = px(6.0f);
+    for (int i = 0; i < kViewCount; ++i) {  // in pipeline order
+        const int v = int(stone::kPipelineOrder[i]);
+        const Rect slot{x + pad + i * (thumbW + pad), y, thumbW, thumbH};
+        ImGui::SetCursorScreenPos(ImVec2(slot.x, slot.y));
+        ImGui::PushID(v);
+        if (ImGui::InvisibleButton("##thumb", ImVec2(slot.w, slot.h + labelH))) {
+            mainView_ = v;
+            layout_ = Layout::Single;
         }
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("%s. Click to enlarge into the main viewport",
+                              view_label(stone::View(v)).c_str());
+        ImGui::PopID();
+        Rect shown;
+        draw_view_image(*thumbnailTextures_[v], slot, shown);
+        layoutRects_[std::string("thumb_") + stone::to_string(stone::View(v))] = shown;
+        const bool active = layout_ == Layout::Single && mainView_ == v;
+        draw->AddRect(ImVec2(slot.x - 1, slot.y - 1),
+                      ImVec2(slot.x + slot.w + 1, slot.y + slot.h + 1),
+                      active ? IM_COL32(255, 200, 60, 255) : IM_COL32(90, 90, 90, 255));
+        draw->PushClipRect(ImVec2(slot.x, slot.y + slot.h),
+                           ImVec2(slot.x + slot.w, slot.y + slot.h + labelH + px(2)), true);
+        const std::string stage = std::to_string(i + 1) + " " + stone::stage_of(stone::View(v));
+        draw->AddText(ImVec2(slot.x, slot.y + slot.h + px(2)), IM_COL32(220, 220, 220, 255),
+                      stage.c_str());
+        draw->AddText(ImVec2(slot.x, slot.y + slot.h + px(2) + labelH * 0.5f),
+                      IM_COL32(160, 160, 160, 255), stone::to_string(stone::View(v)));
+        draw->PopClipRect();
     }
-    ImGui::End();
 }
 
 void Lab::draw_comparison(const Rect& viewport, ImDrawList* draw) {

@@ -109,6 +109,9 @@ class Lab {
     };
     std::vector<KeyPress> keyPresses_;  // since the last frame, in order
     void draw_views(bool& changed);
+    void draw_main_views(const Rect& viewport, const Rect& cell, ImDrawList* draw);
+    void draw_thumbnails(float x, float y, float thumbW, float thumbH, float labelH,
+                         ImDrawList* draw);
     void draw_view_image(const ViewTexture& texture, const Rect& area, Rect& shown);
     // The texture from `from` to `to` (screen), its columns from u0 to 1, drawn without blending.
     void draw_opaque_image(const ViewTexture& texture, const ImVec2& from, const ImVec2& to,

@@ -10,7 +10,9 @@
 //   1. Text: encoding checks, BOM, CR / CRLF / LF, '\' continuations, tokens and numbers
 //   2. MTL: materials, map_Kd resolution, textures
 //   3. Faces: index resolution
-//   4. parse_obj: statements -> corners -> split vertices -> material groups
+//   4. ObjReader: each statement (v, vn, vt, f, mtllib, usemtl), then warnings and the mesh
+//      (corners -> split vertices -> material groups) or the point cloud
+//   5. parse_obj: lines -> the reader
 #include <sys/stat.h>
 #include <charconv>
 #include <cmath>
@@ -293,9 +295,339 @@ struct Tally {
     }
 };
 
+// ---- 4. The reader: one statement at a time, then the mesh ------------------------------------
+
+class ObjReader {
+  public:
+    ObjReader(const std::string& baseDir, const std::string& name)
+        : baseDir_(baseDir), name_(name) {}
+
+    void statement(std::string_view line, int lineNumber) {
+        std::string_view rest = line;
+        const std::string_view key = next_token(rest);
+        if (key.empty() || key[0] == '#') return;
+        if (key == "v" || key == "vn")
+            vector(key, rest, lineNumber);
+        else if (key == "vt")
+            texture_coordinate(rest, lineNumber);
+        else if (key == "f")
+            face(rest, lineNumber);
+        else if (key == "mtllib")
+            material_libraries(rest);
+        else if (key == "usemtl")
+            use_material(rest, lineNumber);
+        else if (key == "o" || key == "g" || key == "s" || key == "l" || key == "p" ||
+                 key == "vp" || key == "cstype" || key == "deg" || key == "curv" || key == "parm" ||
+                 key == "end" || key == "surf")
+            return;  // groups, smoothing groups, lines, points and free-form geometry: not drawn
+        else
+            ++unknownStatements_;
+    }
+
+    // The warnings, then the mesh (or the point cloud when the file has vertices and no faces).
+    LoadedMesh finish() {
+        add_warnings();
+        if (faceLines_ == 0 && !positions_.empty()) return point_cloud();
+        if (triangles_.empty())
+            throw Error(name_ + ": no drawable faces" +
+                        (positions_.empty()
+                             ? std::string(" (no vertices either: is this an OBJ file?)")
+                             : std::string()));
+        build_mesh();
+        return std::move(result_);
+    }
+
+  private:
+    struct Face {
+        std::array<Corner, 3> corners;
+        std::uint32_t material;
+    };
+
+    // v or vn: three numbers.
+    void vector(std::string_view key, std::string_view rest, int lineNumber) {
+        glm::vec3 v(0.0f);
+        bool ok = true;
+        for (int i = 0; i < 3 && ok; ++i) {
+            const auto f = parse_float(next_token(rest));
+            ok = f.has_value();
+            if (ok) v[i] = *f;
+        }
+        if (key == "v") {
+            positions_.push_back(v);
+            positionValid_.push_back(ok);
+            if (!ok) badVertex_.add(lineNumber);
+        } else {
+            normals_.push_back(v);
+            const bool usable = ok && glm::dot(v, v) > 0.0f;
+            normalValid_.push_back(usable);
+            if (!usable) badNormal_.add(lineNumber);
+        }
+    }
+
+    // vt: u and an optional v.
+    void texture_coordinate(std::string_view rest, int lineNumber) {
+        const auto u = parse_float(next_token(rest));
+        std::string_view r = rest;
+        const std::string_view vToken = next_token(r);
+        const auto v = vToken.empty() ? std::optional<float>(0.0f) : parse_float(vToken);
+        uvs_.push_back(u && v ? glm::vec2(*u, *v) : glm::vec2(0.0f));
+        uvValid_.push_back(u && v);
+        if (!(u && v)) badUv_.add(lineNumber);
+    }
+
+    // One corner's "p", "p/t", "p//n" or "p/t/n"; false when the face is to be skipped.
+    bool corner(std::string_view token, int lineNumber, Corner& c) {
+        std::string_view parts[3];
+        int partCount = 0;
+        std::size_t startPos = 0;
+        for (;;) {
+            const std::size_t slash = token.find('/', startPos);
+            if (partCount == 2 || slash == std::string_view::npos) {
+                parts[partCount++] = token.substr(startPos);
+                break;
+            }
+            parts[partCount++] = token.substr(startPos, slash - startPos);
+            startPos = slash + 1;
+        }
+        const std::size_t counts[3] = {positions_.size(), uvs_.size(), normals_.size()};
+        long* targets[3] = {&c.position, &c.uv, &c.normal};
+        for (int k = 0; k < partCount; ++k) {
+            if (k > 0 && parts[k].empty()) continue;  // "1//3", "1//", "1/": absent
+            const IndexProblem problem = resolve_index(parts[k], counts[k], *targets[k]);
+            if (problem == IndexProblem::Zero) zeroIndex_.add(lineNumber);
+            if (problem == IndexProblem::OutOfRange) outOfRange_.add(lineNumber);
+            if (problem == IndexProblem::Malformed) malformedIndex_.add(lineNumber);
+            if (problem != IndexProblem::None) return false;
+        }
+        if (!positionValid_[c.position]) {
+            badCornerVertex_.add(lineNumber);
+            return false;
+        }
+        if (c.uv >= 0 && !uvValid_[c.uv]) {
+            badUvRef_.add(lineNumber);
+            c.uv = -1;
+        }
+        if (c.normal >= 0 && !normalValid_[c.normal]) {
+            badNormalRef_.add(lineNumber);
+            c.normal = -1;
+        }
+        return true;
+    }
+
+    // f: its corners, triangulated; degenerate triangles dropped.
+    void face(std::string_view rest, int lineNumber) {
+        ++faceLines_;
+        std::vector<Corner> corners;
+        for (std::string_view token = next_token(rest); !token.empty(); token = next_token(rest)) {
+            Corner c;
+            if (!corner(token, lineNumber, c)) return;
+            corners.push_back(c);
+        }
+        if (corners.size() < 3) {
+            tooFewCorners_.add(lineNumber);
+            return;
+        }
+        std::vector<glm::vec3> polygon;
+        for (const Corner& c : corners) polygon.push_back(positions_[c.position]);
+        bool fanned = false;
+        const std::vector<std::array<int, 3>> tris = triangulate_polygon(polygon, fanned);
+        if (fanned) fannedFaces_.add(lineNumber);
+        for (const auto& tri : tris) {
+            const glm::vec3 a = polygon[tri[0]], b = polygon[tri[1]], c = polygon[tri[2]];
+            const glm::vec3 n = glm::cross(b - a, c - a);
+            if (!(glm::dot(n, n) > 0.0f)) {
+                degenerate_.add(lineNumber);
+                continue;
+            }
+            triangles_.push_back(
+                {{corners[tri[0]], corners[tri[1]], corners[tri[2]]}, currentMaterial_});
+        }
+        if (triangles_.size() > kMaxMeshTriangles)
+            throw Error(name_ + ": more than " + std::to_string(kMaxMeshTriangles) +
+                        " triangles, the loader's limit");
+    }
+
+    // mtllib: one file named with spaces, or several.
+    void material_libraries(std::string_view rest) {
+        const std::string whole(trim(rest));
+        std::vector<std::string> files;
+        if (file_exists(join_path(baseDir_, whole))) {
+            files.push_back(whole);
+        } else {
+            for (std::string_view t = next_token(rest); !t.empty(); t = next_token(rest))
+                files.emplace_back(t);
+        }
+        for (const std::string& file : files) {
+            std::string relative = file;
+            for (char& ch : relative)
+                if (ch == '\\') ch = '/';
+            const std::string path = join_path(baseDir_, relative);
+            std::string mtlText;
+            if (!read_text_file(path, mtlText)) {
+                missingMtl_.push_back(path);
+                continue;
+            }
+            const std::size_t slash = path.find_last_of('/');
+            parse_mtl(mtlText, slash == std::string::npos ? "" : path.substr(0, slash), path, mtl_);
+        }
+    }
+
+    void use_material(std::string_view rest, int lineNumber) {
+        const std::string materialName(trim(rest));
+        const auto it = materialByName_.find(materialName);
+        if (it == materialByName_.end()) {
+            unknownMaterial_.add(lineNumber);
+            currentMaterial_ = UINT32_MAX;
+        } else {
+            currentMaterial_ = it->second;
+        }
+    }
+
+    void add_warnings() {
+        auto warn = [&](const Tally& t, const std::string& what) {
+            if (t.count)
+                result_.warnings.push_back(name_ + ": " + std::to_string(t.count) + " " + what +
+                                           " (first at line " + std::to_string(t.firstLine) + ")");
+        };
+        warn(badVertex_, "vertex lines without three finite numbers kept as unusable slots");
+        warn(badUv_, "texture coordinate lines without finite numbers");
+        warn(badNormal_, "normal lines without three finite numbers or of zero length");
+        warn(zeroIndex_, "faces skipped: index 0 (OBJ indices start at 1)");
+        warn(outOfRange_, "faces skipped: index out of range");
+        warn(malformedIndex_, "faces skipped: malformed index");
+        warn(badCornerVertex_, "faces skipped: they use an unusable vertex");
+        warn(tooFewCorners_, "faces skipped: fewer than 3 corners");
+        warn(degenerate_, "degenerate triangles dropped (zero area)");
+        warn(fannedFaces_, "faces of more than " + std::to_string(kEarClippingCorners) +
+                               " corners triangulated as fans (right for convex faces only)");
+        warn(badUvRef_, "corners use an unusable texture coordinate (set to 0, 0)");
+        warn(badNormalRef_, "corners use an unusable normal (recomputed)");
+        warn(unknownMaterial_, "usemtl of a material no MTL defines (default material used)");
+        for (const std::string& m : missingMtl_)
+            result_.warnings.push_back(name_ + ": material library " + m +
+                                       " not found; default material used");
+        if (unknownStatements_)
+            result_.warnings.push_back(name_ + ": " + std::to_string(unknownStatements_) +
+                                       " lines with unknown statements ignored");
+    }
+
+    // Vertices and no faces: a point cloud. vn lines, when there is one per v, are its normals
+    // (a point cloud's faces cannot pair them).
+    LoadedMesh point_cloud() {
+        const bool paired = normals_.size() == positions_.size();
+        std::vector<glm::vec3> cloud, cloudNormals;
+        for (std::size_t i = 0; i < positions_.size(); ++i) {
+            if (!positionValid_[i]) continue;
+            cloud.push_back(positions_[i]);
+            if (paired) cloudNormals.push_back(normalValid_[i] ? normals_[i] : glm::vec3(0.0f));
+        }
+        if (!materials_.empty()) result_.mesh.materials.push_back(materials_[0]);
+        build_point_cloud(cloud, cloudNormals, name_, result_);
+        return std::move(result_);
+    }
+
+    // Material list: the MTL's, then a default for faces without one (only if used).
+    void assign_default_material() {
+        Mesh& mesh = result_.mesh;
+        mesh.materials = materials_;
+        std::uint32_t defaultMaterial = UINT32_MAX;
+        for (Face& f : triangles_)
+            if (f.material == UINT32_MAX) {
+                if (defaultMaterial == UINT32_MAX) {
+                    defaultMaterial = std::uint32_t(mesh.materials.size());
+                    mesh.materials.push_back(Material{});
+                }
+                f.material = defaultMaterial;
+            }
+    }
+
+    // The indexed mesh: vertices split where position, UV, normal or material differ at a corner,
+    // triangles grouped by material.
+    void build_mesh() {
+        assign_default_material();
+        Mesh& mesh = result_.mesh;
+        bool allNormals = true;
+        bool anyNormal = false;
+        bool anyUv = false;
+        for (const Face& f : triangles_)
+            for (const Corner& c : f.corners) {
+                allNormals = allNormals && c.normal >= 0;
+                anyNormal = anyNormal || c.normal >= 0;
+                anyUv = anyUv || c.uv >= 0;
+            }
+        struct Key {
+            long p, t, n;
+            std::uint32_t m;
+            bool operator==(const Key& o) const {
+                return p == o.p && t == o.t && n == o.n && m == o.m;
+            }
+        };
+        struct KeyHash {
+            std::size_t operator()(const Key& k) const {
+                std::size_t h = std::size_t(k.p) * 0x9E3779B97F4A7C15ull;
+                h ^= std::size_t(k.t + 1) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+                h ^= std::size_t(k.n + 1) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+                return h ^ (std::size_t(k.m) << 1);
+            }
+        };
+        std::unordered_map<Key, std::uint32_t, KeyHash> vertexOf;
+        std::vector<std::vector<std::uint32_t>> byMaterial(mesh.materials.size());
+        for (const Face& f : triangles_)
+            for (const Corner& c : f.corners) {
+                const Key key{c.position, c.uv, allNormals ? c.normal : -1, f.material};
+                auto [it, inserted] = vertexOf.emplace(key, std::uint32_t(mesh.positions.size()));
+                if (inserted) {
+                    mesh.positions.push_back(positions_[c.position]);
+                    mesh.uvs.push_back(c.uv >= 0 ? uvs_[c.uv] : glm::vec2(0.0f));
+                    mesh.normals.push_back(allNormals ? safe_normalize(normals_[c.normal])
+                                                      : glm::vec3(0.0f));
+                }
+                byMaterial[f.material].push_back(it->second);
+            }
+        for (std::uint32_t m = 0; m < byMaterial.size(); ++m) {
+            if (byMaterial[m].empty()) continue;
+            mesh.groups.push_back({std::uint32_t(mesh.indices.size() / 3),
+                                   std::uint32_t(byMaterial[m].size() / 3), m});
+            mesh.indices.insert(mesh.indices.end(), byMaterial[m].begin(), byMaterial[m].end());
+        }
+        if (!allNormals && anyNormal)
+            result_.warnings.push_back(name_ +
+                                       ": some corners have no normal; smooth normals computed "
+                                       "for the whole mesh");
+        mesh.uvsFromFile = anyUv;
+        mesh.normalsFromFile = allNormals;
+        if (!allNormals) compute_normals(mesh);
+        validate_mesh(mesh);
+    }
+
+    const std::string& baseDir_;
+    const std::string& name_;
+    LoadedMesh result_;
+    std::vector<Material> materials_;
+    std::map<std::string, std::uint32_t> materialByName_;
+    std::map<std::string, std::shared_ptr<const Texture>> textureCache_;
+    MtlContext mtl_{materials_, materialByName_, textureCache_, result_};
+
+    // Slots are kept for unusable values (flagged) so later indices still point at the right one.
+    std::vector<glm::vec3> positions_;
+    std::vector<bool> positionValid_;
+    std::vector<glm::vec2> uvs_;
+    std::vector<bool> uvValid_;
+    std::vector<glm::vec3> normals_;
+    std::vector<bool> normalValid_;
+
+    std::vector<Face> triangles_;
+    std::uint32_t currentMaterial_ = UINT32_MAX;  // UINT32_MAX = the default material
+    Tally badVertex_, badUv_, badNormal_, zeroIndex_, outOfRange_, malformedIndex_, tooFewCorners_,
+        badCornerVertex_, degenerate_, unknownMaterial_, badUvRef_, badNormalRef_, fannedFaces_;
+    std::size_t unknownStatements_ = 0;
+    std::size_t faceLines_ = 0;
+    std::vector<std::string> missingMtl_;
+};
+
 }  // namespace
 
-// ---- 4. parse_obj ------------------------------------------------------------------------------
+// ---- 5. parse_obj ------------------------------------------------------------------------------
 
 LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const std::string& name,
                      LoadProgress* progress) {
@@ -303,285 +635,16 @@ LoadedMesh parse_obj(const std::string& text, const std::string& baseDir, const 
     std::string_view body(text);
     if (body.substr(0, 3) == "\xEF\xBB\xBF") body.remove_prefix(3);  // UTF-8 BOM
     const std::string content(body);
-
-    LoadedMesh result;
-    std::vector<Material> materials;
-    std::map<std::string, std::uint32_t> materialByName;
-    std::map<std::string, std::shared_ptr<const Texture>> textureCache;
-    MtlContext mtl{materials, materialByName, textureCache, result};
-
-    // Slots are kept for unusable values (flagged) so later indices still point at the right one.
-    std::vector<glm::vec3> positions;
-    std::vector<bool> positionValid;
-    std::vector<glm::vec2> uvs;
-    std::vector<bool> uvValid;
-    std::vector<glm::vec3> normals;
-    std::vector<bool> normalValid;
-
-    struct Face {
-        std::array<Corner, 3> corners;
-        std::uint32_t material;
-    };
-    std::vector<Face> triangles;
-    std::uint32_t currentMaterial = UINT32_MAX;  // UINT32_MAX = the default material
-    Tally badVertex, badUv, badNormal, zeroIndex, outOfRange, malformedIndex, tooFewCorners,
-        badCornerVertex, degenerate, unknownMaterial, badUvRef, badNormalRef, fannedFaces;
-    std::size_t unknownStatements = 0;
-    std::size_t faceLines = 0;
-    std::vector<std::string> missingMtl;
-
+    ObjReader reader(baseDir, name);
     for_each_line(content, [&](std::string_view line, int lineNumber, std::size_t offset) {
         if (progress && (lineNumber & 0xFFF) == 0) {
             progress->fraction = float(double(offset) / double(content.size()));
             if (progress->cancel) throw Error(name + ": loading cancelled");
         }
-        std::string_view rest = line;
-        const std::string_view key = next_token(rest);
-        if (key.empty() || key[0] == '#') return;
-        if (key == "v" || key == "vn") {
-            glm::vec3 v(0.0f);
-            bool ok = true;
-            for (int i = 0; i < 3 && ok; ++i) {
-                const auto f = parse_float(next_token(rest));
-                ok = f.has_value();
-                if (ok) v[i] = *f;
-            }
-            if (key == "v") {
-                positions.push_back(v);
-                positionValid.push_back(ok);
-                if (!ok) badVertex.add(lineNumber);
-            } else {
-                normals.push_back(v);
-                const bool usable = ok && glm::dot(v, v) > 0.0f;
-                normalValid.push_back(usable);
-                if (!usable) badNormal.add(lineNumber);
-            }
-        } else if (key == "vt") {
-            const auto u = parse_float(next_token(rest));
-            std::string_view r = rest;
-            const std::string_view vToken = next_token(r);
-            const auto v = vToken.empty() ? std::optional<float>(0.0f) : parse_float(vToken);
-            uvs.push_back(u && v ? glm::vec2(*u, *v) : glm::vec2(0.0f));
-            uvValid.push_back(u && v);
-            if (!(u && v)) badUv.add(lineNumber);
-        } else if (key == "f") {
-            ++faceLines;
-            std::vector<Corner> corners;
-            bool skip = false;
-            for (std::string_view token = next_token(rest); !token.empty() && !skip;
-                 token = next_token(rest)) {
-                Corner c;
-                std::string_view parts[3];
-                int partCount = 0;
-                std::size_t startPos = 0;
-                for (;;) {
-                    const std::size_t slash = token.find('/', startPos);
-                    if (partCount == 2 || slash == std::string_view::npos) {
-                        parts[partCount++] = token.substr(startPos);
-                        break;
-                    }
-                    parts[partCount++] = token.substr(startPos, slash - startPos);
-                    startPos = slash + 1;
-                }
-                const std::size_t counts[3] = {positions.size(), uvs.size(), normals.size()};
-                long* targets[3] = {&c.position, &c.uv, &c.normal};
-                for (int k = 0; k < partCount && !skip; ++k) {
-                    if (k > 0 && parts[k].empty()) continue;  // "1//3", "1//", "1/": absent
-                    const IndexProblem problem = resolve_index(parts[k], counts[k], *targets[k]);
-                    if (problem == IndexProblem::Zero) zeroIndex.add(lineNumber);
-                    if (problem == IndexProblem::OutOfRange) outOfRange.add(lineNumber);
-                    if (problem == IndexProblem::Malformed) malformedIndex.add(lineNumber);
-                    skip = problem != IndexProblem::None;
-                }
-                if (!skip && !positionValid[c.position]) {
-                    badCornerVertex.add(lineNumber);
-                    skip = true;
-                }
-                if (!skip && c.uv >= 0 && !uvValid[c.uv]) {
-                    badUvRef.add(lineNumber);
-                    c.uv = -1;
-                }
-                if (!skip && c.normal >= 0 && !normalValid[c.normal]) {
-                    badNormalRef.add(lineNumber);
-                    c.normal = -1;
-                }
-                corners.push_back(c);
-            }
-            if (skip) return;
-            if (corners.size() < 3) {
-                tooFewCorners.add(lineNumber);
-                return;
-            }
-            std::vector<glm::vec3> polygon;
-            for (const Corner& c : corners) polygon.push_back(positions[c.position]);
-            bool fanned = false;
-            const std::vector<std::array<int, 3>> tris = triangulate_polygon(polygon, fanned);
-            if (fanned) fannedFaces.add(lineNumber);
-            for (const auto& tri : tris) {
-                const glm::vec3 a = polygon[tri[0]], b = polygon[tri[1]], c = polygon[tri[2]];
-                const glm::vec3 n = glm::cross(b - a, c - a);
-                if (!(glm::dot(n, n) > 0.0f)) {
-                    degenerate.add(lineNumber);
-                    continue;
-                }
-                triangles.push_back(
-                    {{corners[tri[0]], corners[tri[1]], corners[tri[2]]}, currentMaterial});
-            }
-            if (triangles.size() > kMaxMeshTriangles)
-                throw Error(name + ": more than " + std::to_string(kMaxMeshTriangles) +
-                            " triangles, the loader's limit");
-        } else if (key == "mtllib") {
-            const std::string whole(trim(rest));
-            std::vector<std::string> files;
-            if (file_exists(join_path(baseDir, whole))) {
-                files.push_back(whole);
-            } else {
-                for (std::string_view t = next_token(rest); !t.empty(); t = next_token(rest))
-                    files.emplace_back(t);
-            }
-            for (const std::string& file : files) {
-                std::string relative = file;
-                for (char& ch : relative)
-                    if (ch == '\\') ch = '/';
-                const std::string path = join_path(baseDir, relative);
-                std::string mtlText;
-                if (!read_text_file(path, mtlText)) {
-                    missingMtl.push_back(path);
-                    continue;
-                }
-                const std::size_t slash = path.find_last_of('/');
-                parse_mtl(mtlText, slash == std::string::npos ? "" : path.substr(0, slash), path,
-                          mtl);
-            }
-        } else if (key == "usemtl") {
-            const std::string materialName(trim(rest));
-            const auto it = materialByName.find(materialName);
-            if (it == materialByName.end()) {
-                unknownMaterial.add(lineNumber);
-                currentMaterial = UINT32_MAX;
-            } else {
-                currentMaterial = it->second;
-            }
-        } else if (key == "o" || key == "g" || key == "s" || key == "l" || key == "p" ||
-                   key == "vp" || key == "cstype" || key == "deg" || key == "curv" ||
-                   key == "parm" || key == "end" || key == "surf") {
-            // Groups, smoothing groups, lines, points and free-form geometry: not drawn.
-        } else {
-            ++unknownStatements;
-        }
+        reader.statement(line, lineNumber);
     });
     if (progress) progress->fraction = 1.0f;
-
-    auto warn = [&](const Tally& t, const std::string& what) {
-        if (t.count)
-            result.warnings.push_back(name + ": " + std::to_string(t.count) + " " + what +
-                                      " (first at line " + std::to_string(t.firstLine) + ")");
-    };
-    warn(badVertex, "vertex lines without three finite numbers kept as unusable slots");
-    warn(badUv, "texture coordinate lines without finite numbers");
-    warn(badNormal, "normal lines without three finite numbers or of zero length");
-    warn(zeroIndex, "faces skipped: index 0 (OBJ indices start at 1)");
-    warn(outOfRange, "faces skipped: index out of range");
-    warn(malformedIndex, "faces skipped: malformed index");
-    warn(badCornerVertex, "faces skipped: they use an unusable vertex");
-    warn(tooFewCorners, "faces skipped: fewer than 3 corners");
-    warn(degenerate, "degenerate triangles dropped (zero area)");
-    warn(fannedFaces, "faces of more than " + std::to_string(kEarClippingCorners) +
-                          " corners triangulated as fans (right for convex faces only)");
-    warn(badUvRef, "corners use an unusable texture coordinate (set to 0, 0)");
-    warn(badNormalRef, "corners use an unusable normal (recomputed)");
-    warn(unknownMaterial, "usemtl of a material no MTL defines (default material used)");
-    for (const std::string& m : missingMtl)
-        result.warnings.push_back(name + ": material library " + m +
-                                  " not found; default material used");
-    if (unknownStatements)
-        result.warnings.push_back(name + ": " + std::to_string(unknownStatements) +
-                                  " lines with unknown statements ignored");
-    if (faceLines == 0 && !positions.empty()) {
-        // Vertices and no faces: a point cloud. vn lines, when there is one per v, are its
-        // normals (a point cloud's faces cannot pair them).
-        const bool paired = normals.size() == positions.size();
-        std::vector<glm::vec3> cloud, cloudNormals;
-        for (std::size_t i = 0; i < positions.size(); ++i) {
-            if (!positionValid[i]) continue;
-            cloud.push_back(positions[i]);
-            if (paired) cloudNormals.push_back(normalValid[i] ? normals[i] : glm::vec3(0.0f));
-        }
-        if (!materials.empty()) result.mesh.materials.push_back(materials[0]);
-        build_point_cloud(cloud, cloudNormals, name, result);
-        return result;
-    }
-    if (triangles.empty())
-        throw Error(name + ": no drawable faces" +
-                    (positions.empty() ? std::string(" (no vertices either: is this an OBJ file?)")
-                                       : std::string()));
-
-    // Material list: the MTL's, then a default for faces without one (only if used).
-    Mesh& mesh = result.mesh;
-    mesh.materials = materials;
-    std::uint32_t defaultMaterial = UINT32_MAX;
-    for (Face& f : triangles)
-        if (f.material == UINT32_MAX) {
-            if (defaultMaterial == UINT32_MAX) {
-                defaultMaterial = std::uint32_t(mesh.materials.size());
-                mesh.materials.push_back(Material{});
-            }
-            f.material = defaultMaterial;
-        }
-
-    bool allNormals = true;
-    bool anyNormal = false;
-    bool anyUv = false;
-    for (const Face& f : triangles)
-        for (const Corner& c : f.corners) {
-            allNormals = allNormals && c.normal >= 0;
-            anyNormal = anyNormal || c.normal >= 0;
-            anyUv = anyUv || c.uv >= 0;
-        }
-
-    // Vertices split where position, UV, normal or material differ at a corner.
-    struct Key {
-        long p, t, n;
-        std::uint32_t m;
-        bool operator==(const Key& o) const { return p == o.p && t == o.t && n == o.n && m == o.m; }
-    };
-    struct KeyHash {
-        std::size_t operator()(const Key& k) const {
-            std::size_t h = std::size_t(k.p) * 0x9E3779B97F4A7C15ull;
-            h ^= std::size_t(k.t + 1) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
-            h ^= std::size_t(k.n + 1) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
-            return h ^ (std::size_t(k.m) << 1);
-        }
-    };
-    std::unordered_map<Key, std::uint32_t, KeyHash> vertexOf;
-    std::vector<std::vector<std::uint32_t>> byMaterial(mesh.materials.size());
-    for (const Face& f : triangles)
-        for (const Corner& c : f.corners) {
-            const Key key{c.position, c.uv, allNormals ? c.normal : -1, f.material};
-            auto [it, inserted] = vertexOf.emplace(key, std::uint32_t(mesh.positions.size()));
-            if (inserted) {
-                mesh.positions.push_back(positions[c.position]);
-                mesh.uvs.push_back(c.uv >= 0 ? uvs[c.uv] : glm::vec2(0.0f));
-                mesh.normals.push_back(allNormals ? safe_normalize(normals[c.normal])
-                                                  : glm::vec3(0.0f));
-            }
-            byMaterial[f.material].push_back(it->second);
-        }
-    for (std::uint32_t m = 0; m < byMaterial.size(); ++m) {
-        if (byMaterial[m].empty()) continue;
-        mesh.groups.push_back(
-            {std::uint32_t(mesh.indices.size() / 3), std::uint32_t(byMaterial[m].size() / 3), m});
-        mesh.indices.insert(mesh.indices.end(), byMaterial[m].begin(), byMaterial[m].end());
-    }
-    if (!allNormals && anyNormal)
-        result.warnings.push_back(name +
-                                  ": some corners have no normal; smooth normals computed "
-                                  "for the whole mesh");
-    mesh.uvsFromFile = anyUv;
-    mesh.normalsFromFile = allNormals;
-    if (!allNormals) compute_normals(mesh);
-    validate_mesh(mesh);
-    return result;
+    return reader.finish();
 }
 
 }  // namespace stone

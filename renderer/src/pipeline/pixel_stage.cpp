@@ -228,37 +228,15 @@ Vec3Packet face_lanes(const FragmentBatch& batch, glm::vec3 FaceLight::*value) {
     return p;
 }
 
-// With `trace` (the pixel inspector; shade_tile passes none), also records what it computed.
+// The surface a batch shades: its material, times its textures where it has them, and the
+// normal and position the model reads.
 template <int Model, bool Textured, bool Debug>
-void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
-                 const TileVisibility::Group& group, std::uint32_t mask, std::size_t first,
-                 TileBuffers& out, FragmentTrace* trace = nullptr) {
-    const FragmentBatch batch = batch_of(tile, group, mask);
-    const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
+SurfacePacket surface_of(const FrameUniforms& u, const FragmentBatch& batch, ShadingModel model,
+                         const Lanes (&a)[kAttrCount], FragmentTrace* trace) {
     const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
     const bool pbr = model == ShadingModel::Pbr;
     const bool flat = model == ShadingModel::Flat;
     const bool general = Model == kAnyModel;
-
-    // Interpolation of the attributes this combination reads: world position, normal and uv
-    // lie in the first kLanes attributes, uv and the Gouraud light in the last kLanes.
-    Lanes a[kAttrCount];
-    const bool position = general || perPixel;
-    const bool normal = general || perPixel || (Debug && !flat);
-    const bool uv = general || Textured || Debug;
-    const bool light = general || model == ShadingModel::Gouraud;
-    static_assert(kAttrUv + 2 <= kLanes && kAttrCount - kLanes <= kAttrUv);
-    CornerColumns front, back;
-    if (batch.distinct == 4) {
-        if (position || normal || (uv && !light)) load_corner_columns(batch, 0, front);
-        if (light) load_corner_columns(batch, kAttrCount - kLanes, back);
-    }
-    if (position) interpolate(batch, front, kAttrWorldPos, 3, a);
-    if (normal) interpolate(batch, front, kAttrNormal, 3, a);
-    if (uv) interpolate(batch, light ? back : front, kAttrUv, 2, a);
-    if (light) interpolate(batch, back, kAttrDiffuse, 6, a);
-
-    // Material: base colour, times the texture where there is one.
     const FrameMaterial& m = u.materials[batch.triangle[0]->material];
     SurfacePacket s;
     set_material(s, m, u.settings);
@@ -292,6 +270,66 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
     }
     if (general || perPixel)
         s.position = {a[kAttrWorldPos], a[kAttrWorldPos + 1], a[kAttrWorldPos + 2]};
+
+    return s;
+}
+
+// Output merge (the depth test already passed in the rasterizer): the colour, and the debug
+// values asked for.
+template <bool Debug>
+void write_fragments(const FragmentBatch& batch, std::uint32_t mask, std::size_t first,
+                     const Vec3Packet& color, const Vec3Packet& lighting, const SurfacePacket& s,
+                     const Lanes (&a)[kAttrCount], TileBuffers& out) {
+    if (mask == (1u << kLanes) - 1) {
+        store_interleaved(color, &out.color[first]);
+    } else {
+        for (int i = 0; i < kLanes; ++i)
+            if (mask & (1u << i)) out.color[first + std::size_t(i)] = get_lane(color, i);
+    }
+    if (!Debug) return;
+    const std::uint32_t buffers = out.buffers;
+    for (int i = 0; i < kLanes; ++i) {
+        if (!(mask & (1u << i))) continue;
+        const std::size_t p = first + std::size_t(i);
+        if (buffers & kBufferNormals) out.normal[p] = get_lane(s.normal, i);
+        if (buffers & kBufferLighting) out.lighting[p] = get_lane(lighting, i);
+        if (buffers & kBufferUv) out.uv[p] = {a[kAttrUv][i], a[kAttrUv + 1][i]};
+        if (buffers & kBufferSetup)
+            out.setup[p] = setup_code(*batch.triangle[i], batch.b0[i], batch.b1[i], batch.b2[i]);
+    }
+}
+
+// With `trace` (the pixel inspector; shade_tile passes none), also records what it computed.
+template <int Model, bool Textured, bool Debug>
+void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
+                 const TileVisibility::Group& group, std::uint32_t mask, std::size_t first,
+                 TileBuffers& out, FragmentTrace* trace = nullptr) {
+    const FragmentBatch batch = batch_of(tile, group, mask);
+    const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
+    const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
+    const bool pbr = model == ShadingModel::Pbr;
+    const bool flat = model == ShadingModel::Flat;
+    const bool general = Model == kAnyModel;
+
+    // Interpolation of the attributes this combination reads: world position, normal and uv
+    // lie in the first kLanes attributes, uv and the Gouraud light in the last kLanes.
+    Lanes a[kAttrCount];
+    const bool position = general || perPixel;
+    const bool normal = general || perPixel || (Debug && !flat);
+    const bool uv = general || Textured || Debug;
+    const bool light = general || model == ShadingModel::Gouraud;
+    static_assert(kAttrUv + 2 <= kLanes && kAttrCount - kLanes <= kAttrUv);
+    CornerColumns front, back;
+    if (batch.distinct == 4) {
+        if (position || normal || (uv && !light)) load_corner_columns(batch, 0, front);
+        if (light) load_corner_columns(batch, kAttrCount - kLanes, back);
+    }
+    if (position) interpolate(batch, front, kAttrWorldPos, 3, a);
+    if (normal) interpolate(batch, front, kAttrNormal, 3, a);
+    if (uv) interpolate(batch, light ? back : front, kAttrUv, 2, a);
+    if (light) interpolate(batch, back, kAttrDiffuse, 6, a);
+
+    const SurfacePacket s = surface_of<Model, Textured, Debug>(u, batch, model, a, trace);
 
     // Shading model.
     Vec3Packet color, lighting;
@@ -328,24 +366,7 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
         trace->uv = {a[kAttrUv][trace->lane], a[kAttrUv + 1][trace->lane]};
     }
 
-    // Output merge (the depth test already passed in the rasterizer).
-    if (mask == (1u << kLanes) - 1) {
-        store_interleaved(color, &out.color[first]);
-    } else {
-        for (int i = 0; i < kLanes; ++i)
-            if (mask & (1u << i)) out.color[first + std::size_t(i)] = get_lane(color, i);
-    }
-    if (!Debug) return;
-    const std::uint32_t buffers = out.buffers;
-    for (int i = 0; i < kLanes; ++i) {
-        if (!(mask & (1u << i))) continue;
-        const std::size_t p = first + std::size_t(i);
-        if (buffers & kBufferNormals) out.normal[p] = get_lane(s.normal, i);
-        if (buffers & kBufferLighting) out.lighting[p] = get_lane(lighting, i);
-        if (buffers & kBufferUv) out.uv[p] = {a[kAttrUv][i], a[kAttrUv + 1][i]};
-        if (buffers & kBufferSetup)
-            out.setup[p] = setup_code(*batch.triangle[i], batch.b0[i], batch.b1[i], batch.b2[i]);
-    }
+    write_fragments<Debug>(batch, mask, first, color, lighting, s, a, out);
 }
 
 // The tile loop for one shading model and debug choice, over the groups in the tile's spans; the

@@ -109,30 +109,25 @@ void light_faces(const Mesh& mesh, const FrameUniforms& u, const std::vector<Cli
     }
 }
 
-}  // namespace
+// One triangle of corners p[0..2] (snapped positions and where their attributes live): culled,
+// dropped (no area, or no pixel centre covered) or appended to `out`.
+enum class Outcome { Drawn, Culled, Dropped };
 
-void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
-                         const std::vector<ClipVertex>& vertices,
-                         const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
-                         std::size_t last, std::vector<RasterTriangle>& out, SetupStorage& storage,
-                         SetupCounts& counts) {
-    const int width = u.settings.width;
-    const int height = u.settings.height;
-    const ClipPlanes planes = clip_planes_for(u);
-    const bool perspective = u.settings.perspectiveCorrect;
-    const bool flat = u.shading == ShadingModel::Flat;
-    storage.clipped.clear();
-    storage.faceLights.clear();
-    if (flat) light_faces(mesh, u, vertices, triangleMaterial, first, last, storage.faceLights);
+// What a chunk's triangles are emitted into, with the frame's choices that shape them.
+struct Emitter {
+    const FrameUniforms& u;
+    std::vector<RasterTriangle>& out;
+    SetupStorage& storage;
+    std::size_t first;  // the chunk's first triangle (storage.faceLights[0] is its face)
+    bool flat;
+    bool perspective;
 
-    // One triangle of corners p[0..2] (snapped positions and where their attributes live):
-    // culled, dropped (no area, or no pixel centre covered) or appended to `out`.
-    enum class Outcome { Drawn, Culled, Dropped };
-    // Inlined into both callers: the unclipped one is the loop's common path.
-    // nearEdges: bit k set where the edge opposite corner k lies on the near plane.
-    const auto emit = [&](const ScreenVertex* const p[3], const float* const attr[3], std::size_t t,
-                          std::uint32_t material, bool clipped, unsigned nearEdges)
-        __attribute__((always_inline)) {
+    // Inlined into both callers: the unclipped one is the loop's common path. nearEdges: bit k
+    // set where the edge opposite corner k lies on the near plane.
+    __attribute__((always_inline)) inline Outcome emit(const ScreenVertex* const p[3],
+                                                       const float* const attr[3], std::size_t t,
+                                                       std::uint32_t material, bool clipped,
+                                                       unsigned nearEdges) {
         const std::int64_t area2 = std::int64_t(p[1]->x - p[0]->x) * (p[2]->y - p[0]->y) -
                                    std::int64_t(p[1]->y - p[0]->y) * (p[2]->x - p[0]->x);
         if (area2 == 0) return Outcome::Dropped;
@@ -147,8 +142,8 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         const std::int32_t maxY = std::max({p[0]->y, p[1]->y, p[2]->y});
         const std::int32_t x0 = std::max(first_pixel(minX), 0);
         const std::int32_t y0 = std::max(first_pixel(minY), 0);
-        const std::int32_t x1 = std::min(last_pixel(maxX), width - 1);
-        const std::int32_t y1 = std::min(last_pixel(maxY), height - 1);
+        const std::int32_t x1 = std::min(last_pixel(maxX), u.settings.width - 1);
+        const std::int32_t y1 = std::min(last_pixel(maxY), u.settings.height - 1);
         if (x0 > x1 || y0 > y1) return Outcome::Dropped;  // covers no pixel centre
         RasterTriangle& r = out.emplace_back();
         r.minX = x0;
@@ -176,7 +171,67 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         for (int k = 0; k < 3; ++k)
             if (nearEdges & (1u << order[k])) r.nearEdges |= std::uint8_t(1u << k);
         return Outcome::Drawn;
-    };
+    }
+
+    // A triangle that crosses a plane: clipped, put back on the planes it was cut at, divided by
+    // w and drawn as a fan of the polygon's corners (their attributes kept with the chunk).
+    Outcome emit_clipped(const ClipVertex* const corner[3], unsigned planesToClip, std::size_t t,
+                         std::uint32_t material, const ClipPlanes& planes) {
+        PolyVertex poly[kMaxClipVertices];
+        for (int i = 0; i < 3; ++i) poly[i] = {glm::dvec4(corner[i]->clip), corner[i]->attr};
+        const int count = clip_polygon(planes, planesToClip, poly, 3);
+        // The guarantees the rasterizer relies on: every vertex in front of the near plane, and
+        // inside the guard band, so snapped coordinates fit their integers. Intersections of
+        // edges between points at 1e30 carry rounding errors of 1e14 even in double (found by
+        // fuzzing); they belong on the plane they were cut at, so they are put there.
+        bool behind = false;
+        for (int i = 0; i < count; ++i) {
+            glm::dvec4& c = poly[i].clip;
+            behind |= !(c.w >= planes.nearPlane * (1.0 - 1e-9));
+            c.x = std::clamp(c.x, -planes.gx * c.w, planes.gx * c.w);
+            c.y = std::clamp(c.y, -planes.gy * c.w, planes.gy * c.w);
+            c.z = std::clamp(c.z, -c.w, c.w);
+        }
+        if (behind) return Outcome::Dropped;
+        ScreenVertex s[kMaxClipVertices];
+        const float* cornerAttr[kMaxClipVertices];
+        for (int i = 0; i < count; ++i) {
+            s[i] = to_screen(poly[i].clip, u.settings.width, u.settings.height,
+                             u.settings.subpixelBits);
+            cornerAttr[i] = storage.clipped.emplace_back(poly[i].attr).data();
+        }
+        Outcome outcome = Outcome::Dropped;
+        for (int i = 1; i + 1 < count; ++i) {
+            const ScreenVertex* p[3] = {&s[0], &s[i], &s[i + 1]};
+            const float* attr[3] = {cornerAttr[0], cornerAttr[i], cornerAttr[i + 1]};
+            // The fan's edges that are the polygon's, with both ends on the near plane: (i, i+1)
+            // opposite corner 0, (i+1, 0) opposite 1 when it closes the polygon, (0, i) opposite
+            // 2 when it opens it.
+            const auto near = [&](int a, int b) { return poly[a].onNear && poly[b].onNear; };
+            const unsigned nearEdges = (near(i, i + 1) ? 1u : 0u) |
+                                       (i + 2 == count && near(i + 1, 0) ? 2u : 0u) |
+                                       (i == 1 && near(0, 1) ? 4u : 0u);
+            const Outcome o = emit(p, attr, t, material, true, nearEdges);
+            if (o == Outcome::Drawn || (o == Outcome::Culled && outcome == Outcome::Dropped))
+                outcome = o;
+        }
+        return outcome;
+    }
+};
+
+}  // namespace
+
+void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
+                         const std::vector<ClipVertex>& vertices,
+                         const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
+                         std::size_t last, std::vector<RasterTriangle>& out, SetupStorage& storage,
+                         SetupCounts& counts) {
+    const ClipPlanes planes = clip_planes_for(u);
+    const bool flat = u.shading == ShadingModel::Flat;
+    storage.clipped.clear();
+    storage.faceLights.clear();
+    if (flat) light_faces(mesh, u, vertices, triangleMaterial, first, last, storage.faceLights);
+    Emitter emitter{u, out, storage, first, flat, u.settings.perspectiveCorrect};
     const auto count_outcome = [&](Outcome o) {
         ++(o == Outcome::Drawn    ? counts.drawn
            : o == Outcome::Culled ? counts.culled
@@ -207,53 +262,11 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
             const ScreenVertex* p[3] = {&corner[0]->screen, &corner[1]->screen, &corner[2]->screen};
             const float* attr[3] = {corner[0]->attr.data(), corner[1]->attr.data(),
                                     corner[2]->attr.data()};
-            count_outcome(emit(p, attr, t, material, false, 0));
-            continue;
+            count_outcome(emitter.emit(p, attr, t, material, false, 0));
+        } else {
+            ++counts.clipped;
+            count_outcome(emitter.emit_clipped(corner, orCode, t, material, planes));
         }
-
-        PolyVertex poly[kMaxClipVertices];
-        for (int i = 0; i < 3; ++i) poly[i] = {glm::dvec4(corner[i]->clip), corner[i]->attr};
-        ++counts.clipped;
-        const int count = clip_polygon(planes, orCode, poly, 3);
-        // The guarantees the rasterizer relies on: every vertex in front of the near plane, and
-        // inside the guard band, so snapped coordinates fit their integers. Intersections of
-        // edges between points at 1e30 carry rounding errors of 1e14 even in double (found by
-        // fuzzing); they belong on the plane they were cut at, so they are put there.
-        bool behind = false;
-        for (int i = 0; i < count; ++i) {
-            glm::dvec4& c = poly[i].clip;
-            behind |= !(c.w >= planes.nearPlane * (1.0 - 1e-9));
-            c.x = std::clamp(c.x, -planes.gx * c.w, planes.gx * c.w);
-            c.y = std::clamp(c.y, -planes.gy * c.w, planes.gy * c.w);
-            c.z = std::clamp(c.z, -c.w, c.w);
-        }
-        if (behind) {
-            ++counts.dropped;
-            continue;
-        }
-        // The clipped polygon's corners, their attributes kept with the chunk, drawn as a fan.
-        ScreenVertex s[kMaxClipVertices];
-        const float* cornerAttr[kMaxClipVertices];
-        for (int i = 0; i < count; ++i) {
-            s[i] = to_screen(poly[i].clip, width, height, u.settings.subpixelBits);
-            cornerAttr[i] = storage.clipped.emplace_back(poly[i].attr).data();
-        }
-        Outcome outcome = Outcome::Dropped;
-        for (int i = 1; i + 1 < count; ++i) {
-            const ScreenVertex* p[3] = {&s[0], &s[i], &s[i + 1]};
-            const float* attr[3] = {cornerAttr[0], cornerAttr[i], cornerAttr[i + 1]};
-            // The fan's edges that are the polygon's, with both ends on the near plane: (i, i+1)
-            // opposite corner 0, (i+1, 0) opposite 1 when it closes the polygon, (0, i) opposite
-            // 2 when it opens it.
-            const auto near = [&](int a, int b) { return poly[a].onNear && poly[b].onNear; };
-            const unsigned nearEdges = (near(i, i + 1) ? 1u : 0u) |
-                                       (i + 2 == count && near(i + 1, 0) ? 2u : 0u) |
-                                       (i == 1 && near(0, 1) ? 4u : 0u);
-            const Outcome o = emit(p, attr, t, material, true, nearEdges);
-            if (o == Outcome::Drawn || (o == Outcome::Culled && outcome == Outcome::Dropped))
-                outcome = o;
-        }
-        count_outcome(outcome);
     }
 }
 

@@ -45,44 +45,23 @@ std::int64_t edge_at(std::int32_t ax, std::int32_t ay, std::int32_t bx, std::int
 // 2^29.2 subpixels squared.
 constexpr std::int64_t kNarrowEdgeLimit = std::int64_t(1) << 30;
 
-STONE_PACKET_CLONES
-void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0, int x1, int y1,
-                        TileVisibility& tile, TileBuffers& out) {
-    const Edge e0 = make_edge(t.x[1], t.y[1], t.x[2], t.y[2]);
-    const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
-    const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
-    const std::int64_t px = std::int64_t(x0) * kSubpixelOne + kSubpixelOne / 2;
-    const std::int64_t py = std::int64_t(y0) * kSubpixelOne + kSubpixelOne / 2;
-    const std::int64_t row0 = edge_at(t.x[1], t.y[1], t.x[2], t.y[2], px, py);
-    const std::int64_t row1 = edge_at(t.x[2], t.y[2], t.x[0], t.y[0], px, py);
-    const std::int64_t row2 = edge_at(t.x[0], t.y[0], t.x[1], t.y[1], px, py);
-
-    const float invArea = float(1.0 / double(t.area2));
-    const bool overdraw = out.buffers & kBufferOverdraw;
-    LaneInts laneIndex{};
-    for (int i = 0; i < kLanes; ++i) laneIndex[i] = i;
-
-    // The columns the groups cover, [firstGroup, lastColumn]; 32-bit lanes for a small triangle,
-    // or when every edge value there (largest at a corner of the rectangle: the functions are
-    // linear) is small enough.
-    const int firstGroup = tile.x0 + (x0 - tile.x0) / kLanes * kLanes;
-    const int lastColumn = firstGroup + (x1 - firstGroup) / kLanes * kLanes + kLanes - 1;
-    const auto fits = [&](std::int64_t r, const Edge& e) {
-        const std::int64_t left = r + (firstGroup - x0) * e.stepX;
-        const std::int64_t right = r + (lastColumn - x0) * e.stepX;
-        const std::int64_t down = (y1 - y0) * e.stepY;
-        return std::max({std::abs(left), std::abs(right), std::abs(left + down),
-                         std::abs(right + down)}) < kNarrowEdgeLimit;
-    };
-    const bool narrow = t.small || (fits(row0, e0) && fits(row1, e1) && fits(row2, e2));
-    const LaneInts narrowStep0 = laneIndex * std::int32_t(narrow ? e0.stepX : 0);
-    const LaneInts narrowStep1 = laneIndex * std::int32_t(narrow ? e1.stepX : 0);
-    const LaneInts narrowStep2 = laneIndex * std::int32_t(narrow ? e2.stepX : 0);
+// One triangle's scan of a tile: its edges, the fragments it keeps.
+struct TriangleScan {
+    const RasterTriangle& t;
+    std::int32_t id;
+    TileVisibility& tile;
+    TileBuffers& out;
+    Edge e0, e1, e2;
+    float invArea;
+    bool overdraw;
+    bool narrow;  // 32-bit lanes (see kNarrowEdgeLimit)
+    LaneInts laneIndex;
+    LaneInts narrowStep0, narrowStep1, narrowStep2;  // with narrow: lane i's offset, i * stepX
 
     // The fragments of row y of the group starting at column gx that are inside the triangle,
     // with the edge values f0..f2 there: kept when nearer than the group's depth.
-    auto merge = [&](TileVisibility::Group& g, int gx, int y, LaneInts inside, Lanes f0, Lanes f1,
-                     Lanes f2) {
+    void merge(TileVisibility::Group& g, int gx, int y, LaneInts inside, Lanes f0, Lanes f1,
+               Lanes f2) {
         if (overdraw) {
             std::uint16_t* count = &out.overdraw[tile.pixel(gx, y)];
             for (int i = 0; i < kLanes; ++i)
@@ -100,13 +79,13 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
         g.q1 = pass ? l1 * t.invW[1] : g.q1;
         g.q2 = pass ? l2 * t.invW[2] : g.q2;
         g.triangle = pass ? id : g.triangle;
-    };
+    }
 
-    // Rows by0..by1 of the group starting at column gx, lanes outside `columns` masked off; r0..r2
-    // are the edge values at (gx, by0). A pixel is inside when every edge value plus its bias is
-    // >= 0 (top-left rule).
-    auto scan = [&](int gx, int by0, int by1, LaneInts columns, std::int64_t r0, std::int64_t r1,
-                    std::int64_t r2) {
+    // Rows by0..by1 of the group starting at column gx, lanes outside `columns` masked off;
+    // r0..r2 are the edge values at (gx, by0). A pixel is inside when every edge value plus its
+    // bias is >= 0 (top-left rule).
+    void scan(int gx, int by0, int by1, LaneInts columns, std::int64_t r0, std::int64_t r1,
+              std::int64_t r2) {
         TileVisibility::Group* g = &tile.groups[tile.group(gx, by0)];  // row by0; next row + stride
         const int stride = tile.groupsPerRow;
         if (narrow) {
@@ -139,7 +118,51 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
             if (!any_lane(inside)) continue;
             merge(*g, gx, y, inside, f0, f1, f2);
         }
+    }
+};
+
+STONE_PACKET_CLONES
+void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0, int x1, int y1,
+                        TileVisibility& tile, TileBuffers& out) {
+    const Edge e0 = make_edge(t.x[1], t.y[1], t.x[2], t.y[2]);
+    const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
+    const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
+    const std::int64_t px = std::int64_t(x0) * kSubpixelOne + kSubpixelOne / 2;
+    const std::int64_t py = std::int64_t(y0) * kSubpixelOne + kSubpixelOne / 2;
+    const std::int64_t row0 = edge_at(t.x[1], t.y[1], t.x[2], t.y[2], px, py);
+    const std::int64_t row1 = edge_at(t.x[2], t.y[2], t.x[0], t.y[0], px, py);
+    const std::int64_t row2 = edge_at(t.x[0], t.y[0], t.x[1], t.y[1], px, py);
+
+    LaneInts laneIndex{};
+    for (int i = 0; i < kLanes; ++i) laneIndex[i] = i;
+
+    // The columns the groups cover, [firstGroup, lastColumn]; 32-bit lanes for a small triangle,
+    // or when every edge value there (largest at a corner of the rectangle: the functions are
+    // linear) is small enough.
+    const int firstGroup = tile.x0 + (x0 - tile.x0) / kLanes * kLanes;
+    const int lastColumn = firstGroup + (x1 - firstGroup) / kLanes * kLanes + kLanes - 1;
+    const auto fits = [&](std::int64_t r, const Edge& e) {
+        const std::int64_t left = r + (firstGroup - x0) * e.stepX;
+        const std::int64_t right = r + (lastColumn - x0) * e.stepX;
+        const std::int64_t down = (y1 - y0) * e.stepY;
+        return std::max({std::abs(left), std::abs(right), std::abs(left + down),
+                         std::abs(right + down)}) < kNarrowEdgeLimit;
     };
+    const bool narrow = t.small || (fits(row0, e0) && fits(row1, e1) && fits(row2, e2));
+    TriangleScan triangle{t,
+                          id,
+                          tile,
+                          out,
+                          e0,
+                          e1,
+                          e2,
+                          float(1.0 / double(t.area2)),
+                          (out.buffers & kBufferOverdraw) != 0,
+                          narrow,
+                          laneIndex,
+                          laneIndex * std::int32_t(narrow ? e0.stepX : 0),
+                          laneIndex * std::int32_t(narrow ? e1.stepX : 0),
+                          laneIndex * std::int32_t(narrow ? e2.stepX : 0)};
 
     // Blocks of kLanes rows of one group. Hierarchical rejection: a block is skipped when one edge
     // is negative at all four of its corner pixels (edge functions are linear, so then it is
@@ -167,7 +190,7 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
                               outside(r2 + skip * e2.stepX, e2, w, h)))
                 continue;
             const LaneInts columns = (laneIndex >= skip) & (laneIndex <= bx1 - gx);
-            scan(gx, by, by1, columns, r0, r1, r2);
+            triangle.scan(gx, by, by1, columns, r0, r1, r2);
         }
     }
 }
