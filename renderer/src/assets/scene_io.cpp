@@ -292,13 +292,10 @@ json vec(glm::vec3 v) {
     return json::array({v.x, v.y, v.z});
 }
 
-}  // namespace
-
-LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
-                        const std::string& file, LoadProgress* progress) {
-    json root;
+// The text as JSON; a syntax error names its line and column.
+json parse_json(const std::string& text, const std::string& file) {
     try {
-        root = json::parse(text);
+        return json::parse(text);
     } catch (const json::parse_error& e) {
         std::string what = e.what();
         const std::size_t colon = what.rfind(": ");
@@ -313,6 +310,51 @@ LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
         throw Error(file + ": invalid JSON (" +
                     (bracket == std::string::npos ? what : what.substr(bracket + 2)) + ")");
     }
+}
+
+void read_camera(ObjectReader& c, Camera& camera) {
+    c.vec3("eye", camera.eye);
+    c.vec3("target", camera.target);
+    c.vec3("up", camera.up);
+    c.number("fov", camera.fovYDegrees, 1.0f, 179.0f);
+    c.number("near", camera.nearPlane, 1e-6f, kBig);
+    c.number("far", camera.farPlane, 1e-6f, 1e9f);
+    if (!(camera.farPlane > camera.nearPlane))
+        c.fail("camera.far", "must be greater than camera.near");
+}
+
+// The material values that replace every material's own: only those the file gives.
+void read_material_override(ObjectReader& m, MaterialOverride& o) {
+    auto opt = [&](const std::string& key, std::optional<float>& out, float lo, float hi) {
+        float v = 0.0f;
+        if (!m.has(key)) return;
+        m.number(key, v, lo, hi);
+        out = v;
+    };
+    if (m.has("base_color")) {
+        glm::vec3 c(1.0f);
+        m.color("base_color", c);
+        o.baseColor = c;
+    }
+    opt("specular_intensity", o.specularIntensity, 0.0f, 100.0f);
+    opt("specular_power", o.specularPower, 0.0f, 1e6f);
+    opt("metallic", o.metallic, 0.0f, 1.0f);
+    opt("roughness", o.roughness, 0.0f, 1.0f);
+}
+
+void read_stars(ObjectReader& s, StarField& stars) {
+    s.boolean("enabled", stars.enabled);
+    s.integer("count", stars.count, 0, kMaxStars);
+    int seed = int(stars.seed);
+    s.integer("seed", seed, 0, 2147483647);
+    stars.seed = std::uint32_t(seed);
+}
+
+}  // namespace
+
+LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
+                        const std::string& file, LoadProgress* progress) {
+    const json root = parse_json(text, file);
     LoadedScene result;
     Scene& scene = result.scene;
     bool cameraGiven = false;
@@ -333,14 +375,7 @@ LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
         if (r.has("camera")) {
             cameraGiven = true;
             ObjectReader c = r.child("camera");
-            c.vec3("eye", scene.camera.eye);
-            c.vec3("target", scene.camera.target);
-            c.vec3("up", scene.camera.up);
-            c.number("fov", scene.camera.fovYDegrees, 1.0f, 179.0f);
-            c.number("near", scene.camera.nearPlane, 1e-6f, kBig);
-            c.number("far", scene.camera.farPlane, 1e-6f, 1e9f);
-            if (!(scene.camera.farPlane > scene.camera.nearPlane))
-                c.fail("camera.far", "must be greater than camera.near");
+            read_camera(c, scene.camera);
         }
         if (r.has("ambient")) {
             ObjectReader a = r.child("ambient");
@@ -355,30 +390,11 @@ LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
         }
         if (r.has("material")) {
             ObjectReader m = r.child("material");
-            MaterialOverride& o = scene.materialOverride;
-            auto opt = [&](const std::string& key, std::optional<float>& out, float lo, float hi) {
-                float v = 0.0f;
-                if (!m.has(key)) return;
-                m.number(key, v, lo, hi);
-                out = v;
-            };
-            if (m.has("base_color")) {
-                glm::vec3 c(1.0f);
-                m.color("base_color", c);
-                o.baseColor = c;
-            }
-            opt("specular_intensity", o.specularIntensity, 0.0f, 100.0f);
-            opt("specular_power", o.specularPower, 0.0f, 1e6f);
-            opt("metallic", o.metallic, 0.0f, 1.0f);
-            opt("roughness", o.roughness, 0.0f, 1.0f);
+            read_material_override(m, scene.materialOverride);
         }
         if (r.has("stars")) {
             ObjectReader s = r.child("stars");
-            s.boolean("enabled", scene.stars.enabled);
-            s.integer("count", scene.stars.count, 0, kMaxStars);
-            int seed = int(scene.stars.seed);
-            s.integer("seed", seed, 0, 2147483647);
-            scene.stars.seed = std::uint32_t(seed);
+            read_stars(s, scene.stars);
         }
         if (r.has("settings")) {
             ObjectReader s = r.child("settings");

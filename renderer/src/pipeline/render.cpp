@@ -302,14 +302,35 @@ struct Renderer::Impl {
     Frame scaled;  // the frame drawn at the render scale, before its images are upscaled
 
     // The steps of a frame, in order (render() is their outline).
+    ThreadPool& pool_for(int threads);
     bool transform_vertices(const Scene& scene, const FrameUniforms& u, ThreadPool& pool);
     void set_up_and_bin(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
                         ThreadPool& pool, RenderStats& stats);
+    // The binning view's count per tile (tileTriangles); returns the most any tile holds.
+    std::uint32_t count_binned(const TileGrid& grid);
     void draw_tile(const TilePass& pass, int job, int thread);
     void finish_depth_views(const FrameRequest& request, Frame& frame, ThreadPool& pool) const;
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+
+// The pool for `threads` (remade when the count changes) and a scratch per thread.
+ThreadPool& Renderer::Impl::pool_for(int threads) {
+    if (!pool || poolThreads != threads) {
+        pool = std::make_unique<ThreadPool>(threads);
+        poolThreads = threads;
+    }
+    if (scratch.size() < std::size_t(pool->size())) scratch.resize(std::size_t(pool->size()));
+    return *pool;
+}
+
+std::uint32_t Renderer::Impl::count_binned(const TileGrid& grid) {
+    tileTriangles.assign(std::size_t(grid.count), 0);
+    for (int c = 0; c < grid.chunks; ++c)
+        for (int tile = 0; tile < grid.count; ++tile)
+            tileTriangles[std::size_t(tile)] += std::uint32_t(bins[c][tile].size());
+    return *std::max_element(tileTriangles.begin(), tileTriangles.end());
+}
 
 Renderer::~Renderer() = default;
 
@@ -529,12 +550,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     drawn.height *= samples;
     drawn.supersample = 1;
     const Mesh& mesh = *scene.mesh;
-    if (!s.pool || s.poolThreads != settings.threads) {
-        s.pool = std::make_unique<ThreadPool>(settings.threads);
-        s.poolThreads = settings.threads;
-    }
-    ThreadPool& pool = *s.pool;
-    if (s.scratch.size() < std::size_t(pool.size())) s.scratch.resize(std::size_t(pool.size()));
+    ThreadPool& pool = s.pool_for(settings.threads);
     const FrameUniforms u = make_uniforms(scene, drawn);
     RenderStats stats;
     stats.trianglesIn = mesh.triangle_count();
@@ -564,12 +580,7 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     s.set_up_and_bin(scene, u, grid, pool, stats);
     // The binning view: each tile's triangles, against the most any tile holds.
     const bool binsWanted = (request.views | request.thumbnails) & view_bit(View::Bins);
-    s.tileTriangles.assign(binsWanted ? std::size_t(grid.count) : 0, 0);
-    for (int c = 0; c < grid.chunks && binsWanted; ++c)
-        for (int tile = 0; tile < grid.count; ++tile)
-            s.tileTriangles[std::size_t(tile)] += std::uint32_t(s.bins[c][tile].size());
-    const std::uint32_t mostBinned =
-        binsWanted ? *std::max_element(s.tileTriangles.begin(), s.tileTriangles.end()) : 0;
+    const std::uint32_t mostBinned = binsWanted ? s.count_binned(grid) : 0;
     stats.times.setupMs = ms_since(t);
 
     // ---- Rasterization, pixel stage, output merge, resolve
