@@ -72,7 +72,7 @@ if(STONE_BUILD_LAB)
     app/lab/render_worker.cpp
     app/lab/async_load.cpp
     app/lab/accuracy_job.cpp)
-  target_include_directories(lab_core PUBLIC app/lab)
+  target_include_directories(lab_core PUBLIC app/lab PRIVATE app/common)
   target_link_libraries(lab_core PUBLIC stone_assets stone_measure PRIVATE stone_warnings)
 
   add_executable(stonelab

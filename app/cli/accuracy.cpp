@@ -12,10 +12,10 @@
 
 #include "arguments.h"
 #include "format.h"
+#include "presets.h"
 #include "stone/assets/file_io.h"
 #include "stone/assets/image_io.h"
 #include "stone/assets/mesh_io.h"
-#include "stone/assets/mesh_lod.h"
 #include "stone/assets/scene_io.h"
 #include "stone/measure/accuracy.h"
 #include "stone/measure/flip.h"
@@ -101,7 +101,7 @@ struct Rung {
 std::vector<Rung> ladder() {
     const auto preset = [](const char* name) {
         return [name](stone::Scene& s, stone::RenderSettings& r) {
-            stone::apply_quality_preset(*stone::find_quality_preset(name), s, r);
+            app::apply_preset(*stone::find_quality_preset(name), s, r);
         };
     };
     const auto balancedWith =
@@ -124,9 +124,7 @@ std::vector<Rung> ladder() {
         {"affine", balancedWith([](S&, R& r) { r.perspectiveCorrect = false; })},
         {"subpixel-4", balancedWith([](S&, R& r) { r.subpixelBits = 4; })},
         {"fast-math", balancedWith([](S&, R& r) { r.fastMath = true; })},
-        {"lod-25%", balancedWith([](S& s, R&) {
-             s.mesh = std::make_shared<const stone::Mesh>(stone::decimate_mesh(*s.mesh, 0.25f));
-         })},
+        {"lod-25%", balancedWith([](S& s, R&) { s.mesh = app::mesh_at_share(s.mesh, 0.25f); })},
         {"ss-2x2", balancedWith([](S&, R& r) { r.supersample = 2; })},
         {"scale-50%", balancedWith([](S&, R& r) { r.renderScale = 0.5f; })},
         {"scale-25%", balancedWith([](S&, R& r) { r.renderScale = 0.25f; })},

@@ -24,10 +24,10 @@
 #include "bench_suite.h"
 #include "host.h"
 #include "inspection_json.h"
+#include "presets.h"
 #include "soak.h"
 #include "stone/assets/image_io.h"
 #include "stone/assets/mesh_io.h"
-#include "stone/assets/mesh_lod.h"
 #include "stone/assets/scene_io.h"
 #include "stone/measure/flip.h"
 #include "stone/measure/image_metrics.h"
@@ -70,12 +70,12 @@ class SceneOptions {
                 "--lod",
                 [this](const std::string& text) {
                     lod_ = app::parse_number("--lod", text);
-                    if (!(lod_ > 0.0f && lod_ <= 1.0f))
+                    if (!(*lod_ > 0.0f && *lod_ <= 1.0f))
                         throw CLI::ValidationError(
                             "--lod",
                             "expects a share of the triangles in (0, 1] (got " + text + ")");
                 },
-                "decimate the mesh to that share of its triangles (0..1]")
+                "decimate the mesh to that share of its triangles (0..1]; over a preset's")
             ->type_name("SHARE");
         add_settings(command);
         add_scene_edits(command);
@@ -109,9 +109,11 @@ class SceneOptions {
             scene.camera.target = {0.0f, 0.0f, 0.0f};
             scene.camera.fovYDegrees = 45.0f;
         }
-        if (lod_ < 1.0f)
-            scene.mesh =
-                std::make_shared<const stone::Mesh>(stone::decimate_mesh(*scene.mesh, lod_));
+        // The share of the triangles drawn: --lod's, else the last preset's.
+        float share = 1.0f;
+        for (const Edit* e : edits_in_order())
+            if (e->meshShare) share = *e->meshShare;
+        scene.mesh = app::mesh_at_share(scene.mesh, lod_.value_or(share));
         for (const Edit* e : edits_in_order())
             if (e->scene) e->scene(scene);
         return d;
@@ -123,6 +125,7 @@ class SceneOptions {
     struct Edit {
         SettingEdit settings;
         SceneEdit scene;
+        std::optional<float> meshShare = std::nullopt;  // a preset's
     };
 
     // An option whose text becomes an edit (parse throws CLI::ValidationError on a bad value).
@@ -184,7 +187,8 @@ class SceneOptions {
                                      stone::Scene ignored;
                                      stone::apply_quality_preset(*p, ignored, s);
                                  },
-                                 [p](stone::Scene& scene) { scene.shading = p->shading; }};
+                                 [p](stone::Scene& scene) { scene.shading = p->shading; },
+                                 p->meshShare};
                  });
         add_edit(command, "--subpixel-bits", "4|8",
                  "vertex snapping grid (default 8: 16.8 fixed point)", [=](const auto& t) {
@@ -281,7 +285,7 @@ class SceneOptions {
     std::string scenePath_;
     std::string meshPath_;
     int sphereTriangles_ = 0;
-    float lod_ = 1.0f;
+    std::optional<float> lod_;
     std::map<std::string, Edit> edits_;  // by option name
 };
 

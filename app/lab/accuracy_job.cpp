@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "presets.h"
 #include "stone/measure/accuracy.h"
 #include "stone/measure/ladder_plot.h"
 #include "stone/measure/quality.h"
@@ -28,7 +29,7 @@ AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float
         std::vector<Rung> rungs{{"current", scene, settings}};
         for (const stone::QualityPreset& p : stone::quality_presets()) {
             Rung r{p.name, scene, settings};
-            stone::apply_quality_preset(p, r.scene, r.settings);
+            app::apply_preset(p, r.scene, r.settings);
             rungs.push_back(std::move(r));
         }
         stone::Renderer renderer;

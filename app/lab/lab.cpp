@@ -311,6 +311,7 @@ void Lab::submit_if_changed(bool changed) {
 void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
     RenderJob job;
     job.scene = shown_scene();
+    job.scene.mesh = meshShares_.get(scene_.mesh, meshShare_);
     stone::RenderSettings chosen = settings_;
     if (compare_ != Compare::Off) {
         // Both sides at one camera and size, each within the frame budget; one renderer draws
@@ -346,8 +347,12 @@ void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
 void Lab::apply_side(const CompareSide& side, stone::Scene& scene,
                      stone::RenderSettings& settings) const {
     const std::vector<stone::QualityPreset>& presets = stone::quality_presets();
-    if (side.preset >= 0 && side.preset < int(presets.size()))
+    float share = meshShare_;
+    if (side.preset >= 0 && side.preset < int(presets.size())) {
         stone::apply_quality_preset(presets[std::size_t(side.preset)], scene, settings);
+        share = presets[std::size_t(side.preset)].meshShare;
+    }
+    scene.mesh = meshShares_.get(scene_.mesh, share);
     scene.shading = side.model;
 }
 
@@ -1017,6 +1022,7 @@ void Lab::write_screenshot(const std::string& path) {
     state["mesh"] = scene_.meshPath;
     state["triangles"] = scene_.mesh ? scene_.mesh->triangle_count() : 0;
     state["points"] = scene_.mesh ? scene_.mesh->points.size() : 0;
+    state["triangles_in_frame"] = shown_.stats.trianglesIn;  // at the level of detail drawn
     state["shading"] = stone::to_string(scene_.shading);
     state["status"] = status_;
     state["status_is_error"] = statusIsError_;
@@ -1035,6 +1041,7 @@ void Lab::write_screenshot(const std::string& path) {
     state["showing_accuracy"] = showAccuracy_;
     state["subpixel_bits"] = settings_.subpixelBits;
     state["supersample"] = settings_.supersample;
+    state["mesh_share"] = meshShare_;
     state["drawn_at"] = settings_.renderScale;
     // The shown frame's own, which the frame budget may have lowered.
     state["shown_drawn_at"] = shown_.renderScale;

@@ -19,6 +19,7 @@
 #include "async_load.h"
 #include "file_dialog.h"
 #include "orbit_camera.h"
+#include "presets.h"
 #include "render_worker.h"
 #include "stone/measure/accuracy.h"
 #include "stone/model/scene.h"
@@ -170,6 +171,10 @@ class Lab {
     Orbit orbit_;
     stone::Camera homeCamera_;
     float renderScale_ = 1.0f;
+    // Level of detail: the share of the mesh's triangles drawn (scene_ keeps the whole mesh), and
+    // the decimated copies drawn (mutable: filled while a job is built).
+    float meshShare_ = 1.0f;
+    mutable app::MeshShares meshShares_;
     bool animate_ = true;
     // The frame budget: while the user drags a control, orbits or the scene animates, frames are
     // drawn with fewer samples and a lower render scale where the chosen settings would take

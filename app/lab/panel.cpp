@@ -648,6 +648,7 @@ bool Lab::panel_accuracy() {
     for (const stone::QualityPreset& p : presets) {
         if (ImGui::Button(p.name)) {
             stone::apply_quality_preset(p, scene_, settings_);
+            meshShare_ = p.meshShare;
             changed = true;
         }
         remember(std::string("preset_") + p.name);
@@ -682,10 +683,21 @@ bool Lab::panel_accuracy() {
     changed |= ImGui::Checkbox("fast maths", &settings_.fastMath);
     tip("Schlick's rational x / (n - n x + x) in place of the specular power: one division "
         "instead of a log and an exp; a wider, brighter highlight.");
+    float percent = meshShare_ * 100.0f;
+    if (ImGui::SliderFloat("triangles drawn", &percent, 5.0f, 100.0f, "%.0f%%")) {
+        meshShare_ = std::clamp(percent, 5.0f, 100.0f) / 100.0f;  // typed values too
+        changed = true;
+    }
+    remember("mesh_share");
+    tip("Level of detail: the mesh decimated (OpenMesh's quadric decimater; seams and open edges "
+        "stay) to this share of its triangles, the vertex and setup work with it. The fast preset "
+        "draws a quarter.");
     if (accuracyJob_.running()) {
         ImGui::TextDisabled("measuring against the reference...");
     } else if (ImGui::Button("measure against the reference")) {
-        accuracyJob_.start(scene_, settings_, time_, pendingWidth_, pendingHeight_);
+        stone::Scene drawn = scene_;
+        drawn.mesh = meshShares_.get(scene_.mesh, meshShare_);
+        accuracyJob_.start(drawn, settings_, time_, pendingWidth_, pendingHeight_);
         status_ = "measuring accuracy...";
         statusIsError_ = false;
     }

@@ -286,6 +286,16 @@ TEST(Cli, BenchSphereHasTheAskedTriangleCount) {
     const auto triangles = nlohmann::json::parse(r.out)["triangles"].get<double>();
     EXPECT_NEAR(triangles, 20000.0, 1000.0);
     EXPECT_EQ(run("bench --sphere 3").status, 2);
+    // The fast preset draws a quarter of the triangles (decimated), unless --lod says otherwise.
+    const auto triangles_of = [](const std::string& options) {
+        const CliResult b =
+            run("bench --sphere 20000 --size 160x90 --frames 1 --warmup 0 --json " + options);
+        EXPECT_EQ(b.status, 0) << options << ": " << b.err;
+        return nlohmann::json::parse(b.out)["triangles"].get<double>();
+    };
+    EXPECT_NEAR(triangles_of("--preset fast"), 5000.0, 500.0);
+    EXPECT_NEAR(triangles_of("--preset fast --lod 1"), triangles, 1.0);
+    EXPECT_NEAR(triangles_of("--lod 0.5 --preset fast"), 10000.0, 1000.0);
 }
 
 // Determinism: the same scene gives the same bytes run after run, whatever the thread count.

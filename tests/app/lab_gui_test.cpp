@@ -372,6 +372,11 @@ TEST_F(LabGui, AccuracyPanelMeasuresThePresetsAndShowsTheHeatmap) {
     EXPECT_EQ(fast.state["shading"], "gouraud");
     EXPECT_EQ(fast.state["subpixel_bits"], 4);
     EXPECT_EQ(fast.state["drawn_at"], 0.5);
+    // A quarter of the triangles, decimated: the scene keeps its whole mesh.
+    EXPECT_EQ(fast.state["mesh_share"], 0.25);
+    EXPECT_EQ(fast.state["triangles"], 1132);
+    EXPECT_LT(fast.state["triangles_in_frame"].get<int>(), 1000)
+        << fast.state["triangles_in_frame"];
 }
 
 TEST_F(LabGui, KeyboardMouseAndFileDialogChangeWhatIsDrawn) {

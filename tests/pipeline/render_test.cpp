@@ -530,6 +530,42 @@ TEST(Resolve, UpscalingInterpolatesBetweenPixelCentres) {
     for (std::uint8_t c : big.rgba) EXPECT_EQ(c, 77);
 }
 
+// Twice the size (render scale 1/2, the fast preset's) takes a path of its own that reads the
+// source rows contiguously: its bytes are the rule's, output centre (o + 0.5) / 2 - 0.5 between
+// two source pixels, an 8-bit weight, across then down, each step rounded.
+TEST(Resolve, DoublingFollowsTheBilinearRule) {
+    for (const auto& [w, h] :
+         {std::pair{37, 5}, std::pair{80, 3}, std::pair{1, 2}, std::pair{9, 4}}) {
+        Image8 from{w, h, std::vector<std::uint8_t>(4 * std::size_t(w) * h)};
+        std::uint32_t seed = 12345u + std::uint32_t(w);
+        for (std::uint8_t& c : from.rgba)
+            c = std::uint8_t((seed = seed * 1664525u + 1013904223u) >> 24);
+        Image8 to{2 * w, 2 * h, std::vector<std::uint8_t>(16 * std::size_t(w) * h)};
+        upscale_bilinear(from, to, 0, to.height);
+        const auto tap = [](int o, int size, int& a, int& b) {
+            const double p = (o + 0.5) / 2.0 - 0.5;
+            a = std::clamp(int(std::floor(p)), 0, size - 1);
+            b = std::min(a + 1, size - 1);
+            return p <= 0.0 ? 0 : int(std::lround((p - a) * 256.0));
+        };
+        const auto src = [&](int x, int y, int c) {
+            return int(from.rgba[4 * (std::size_t(y) * w + x) + c]);
+        };
+        for (int y = 0; y < to.height; ++y)
+            for (int x = 0; x < to.width; ++x)
+                for (int c = 0; c < 4; ++c) {
+                    int xa, xb, ya, yb;
+                    const int wx = tap(x, w, xa, xb), wy = tap(y, h, ya, yb);
+                    const auto across = [&](int row) {
+                        return (src(xa, row, c) * (256 - wx) + src(xb, row, c) * wx + 128) >> 8;
+                    };
+                    const int expected = (across(ya) * (256 - wy) + across(yb) * wy + 128) >> 8;
+                    ASSERT_EQ(int(to.rgba[4 * (std::size_t(y) * to.width + x) + c]), expected)
+                        << w << "x" << h << " at " << x << "," << y << " channel " << c;
+                }
+    }
+}
+
 TEST(Render, StarsStayBehindTheScene) {
     Scene scene = builtin();
     const RenderSettings settings{.width = 320, .height = 180};

@@ -298,6 +298,13 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         const int weight = p <= 0.0 ? 0 : std::clamp(int(std::lround((p - a) * 256.0)), 0, 256);
         return Tap{a, b, weight};
     };
+    // A pixel's four channels at once, two to a 32-bit word in 16-bit halves (each sum is at most
+    // 255 * 256 + 128, so the halves never carry into each other), eight pixels to a vector.
+    const auto lerp = [](auto p, auto q, auto w, int shift) {
+        const auto a = (p >> shift) & 0x00FF00FFu, b = (q >> shift) & 0x00FF00FFu;
+        return ((a * (256u - w) + b * w + 0x00800080u) >> 8 & 0x00FF00FFu) << shift;
+    };
+    using Words = std::uint32_t __attribute__((vector_size(kLanes * 4)));
     std::vector<Tap> columns(std::size_t(to.width));
     for (int x = 0; x < to.width; ++x) columns[std::size_t(x)] = taps(x, from.width, to.width);
     // Separable: a source row interpolated across (rounded to 8 bits), kept while consecutive
@@ -311,14 +318,41 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         held[slot] = sourceRow;
         const std::uint8_t* in = &from.rgba[4 * std::size_t(sourceRow) * std::size_t(from.width)];
         std::uint8_t* out = across[slot].data();
-        // A pixel's four channels at once, two to a 32-bit word in 16-bit halves (each sum is at
-        // most 255 * 256 + 128, so the halves never carry into each other), eight pixels to a
-        // vector.
-        const auto lerp = [](auto p, auto q, auto w, int shift) {
-            const auto a = (p >> shift) & 0x00FF00FFu, b = (q >> shift) & 0x00FF00FFu;
-            return ((a * (256u - w) + b * w + 0x00800080u) >> 8 & 0x00FF00FFu) << shift;
-        };
-        using Words = std::uint32_t __attribute__((vector_size(kLanes * 4)));
+        if (to.width == 2 * from.width) {
+            // Exactly twice as wide (render scale 1/2): output 2k lies between source pixels k-1
+            // and k at weight 192 (at k = 0, on pixel 0), output 2k+1 between k and k+1 at 64
+            // (the last on the last pixel), the taps above; so both read the row contiguously.
+            const int last = from.width - 1;
+            const auto at = [&](int i) {
+                std::uint32_t v;
+                std::memcpy(&v, in + 4 * std::clamp(i, 0, last), 4);
+                return v;
+            };
+            const auto pair = [&](int k) {
+                const std::uint32_t a = at(k - 1), b = at(k), c = at(k + 1);
+                const std::uint32_t even = lerp(a, b, 192u, 0) | lerp(a, b, 192u, 8);
+                const std::uint32_t odd = lerp(b, c, 64u, 0) | lerp(b, c, 64u, 8);
+                std::memcpy(out + 8 * k, &even, 4);
+                std::memcpy(out + 8 * k + 4, &odd, 4);
+            };
+            static_assert(kLanes == 8);
+            pair(0);
+            int k = 1;
+            for (; k + kLanes <= last; k += kLanes) {
+                Words a, b, c;
+                std::memcpy(&a, in + 4 * (k - 1), sizeof a);
+                std::memcpy(&b, in + 4 * k, sizeof b);
+                std::memcpy(&c, in + 4 * (k + 1), sizeof c);
+                const Words even = lerp(a, b, 192u, 0) | lerp(a, b, 192u, 8);
+                const Words odd = lerp(b, c, 64u, 0) | lerp(b, c, 64u, 8);
+                const Words lo = __builtin_shufflevector(even, odd, 0, 8, 1, 9, 2, 10, 3, 11);
+                const Words hi = __builtin_shufflevector(even, odd, 4, 12, 5, 13, 6, 14, 7, 15);
+                std::memcpy(out + 8 * k, &lo, sizeof lo);
+                std::memcpy(out + 8 * k + sizeof lo, &hi, sizeof hi);
+            }
+            for (; k <= last; ++k) pair(k);
+            return;
+        }
         int x = 0;
         for (; x + kLanes <= to.width; x += kLanes) {
             Words p, q, w;

@@ -21,10 +21,14 @@ struct QualityPreset {
     int supersample;
     bool fastMath;
     float renderScale;
+    // The share of the mesh's triangles drawn: 1 all of them; less, the mesh decimated to that
+    // share first (a level of detail). The front ends apply it (decimation is assets' work: see
+    // app/common/presets.h); apply_quality_preset leaves the mesh.
+    float meshShare;
 };
 
 // fast:     Gouraud, nearest texels, affine interpolation, 4 subpixel bits, 1 sample, fast maths,
-//           half the pixels on each axis (render scale 0.5)
+//           half the pixels on each axis (render scale 0.5), a quarter of the triangles
 // balanced: Phong, bilinear, perspective-correct, 8 subpixel bits, 1 sample
 // exact:    balanced with 4x4 supersampling
 const std::vector<QualityPreset>& quality_presets();
@@ -32,7 +36,8 @@ const std::vector<QualityPreset>& quality_presets();
 // Null when `name` is not a preset.
 const QualityPreset* find_quality_preset(const std::string& name);
 
-// Sets the scene's shading model and the settings the preset fixes; leaves the rest.
+// Sets the scene's shading model and the settings the preset fixes; leaves the rest (the mesh
+// too: see meshShare).
 void apply_quality_preset(const QualityPreset& preset, Scene& scene, RenderSettings& settings);
 
 }  // namespace stone
