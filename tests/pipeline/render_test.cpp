@@ -534,12 +534,20 @@ TEST(Resolve, UpscalingInterpolatesBetweenPixelCentres) {
 // source rows contiguously: its bytes are the rule's, output centre (o + 0.5) / 2 - 0.5 between
 // two source pixels, an 8-bit weight, across then down, each step rounded.
 TEST(Resolve, DoublingFollowsTheBilinearRule) {
-    for (const auto& [w, h] :
-         {std::pair{37, 5}, std::pair{80, 3}, std::pair{1, 2}, std::pair{9, 4}}) {
+    for (const auto& [w, h] : {std::pair{37, 5}, std::pair{80, 3}, std::pair{1, 2}, std::pair{9, 4},
+                               std::pair{150, 7}}) {
+        // Noise, but in flat runs on the widest (runs of 23 pixels, rows in pairs), where the
+        // rows and pixels agree and the upscale copies them.
         Image8 from{w, h, std::vector<std::uint8_t>(4 * std::size_t(w) * h)};
         std::uint32_t seed = 12345u + std::uint32_t(w);
         for (std::uint8_t& c : from.rgba)
             c = std::uint8_t((seed = seed * 1664525u + 1013904223u) >> 24);
+        if (w == 150)
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x)
+                    for (int c = 0; c < 4; ++c)
+                        from.rgba[4 * (std::size_t(y) * w + x) + c] =
+                            from.rgba[4 * (std::size_t(y / 2 * 2) * w + x / 23 * 23) + c];
         Image8 to{2 * w, 2 * h, std::vector<std::uint8_t>(16 * std::size_t(w) * h)};
         upscale_bilinear(from, to, 0, to.height);
         const auto tap = [](int o, int size, int& a, int& b) {

@@ -322,6 +322,7 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             // Exactly twice as wide (render scale 1/2): output 2k lies between source pixels k-1
             // and k at weight 192 (at k = 0, on pixel 0), output 2k+1 between k and k+1 at 64
             // (the last on the last pixel), the taps above; so both read the row contiguously.
+            // Where the pixels agree (the background, a flat surface) the outputs are copies.
             const int last = from.width - 1;
             const auto at = [&](int i) {
                 std::uint32_t v;
@@ -343,8 +344,10 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
                 std::memcpy(&a, in + 4 * (k - 1), sizeof a);
                 std::memcpy(&b, in + 4 * k, sizeof b);
                 std::memcpy(&c, in + 4 * (k + 1), sizeof c);
-                const Words even = lerp(a, b, 192u, 0) | lerp(a, b, 192u, 8);
-                const Words odd = lerp(b, c, 64u, 0) | lerp(b, c, 64u, 8);
+                const bool any = std::memcmp(in + 4 * (k - 1), in + 4 * k, sizeof a) != 0 ||
+                                 std::memcmp(in + 4 * k, in + 4 * (k + 1), sizeof b) != 0;
+                const Words even = any ? lerp(a, b, 192u, 0) | lerp(a, b, 192u, 8) : a;
+                const Words odd = any ? lerp(b, c, 64u, 0) | lerp(b, c, 64u, 8) : b;
                 const Words lo = __builtin_shufflevector(even, odd, 0, 8, 1, 9, 2, 10, 3, 11);
                 const Words hi = __builtin_shufflevector(even, odd, 4, 12, 5, 13, 6, 14, 7, 15);
                 std::memcpy(out + 8 * k, &lo, sizeof lo);
@@ -385,10 +388,26 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         row_across(row.b, row.b & 1);
         const std::uint8_t* top = across[row.a & 1].data();
         const std::uint8_t* bottom = across[row.b & 1].data();
-        const std::uint16_t wt = std::uint16_t(256 - row.weight), wb = std::uint16_t(row.weight);
+        const std::uint32_t w = std::uint32_t(row.weight);
         std::uint8_t* out = &to.rgba[4 * std::size_t(y) * std::size_t(to.width)];
-        for (std::size_t i = 0; i < n; ++i)  // at most 255 * 256 + 128: 16 bits suffice
-            out[i] = std::uint8_t(std::uint16_t(top[i] * wt + bottom[i] * wb + 128) >> 8);
+        // Eight pixels at a time; where the two rows agree (the background, a flat surface) the
+        // output is that row, copied.
+        std::size_t i = 0;
+        for (; i + sizeof(Words) <= n; i += sizeof(Words)) {
+            Words t, b;
+            std::memcpy(&t, top + i, sizeof t);
+            std::memcpy(&b, bottom + i, sizeof b);
+            const bool any = std::memcmp(top + i, bottom + i, sizeof t) != 0;
+            const Words v = any ? lerp(t, b, w, 0) | lerp(t, b, w, 8) : t;
+            std::memcpy(out + i, &v, sizeof v);
+        }
+        for (; i < n; i += 4) {
+            std::uint32_t t, b;
+            std::memcpy(&t, top + i, 4);
+            std::memcpy(&b, bottom + i, 4);
+            const std::uint32_t v = lerp(t, b, w, 0) | lerp(t, b, w, 8);
+            std::memcpy(out + i, &v, 4);
+        }
     }
 }
 
