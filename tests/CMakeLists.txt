@@ -32,8 +32,8 @@ target_compile_definitions(renderer_tests PRIVATE
 target_link_libraries(renderer_tests PRIVATE stone_assets stone_measure stone_warnings GTest::gtest_main)
 gtest_discover_tests(renderer_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(cli_tests app/cli_test.cpp)
-target_include_directories(cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(cli_tests app/cli_test.cpp app/presets_test.cpp)
+target_include_directories(cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/app/common)
 target_compile_definitions(cli_tests PRIVATE
   STONE_CLI="$<TARGET_FILE:stonelab-cli>"
   STONE_GEN="$<TARGET_FILE:stone-circle-gen>"

@@ -15,8 +15,8 @@ namespace {
 
 constexpr int kRounds = 7;  // timing rounds, each one frame of every rung in turn
 
-AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float timeSeconds, int w,
-                       int h) {
+AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float meshShare,
+                       float timeSeconds, int w, int h) {
     AccuracyResult result;
     result.width = w;
     result.height = h;
@@ -27,6 +27,7 @@ AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float
             stone::RenderSettings settings;
         };
         std::vector<Rung> rungs{{"current", scene, settings}};
+        rungs[0].scene.mesh = app::mesh_at_share(scene.mesh, meshShare);
         for (const stone::QualityPreset& p : stone::quality_presets()) {
             Rung r{p.name, scene, settings};
             app::apply_preset(p, r.scene, r.settings);
@@ -70,11 +71,12 @@ AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float
 }  // namespace
 
 void AccuracyJob::start(const stone::Scene& scene, const stone::RenderSettings& settings,
-                        float timeSeconds, int viewWidth, int viewHeight) {
+                        float meshShare, float timeSeconds, int viewWidth, int viewHeight) {
     if (running()) return;
     const int w = std::clamp(viewWidth, 1, 480);
     const int h = std::max(1, int(std::lround(double(w) * viewHeight / std::max(1, viewWidth))));
-    future_ = std::async(std::launch::async, measure, scene, settings, timeSeconds, w, h);
+    future_ =
+        std::async(std::launch::async, measure, scene, settings, meshShare, timeSeconds, w, h);
 }
 
 bool AccuracyJob::take(AccuracyResult& out) {

@@ -28,10 +28,11 @@ struct AccuracyResult {
 
 class AccuracyJob {
   public:
-    // Starts measuring copies of `scene` and `settings` at up to 480 pixels wide, keeping the
-    // aspect of viewWidth x viewHeight. Ignored while a measurement runs.
-    void start(const stone::Scene& scene, const stone::RenderSettings& settings, float timeSeconds,
-               int viewWidth, int viewHeight);
+    // Starts measuring copies of `scene` (its mesh drawn at meshShare of its triangles) and
+    // `settings` at up to 480 pixels wide, keeping the aspect of viewWidth x viewHeight; the
+    // presets draw their own share of the whole mesh. Ignored while a measurement runs.
+    void start(const stone::Scene& scene, const stone::RenderSettings& settings, float meshShare,
+               float timeSeconds, int viewWidth, int viewHeight);
     bool running() const { return future_.valid(); }
     // The finished measurement, once (false while running or when none was started).
     bool take(AccuracyResult& out);

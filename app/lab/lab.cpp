@@ -311,17 +311,17 @@ void Lab::submit_if_changed(bool changed) {
 void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
     RenderJob job;
     job.scene = shown_scene();
-    job.scene.mesh = meshShares_.get(scene_.mesh, meshShare_);
+    job.meshShare = meshShare_;
     stone::RenderSettings chosen = settings_;
     if (compare_ != Compare::Off) {
         // Both sides at one camera and size, each within the frame budget; one renderer draws
         // them in turn with the same threads.
         CompareJob b{job.scene, settings_};
-        apply_side(compareSides_[1], b.scene, b.settings);
+        b.meshShare = apply_side(compareSides_[1], b.scene, b.settings);
         b.settings = budget_settings(b.settings);
         b.settings.timeSeconds = time_;
         job.compare = std::move(b);
-        apply_side(compareSides_[0], job.scene, chosen);
+        job.meshShare = apply_side(compareSides_[0], job.scene, chosen);
     }
     job.settings = budget_settings(chosen);
     submittedBudgeted_ = job.settings.renderScale != chosen.renderScale ||
@@ -344,16 +344,16 @@ void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
     worker_.submit(std::move(job));
 }
 
-void Lab::apply_side(const CompareSide& side, stone::Scene& scene,
-                     stone::RenderSettings& settings) const {
+float Lab::apply_side(const CompareSide& side, stone::Scene& scene,
+                      stone::RenderSettings& settings) const {
     const std::vector<stone::QualityPreset>& presets = stone::quality_presets();
     float share = meshShare_;
     if (side.preset >= 0 && side.preset < int(presets.size())) {
         stone::apply_quality_preset(presets[std::size_t(side.preset)], scene, settings);
         share = presets[std::size_t(side.preset)].meshShare;
     }
-    scene.mesh = meshShares_.get(scene_.mesh, share);
     scene.shading = side.model;
+    return share;
 }
 
 std::string Lab::side_name(const CompareSide& side) const {

@@ -19,7 +19,6 @@
 #include "async_load.h"
 #include "file_dialog.h"
 #include "orbit_camera.h"
-#include "presets.h"
 #include "render_worker.h"
 #include "stone/measure/accuracy.h"
 #include "stone/model/scene.h"
@@ -130,9 +129,10 @@ class Lab {
     void submit_job(std::uint32_t views, std::uint32_t thumbnails);
     // The settings a job is drawn with: `chosen`, or less while interacting_ (frame budget).
     stone::RenderSettings budget_settings(const stone::RenderSettings& chosen) const;
-    // The scene and settings of one side of the comparison.
-    void apply_side(const CompareSide& side, stone::Scene& scene,
-                    stone::RenderSettings& settings) const;
+    // The scene and settings of one side of the comparison; returns the share of the mesh it
+    // draws (its preset's, else the panel's).
+    float apply_side(const CompareSide& side, stone::Scene& scene,
+                     stone::RenderSettings& settings) const;
     std::string side_name(const CompareSide& side) const;
     void learn_budget_scale(const RenderedFrame& frame);
     void poll_load();
@@ -171,10 +171,9 @@ class Lab {
     Orbit orbit_;
     stone::Camera homeCamera_;
     float renderScale_ = 1.0f;
-    // Level of detail: the share of the mesh's triangles drawn (scene_ keeps the whole mesh), and
-    // the decimated copies drawn (mutable: filled while a job is built).
+    // Level of detail: the share of the mesh's triangles drawn (scene_ keeps the whole mesh; the
+    // render worker decimates it).
     float meshShare_ = 1.0f;
-    mutable app::MeshShares meshShares_;
     bool animate_ = true;
     // The frame budget: while the user drags a control, orbits or the scene animates, frames are
     // drawn with fewer samples and a lower render scale where the chosen settings would take

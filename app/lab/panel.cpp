@@ -695,9 +695,7 @@ bool Lab::panel_accuracy() {
     if (accuracyJob_.running()) {
         ImGui::TextDisabled("measuring against the reference...");
     } else if (ImGui::Button("measure against the reference")) {
-        stone::Scene drawn = scene_;
-        drawn.mesh = meshShares_.get(scene_.mesh, meshShare_);
-        accuracyJob_.start(drawn, settings_, time_, pendingWidth_, pendingHeight_);
+        accuracyJob_.start(scene_, settings_, meshShare_, time_, pendingWidth_, pendingHeight_);
         status_ = "measuring accuracy...";
         statusIsError_ = false;
     }

@@ -1,5 +1,6 @@
 #include "render_worker.h"
 
+#include "presets.h"
 #include "stone/model/error.h"
 
 namespace lab {
@@ -46,6 +47,7 @@ bool RenderWorker::busy() const {
 void RenderWorker::run() {
     stone::Renderer renderer;
     stone::Frame drawn, compared;
+    app::MeshShares shares;
     for (;;) {
         RenderJob job;
         {
@@ -64,6 +66,7 @@ void RenderWorker::run() {
         frame.renderScale = job.settings.renderScale;
         frame.supersample = job.settings.supersample;
         try {
+            job.scene.mesh = shares.get(job.scene.mesh, job.meshShare);
             frame.stats = renderer.render(job.scene, job.settings,
                                           {.views = job.views,
                                            .thumbnails = job.thumbnails,
@@ -76,6 +79,8 @@ void RenderWorker::run() {
             frame.thumbnails = std::move(drawn.thumbnails);
             if (job.thumbnails) frame.thumbnailsVersion = job.version;
             if (job.compare) {
+                job.compare->scene.mesh =
+                    shares.get(job.compare->scene.mesh, job.compare->meshShare);
                 const stone::RenderStats b =
                     renderer.render(job.compare->scene, job.compare->settings, {}, compared);
                 frame.compared = true;

@@ -23,6 +23,7 @@ using stone::kViewCount;
 struct CompareJob {
     stone::Scene scene;
     stone::RenderSettings settings;
+    float meshShare = 1.0f;  // as RenderJob's
 };
 
 struct RenderJob {
@@ -34,6 +35,9 @@ struct RenderJob {
     int thumbnailHeight = 0;
     std::optional<glm::ivec2> inspect;  // the pixel the inspector explains
     std::optional<CompareJob> compare;  // drawn after the job, with the same threads
+    // The share of the scene's mesh drawn (level of detail): the worker decimates it, on its own
+    // thread, and keeps the copy while the mesh and share stay.
+    float meshShare = 1.0f;
     std::uint64_t version = 0;
 };
 
