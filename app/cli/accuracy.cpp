@@ -182,12 +182,13 @@ stone::Image8 with_color_bar(const stone::Image8& heatmap) {
     return out;
 }
 
-// A rung ready to time: its own renderer (its caches stay warm between rounds), scene and
-// settings.
+// A rung ready to time: its own renderer and frame (their buffers stay allocated between
+// rounds), scene and settings.
 struct Prepared {
     stone::Scene scene;
     stone::RenderSettings settings;
     std::unique_ptr<stone::Renderer> renderer;
+    stone::Frame frame;
 };
 
 // The scene's references, then each rung's image and errors against them (images and heatmaps
@@ -209,7 +210,7 @@ std::vector<Prepared> measure_errors(const NamedScene& named, const stone::Rende
     std::vector<Prepared> prepared;
     for (const Rung& rung : rungs) {
         std::fprintf(stderr, "accuracy: %s %s\n", named.name.c_str(), rung.name.c_str());
-        Prepared p{named.scene, base, std::make_unique<stone::Renderer>()};
+        Prepared p{named.scene, base, std::make_unique<stone::Renderer>(), {}};
         rung.apply(p.scene, p.settings);
         const bool isPbr = p.scene.shading == stone::ShadingModel::Pbr;
         const bool super = p.settings.supersample > 1;
@@ -232,17 +233,18 @@ std::vector<Prepared> measure_errors(const NamedScene& named, const stone::Rende
     return prepared;
 }
 
-// Timing, interleaved: every round runs each rung for `frames` frames in turn, so a slow spell of
-// the host falls on every rung alike; a round's figure is its frames' median, a rung's the median
-// of its rounds with their 25th and 75th percentiles. `timed` are the rungs' Results.
+// Timing, interleaved: every round runs each rung in turn, one untimed frame (the other rungs
+// have pushed its data out of the caches) then `frames` frames, so a slow spell of the host falls
+// on every rung alike; a round's figure is its frames' median, a rung's the median of its rounds
+// with their 25th and 75th percentiles. `timed` are the rungs' Results.
 void time_rungs(std::vector<Prepared>& prepared, int frames, int rounds, Result* timed) {
     for (int round = 0; round < rounds; ++round)
         for (std::size_t i = 0; i < prepared.size(); ++i) {
             Prepared& p = prepared[i];
             std::vector<double> ms;
-            stone::Frame frame;
+            p.renderer->render(p.scene, p.settings, {}, p.frame);  // the rung's data back in cache
             for (int f = 0; f < frames; ++f)
-                ms.push_back(p.renderer->render(p.scene, p.settings, {}, frame).times.totalMs);
+                ms.push_back(p.renderer->render(p.scene, p.settings, {}, p.frame).times.totalMs);
             timed[i].roundMs.push_back(stone::quantile(ms, 0.5));
         }
     for (std::size_t i = 0; i < prepared.size(); ++i) {
@@ -298,8 +300,10 @@ std::string report_markdown(const app::AccuracyCommand& c, const std::vector<Nam
     std::ostringstream md;
     md << "# Accuracy ladder\n\n"
        << c.width << "x" << c.height << ". Timing interleaved: " << c.rounds
-       << " rounds, each running every rung for " << c.frames
-       << " frames in turn; a rung's time is the median of its rounds' medians, its interval "
+       << " rounds, each running every rung in turn for one untimed frame (its data back in "
+          "cache) and "
+       << c.frames
+       << " timed frames; a rung's time is the median of its rounds' medians, its interval "
           "the 25th to 75th percentile of the rounds. Errors against the reference renderer "
           "(double precision; `1x` one sample per pixel centre, `4x4` supersampled, `pbr 1x` the "
           "physically based model). \"FLIP vs 4x4\" scores every Blinn-Phong rung against the "

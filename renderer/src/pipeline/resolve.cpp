@@ -305,8 +305,11 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         return ((a * (256u - w) + b * w + 0x00800080u) >> 8 & 0x00FF00FFu) << shift;
     };
     using Words = std::uint32_t __attribute__((vector_size(kLanes * 4)));
-    std::vector<Tap> columns(std::size_t(to.width));
-    for (int x = 0; x < to.width; ++x) columns[std::size_t(x)] = taps(x, from.width, to.width);
+    // The column taps (none needed when doubling: see row_across).
+    const bool doubling = to.width == 2 * from.width;
+    std::vector<Tap> columns(doubling ? 0 : std::size_t(to.width));
+    for (std::size_t x = 0; x < columns.size(); ++x)
+        columns[x] = taps(int(x), from.width, to.width);
     // Separable: a source row interpolated across (rounded to 8 bits), kept while consecutive
     // output rows read it; then each output row between two such rows, in 16-bit lanes.
     const std::size_t n = 4 * std::size_t(to.width);
@@ -318,7 +321,7 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         held[slot] = sourceRow;
         const std::uint8_t* in = &from.rgba[4 * std::size_t(sourceRow) * std::size_t(from.width)];
         std::uint8_t* out = across[slot].data();
-        if (to.width == 2 * from.width) {
+        if (doubling) {
             // Exactly twice as wide (render scale 1/2): output 2k lies between source pixels k-1
             // and k at weight 192 (at k = 0, on pixel 0), output 2k+1 between k and k+1 at 64
             // (the last on the last pixel), the taps above; so both read the row contiguously.
