@@ -718,9 +718,13 @@ TEST_F(LabGui, HoldsTheFrameBudgetWhileTheUserDragsAndRefinesWhenInputStops) {
         EXPECT_GT(released.state["frame_version"].get<int>(),
                   dragging.state["frame_version"].get<int>());
     }
+    // Animated: the budget learns from a finished frame, so on a slow machine the first frame
+    // shown can still be the one submitted before any finished; a later one is budgeted.
     RunningLab animated(dir_, false, {"--scene", file, "--frame-budget", "5"});
     ASSERT_TRUE(animated.ok());
+    const Shot first = animated.shot();
     const Shot pulsing = animated.shot();
+    EXPECT_GT(pulsing.state["frame_version"].get<int>(), first.state["frame_version"].get<int>());
     EXPECT_TRUE(budgeted(pulsing)) << pulsing.state.dump();
 }
 
