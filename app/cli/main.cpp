@@ -89,7 +89,8 @@ class SceneOptions {
             stone::load_scene(scenePath_.empty() ? stone::builtin_scene_path() : scenePath_);
         for (const std::string& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
         Drawing d{std::move(loaded.scene), loaded.settings.value_or(stone::RenderSettings{})};
-        for (const Edit* e : edits_in_order())
+        const std::vector<const Edit*> edits = edits_in_order();
+        for (const Edit* e : edits)
             if (e->settings) e->settings(d.settings);
         stone::Scene& scene = d.scene;
         const float aspect = float(d.settings.width) / float(d.settings.height);
@@ -111,10 +112,10 @@ class SceneOptions {
         }
         // The share of the triangles drawn: --lod's, else the last preset's.
         float share = 1.0f;
-        for (const Edit* e : edits_in_order())
+        for (const Edit* e : edits)
             if (e->meshShare) share = *e->meshShare;
         scene.mesh = app::mesh_at_share(scene.mesh, lod_.value_or(share));
-        for (const Edit* e : edits_in_order())
+        for (const Edit* e : edits)
             if (e->scene) e->scene(scene);
         return d;
     }
@@ -208,20 +209,14 @@ class SceneOptions {
         add_edit(command, "--render-scale", "S",
                  "draw at S (1/16 to 1) of the size per axis, upscaled bilinearly",
                  [=](const auto& t) {
-                     const float v = app::parse_number("--render-scale", t);
-                     if (!(v >= 1.0f / 16.0f && v <= 1.0f))
-                         throw CLI::ValidationError("--render-scale",
-                                                    "must be between 0.0625 and 1 (got " + t + ")");
+                     const float v = app::parse_number("--render-scale", t, 1.0f / 16.0f, 1.0f);
                      return setting([v](S& s) { s.renderScale = v; });
                  });
         add_edit(command, "--point-size", "PIXELS",
                  "a point cloud's points (a file with vertices and no faces): squares this many "
                  "pixels across (default 3)",
                  [=](const auto& t) {
-                     const float v = app::parse_number("--point-size", t);
-                     if (!(v >= 1.0f && v <= 64.0f))
-                         throw CLI::ValidationError(
-                             "--point-size", "must be between 1 and 64 pixels (got " + t + ")");
+                     const float v = app::parse_number("--point-size", t, 1.0f, 64.0f);
                      return setting([v](S& s) { s.pointSize = v; });
                  });
         add_flag_edit(command, "--no-cull", "draw back faces",
@@ -565,10 +560,7 @@ void add_compare(CLI::App& cli, CompareCommand& c) {
         ->add_option_function<std::string>(
             "--max-flip",
             [&c](const std::string& t) {
-                c.maxFlip = app::parse_number("--max-flip", t);
-                if (!(*c.maxFlip >= 0.0f && *c.maxFlip <= 1.0f))
-                    throw CLI::ValidationError("--max-flip",
-                                               "expects a mean FLIP from 0 to 1 (got " + t + ")");
+                c.maxFlip = app::parse_number("--max-flip", t, 0.0f, 1.0f);
             },
             "fail when the mean FLIP is above this (0 to 1)")
         ->type_name("F");

@@ -26,6 +26,18 @@ inline float parse_number(const std::string& flag, const std::string& text) {
     return v;
 }
 
+// A finite number from lo to hi.
+inline float parse_number(const std::string& flag, const std::string& text, float lo, float hi) {
+    const float v = parse_number(flag, text);
+    if (!(v >= lo && v <= hi)) {
+        char range[64];
+        std::snprintf(range, sizeof range, "from %g to %g", double(lo), double(hi));
+        throw CLI::ValidationError(
+            flag, std::string("expects a number ") + range + " (got '" + text + "')");
+    }
+    return v;
+}
+
 inline int parse_int(const std::string& flag, const std::string& text, int lo, int hi) {
     int v = 0;
     const char* end = text.data() + text.size();
@@ -53,16 +65,7 @@ inline CLI::Option* add_number(CLI::App& app, const std::string& flag, float& va
     return app
         .add_option_function<std::string>(
             flag,
-            [&value, flag, lo, hi](const std::string& s) {
-                const float v = parse_number(flag, s);
-                if (!(v >= lo && v <= hi)) {
-                    char range[64];
-                    std::snprintf(range, sizeof range, "from %g to %g", double(lo), double(hi));
-                    throw CLI::ValidationError(
-                        flag, std::string("expects a number ") + range + " (got '" + s + "')");
-                }
-                value = v;
-            },
+            [&value, flag, lo, hi](const std::string& s) { value = parse_number(flag, s, lo, hi); },
             help)
         ->type_name("X");
 }

@@ -300,9 +300,12 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
     };
     // A pixel's four channels at once, two to a 32-bit word in 16-bit halves (each sum is at most
     // 255 * 256 + 128, so the halves never carry into each other), eight pixels to a vector.
-    const auto lerp = [](auto p, auto q, auto w, int shift) {
-        const auto a = (p >> shift) & 0x00FF00FFu, b = (q >> shift) & 0x00FF00FFu;
-        return ((a * (256u - w) + b * w + 0x00800080u) >> 8 & 0x00FF00FFu) << shift;
+    const auto blend = [](auto p, auto q, auto w) {
+        const auto half = [&](int shift) {
+            const auto a = (p >> shift) & 0x00FF00FFu, b = (q >> shift) & 0x00FF00FFu;
+            return ((a * (256u - w) + b * w + 0x00800080u) >> 8 & 0x00FF00FFu) << shift;
+        };
+        return half(0) | half(8);
     };
     using Words = std::uint32_t __attribute__((vector_size(kLanes * 4)));
     // The column taps (none needed when doubling: see row_across).
@@ -311,7 +314,7 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
     for (std::size_t x = 0; x < columns.size(); ++x)
         columns[x] = taps(int(x), from.width, to.width);
     // Separable: a source row interpolated across (rounded to 8 bits), kept while consecutive
-    // output rows read it; then each output row between two such rows, in 16-bit lanes.
+    // output rows read it; then each output row between two such rows.
     const std::size_t n = 4 * std::size_t(to.width);
     std::vector<std::uint8_t> across[2] = {std::vector<std::uint8_t>(n),
                                            std::vector<std::uint8_t>(n)};
@@ -334,8 +337,8 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             };
             const auto pair = [&](int k) {
                 const std::uint32_t a = at(k - 1), b = at(k), c = at(k + 1);
-                const std::uint32_t even = lerp(a, b, 192u, 0) | lerp(a, b, 192u, 8);
-                const std::uint32_t odd = lerp(b, c, 64u, 0) | lerp(b, c, 64u, 8);
+                const std::uint32_t even = blend(a, b, 192u);
+                const std::uint32_t odd = blend(b, c, 64u);
                 std::memcpy(out + 8 * k, &even, 4);
                 std::memcpy(out + 8 * k + 4, &odd, 4);
             };
@@ -349,8 +352,8 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
                 std::memcpy(&c, in + 4 * (k + 1), sizeof c);
                 const bool any = std::memcmp(in + 4 * (k - 1), in + 4 * k, sizeof a) != 0 ||
                                  std::memcmp(in + 4 * k, in + 4 * (k + 1), sizeof b) != 0;
-                const Words even = any ? lerp(a, b, 192u, 0) | lerp(a, b, 192u, 8) : a;
-                const Words odd = any ? lerp(b, c, 64u, 0) | lerp(b, c, 64u, 8) : b;
+                const Words even = any ? blend(a, b, 192u) : a;
+                const Words odd = any ? blend(b, c, 64u) : b;
                 const Words lo = __builtin_shufflevector(even, odd, 0, 8, 1, 9, 2, 10, 3, 11);
                 const Words hi = __builtin_shufflevector(even, odd, 4, 12, 5, 13, 6, 14, 7, 15);
                 std::memcpy(out + 8 * k, &lo, sizeof lo);
@@ -371,7 +374,7 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
                 q[i] = pb;
                 w[i] = std::uint32_t(c.weight);
             }
-            const Words v = lerp(p, q, w, 0) | lerp(p, q, w, 8);
+            const Words v = blend(p, q, w);
             std::memcpy(out + 4 * x, &v, sizeof v);
         }
         for (; x < to.width; ++x) {
@@ -380,7 +383,7 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             std::memcpy(&p, in + 4 * c.a, 4);
             std::memcpy(&q, in + 4 * c.b, 4);
             const std::uint32_t w = std::uint32_t(c.weight);
-            const std::uint32_t v = lerp(p, q, w, 0) | lerp(p, q, w, 8);
+            const std::uint32_t v = blend(p, q, w);
             std::memcpy(out + 4 * x, &v, 4);
         }
     };
@@ -401,14 +404,14 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             std::memcpy(&t, top + i, sizeof t);
             std::memcpy(&b, bottom + i, sizeof b);
             const bool any = std::memcmp(top + i, bottom + i, sizeof t) != 0;
-            const Words v = any ? lerp(t, b, w, 0) | lerp(t, b, w, 8) : t;
+            const Words v = any ? blend(t, b, w) : t;
             std::memcpy(out + i, &v, sizeof v);
         }
         for (; i < n; i += 4) {
             std::uint32_t t, b;
             std::memcpy(&t, top + i, 4);
             std::memcpy(&b, bottom + i, 4);
-            const std::uint32_t v = lerp(t, b, w, 0) | lerp(t, b, w, 8);
+            const std::uint32_t v = blend(t, b, w);
             std::memcpy(out + i, &v, 4);
         }
     }
