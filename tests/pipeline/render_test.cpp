@@ -537,7 +537,7 @@ TEST(Resolve, DoublingFollowsTheBilinearRule) {
     for (const auto& [w, h] : {std::pair{37, 5}, std::pair{80, 3}, std::pair{1, 2}, std::pair{9, 4},
                                std::pair{150, 7}}) {
         // Noise, but in flat runs on the widest (runs of 23 pixels, rows in pairs), where the
-        // rows and pixels agree and the upscale copies them.
+        // rows and pixels agree.
         Image8 from{w, h, std::vector<std::uint8_t>(4 * std::size_t(w) * h)};
         std::uint32_t seed = 12345u + std::uint32_t(w);
         for (std::uint8_t& c : from.rgba)

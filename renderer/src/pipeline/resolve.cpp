@@ -308,9 +308,31 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         return half(0) | half(8);
     };
     using Words = std::uint32_t __attribute__((vector_size(kLanes * 4)));
+    using Bytes = std::uint8_t __attribute__((vector_size(kLanes * 4)));
+    // Doubling (render scale 1/2), every tap lies a quarter of the way from its nearer pixel to
+    // the farther one, weight 64 of 256: the blend is then (3 near + far + 2) / 4 per channel,
+    // which is the rounded-up mean of the nearer value and the rounded-down mean of the two (each
+    // mean taken without overflow), eight pixels' 32 bytes at a time.
+    const auto quarter = [](const std::uint8_t* nearer, const std::uint8_t* farther) {
+        Bytes n, f;
+        std::memcpy(&n, nearer, sizeof n);
+        std::memcpy(&f, farther, sizeof f);
+        const Bytes down = (n & f) + ((n ^ f) >> 1);
+        const Bytes up = (n | down) - ((n ^ down) >> 1);
+        Words out;
+        std::memcpy(&out, &up, sizeof out);
+        return out;
+    };
+    const auto quarter_pixel = [&](const std::uint8_t* nearer, const std::uint8_t* farther) {
+        std::uint32_t n, f;
+        std::memcpy(&n, nearer, 4);
+        std::memcpy(&f, farther, 4);
+        return blend(n, f, 64u);
+    };
     // The column taps (none needed when doubling: see row_across).
-    const bool doubling = to.width == 2 * from.width;
-    std::vector<Tap> columns(doubling ? 0 : std::size_t(to.width));
+    const bool doublingAcross = to.width == 2 * from.width;
+    const bool doublingDown = to.height == 2 * from.height;
+    std::vector<Tap> columns(doublingAcross ? 0 : std::size_t(to.width));
     for (std::size_t x = 0; x < columns.size(); ++x)
         columns[x] = taps(int(x), from.width, to.width);
     // Separable: a source row interpolated across (rounded to 8 bits), kept while consecutive
@@ -324,21 +346,15 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         held[slot] = sourceRow;
         const std::uint8_t* in = &from.rgba[4 * std::size_t(sourceRow) * std::size_t(from.width)];
         std::uint8_t* out = across[slot].data();
-        if (doubling) {
-            // Exactly twice as wide (render scale 1/2): output 2k lies between source pixels k-1
-            // and k at weight 192 (at k = 0, on pixel 0), output 2k+1 between k and k+1 at 64
-            // (the last on the last pixel), the taps above; so both read the row contiguously.
-            // Where the pixels agree (the background, a flat surface) the outputs are copies.
+        if (doublingAcross) {
+            // Output 2k is a quarter of the way from source pixel k to k-1 (at k = 0, pixel 0
+            // itself), output 2k+1 a quarter of the way from k to k+1 (the last, the last pixel):
+            // the taps above, read contiguously.
             const int last = from.width - 1;
-            const auto at = [&](int i) {
-                std::uint32_t v;
-                std::memcpy(&v, in + 4 * std::clamp(i, 0, last), 4);
-                return v;
-            };
+            const auto at = [&](int i) { return in + 4 * std::clamp(i, 0, last); };
             const auto pair = [&](int k) {
-                const std::uint32_t a = at(k - 1), b = at(k), c = at(k + 1);
-                const std::uint32_t even = blend(a, b, 192u);
-                const std::uint32_t odd = blend(b, c, 64u);
+                const std::uint32_t even = quarter_pixel(at(k), at(k - 1));
+                const std::uint32_t odd = quarter_pixel(at(k), at(k + 1));
                 std::memcpy(out + 8 * k, &even, 4);
                 std::memcpy(out + 8 * k + 4, &odd, 4);
             };
@@ -346,14 +362,8 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             pair(0);
             int k = 1;
             for (; k + kLanes <= last; k += kLanes) {
-                Words a, b, c;
-                std::memcpy(&a, in + 4 * (k - 1), sizeof a);
-                std::memcpy(&b, in + 4 * k, sizeof b);
-                std::memcpy(&c, in + 4 * (k + 1), sizeof c);
-                const bool any = std::memcmp(in + 4 * (k - 1), in + 4 * k, sizeof a) != 0 ||
-                                 std::memcmp(in + 4 * k, in + 4 * (k + 1), sizeof b) != 0;
-                const Words even = any ? blend(a, b, 192u) : a;
-                const Words odd = any ? blend(b, c, 64u) : b;
+                const Words even = quarter(at(k), at(k - 1));
+                const Words odd = quarter(at(k), at(k + 1));
                 const Words lo = __builtin_shufflevector(even, odd, 0, 8, 1, 9, 2, 10, 3, 11);
                 const Words hi = __builtin_shufflevector(even, odd, 4, 12, 5, 13, 6, 14, 7, 15);
                 std::memcpy(out + 8 * k, &lo, sizeof lo);
@@ -394,11 +404,28 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         row_across(row.b, row.b & 1);
         const std::uint8_t* top = across[row.a & 1].data();
         const std::uint8_t* bottom = across[row.b & 1].data();
-        const std::uint32_t w = std::uint32_t(row.weight);
         std::uint8_t* out = &to.rgba[4 * std::size_t(y) * std::size_t(to.width)];
+        std::size_t i = 0;
+        if (doublingDown) {
+            // The weight is 0 (the first row), 64 (the nearer row on top) or 192 (at the
+            // bottom).
+            const bool topNearer = row.weight <= 64;
+            const std::uint8_t* nearer = topNearer ? top : bottom;
+            const std::uint8_t* farther = topNearer ? bottom : top;
+            if (row.weight == 0) farther = nearer;
+            for (; i + sizeof(Words) <= n; i += sizeof(Words)) {
+                const Words v = quarter(nearer + i, farther + i);
+                std::memcpy(out + i, &v, sizeof v);
+            }
+            for (; i < n; i += 4) {
+                const std::uint32_t v = quarter_pixel(nearer + i, farther + i);
+                std::memcpy(out + i, &v, 4);
+            }
+            continue;
+        }
         // Eight pixels at a time; where the two rows agree (the background, a flat surface) the
         // output is that row, copied.
-        std::size_t i = 0;
+        const std::uint32_t w = std::uint32_t(row.weight);
         for (; i + sizeof(Words) <= n; i += sizeof(Words)) {
             Words t, b;
             std::memcpy(&t, top + i, sizeof t);
