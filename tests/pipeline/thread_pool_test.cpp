@@ -80,5 +80,32 @@ TEST(ThreadPool, IdleThreadsTakeOverTheRestOfAStuckRun) {
     EXPECT_TRUE(othersFinished);
 }
 
+// With costs, a thread starts on its run's dearest item and then takes the others in order:
+// the caller's run here is items 0..9 (equal halves of the cost), item 7 the dearest of them, so
+// the caller runs 7 first, then the rest of 0..9 in increasing order (the helper takes over from
+// the run's end only, and the caller may then help with the helper's run, items 10..19).
+TEST(ThreadPool, EachThreadStartsOnItsDearestItem) {
+    ThreadPool pool(2);
+    std::vector<float> cost(20, 1.0f);
+    cost[7] = 3.0f;
+    cost[17] = 3.0f;
+    for (int loop = 0; loop < 200; ++loop) {
+        std::vector<int> callersItems;
+        pool.parallel_for(
+            20,
+            [&](int i, int thread) {
+                if (thread == 0) callersItems.push_back(i);
+            },
+            &cost);
+        ASSERT_FALSE(callersItems.empty());
+        EXPECT_EQ(callersItems[0], 7);
+        std::vector<int> ownRest;
+        for (std::size_t k = 1; k < callersItems.size(); ++k)
+            if (callersItems[k] < 10) ownRest.push_back(callersItems[k]);
+        EXPECT_TRUE(std::is_sorted(ownRest.begin(), ownRest.end()));
+        EXPECT_TRUE(ownRest.empty() || ownRest[0] == 0);
+    }
+}
+
 }  // namespace
 }  // namespace stone

@@ -412,8 +412,8 @@ struct StarSet {
 void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, StarSet& set,
                       std::vector<std::vector<PlacedStar>>& tileStars);
 
-// Draws stars where no surface is (depth still 1), after their tile is shaded; their pixels must
-// lie in the tile's spans (cover them before shading).
+// Draws the stars in the tile's rows where no surface is (depth still 1), after the tile is
+// shaded; their pixels must lie in the tile's spans (cover them before shading).
 void draw_stars(const std::vector<PlacedStar>& stars, const TileVisibility& tile, TileBuffers& out);
 
 }  // namespace stone

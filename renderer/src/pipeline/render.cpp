@@ -2,8 +2,8 @@
 //   vertex stage -> primitive setup + binning (and the star field's placing) -> per tile, in
 //   parallel, in the tile's own storage: rasterization, pixel stage, output merge, the tile's
 //   stars, and the resolve into each image the frame asks for -> the depth view's grey levels.
-// Triangles are set up in fixed-size chunks whose results are kept in chunk order, and each tile
-// draws its triangles in that order, so the image is the same for any thread count.
+// Triangles are set up in chunks whose results are kept in chunk order, and each tile (or band of
+// a tile) draws its triangles in that order, so the image is the same for any thread count.
 #include "stone/pipeline/render.h"
 
 #include <chrono>
@@ -22,8 +22,20 @@ namespace stone {
 
 namespace {
 
-constexpr std::size_t kVertexChunk = 8192;
-constexpr std::size_t kTriangleChunk = 8192;
+// The vertex stage's and primitive setup's items: at most kMostPerChunk vertices or triangles (a
+// dense mesh's chunks stay few, and so do the bins each tile walks), at least kLeastPerChunk (an
+// item's hand-off and bins cost little beside its work), and otherwise small enough that each
+// thread gets kChunksPerThread of them, so that the pool can even out their costs: a mesh of a
+// chunk or two left one thread doing nearly all of its stage.
+constexpr std::size_t kMostPerChunk = 8192;
+constexpr std::size_t kLeastPerChunk = 128;
+constexpr std::size_t kChunksPerThread = 4;
+
+// A frame of few tiles for its threads (a small or render-scaled frame) draws each tile as
+// bands of rows, up to kMostBands of them, until each thread has kJobsPerThread jobs: a tile
+// holding most of the scene otherwise left the other threads idle.
+constexpr int kJobsPerThread = 8;
+constexpr int kMostBands = 4;
 
 using Clock = std::chrono::steady_clock;
 
@@ -33,6 +45,12 @@ double ms_since(Clock::time_point start) {
 
 int chunk_count(std::size_t n, std::size_t chunk) {
     return int((n + chunk - 1) / chunk);
+}
+
+// Items of `n` vertices or triangles for a pool of `threads`, a multiple of kLanes.
+std::size_t chunk_size(std::size_t n, int threads) {
+    const std::size_t share = n / (kChunksPerThread * std::size_t(threads)) / kLanes * kLanes;
+    return std::clamp(share, kLeastPerChunk, kMostPerChunk);
 }
 
 FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) {
@@ -211,7 +229,10 @@ namespace {
 // The frame's tiles: kTileSize squares over the drawn frame, and the setup chunks binned into them.
 struct TileGrid {
     int tilesX = 0, tilesY = 0, count = 0;
-    int chunks = 0;  // setup chunks (0 when nothing is in view)
+    int bands = 1;              // jobs per tile: bands of kTileSize / bands rows, top to bottom
+    int jobs = 0;               // count * bands
+    int chunks = 0;             // setup chunks (0 when nothing is in view)
+    std::size_t chunkSize = 0;  // triangles per setup chunk
 };
 
 // What every tile of a frame reads: the frame-wide choices the tile loop shares.
@@ -291,11 +312,11 @@ struct Renderer::Impl {
     std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
     StarSet stars;
     std::vector<std::vector<PlacedStar>> tileStars;  // [tile]: the stars landing in it, in order
-    std::vector<std::uint64_t> tileShaded;
+    std::vector<std::uint64_t> jobShaded;
     std::vector<std::uint32_t> tileTriangles;  // [tile]: triangles binned to it (the bins view)
     std::vector<float> jobCost, nextJobCost;   // ms per job of the tile loop, last frame and this
-    // [tile]: the eye distances of the depth view's and the depth thumbnail's pixels in the tile.
-    std::vector<DepthRange> tileDepth, tileThumbnailDepth;
+    // [job]: the eye distances of the depth view's and the depth thumbnail's pixels in its band.
+    std::vector<DepthRange> jobDepth, jobThumbnailDepth;
     // [thread of the pool]: where it draws its tiles, reused tile after tile and frame after frame
     // (kept when the pool is remade, so its memory is not allocated again).
     std::vector<TileScratch> scratch;
@@ -398,10 +419,11 @@ bool Renderer::Impl::transform_vertices(const Scene& scene, const FrameUniforms&
     const bool nothingInView =
         outside_view(meshBounds, u.clipFromWorld * u.worldFromObject, u.nearPlane);
     vertices.resize(mesh.positions.size());
+    const std::size_t chunk = chunk_size(mesh.positions.size(), pool.size());
     pool.parallel_for(
-        nothingInView ? 0 : chunk_count(mesh.positions.size(), kVertexChunk), [&](int c, int) {
-            const std::size_t first = std::size_t(c) * kVertexChunk;
-            const std::size_t last = std::min(first + kVertexChunk, mesh.positions.size());
+        nothingInView ? 0 : chunk_count(mesh.positions.size(), chunk), [&](int c, int) {
+            const std::size_t first = std::size_t(c) * chunk;
+            const std::size_t last = std::min(first + chunk, mesh.positions.size());
             run_vertex_stage(mesh, u, vertexMaterial, first, last, vertices.data() + first);
         });
     return !nothingInView;
@@ -424,8 +446,8 @@ void Renderer::Impl::set_up_and_bin(const Scene& scene, const FrameUniforms& u,
             stats.times.starsMs = ms_since(starsStart);
             return;
         }
-        const std::size_t first = std::size_t(c) * kTriangleChunk;
-        const std::size_t last = std::min(first + kTriangleChunk, mesh.triangle_count());
+        const std::size_t first = std::size_t(c) * grid.chunkSize;
+        const std::size_t last = std::min(first + grid.chunkSize, mesh.triangle_count());
         // The chunk's containers and counts are worked on as locals and put back at the end:
         // neighbouring chunks' vector and deque headers share cache lines, and two threads
         // growing them in place fought over those lines on every triangle (setup on the 100k
@@ -458,11 +480,14 @@ void Renderer::Impl::set_up_and_bin(const Scene& scene, const FrameUniforms& u,
 void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
     const Clock::time_point jobStart = Clock::now();
     const TileGrid& grid = pass.grid;
-    const int tile = (job % grid.tilesY) * grid.tilesX + job / grid.tilesY;
+    const int place = job / grid.bands;  // the tile's place, tiles numbered column by column
+    const int tile = (place % grid.tilesY) * grid.tilesX + place / grid.tilesY;
+    const int rows = kTileSize / grid.bands;
     const int x0 = (tile % grid.tilesX) * kTileSize;
-    const int y0 = (tile / grid.tilesX) * kTileSize;
+    const int y0 = (tile / grid.tilesX) * kTileSize + job % grid.bands * rows;
     const int x1 = std::min(x0 + kTileSize, pass.drawnWidth);
-    const int y1 = std::min(y0 + kTileSize, pass.drawnHeight);
+    const int y1 = std::min(y0 + rows, pass.drawnHeight);
+    if (y0 >= y1) return;  // a band below the frame's last row
     TileScratch& tileScratch = scratch[std::size_t(thread)];
     TileVisibility& visibility = tileScratch.visibility;
     visibility.reset(x0, y0, x1, y1);
@@ -476,13 +501,14 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
             const auto& bin = bins[c][tile];
             rasterize_into(bin.data(), bin.size(), visibility, tileScratch.drawn);
         }
-        for (const PlacedStar& star : starsHere) visibility.cover(star.x, star.y, star.x, star.y);
+        for (const PlacedStar& star : starsHere)
+            if (star.y >= y0 && star.y < y1) visibility.cover(star.x, star.y, star.x, star.y);
         const glm::ivec2 at = pass.inspected;
         const bool here = at.x >= x0 && at.x < x1 && at.y >= y0 && at.y < y1;
         TileVisibility::Group group;
         const int groupX = x0 + (at.x - x0) / kLanes * kLanes;
         if (here) group = visibility.groups[visibility.group(groupX, at.y)];
-        tileShaded[tile] = shade_tile(pass.u, visibility, tileScratch.drawn);
+        jobShaded[job] = shade_tile(pass.u, visibility, tileScratch.drawn);
         if (here && group.triangle[at.x - groupX])
             trace_fragment(pass.u, visibility, group, at.x - groupX, pass.trace.emplace());
         draw_stars(starsHere, visibility, tileScratch.drawn);
@@ -502,10 +528,10 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
     if (request.floats) copy_floats(pixels, pass.frame.floats);
     for (int v = 0; v < kViewCount; ++v) {
         if (request.views & view_bit(View(v)))
-            resolve_rect(pixels, pass.format, View(v), pass.frame.views[v], tileDepth[tile]);
+            resolve_rect(pixels, pass.format, View(v), pass.frame.views[v], jobDepth[job]);
         if (request.thumbnails & view_bit(View(v)))
             resolve_rect(pixels, pass.format, View(v), pass.frame.thumbnails[v],
-                         tileThumbnailDepth[tile]);
+                         jobThumbnailDepth[job]);
     }
     nextJobCost[std::size_t(job)] = float(ms_since(jobStart));
 }
@@ -521,9 +547,9 @@ void Renderer::Impl::finish_depth_views(const FrameRequest& request, Frame& fram
             finish_depth(image, range, c * kRows, std::min(image.height, (c + 1) * kRows));
         });
     };
-    if (request.views & view_bit(View::Depth)) finish(frame.views[int(View::Depth)], tileDepth);
+    if (request.views & view_bit(View::Depth)) finish(frame.views[int(View::Depth)], jobDepth);
     if (request.thumbnails & view_bit(View::Depth))
-        finish(frame.thumbnails[int(View::Depth)], tileThumbnailDepth);
+        finish(frame.thumbnails[int(View::Depth)], jobThumbnailDepth);
 }
 
 RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
@@ -575,7 +601,12 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     grid.tilesX = (drawn.width + kTileSize - 1) / kTileSize;
     grid.tilesY = (drawn.height + kTileSize - 1) / kTileSize;
     grid.count = grid.tilesX * grid.tilesY;
-    grid.chunks = inView ? chunk_count(mesh.triangle_count(), kTriangleChunk) : 0;
+    while (pool.size() > 1 && grid.bands < kMostBands &&
+           grid.count * grid.bands < kJobsPerThread * pool.size())
+        grid.bands *= 2;
+    grid.jobs = grid.count * grid.bands;
+    grid.chunkSize = chunk_size(mesh.triangle_count(), pool.size());
+    grid.chunks = inView ? chunk_count(mesh.triangle_count(), grid.chunkSize) : 0;
     if (!inView) stats.trianglesDropped = mesh.triangle_count();
     s.set_up_and_bin(scene, u, grid, pool, stats);
     // The binning view: each tile's triangles, against the most any tile holds.
@@ -585,18 +616,18 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
 
     // ---- Rasterization, pixel stage, output merge, resolve
     t = Clock::now();
-    s.tileShaded.assign(grid.count, 0);
-    s.tileDepth.assign(grid.count, DepthRange{});
-    s.tileThumbnailDepth.assign(grid.count, DepthRange{});
-    // Jobs number the tiles column by column. The pool gives each thread a run of consecutive
-    // jobs, so a thread draws a band of columns, mostly the same band every frame (its part of
-    // the images stays in its core's cache instead of moving between cores), and threads helping
-    // each other draw tiles one above the other, never side by side (side-by-side tiles share a
-    // cache line at their border in every row). Row-major order with items handed out one by one
-    // ran 2 threads only 1.35x faster than 1 on the built-in scene, Gouraud 1.05x.
-    // Each job's time this frame splits the jobs between the threads next frame.
-    const bool costKnown = s.jobCost.size() == std::size_t(grid.count);
-    s.nextJobCost.assign(std::size_t(grid.count), 0.0f);
+    s.jobShaded.assign(grid.jobs, 0);
+    s.jobDepth.assign(grid.jobs, DepthRange{});
+    s.jobThumbnailDepth.assign(grid.jobs, DepthRange{});
+    // Jobs number the tiles column by column (a tile's bands top to bottom). The pool gives each
+    // thread a run of consecutive jobs, so a thread draws a band of columns, mostly the same band
+    // every frame (its part of the images stays in its core's cache instead of moving between
+    // cores), and threads helping each other draw tiles one above the other, never side by side
+    // (side-by-side tiles share a cache line at their border in every row). Row-major order with
+    // items handed out one by one ran 2 threads only 1.35x faster than 1 on the built-in scene,
+    // Gouraud 1.05x. Each job's time this frame splits the jobs between the threads next frame.
+    const bool costKnown = s.jobCost.size() == std::size_t(grid.jobs);
+    s.nextJobCost.assign(std::size_t(grid.jobs), 0.0f);
     // Supersampled tiles and float copies want every pixel of the tile in its storage.
     const TilePass pass{.u = u,
                         .request = request,
@@ -613,10 +644,10 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
                         .inspected = inspected ? *inspected * samples : glm::ivec2(-1),
                         .trace = trace};
     pool.parallel_for(
-        grid.count, [&](int job, int thread) { s.draw_tile(pass, job, thread); },
+        grid.jobs, [&](int job, int thread) { s.draw_tile(pass, job, thread); },
         costKnown ? &s.jobCost : nullptr);
     std::swap(s.jobCost, s.nextJobCost);
-    for (std::uint64_t n : s.tileShaded) stats.pixelsShaded += n;
+    for (std::uint64_t n : s.jobShaded) stats.pixelsShaded += n;
     s.finish_depth_views(request, frame, pool);
     stats.times.rasterMs = ms_since(t);
     frame.inspection = PixelInspection{};

@@ -70,6 +70,7 @@ void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX
 void draw_stars(const std::vector<PlacedStar>& stars, const TileVisibility& tile,
                 TileBuffers& out) {
     for (const PlacedStar& star : stars) {
+        if (star.y < tile.y0 || star.y >= tile.y1) continue;  // in another band of the tile
         const std::size_t i = tile.pixel(star.x, star.y);
         if (!(out.depth[i] < 1.0f)) out.color[i] = star.color;  // no surface there
     }

@@ -2,7 +2,9 @@
 // claimed under the mutex, each thread from its own run first.
 #include "thread_pool.h"
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -54,7 +56,7 @@ void ThreadPool::run_items(int self, unsigned generation, std::unique_lock<std::
         int i = -1;
         for (int k = 0; k < n && i < 0; ++k) {
             Run& r = runs_[std::size_t((self + k) % n)];
-            if (r.next < r.end) i = k == 0 ? r.next++ : --r.end;
+            if (r.next < r.end) i = order_[std::size_t(k == 0 ? r.next++ : --r.end)];
         }
         if (i < 0) break;
         const std::function<void(int, int)>* body = body_;
@@ -114,6 +116,16 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
             runs_[std::size_t(k)] = {int(std::int64_t(count) * k / n),
                                      int(std::int64_t(count) * (k + 1) / n)};
     }
+    order_.resize(std::size_t(count));
+    std::iota(order_.begin(), order_.end(), 0);
+    if (total > 0.0)
+        for (const Run& r : runs_) {
+            const auto first = order_.begin() + r.next, last = order_.begin() + r.end;
+            const auto dearest = std::max_element(first, last, [&](int a, int b) {
+                return (*cost)[std::size_t(a)] < (*cost)[std::size_t(b)];
+            });
+            if (dearest != last) std::rotate(first, dearest, dearest + 1);
+        }
     body_ = &body;
     const unsigned generation = ++generation_;
     published_.store(generation_, std::memory_order_release);

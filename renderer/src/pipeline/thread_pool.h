@@ -29,11 +29,14 @@ class ThreadPool {
     // idles while work remains.
     // With `cost` (count values >= 0, e.g. each item's time in the previous frame), the runs are
     // cut at equal shares of the total cost instead of equal numbers of items, so that little
-    // needs taking over and each thread keeps its own items.
+    // needs taking over and each thread keeps its own items; and each thread takes its run's
+    // dearest item first, then the others in order (one tile of a third of a small frame's work,
+    // last in its run, left the other thread idle: once started, an item cannot be taken over).
     void parallel_for(int count, const std::function<void(int item, int thread)>& body,
                       const std::vector<float>* cost = nullptr);
 
   private:
+    // Positions [next, end) of order_.
     struct Run {
         int next = 0;
         int end = 0;
@@ -54,7 +57,8 @@ class ThreadPool {
     std::condition_variable done_;
     // Guarded by mutex_ (loops here have tens to hundreds of coarse items, so claiming under the
     // lock costs nothing measurable):
-    std::vector<Run> runs_;  // one per thread, the caller's first
+    std::vector<Run> runs_;   // one per thread, the caller's first
+    std::vector<int> order_;  // the items, each run's in the order its thread takes them
     const std::function<void(int, int)>* body_ = nullptr;
     int active_ = 0;  // items being run
     unsigned generation_ = 0;
