@@ -53,11 +53,18 @@ find_package(Threads REQUIRED)
 add_subdirectory(renderer)
 
 # ---- Front ends --------------------------------------------------------------------------------
+# The GPU view: the scene through OpenGL 3.3, for the lab and the CLI's --gl.
+find_package(glfw3 REQUIRED)
+find_package(OpenGL REQUIRED)
+add_library(stone_gl STATIC app/gl/gl_context.cpp app/gl/gl_renderer.cpp)
+target_include_directories(stone_gl PUBLIC app/gl)
+target_link_libraries(stone_gl PUBLIC stone_pipeline PRIVATE stone_warnings glfw OpenGL::GL)
+
 add_executable(stonelab-cli app/cli/main.cpp app/cli/accuracy.cpp app/cli/bench_suite.cpp
                             app/cli/host.cpp app/cli/soak.cpp)
 target_include_directories(stonelab-cli PRIVATE app/common)
 target_compile_definitions(stonelab-cli PRIVATE STONE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(stonelab-cli PRIVATE stone_assets stone_measure stone_warnings CLI11::CLI11
+target_link_libraries(stonelab-cli PRIVATE stone_assets stone_measure stone_gl stone_warnings CLI11::CLI11
                                            nlohmann_json::nlohmann_json PkgConfig::STB)
 
 add_executable(stone-circle-gen app/gen/stone_circle_gen.cpp)

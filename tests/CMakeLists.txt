@@ -58,6 +58,14 @@ if(STONE_BUILD_LAB)
                                               GTest::gtest_main)
   add_dependencies(lab_gui_tests stonelab)
   gtest_discover_tests(lab_gui_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui TIMEOUT 180 RESOURCE_LOCK xvfb)
+
+  # The GPU view against the CPU renderer, under an Xvfb of the test process's own.
+  add_executable(gl_tests app/gl_test.cpp)
+  target_include_directories(gl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(gl_tests PRIVATE STONE_CLI="$<TARGET_FILE:stonelab-cli>")
+  target_link_libraries(gl_tests PRIVATE stone_gl stone_assets stone_measure stone_warnings GTest::gtest_main)
+  add_dependencies(gl_tests stonelab-cli)
+  gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui TIMEOUT 180 RESOURCE_LOCK xvfb)
 endif()
 
 # 10,000 frames with every parameter random, extremes included: no NaN, memory flat after warm-up.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -22,6 +23,8 @@
 #include "accuracy.h"
 #include "arguments.h"
 #include "bench_suite.h"
+#include "gl_context.h"
+#include "gl_renderer.h"
 #include "host.h"
 #include "inspection_json.h"
 #include "presets.h"
@@ -313,6 +316,7 @@ struct RenderCommand {
     SceneOptions options;
     std::string out;
     stone::View view = stone::View::Color;
+    bool gl = false;
 };
 
 void add_render(CLI::App& cli, RenderCommand& c) {
@@ -320,10 +324,28 @@ void add_render(CLI::App& cli, RenderCommand& c) {
     c.options.add_to(*c.command);
     c.command->add_option("--out", c.out, "the PNG to write")->type_name("FILE.png")->required();
     add_view(*c.command, c.view);
+    c.command
+        ->add_flag("--gl", c.gl,
+                   "draw the colour view through OpenGL instead (the lab's GPU view; needs a "
+                   "display, e.g. under xvfb-run)")
+        ->excludes("--view");
 }
 
 int run_render(const RenderCommand& c) {
     const auto [scene, settings] = c.options.build();
+    if (c.gl) {
+        const stone::gl::OffscreenContext context;
+        stone::gl::Renderer renderer;
+        const auto start = std::chrono::steady_clock::now();
+        const stone::Image8 image = renderer.render(scene, settings);
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        stone::write_png(c.out, image);
+        std::printf("OpenGL (%s), %.2f ms -> %s\n", stone::gl::renderer_name().c_str(), ms,
+                    c.out.c_str());
+        return 0;
+    }
     stone::Renderer renderer;
     stone::Frame frame;
     const stone::RenderStats stats =

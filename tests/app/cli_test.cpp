@@ -83,12 +83,26 @@ TEST(Cli, FailsCleanlyOnBadArguments) {
                                                   {"render --mesh /nonexistent.obj" + out, 1},
                                                   {"render --scene /nonexistent.json" + out, 1},
                                                   {"info /nonexistent.obj", 1},
-                                                  {"render --out /nonexistent-dir/x.png", 1}}) {
+                                                  {"render --out /nonexistent-dir/x.png", 1},
+                                                  {"render --gl --view depth" + out, 2}}) {
         const CliResult r = run(args);
         EXPECT_EQ(r.status, status) << args << " -> " << r.err;
         EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << args << " -> " << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << " -> " << r.err;
     }
+}
+
+// --gl draws through OpenGL, which needs an X display: without one it says so and writes
+// nothing (a DISPLAY that names no server: gl_tests).
+TEST(Cli, GlWithoutADisplayIsAClearError) {
+    stone::test::TempDir dir;
+    const std::string cmd = std::string("env -u DISPLAY ") + STONE_CLI + " render --gl --out " +
+                            dir.file("x.png") + " 2>" + dir.file("err");
+    const int raw = std::system(cmd.c_str());
+    EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 1);
+    const std::string err = stone::test::read_file(dir.file("err"));
+    EXPECT_EQ(err.rfind("error: OpenGL needs a display: DISPLAY is not set", 0), 0u) << err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
 }
 
 TEST(Cli, InfoDescribesAMesh) {

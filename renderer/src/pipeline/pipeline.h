@@ -24,6 +24,7 @@
 #include "stone/pipeline/framebuffer.h"
 #include "stone/pipeline/render.h"
 #include "stone/pipeline/shading.h"
+#include "stone/pipeline/star_field.h"
 
 namespace stone {
 
@@ -398,12 +399,10 @@ struct PlacedStar {
     glm::vec3 color;
 };
 
-// A star field's stars in the world, generated once for its settings (`madeFor`): world position
-// and display colour.
+// A star field's stars (generate_stars), generated once for its settings (`madeFor`).
 struct StarSet {
     StarField madeFor;
-    std::vector<glm::vec3> position;  // unit directions
-    std::vector<glm::vec3> color;
+    std::vector<Star> stars;
 };
 
 // The stars in front of the camera and inside the frame, in order, each listed under the tile

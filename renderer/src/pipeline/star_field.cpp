@@ -29,41 +29,45 @@ struct Pcg32 {
 
 }  // namespace
 
+std::vector<Star> generate_stars(const StarField& field) {
+    std::vector<Star> stars;
+    if (!field.enabled || field.count <= 0) return stars;
+    Pcg32 rng(field.seed);
+    for (int s = 0; s < field.count; ++s) {
+        // Uniform on the sphere: z uniform in [-1, 1], azimuth uniform (Archimedes).
+        const float z = 2.0f * rng.uniform() - 1.0f;
+        const float phi = 6.2831853f * rng.uniform();
+        const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
+        const float brightness = 0.25f + 0.75f * rng.uniform() * rng.uniform();
+        const float tint = rng.uniform();
+        // Slightly blue or warm white, as display values.
+        stars.push_back({glm::vec3(r * std::cos(phi), z, r * std::sin(phi)),
+                         glm::vec3(0.85f + 0.15f * tint, 0.9f, 1.0f - 0.15f * tint) * brightness});
+    }
+    return stars;
+}
+
 void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, StarSet& set,
                       std::vector<std::vector<PlacedStar>>& tileStars) {
     for (std::vector<PlacedStar>& list : tileStars) list.clear();
     if (!stars.enabled || stars.count <= 0) return;
-    if (!(set.madeFor == stars) || set.position.empty()) {
+    if (!(set.madeFor == stars) || set.stars.empty()) {
         set.madeFor = stars;
-        set.position.clear();
-        set.color.clear();
-        Pcg32 rng(stars.seed);
-        for (int s = 0; s < stars.count; ++s) {
-            // Uniform on the sphere: z uniform in [-1, 1], azimuth uniform (Archimedes).
-            const float z = 2.0f * rng.uniform() - 1.0f;
-            const float phi = 6.2831853f * rng.uniform();
-            const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
-            const float brightness = 0.25f + 0.75f * rng.uniform() * rng.uniform();
-            const float tint = rng.uniform();
-            set.position.push_back(glm::vec3(r * std::cos(phi), z, r * std::sin(phi)));
-            // Slightly blue or warm white, as display values.
-            set.color.push_back(glm::vec3(0.85f + 0.15f * tint, 0.9f, 1.0f - 0.15f * tint) *
-                                brightness);
-        }
+        set.stars = generate_stars(stars);
     }
     const int width = u.settings.width, height = u.settings.height;
     const float w = float(width);
     const float h = float(height);
     const bool linear = u.shading == ShadingModel::Pbr;
-    for (std::size_t s = 0; s < set.position.size(); ++s) {
-        const glm::vec4 clip = u.clipFromWorld * glm::vec4(set.position[s], 0.0f);
+    for (const Star& star : set.stars) {
+        const glm::vec4 clip = u.clipFromWorld * glm::vec4(star.direction, 0.0f);
         if (!(clip.w > 1e-6f)) continue;  // behind the camera
         const float sx = (clip.x / clip.w * 0.5f + 0.5f) * w;
         const float sy = (0.5f - clip.y / clip.w * 0.5f) * h;
         if (!(sx >= 0.0f && sx < w && sy >= 0.0f && sy < h)) continue;
         const int x = int(sx), y = int(sy);
         tileStars[std::size_t(y / kTileSize) * tilesX + std::size_t(x / kTileSize)].push_back(
-            {x, y, linear ? srgb_to_linear(set.color[s]) : set.color[s]});
+            {x, y, linear ? srgb_to_linear(star.color) : star.color});
     }
 }
 
