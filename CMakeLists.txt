@@ -90,7 +90,7 @@ if(STONE_BUILD_LAB)
     app/lab/view_texture.cpp)
   target_include_directories(stonelab PRIVATE app/common)
   target_compile_definitions(stonelab PRIVATE STONE_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(stonelab PRIVATE lab_core stone_warnings CLI11::CLI11 imgui_glfw_gl3
+  target_link_libraries(stonelab PRIVATE lab_core stone_gl stone_warnings CLI11::CLI11 imgui_glfw_gl3
                                          nlohmann_json::nlohmann_json)
 endif()
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -26,23 +27,56 @@ struct Case {
     bool heavy = false;  // fewer frames
 };
 
+// `command`'s standard output; throws naming `what` when it fails.
+std::string output_of(const std::string& command, const std::string& what) {
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) throw Error("cannot run " + command);
+    std::string out;
+    char buffer[4096];
+    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+    if (pclose(pipe) != 0) throw Error("benchmark case '" + what + "' failed: " + command);
+    return out;
+}
+
 json run_case(const std::string& self, const Case& c, bool quick) {
     const int frames = quick ? 3 : (c.heavy ? 8 : 30);
     const int warmup = quick ? 1 : (c.heavy ? 1 : 3);
     const std::string cmd = "'" + self + "' bench --json --frames " + std::to_string(frames) +
                             " --warmup " + std::to_string(warmup) + " " + c.args;
     std::fprintf(stderr, "bench: %-10s %s\n", c.group.c_str(), c.name.c_str());
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) throw Error("cannot run " + cmd);
-    std::string out;
-    char buffer[4096];
-    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
-    if (pclose(pipe) != 0) throw Error("benchmark case '" + c.name + "' failed: " + cmd);
-    json j = json::parse(out);
+    json j = json::parse(output_of(cmd, c.name));
     j["group"] = c.group;
     j["name"] = c.name;
     j["args"] = c.args;
     return j;
+}
+
+// The cases drawn through OpenGL as well (the built-in scene in every model at 720p, the
+// spheres), each CPU frame's anchor on this machine.
+bool anchored(const json& r) {
+    const bool oneThread = r["threads"] == 1 && r["group"] == "sphere";  // the same GL frame
+    return (r["group"] == "builtin" && r["size"][0] == 1280) ||
+           (r["group"] == "sphere" && !oneThread) || r["group"] == "triangles";
+}
+
+// The same case through OpenGL (bench --gl), into r["opengl_ms"]; false when there is no
+// OpenGL to be had (the reason is then in `why`).
+bool run_gl_case(const std::string& self, json& r, bool quick, std::string& why) {
+    const bool heavy = r["triangles"].get<std::size_t>() >= 1000000;
+    const std::string cmd = "'" + self + "' bench --gl --json --frames " +
+                            std::to_string(quick ? 2 : (heavy ? 3 : 10)) + " --warmup 1 " +
+                            r["args"].get<std::string>() + " 2>&1";
+    std::fprintf(stderr, "bench: %-10s %s, OpenGL\n", r["group"].get<std::string>().c_str(),
+                 r["name"].get<std::string>().c_str());
+    try {
+        const json gl = json::parse(output_of(cmd, r["name"].get<std::string>() + ", OpenGL"));
+        r["opengl_ms"] = gl["median_ms"];
+        r["opengl"] = gl["opengl"];
+        return true;
+    } catch (const std::exception& e) {
+        why = e.what();
+        return false;
+    }
 }
 
 const char* const kModels[] = {"flat", "gouraud", "phong", "pbr"};
@@ -166,6 +200,28 @@ void write_tables(std::ostream& md, const json& results) {
     }
 }
 
+// The CPU frame against OpenGL's on the same machine and scene, or why there is none.
+void write_gl_anchor(std::ostream& md, const json& results, const std::string& noGl) {
+    md << "\n## Against OpenGL on this machine (bench --gl)\n\n";
+    std::string name;
+    for (const json& r : results)
+        if (r.contains("opengl")) name = r["opengl"];
+    if (name.empty()) {
+        md << "Not measured: " << (noGl.empty() ? std::string("no case ran") : noGl) << ".\n";
+        return;
+    }
+    md << "OpenGL: " << name << ", the same scene and size, each frame read back.\n\n"
+       << "| case | CPU ms | OpenGL ms | CPU / OpenGL |\n|---|---|---|---|\n";
+    for (const json& r : results) {
+        if (!r.contains("opengl_ms")) continue;
+        const double cpu = r["median_ms"], gl = r["opengl_ms"];
+        md << "| " << r["group"].get<std::string>() << " " << r["name"].get<std::string>() << " | "
+           << app::fixed(cpu) << " | " << app::fixed(gl) << " | " << app::fixed(cpu / gl, 2)
+           << " |\n";
+    }
+    if (!noGl.empty()) md << "\nStopped early: " << noGl << "\n";
+}
+
 struct Target {
     std::string what;
     double measured;
@@ -262,10 +318,20 @@ int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
     json results = json::array();
     for (const Case& benchCase : suite_cases())
         results.push_back(run_case(self, benchCase, c.quick));
+    // The OpenGL anchor, after the CPU cases (llvmpipe's threads would share the cores with
+    // them), when a display is there.
+    std::string noGl = "no display (DISPLAY is not set)";
+    const char* display = std::getenv("DISPLAY");
+    if (display && *display) {
+        noGl.clear();
+        for (json& r : results)
+            if (anchored(r) && !run_gl_case(self, r, c.quick, noGl)) break;
+    }
 
     std::ostringstream md;
     write_header(md, results, c.quick);
     write_tables(md, results);
+    write_gl_anchor(md, results, noGl);
     const json targets = write_targets(md, measure_targets(md, results));
 
     const std::string mdPath = c.outDir + "/report.md", jsonPath = c.outDir + "/report.json";

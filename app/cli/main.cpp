@@ -460,6 +460,7 @@ struct BenchCommand {
     int warmup = 3;
     bool asJson = false;
     stone::View view = stone::View::Color;
+    bool gl = false;
 };
 
 void add_bench(CLI::App& cli, BenchCommand& c) {
@@ -471,12 +472,58 @@ void add_bench(CLI::App& cli, BenchCommand& c) {
                  "frames drawn first, untimed (default 3)");
     add_view(*c.command, c.view);
     c.command->add_flag("--json", c.asJson, "the figures as JSON");
+    c.command
+        ->add_flag("--gl", c.gl,
+                   "time the same frames through OpenGL instead (the GPU view, each frame read "
+                   "back; needs a display)")
+        ->excludes("--view");
+}
+
+// bench --gl: the GPU view's whole frames (drawn and read back), on this machine's OpenGL.
+int run_bench_gl(const BenchCommand& c, const stone::Scene& scene,
+                 const stone::RenderSettings& settings) {
+    const stone::gl::OffscreenContext context;
+    stone::gl::Renderer renderer;
+    for (int i = 0; i < c.warmup; ++i) renderer.render(scene, settings);
+    std::vector<double> total;
+    for (int i = 0; i < c.frames; ++i) {
+        const auto start = std::chrono::steady_clock::now();
+        renderer.render(scene, settings);
+        total.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count());
+    }
+    const std::string name = stone::gl::renderer_name();
+    const app::Host host = app::host();
+    const double minMs = *std::min_element(total.begin(), total.end());
+    const double maxMs = *std::max_element(total.begin(), total.end());
+    if (c.asJson) {
+        const nlohmann::json j = {{"median_ms", median(total)},
+                                  {"min_ms", minMs},
+                                  {"max_ms", maxMs},
+                                  {"frames", c.frames},
+                                  {"warmup", c.warmup},
+                                  {"opengl", name},
+                                  {"cpu", host.cpu},
+                                  {"triangles", scene.mesh->triangle_count()},
+                                  {"shading", stone::to_string(scene.shading)},
+                                  {"size", {settings.width, settings.height}}};
+        std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+        return 0;
+    }
+    std::printf("OpenGL: %s\n%s %dx%d, %zu triangles, %d frames (+%d warm-up), each read back\n",
+                name.c_str(), stone::to_string(scene.shading), settings.width, settings.height,
+                scene.mesh->triangle_count(), c.frames, c.warmup);
+    std::printf("median %.3f ms  min %.3f  max %.3f\n", median(total), minMs, maxMs);
+    std::printf("host: %s\n", host.cpu.c_str());
+    return 0;
 }
 
 int run_bench(const BenchCommand& c) {
     const int frames = c.frames, warmup = c.warmup;
     const bool asJson = c.asJson;
     const auto [scene, settings] = c.options.build();
+    if (c.gl) return run_bench_gl(c, scene, settings);
     const stone::FrameRequest request{.views = stone::view_bit(c.view)};
     stone::Renderer renderer;
     stone::Frame frame;

@@ -410,7 +410,14 @@ Image8 Renderer::render(const Scene& scene, const RenderSettings& settings) {
     for (int y = 0; y < settings.height; ++y)
         std::memcpy(&image.rgba[std::size_t(y) * rowBytes],
                     &rows[std::size_t(settings.height - 1 - y) * rowBytes], rowBytes);
+    // Leave the state as a caller drawing its own window (the lab's ImGui) expects it.
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glBindSampler(0, 0);
+    glBindSampler(1, 0);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glUseProgram(0);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
     const GLenum error = glGetError();
     if (error != GL_NO_ERROR)
         throw Error("GPU view: OpenGL error 0x" + [&] {

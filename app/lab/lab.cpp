@@ -28,6 +28,7 @@
 #include "stone/assets/file_io.h"
 #include "stone/assets/image_io.h"
 #include "stone/assets/scene_io.h"
+#include "stone/measure/flip.h"
 #include "stone/measure/quality.h"
 #include "stone/model/error.h"
 #include "stone/model/math.h"
@@ -125,8 +126,10 @@ bool Lab::animated() const {
 }
 
 bool Lab::settled() const {
+    const bool gpuFlipDone = !compareSides_[1].gpu || compare_ == Compare::Off ||
+                             (gpuFlipVersion_ == version_ && !gpuFlipJob_.valid());
     return shown_.version == version_ && !worker_.busy() && !load_.running() &&
-           !accuracyJob_.running() && !cullingJob_.valid() &&
+           !accuracyJob_.running() && !cullingJob_.valid() && gpuFlipDone &&
            (!showThumbnails_ || shownThumbnailsVersion_ == version_);
 }
 
@@ -269,6 +272,9 @@ void Lab::handle_hotkeys(bool& changed) {
                                  ? stone::ShadingModel::Gouraud
                                  : stone::ShadingModel::Phong;
             changed = true;
+        } else if (press.key == GLFW_KEY_V) {
+            compare_with_gpu();
+            changed = true;
         } else if (press.key == GLFW_KEY_C) {
             compare_ = Compare((int(compare_) + 1) % 4);
             layout_ = Layout::Single;
@@ -310,6 +316,7 @@ void Lab::submit_if_changed(bool changed) {
 
 void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
     RenderJob job;
+    gpuSide_.reset();
     job.scene = shown_scene();
     job.meshShare = meshShare_;
     stone::RenderSettings chosen = settings_;
@@ -320,7 +327,10 @@ void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
         b.meshShare = apply_side(compareSides_[1], b.scene, b.settings);
         b.settings = budget_settings(b.settings);
         b.settings.timeSeconds = time_;
-        job.compare = std::move(b);
+        if (compareSides_[1].gpu)
+            gpuSide_ = std::move(b);
+        else
+            job.compare = std::move(b);
         job.meshShare = apply_side(compareSides_[0], job.scene, chosen);
     }
     job.settings = budget_settings(chosen);
@@ -358,7 +368,7 @@ float Lab::apply_side(const CompareSide& side, stone::Scene& scene,
 
 std::string Lab::side_name(const CompareSide& side) const {
     const std::vector<stone::QualityPreset>& presets = stone::quality_presets();
-    return std::string(stone::to_string(side.model)) + ", " +
+    return std::string(side.gpu ? "OpenGL " : "") + stone::to_string(side.model) + ", " +
            (side.preset >= 0 && side.preset < int(presets.size())
                 ? std::string(presets[std::size_t(side.preset)].name) + " settings"
                 : std::string("panel settings"));
@@ -407,6 +417,8 @@ void Lab::take_finished_frame() {
     ++rateShownFrames_;
     if (frame.error.empty()) learn_budget_scale(frame);
     if (frame.thumbnailsVersion) shownThumbnailsVersion_ = frame.thumbnailsVersion;
+    if (frame.error.empty() && gpuSide_ && frame.views[int(stone::View::Color)].width > 0)
+        draw_gpu_side(frame);
     if (frame.error.empty()) {
         for (int v = 0; v < kViewCount; ++v) {
             if (frame.views[v].width > 0) textures_[v]->upload(frame.views[v]);
@@ -421,6 +433,43 @@ void Lab::take_finished_frame() {
         push_history(frameMs_, float(frame.stats.times.totalMs));
     }
     shown_ = std::move(frame);
+}
+
+void Lab::compare_with_gpu() {
+    if (compare_ != Compare::Off && compareSides_[1].gpu) {
+        compare_ = Compare::Off;
+        return;
+    }
+    compare_ = Compare::Difference;
+    layout_ = Layout::Single;
+    compareSides_ = {{{scene_.shading, -1, false}, {scene_.shading, -1, true}}};
+}
+
+void Lab::draw_gpu_side(RenderedFrame& frame) {
+    const stone::Image8& a = frame.views[int(stone::View::Color)];
+    CompareJob b = *gpuSide_;
+    b.settings.width = a.width;
+    b.settings.height = a.height;
+    try {
+        if (!gpu_) gpu_ = std::make_unique<stone::gl::Renderer>();
+        const double start = glfwGetTime();
+        frame.compareView = gpu_->render(b.scene, b.settings);
+        frame.compareMs = (glfwGetTime() - start) * 1000.0;
+    } catch (const std::exception& e) {
+        status_ = std::string("GPU view: ") + e.what();
+        statusIsError_ = true;
+        frame.compared = false;
+        return;
+    }
+    frame.compared = true;
+    frame.difference = stone::error_heatmap(a, frame.compareView);
+    frame.compareError = stone::compare_images(a, frame.compareView);
+    // FLIP takes about a second at 720p: off the UI thread, one pair at a time, the newest.
+    if (!gpuFlipJob_.valid()) {
+        gpuFlipJobVersion_ = frame.version;
+        gpuFlipJob_ = std::async(std::launch::async,
+                                 [a, gpu = frame.compareView] { return stone::flip(a, gpu).mean; });
+    }
 }
 
 // ---- 3. Views ----------------------------------------------------------------------------------
@@ -624,12 +673,21 @@ void Lab::draw_comparison(const Rect& viewport, ImDrawList* draw) {
                                                   : ("A: " + side_name(compareSides_[0])).c_str());
     if (haveB) {
         const stone::ImageError& e = shown_.compareError;
-        char caption[200];
-        std::snprintf(caption, sizeof caption,
-                      "A against B: PSNR %.1f dB, max %.0f/255, mean %.2f/255   (A %.1f ms, B %.1f "
-                      "ms; C: next mode)",
-                      e.psnrDb, e.maxAbsError * 255.0, e.meanAbsError * 255.0,
-                      shown_.stats.times.totalMs, shown_.compareMs);
+        // The GPU side's mean FLIP: of the frame shown, or of an earlier one while it is
+        // computed (an animated scene changes every frame).
+        char flip[64] = "";
+        if (compareSides_[1].gpu && gpuFlip_ < 0.0)
+            std::snprintf(flip, sizeof flip, ", mean FLIP ...");
+        else if (compareSides_[1].gpu)
+            std::snprintf(flip, sizeof flip, ", mean FLIP %.4f%s", gpuFlip_,
+                          gpuFlipVersion_ == shown_.version ? "" : " (an earlier frame)");
+        char caption[240];
+        std::snprintf(
+            caption, sizeof caption,
+            "A against B: PSNR %.1f dB, max %.0f/255, mean %.2f/255%s   (A %.1f ms, B %.1f "
+            "ms; C: next mode)",
+            e.psnrDb, e.maxAbsError * 255.0, e.meanAbsError * 255.0, flip,
+            shown_.stats.times.totalMs, shown_.compareMs);
         draw->AddText(ImVec2(viewport.x + px(6), viewport.y + viewport.h - line), white, caption);
     }
     draw_overlays(shown);
@@ -937,6 +995,11 @@ stone::Scene Lab::shown_scene() const {
 }
 
 void Lab::poll_accuracy() {
+    if (gpuFlipJob_.valid() &&
+        gpuFlipJob_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+        gpuFlip_ = gpuFlipJob_.get();
+        gpuFlipVersion_ = gpuFlipJobVersion_;
+    }
     if (cullingJob_.valid() &&
         cullingJob_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
         try {
@@ -1062,6 +1125,11 @@ void Lab::write_screenshot(const std::string& path) {
                             {"max_error", e.maxAbsError},
                             {"mean_error", e.meanAbsError},
                             {"ms", {shown_.stats.times.totalMs, shown_.compareMs}}};
+        if (compareSides_[1].gpu) {
+            state["compare"]["opengl"] = stone::gl::renderer_name();
+            if (gpuFlip_ >= 0.0 && gpuFlipVersion_ == shown_.version)
+                state["compare"]["mean_flip"] = gpuFlip_;
+        }
     }
     if (cullingGain_)
         state["culling_gain"] = {{"on_ms", cullingGain_->onMs},

@@ -18,6 +18,7 @@
 #include "accuracy_job.h"
 #include "async_load.h"
 #include "file_dialog.h"
+#include "gl_renderer.h"
 #include "orbit_camera.h"
 #include "render_worker.h"
 #include "stone/measure/accuracy.h"
@@ -40,6 +41,9 @@ const char* to_string(Compare mode);
 struct CompareSide {
     stone::ShadingModel model;
     int preset = -1;  // index in stone::quality_presets(); -1 = the panel's settings
+    // Side B only: drawn through OpenGL on the UI thread (the GPU view) instead of the CPU
+    // renderer, at the frame's size, one sample per pixel, the whole mesh.
+    bool gpu = false;
 };
 
 // "3 rasterizer: overdraw": a view's place in the pipeline, its stage and its name.
@@ -124,6 +128,12 @@ class Lab {
     void draw_teaching_overlays(const Rect& shown, ImDrawList* draw,
                                 const std::function<bool(glm::vec3, ImVec2&)>& project);
     bool viewport_input(const Rect& area);
+    // V and the panel's button: the CPU's picture against the GPU view's, as their difference
+    // (the scene's model, the panel's settings); when that comparison is on, off.
+    void compare_with_gpu();
+    // The GPU side of a comparison for `frame` (side A's): drawn, its heatmap and error against
+    // A, and the mean FLIP started off the UI thread. A failure shows in the status line.
+    void draw_gpu_side(RenderedFrame& frame);
     void submit_if_changed(bool changed);
     void take_finished_frame();
     void submit_job(std::uint32_t views, std::uint32_t thumbnails);
@@ -205,6 +215,15 @@ class Lab {
     bool draggingWipe_ = false;                    // the press that is held began on the divider
     std::unique_ptr<ViewTexture> compareTexture_;  // side B
     std::unique_ptr<ViewTexture> differenceTexture_;  // A against B
+    // The GPU view (side B through OpenGL): its renderer, made on first use in the window's
+    // context; the side's scene and settings of the last job submitted; the mean FLIP of the
+    // last pair against which it was started (about a second at 720p), and the pair's version.
+    std::unique_ptr<stone::gl::Renderer> gpu_;
+    std::optional<CompareJob> gpuSide_;
+    std::future<double> gpuFlipJob_;
+    std::uint64_t gpuFlipJobVersion_ = 0;
+    double gpuFlip_ = -1.0;  // -1 = none yet
+    std::uint64_t gpuFlipVersion_ = 0;
     bool showFaceNormals_ = false;
     bool showVertexNormals_ = false;
     bool wireframe_ = false;

@@ -537,7 +537,22 @@ bool Lab::panel_views() {
                 "filter, interpolation, snapping, samples, render scale and fast maths).");
             ImGui::PopID();
         }
+        changed |= ImGui::Checkbox("B through OpenGL (the GPU view)", &compareSides_[1].gpu);
+        remember("compare_gpu");
+        tip("Side B drawn by the GPU through OpenGL (GLSL with the same formulas; under Xvfb that "
+            "is Mesa llvmpipe), at the frame's size with one sample per pixel and the whole "
+            "mesh. Where the two differ, the difference shows why: the GPU's rasterization "
+            "rule at shared edges, float precision, its texture filtering. The caption adds the "
+            "mean FLIP, computed off the UI thread.");
     }
+    if (ImGui::Button("CPU against GPU (V)")) {
+        compare_with_gpu();
+        changed = true;
+    }
+    remember("cpu_against_gpu");
+    tip("The difference of the CPU renderer's picture and the GPU's (OpenGL) of the same scene "
+        "and model, with PSNR and mean FLIP; C then cycles to side by side and the wipe, V again "
+        "turns the comparison off.");
     ImGui::Checkbox("face normals", &showFaceNormals_);
     remember("face_normals");
     tip("Each triangle's normal from its winding, cross(b - a, c - a): the vector back-face "

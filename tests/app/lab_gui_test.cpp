@@ -484,6 +484,34 @@ TEST_F(LabGui, CompareShowsGouraudBesidePhongAsAWipeAndAsTheirDifference) {
     EXPECT_FALSE(lab.shot().state.contains("compare"));
 }
 
+// V: the CPU's picture against the GPU view's (OpenGL, llvmpipe here) as their difference, with
+// PSNR and mean FLIP: nearly black, the two agreeing to well over 40 dB; V again: off.
+TEST_F(LabGui, VComparesTheCpuWithTheGpuView) {
+    RunningLab lab(dir_);
+    ASSERT_TRUE(lab.ok());
+    const Shot picture = lab.shot();
+    lab.key("v");
+    const Shot difference = lab.shot();
+    ASSERT_TRUE(difference.state.contains("compare")) << difference.state.dump();
+    const nlohmann::json& c = difference.state["compare"];
+    EXPECT_EQ(c["mode"], "difference");
+    EXPECT_EQ(c["a"], "phong, panel settings");
+    EXPECT_EQ(c["b"], "OpenGL phong, panel settings");
+    EXPECT_NE(c["opengl"].get<std::string>().find("llvmpipe"), std::string::npos);
+    EXPECT_GT(c["psnr_db"].get<double>(), 40.0);
+    ASSERT_TRUE(c.contains("mean_flip")) << c.dump();
+    EXPECT_LT(c["mean_flip"].get<double>(), 0.01);
+    const auto brightness = [](const std::vector<glm::vec3>& pixels) {
+        double sum = 0.0;
+        for (const glm::vec3& p : pixels) sum += p.x + p.y + p.z;
+        return sum / double(pixels.size());
+    };
+    EXPECT_LT(brightness(region(difference, "viewport_image")),
+              0.2 * brightness(region(picture, "viewport_image")));
+    lab.key("v");
+    EXPECT_FALSE(lab.shot().state.contains("compare"));
+}
+
 TEST_F(LabGui, F12WritesANewScreenshotEachTimeWhileTheSceneAnimates) {
     RunningLab lab(dir_, false);
     ASSERT_TRUE(lab.ok());
