@@ -47,8 +47,10 @@ fuzz: deps
 	ctest --test-dir build-fuzz --output-on-failure -j $(JOBS)
 
 # The benchmark report (not part of `make test`): build/bench/report.md and report.json.
+# The report, with its OpenGL anchor: on the display there is, else on a private Xvfb.
 bench: build
-	./$(BUILD_DIR)/bin/stonelab-cli bench-suite --out $(BUILD_DIR)/bench
+	if [ -n "$${DISPLAY:-}" ]; then ./$(BUILD_DIR)/bin/stonelab-cli bench-suite --out $(BUILD_DIR)/bench; \
+	else xvfb-run -a -s "-screen 0 1600x1000x24" ./$(BUILD_DIR)/bin/stonelab-cli bench-suite --out $(BUILD_DIR)/bench; fi
 
 format:
 	find app renderer tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i
