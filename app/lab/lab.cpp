@@ -464,12 +464,6 @@ void Lab::draw_gpu_side(RenderedFrame& frame) {
     frame.compared = true;
     frame.difference = stone::error_heatmap(a, frame.compareView);
     frame.compareError = stone::compare_images(a, frame.compareView);
-    // FLIP takes about a second at 720p: off the UI thread, one pair at a time, the newest.
-    if (!gpuFlipJob_.valid()) {
-        gpuFlipJobVersion_ = frame.version;
-        gpuFlipJob_ = std::async(std::launch::async,
-                                 [a, gpu = frame.compareView] { return stone::flip(a, gpu).mean; });
-    }
 }
 
 // ---- 3. Views ----------------------------------------------------------------------------------
@@ -999,6 +993,15 @@ void Lab::poll_accuracy() {
         gpuFlipJob_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
         gpuFlip_ = gpuFlipJob_.get();
         gpuFlipVersion_ = gpuFlipJobVersion_;
+    }
+    // The GPU side's mean FLIP takes about a second at 720p: off the UI thread, one pair at a
+    // time, the pair shown once the last is done.
+    if (!gpuFlipJob_.valid() && compare_ != Compare::Off && compareSides_[1].gpu &&
+        shown_.compared && gpuFlipVersion_ != shown_.version) {
+        gpuFlipJobVersion_ = shown_.version;
+        gpuFlipJob_ = std::async(std::launch::async,
+                                 [a = shown_.views[int(stone::View::Color)],
+                                  gpu = shown_.compareView] { return stone::flip(a, gpu).mean; });
     }
     if (cullingJob_.valid() &&
         cullingJob_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {

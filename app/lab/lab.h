@@ -131,8 +131,8 @@ class Lab {
     // V and the panel's button: the CPU's picture against the GPU view's, as their difference
     // (the scene's model, the panel's settings); when that comparison is on, off.
     void compare_with_gpu();
-    // The GPU side of a comparison for `frame` (side A's): drawn, its heatmap and error against
-    // A, and the mean FLIP started off the UI thread. A failure shows in the status line.
+    // The GPU side of a comparison for `frame` (side A's): drawn, and its heatmap and error
+    // against A (poll_accuracy starts its mean FLIP). A failure shows in the status line.
     void draw_gpu_side(RenderedFrame& frame);
     void submit_if_changed(bool changed);
     void take_finished_frame();

@@ -551,8 +551,8 @@ bool Lab::panel_views() {
     }
     remember("cpu_against_gpu");
     tip("The difference of the CPU renderer's picture and the GPU's (OpenGL) of the same scene "
-        "and model, with PSNR and mean FLIP; C then cycles to side by side and the wipe, V again "
-        "turns the comparison off.");
+        "and model, with PSNR and mean FLIP; C then cycles the modes (off, side by side, wipe, "
+        "difference) with side B still the GPU view, V again turns the comparison off.");
     ImGui::Checkbox("face normals", &showFaceNormals_);
     remember("face_normals");
     tip("Each triangle's normal from its winding, cross(b - a, c - a): the vector back-face "

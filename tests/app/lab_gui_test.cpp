@@ -508,6 +508,14 @@ TEST_F(LabGui, VComparesTheCpuWithTheGpuView) {
     };
     EXPECT_LT(brightness(region(difference, "viewport_image")),
               0.2 * brightness(region(picture, "viewport_image")));
+    // C cycles on (off, then side by side) with B still the GPU view, whose FLIP follows.
+    lab.key("c");
+    lab.key("c");
+    const Shot side = lab.shot();
+    ASSERT_TRUE(side.state.contains("compare")) << side.state.dump();
+    EXPECT_EQ(side.state["compare"]["mode"], "side_by_side");
+    EXPECT_EQ(side.state["compare"]["b"], "OpenGL phong, panel settings");
+    EXPECT_TRUE(side.state["compare"].contains("mean_flip"));
     lab.key("v");
     EXPECT_FALSE(lab.shot().state.contains("compare"));
 }
