@@ -404,7 +404,8 @@ stone::RenderSettings Lab::budget_settings(const stone::RenderSettings& chosen) 
 // e * sqrt(budget / t) fits. Half-way steps (in the logarithm) keep one slow frame from halving
 // the picture.
 void Lab::learn_budget_scale(const RenderedFrame& frame) {
-    const double ms = frame.stats.times.totalMs + frame.compareMs;  // both sides of a comparison
+    // Both sides of a comparison the worker draws (a GPU side is drawn on the UI thread).
+    const double ms = frame.stats.times.totalMs + (compareSides_[1].gpu ? 0.0 : frame.compareMs);
     if (!(frameBudgetMs_ > 0.0f) || !(ms > 0.0)) return;
     const float drawn = frame.renderScale * float(frame.supersample);
     const float fits = drawn * float(std::sqrt(frameBudgetMs_ / ms));

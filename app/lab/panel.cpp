@@ -543,7 +543,8 @@ bool Lab::panel_views() {
             "is Mesa llvmpipe), at the frame's size with one sample per pixel and the whole "
             "mesh. Where the two differ, the difference shows why: the GPU's rasterization "
             "rule at shared edges, float precision, its texture filtering. The caption adds the "
-            "mean FLIP, computed off the UI thread.");
+            "mean FLIP, computed off the UI thread. The GPU side is drawn on the UI thread, so "
+            "with a software OpenGL it slows the window while it is on.");
     }
     if (ImGui::Button("CPU against GPU (V)")) {
         compare_with_gpu();
