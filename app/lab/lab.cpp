@@ -126,8 +126,7 @@ bool Lab::animated() const {
 }
 
 bool Lab::settled() const {
-    const bool gpuFlipDone = !compareSides_[1].gpu || compare_ == Compare::Off ||
-                             (gpuFlipVersion_ == version_ && !gpuFlipJob_.valid());
+    const bool gpuFlipDone = !gpu_drawn() || (gpuFlipVersion_ == version_ && !gpuFlipJob_.valid());
     return shown_.version == version_ && !worker_.busy() && !load_.running() &&
            !accuracyJob_.running() && !cullingJob_.valid() && gpuFlipDone &&
            (!showThumbnails_ || shownThumbnailsVersion_ == version_);
@@ -137,7 +136,8 @@ bool Lab::settled() const {
 // at their own size, so a frame pays full resolution only for what is enlarged.
 std::uint32_t Lab::full_size_views() const {
     std::uint32_t mask = 0;
-    if (layout_ == Layout::Single) mask |= 1u << mainView_;
+    if (layout_ == Layout::Single)  // the GPU view is compared with the CPU's colour
+        mask |= mainView_ == kGpuView ? stone::view_bit(stone::View::Color) : 1u << mainView_;
     if (layout_ == Layout::Single && compare_ != Compare::Off)
         mask |= stone::view_bit(stone::View::Color);  // side A
     if (layout_ == Layout::Grid)
@@ -272,6 +272,13 @@ void Lab::handle_hotkeys(bool& changed) {
                                  ? stone::ShadingModel::Gouraud
                                  : stone::ShadingModel::Phong;
             changed = true;
+        } else if (press.key >= GLFW_KEY_1 && press.key <= GLFW_KEY_9) {
+            // The view of that place in the pipeline (the labels' numbers); 9 the GPU view.
+            const int place = press.key - GLFW_KEY_1;
+            mainView_ = place < kViewCount ? int(stone::kPipelineOrder[place]) : kGpuView;
+            layout_ = Layout::Single;
+            compare_ = Compare::Off;
+            changed = true;
         } else if (press.key == GLFW_KEY_V) {
             compare_with_gpu();
             changed = true;
@@ -332,7 +339,11 @@ void Lab::submit_job(std::uint32_t views, std::uint32_t thumbnails) {
         else
             job.compare = std::move(b);
         job.meshShare = apply_side(compareSides_[0], job.scene, chosen);
+    } else if (layout_ == Layout::Single && mainView_ == kGpuView) {
+        gpuSide_ = CompareJob{job.scene, settings_};
+        gpuSide_->settings.timeSeconds = time_;
     }
+    gpuSideVersion_ = version_;
     job.settings = budget_settings(chosen);
     submittedBudgeted_ = job.settings.renderScale != chosen.renderScale ||
                          job.settings.supersample != chosen.supersample;
@@ -405,7 +416,7 @@ stone::RenderSettings Lab::budget_settings(const stone::RenderSettings& chosen) 
 // the picture.
 void Lab::learn_budget_scale(const RenderedFrame& frame) {
     // Both sides of a comparison the worker draws (a GPU side is drawn on the UI thread).
-    const double ms = frame.stats.times.totalMs + (compareSides_[1].gpu ? 0.0 : frame.compareMs);
+    const double ms = frame.stats.times.totalMs + (gpu_drawn() ? 0.0 : frame.compareMs);
     if (!(frameBudgetMs_ > 0.0f) || !(ms > 0.0)) return;
     const float drawn = frame.renderScale * float(frame.supersample);
     const float fits = drawn * float(std::sqrt(frameBudgetMs_ / ms));
@@ -418,7 +429,10 @@ void Lab::take_finished_frame() {
     ++rateShownFrames_;
     if (frame.error.empty()) learn_budget_scale(frame);
     if (frame.thumbnailsVersion) shownThumbnailsVersion_ = frame.thumbnailsVersion;
-    if (frame.error.empty() && gpuSide_ && frame.views[int(stone::View::Color)].width > 0)
+    // The GPU side of this frame's own job (a frame of an earlier job, drawn from another
+    // scene, gets none).
+    if (frame.error.empty() && gpuSide_ && frame.version == gpuSideVersion_ &&
+        frame.views[int(stone::View::Color)].width > 0)
         draw_gpu_side(frame);
     if (frame.error.empty()) {
         for (int v = 0; v < kViewCount; ++v) {
@@ -434,6 +448,11 @@ void Lab::take_finished_frame() {
         push_history(frameMs_, float(frame.stats.times.totalMs));
     }
     shown_ = std::move(frame);
+}
+
+bool Lab::gpu_drawn() const {
+    return compare_ != Compare::Off ? compareSides_[1].gpu
+                                    : layout_ == Layout::Single && mainView_ == kGpuView;
 }
 
 void Lab::compare_with_gpu() {
@@ -561,6 +580,8 @@ void Lab::draw_views(bool& changed) {
 void Lab::draw_main_views(const Rect& viewport, const Rect& cell, ImDrawList* draw) {
     if (layout_ == Layout::Single && compare_ != Compare::Off) {
         draw_comparison(viewport, draw);
+    } else if (layout_ == Layout::Single && mainView_ == kGpuView) {
+        draw_gpu_view(viewport, draw);
     } else if (layout_ == Layout::Single) {
         Rect shown;
         const bool heatmap = showAccuracy_ && accuracyTexture_ && !accuracyTexture_->empty();
@@ -683,6 +704,37 @@ void Lab::draw_comparison(const Rect& viewport, ImDrawList* draw) {
             "ms; C: next mode)",
             e.psnrDb, e.maxAbsError * 255.0, e.meanAbsError * 255.0, flip,
             shown_.stats.times.totalMs, shown_.compareMs);
+        draw->AddText(ImVec2(viewport.x + px(6), viewport.y + viewport.h - line), white, caption);
+    }
+    draw_overlays(shown);
+}
+
+void Lab::draw_gpu_view(const Rect& viewport, ImDrawList* draw) {
+    Rect shown;
+    const bool have = shown_.compared && compareTexture_ && !compareTexture_->empty();
+    if (have) {
+        draw_view_image(*compareTexture_, viewport, shown);
+    } else {
+        shown = viewport;
+        draw->AddText(ImVec2(viewport.x + px(8), viewport.y + px(8)), IM_COL32(200, 200, 200, 255),
+                      "rendering...");
+    }
+    layoutRects_["viewport_image"] = shown;
+    mainImage_ = shown;
+    const ImU32 white = IM_COL32(255, 255, 255, 230);
+    const float line = ImGui::GetTextLineHeightWithSpacing();
+    draw->AddText(ImVec2(shown.x + px(6), shown.y + line + px(4)), white,
+                  ("GPU view: " + side_name({scene_.shading, -1, true})).c_str());
+    if (have) {
+        const stone::ImageError& e = shown_.compareError;
+        char flip[64];
+        std::snprintf(flip, sizeof flip, gpuFlip_ < 0.0 ? "..." : "%.4f%s", gpuFlip_,
+                      gpuFlipVersion_ == shown_.version ? "" : " (an earlier frame)");
+        char caption[240];
+        std::snprintf(caption, sizeof caption,
+                      "against the CPU: PSNR %.1f dB, max %.0f/255, mean FLIP %s   (GPU %.1f ms; "
+                      "V: their difference)",
+                      e.psnrDb, e.maxAbsError * 255.0, flip, shown_.compareMs);
         draw->AddText(ImVec2(viewport.x + px(6), viewport.y + viewport.h - line), white, caption);
     }
     draw_overlays(shown);
@@ -997,8 +1049,8 @@ void Lab::poll_accuracy() {
     }
     // The GPU side's mean FLIP takes about a second at 720p: off the UI thread, one pair at a
     // time, the pair shown once the last is done.
-    if (!gpuFlipJob_.valid() && compare_ != Compare::Off && compareSides_[1].gpu &&
-        shown_.compared && gpuFlipVersion_ != shown_.version) {
+    if (!gpuFlipJob_.valid() && gpu_drawn() && shown_.compared &&
+        gpuFlipVersion_ != shown_.version) {
         gpuFlipJobVersion_ = shown_.version;
         gpuFlipJob_ = std::async(std::launch::async,
                                  [a = shown_.views[int(stone::View::Color)],
@@ -1134,6 +1186,14 @@ void Lab::write_screenshot(const std::string& path) {
             if (gpuFlip_ >= 0.0 && gpuFlipVersion_ == shown_.version)
                 state["compare"]["mean_flip"] = gpuFlip_;
         }
+    }
+    if (compare_ == Compare::Off && gpu_drawn() && shown_.compared) {
+        state["gpu_view"] = {{"opengl", stone::gl::renderer_name()},
+                             {"psnr_db", shown_.compareError.psnrDb},
+                             {"max_error", shown_.compareError.maxAbsError},
+                             {"ms", shown_.compareMs}};
+        if (gpuFlip_ >= 0.0 && gpuFlipVersion_ == shown_.version)
+            state["gpu_view"]["mean_flip"] = gpuFlip_;
     }
     if (cullingGain_)
         state["culling_gain"] = {{"on_ms", cullingGain_->onMs},

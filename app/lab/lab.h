@@ -49,6 +49,10 @@ struct CompareSide {
 // "3 rasterizer: overdraw": a view's place in the pipeline, its stage and its name.
 std::string view_label(stone::View view);
 
+// The main view's entry after the CPU's views: the same scene through OpenGL (the GPU view).
+constexpr int kGpuView = kViewCount;
+constexpr const char* kGpuViewLabel = "9 GPU: OpenGL (the same scene)";
+
 // "1132 triangles", "20000 points" or both: what a mesh draws.
 std::string mesh_size_text(const stone::Mesh& mesh);
 
@@ -123,11 +127,16 @@ class Lab {
     void draw_overlays(const Rect& shown);
     // The main viewport while comparing (compare_ not Off): side A and B, or their difference.
     void draw_comparison(const Rect& viewport, ImDrawList* draw);
+    // The main viewport showing the GPU view (mainView_ kGpuView), its error against the CPU's
+    // picture in the caption.
+    void draw_gpu_view(const Rect& viewport, ImDrawList* draw);
     // The inspected pixel's mark and its vectors (N, V, and each light's L, H, R) with their dot
     // products; the mesh's face and vertex normals where asked for.
     void draw_teaching_overlays(const Rect& shown, ImDrawList* draw,
                                 const std::function<bool(glm::vec3, ImVec2&)>& project);
     bool viewport_input(const Rect& area);
+    // Whether the GPU view is drawn for the frames submitted: as side B, or as the main view.
+    bool gpu_drawn() const;
     // V and the panel's button: the CPU's picture against the GPU view's, as their difference
     // (the scene's model, the panel's settings); when that comparison is on, off.
     void compare_with_gpu();
@@ -220,6 +229,7 @@ class Lab {
     // last pair against which it was started (about a second at 720p), and the pair's version.
     std::unique_ptr<stone::gl::Renderer> gpu_;
     std::optional<CompareJob> gpuSide_;
+    std::uint64_t gpuSideVersion_ = 0;  // the job gpuSide_ belongs to
     std::future<double> gpuFlipJob_;
     std::uint64_t gpuFlipJobVersion_ = 0;
     double gpuFlip_ = -1.0;  // -1 = none yet

@@ -94,14 +94,20 @@ const char* shading_formula(stone::ShadingModel model) {
 }
 
 // A view chooser listing the views in pipeline order, each with its stage.
-bool view_combo(const char* label, int& view) {
+// The views in pipeline order; `withGpu`, the GPU view after them (the main view's list).
+bool view_combo(const char* label, int& view, bool withGpu = false) {
     bool changed = false;
-    if (ImGui::BeginCombo(label, view_label(stone::View(view)).c_str())) {
+    const std::string shown = view == kGpuView ? kGpuViewLabel : view_label(stone::View(view));
+    if (ImGui::BeginCombo(label, shown.c_str())) {
         for (stone::View v : stone::kPipelineOrder)
             if (ImGui::Selectable(view_label(v).c_str(), int(v) == view)) {
                 view = int(v);
                 changed = true;
             }
+        if (withGpu && ImGui::Selectable(kGpuViewLabel, view == kGpuView)) {
+            view = kGpuView;
+            changed = true;
+        }
         ImGui::EndCombo();
     }
     return changed;
@@ -189,7 +195,7 @@ bool Lab::panel_file() {
     ImGui::SameLine();
     if (ImGui::Button("Save PNG...")) {
         dialogPurpose_ = DialogPurpose::SavePng;
-        savePngView_ = layout_ == Layout::Single ? mainView_ : 0;
+        savePngView_ = layout_ == Layout::Single && mainView_ != kGpuView ? mainView_ : 0;
         dialog_.open(FileDialog::Mode::Save, "Save PNG of a view", "", {".png"},
                      std::string(stone::to_string(stone::View(savePngView_))) + ".png");
     }
@@ -480,7 +486,7 @@ bool Lab::panel_views() {
     changed |= ImGui::RadioButton("2x2", &layout, 1);
     layout_ = Layout(layout);
     if (layout_ == Layout::Single) {
-        changed |= view_combo("main view", mainView_);
+        changed |= view_combo("main view", mainView_, true);
     } else {
         for (int i = 0; i < 4; ++i) {
             ImGui::PushID(i);
@@ -493,7 +499,9 @@ bool Lab::panel_views() {
         "triangle its own shade). bins: triangles binned to each 64x64 tile (magma heatmap, "
         "lightest = the most). overdraw: fragments per pixel before the depth test (blue 1, green "
         "2, yellow 3, red 4+). normals: world normal * 0.5 + 0.5. lighting: light arriving, "
-        "without texture. uv: texture coordinates. depth: linearised, auto-ranged (near = white).");
+        "without texture. uv: texture coordinates. depth: linearised, auto-ranged (near = white). "
+        "GPU: the same scene through OpenGL (the main view only), with its PSNR and mean FLIP "
+        "against the CPU's picture; V shows their difference.");
     changed |= ImGui::Checkbox("debug thumbnails", &showThumbnails_);
     tip("Every view of the same frame along the bottom; click one to enlarge it. Each visible view "
         "costs its debug values in the pixel stage and its image, which each tile resolves while "

@@ -520,6 +520,28 @@ TEST_F(LabGui, VComparesTheCpuWithTheGpuView) {
     EXPECT_FALSE(lab.shot().state.contains("compare"));
 }
 
+// 9: the GPU view as the main view, the same picture as the CPU's output (8), its error against
+// it in the state; 3 then shows the rasterizer's overdraw instead.
+TEST_F(LabGui, NineShowsTheGpuViewAndItsErrorAgainstTheCpu) {
+    RunningLab lab(dir_);
+    ASSERT_TRUE(lab.ok());
+    lab.key("8");
+    const Shot cpu = lab.shot();
+    lab.key("9");
+    const Shot gpu = lab.shot();
+    ASSERT_TRUE(gpu.state.contains("gpu_view")) << gpu.state.dump();
+    EXPECT_GT(gpu.state["gpu_view"]["psnr_db"].get<double>(), 40.0);
+    EXPECT_LT(gpu.state["gpu_view"]["mean_flip"].get<double>(), 0.01);
+    EXPECT_LT(mean_abs_difference(region(cpu, "viewport_image"), region(gpu, "viewport_image")),
+              1.0f / 255.0f);
+    lab.key("3");
+    const Shot overdraw = lab.shot();
+    EXPECT_FALSE(overdraw.state.contains("gpu_view"));
+    EXPECT_GT(
+        mean_abs_difference(region(cpu, "viewport_image"), region(overdraw, "viewport_image")),
+        0.05f);
+}
+
 TEST_F(LabGui, F12WritesANewScreenshotEachTimeWhileTheSceneAnimates) {
     RunningLab lab(dir_, false);
     ASSERT_TRUE(lab.ok());
