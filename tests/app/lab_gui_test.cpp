@@ -58,6 +58,13 @@ std::vector<glm::vec3> region(const Shot& s, const std::string& name) {
     return out;
 }
 
+// The mean of the pixels' channel sums.
+double brightness(const std::vector<glm::vec3>& pixels) {
+    double sum = 0.0;
+    for (const glm::vec3& p : pixels) sum += p.x + p.y + p.z;
+    return sum / double(pixels.size());
+}
+
 float mean_abs_difference(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
     if (a.size() != b.size() || a.empty()) return 1.0f;
     double sum = 0.0;
@@ -473,11 +480,6 @@ TEST_F(LabGui, CompareShowsGouraudBesidePhongAsAWipeAndAsTheirDifference) {
     const Shot difference = lab.shot();
     EXPECT_EQ(difference.state["compare"]["mode"], "difference");
     // Mostly equal: the heatmap is darker than the picture.
-    const auto brightness = [](const std::vector<glm::vec3>& pixels) {
-        double sum = 0.0;
-        for (const glm::vec3& p : pixels) sum += p.x + p.y + p.z;
-        return sum / double(pixels.size());
-    };
     EXPECT_LT(brightness(region(difference, "viewport_image")),
               0.6 * brightness(region(wipe, "viewport_image")));
     lab.key("c");
@@ -501,11 +503,6 @@ TEST_F(LabGui, VComparesTheCpuWithTheGpuView) {
     EXPECT_GT(c["psnr_db"].get<double>(), 40.0);
     ASSERT_TRUE(c.contains("mean_flip")) << c.dump();
     EXPECT_LT(c["mean_flip"].get<double>(), 0.01);
-    const auto brightness = [](const std::vector<glm::vec3>& pixels) {
-        double sum = 0.0;
-        for (const glm::vec3& p : pixels) sum += p.x + p.y + p.z;
-        return sum / double(pixels.size());
-    };
     EXPECT_LT(brightness(region(difference, "viewport_image")),
               0.2 * brightness(region(picture, "viewport_image")));
     // C cycles on (off, then side by side) with B still the GPU view, whose FLIP follows.
