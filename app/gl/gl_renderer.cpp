@@ -152,6 +152,13 @@ struct Renderer::Impl {
     void upload_stars(const StarField& stars);
     void size_framebuffer(int w, int h);
     void release_mesh();
+
+    // The steps of a frame, in order.
+    void clear(const Scene& scene, const RenderSettings& settings);
+    void draw_stars(const StarField& field, const glm::mat4& clipFromWorld);
+    void draw_mesh(const Scene& scene, const RenderSettings& settings, const FrameLights& lights,
+                   const glm::mat4& clipFromWorld);
+    Image8 read_back(int w, int h);
 };
 
 GLuint Renderer::Impl::program(bool flat, bool affine) {
@@ -293,8 +300,10 @@ Renderer::~Renderer() {
     glDeleteFramebuffers(1, &s.framebuffer);
 }
 
-Image8 Renderer::render(const Scene& scene, const RenderSettings& settings) {
-    Impl& s = *impl_;
+namespace {
+
+// Throws stone::Error for what the GPU view does not draw.
+void check_drawable(const Scene& scene, const RenderSettings& settings, const FrameLights& lights) {
     GLint largest = 0;
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &largest);
     if (settings.width < 1 || settings.height < 1 || settings.width > largest ||
@@ -305,18 +314,18 @@ Image8 Renderer::render(const Scene& scene, const RenderSettings& settings) {
     if (!scene.mesh) throw Error("scene has no mesh");
     if (!scene.mesh->points.empty())
         throw Error("the GPU view draws triangle meshes; this mesh is a point cloud");
-    const FrameLights lights = resolve_lights(scene.lights, settings.timeSeconds);
-    const auto tooMany = [](std::size_t n) { return n > std::size_t(kMostLights); };
+    const auto tooMany = [](std::size_t n) { return n > std::size_t(Renderer::kMostLights); };
     if (tooMany(lights.directional.size()) || tooMany(lights.point.size()) ||
         tooMany(lights.spot.size()))
-        throw Error("the GPU view draws at most " + std::to_string(kMostLights) +
+        throw Error("the GPU view draws at most " + std::to_string(Renderer::kMostLights) +
                     " lights of each kind");
-    const bool pbr = scene.shading == ShadingModel::Pbr;
-    const bool flat = scene.shading == ShadingModel::Flat;
+}
 
-    s.upload_mesh(scene.mesh);
-    s.size_framebuffer(settings.width, settings.height);
-    glBindFramebuffer(GL_FRAMEBUFFER, s.framebuffer);
+}  // namespace
+
+void Renderer::Impl::clear(const Scene& scene, const RenderSettings& settings) {
+    size_framebuffer(settings.width, settings.height);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     glViewport(0, 0, settings.width, settings.height);
     glDisable(GL_DITHER);
     glDisable(GL_BLEND);
@@ -329,22 +338,23 @@ Image8 Renderer::render(const Scene& scene, const RenderSettings& settings) {
     glClearColor(scene.background.x, scene.background.y, scene.background.z, 1.0f);
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
 
-    const float aspect = float(settings.width) / float(settings.height);
-    const glm::mat4 clipFromWorld =
-        clip_from_view(scene.camera, aspect) * view_from_world(scene.camera);
-
-    // Stars first, where nothing is yet; the scene then covers them where it lies.
-    s.upload_stars(scene.stars);
+void Renderer::Impl::draw_stars(const StarField& field, const glm::mat4& clipFromWorld) {
+    upload_stars(field);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
-    if (s.starCount > 0) {
-        glUseProgram(s.starProgram);
-        Uniforms{s.starProgram}.set("uClipFromWorld", clipFromWorld);
-        glBindVertexArray(s.starArray);
-        glDrawArrays(GL_POINTS, 0, s.starCount);
-    }
+    if (starCount == 0) return;
+    glUseProgram(starProgram);
+    Uniforms{starProgram}.set("uClipFromWorld", clipFromWorld);
+    glBindVertexArray(starArray);
+    glDrawArrays(GL_POINTS, 0, starCount);
+}
 
+void Renderer::Impl::draw_mesh(const Scene& scene, const RenderSettings& settings,
+                               const FrameLights& lights, const glm::mat4& clipFromWorld) {
+    const bool pbr = scene.shading == ShadingModel::Pbr;
+    upload_mesh(scene.mesh);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     if (settings.backfaceCulling) {
@@ -352,9 +362,9 @@ Image8 Renderer::render(const Scene& scene, const RenderSettings& settings) {
         glCullFace(GL_BACK);
         glFrontFace(GL_CCW);
     }
-    const GLuint program = s.program(flat, !settings.perspectiveCorrect);
-    glUseProgram(program);
-    const Uniforms u{program};
+    const GLuint id = program(scene.shading == ShadingModel::Flat, !settings.perspectiveCorrect);
+    glUseProgram(id);
+    const Uniforms u{id};
     u.set("uClipFromWorld", clipFromWorld);
     u.set("uWorldFromObject", scene.worldFromObject);
     u.set("uWorldNormalFromObject",
@@ -368,15 +378,15 @@ Image8 Renderer::render(const Scene& scene, const RenderSettings& settings) {
     u.set("uTexture", 0);
     u.set("uMetallicRoughness", 1);
     const GLint wrap = settings.wrap == TextureWrap::Repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
-    glSamplerParameteri(s.sampler, GL_TEXTURE_WRAP_S, wrap);
-    glSamplerParameteri(s.sampler, GL_TEXTURE_WRAP_T, wrap);
-    glSamplerParameteri(s.sampler, GL_TEXTURE_MIN_FILTER, min_filter(settings.filter));
-    glSamplerParameteri(s.sampler, GL_TEXTURE_MAG_FILTER,
+    glSamplerParameteri(sampler, GL_TEXTURE_WRAP_S, wrap);
+    glSamplerParameteri(sampler, GL_TEXTURE_WRAP_T, wrap);
+    glSamplerParameteri(sampler, GL_TEXTURE_MIN_FILTER, min_filter(settings.filter));
+    glSamplerParameteri(sampler, GL_TEXTURE_MAG_FILTER,
                         settings.filter == TextureFilter::Nearest ? GL_NEAREST : GL_LINEAR);
-    glBindSampler(0, s.sampler);
-    glBindSampler(1, s.sampler);
+    glBindSampler(0, sampler);
+    glBindSampler(1, sampler);
 
-    glBindVertexArray(s.vertexArray);
+    glBindVertexArray(vertexArray);
     for (const MaterialGroup& group : scene.mesh->groups) {
         const Material m =
             apply_override(scene.mesh->materials[group.material], scene.materialOverride);
@@ -390,26 +400,27 @@ Image8 Renderer::render(const Scene& scene, const RenderSettings& settings) {
         u.set("uTextured", color && color->width > 0 ? 1 : 0);
         u.set("uHasMetallicRoughness", data && data->width > 0 ? 1 : 0);
         glActiveTexture(GL_TEXTURE0);
-        glBindTexture(GL_TEXTURE_2D, color && color->width > 0 ? s.texture(*color, pbr) : 0);
+        glBindTexture(GL_TEXTURE_2D, color && color->width > 0 ? texture(*color, pbr) : 0);
         glActiveTexture(GL_TEXTURE1);
-        glBindTexture(GL_TEXTURE_2D, data && data->width > 0 ? s.texture(*data, false) : 0);
+        glBindTexture(GL_TEXTURE_2D, data && data->width > 0 ? texture(*data, false) : 0);
         glDrawElements(GL_TRIANGLES, GLsizei(group.triangleCount * 3), GL_UNSIGNED_INT,
                        reinterpret_cast<const void*>(std::size_t(group.firstTriangle) * 3 *
                                                      sizeof(std::uint32_t)));
     }
     glBindVertexArray(0);
     glActiveTexture(GL_TEXTURE0);
+}
 
-    // Read back, bottom row first, into rows from the top.
-    Image8 image{settings.width, settings.height,
-                 std::vector<std::uint8_t>(4 * std::size_t(settings.width) * settings.height)};
+Image8 Renderer::Impl::read_back(int w, int h) {
+    // Bottom row first, into rows from the top.
+    Image8 image{w, h, std::vector<std::uint8_t>(4 * std::size_t(w) * std::size_t(h))};
     std::vector<std::uint8_t> rows(image.rgba.size());
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glReadPixels(0, 0, settings.width, settings.height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-    const std::size_t rowBytes = 4 * std::size_t(settings.width);
-    for (int y = 0; y < settings.height; ++y)
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+    const std::size_t rowBytes = 4 * std::size_t(w);
+    for (int y = 0; y < h; ++y)
         std::memcpy(&image.rgba[std::size_t(y) * rowBytes],
-                    &rows[std::size_t(settings.height - 1 - y) * rowBytes], rowBytes);
+                    &rows[std::size_t(h - 1 - y) * rowBytes], rowBytes);
     // Leave the state as a caller drawing its own window (the lab's ImGui) expects it.
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glBindSampler(0, 0);
@@ -419,13 +430,26 @@ Image8 Renderer::render(const Scene& scene, const RenderSettings& settings) {
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_CULL_FACE);
     const GLenum error = glGetError();
-    if (error != GL_NO_ERROR)
-        throw Error("GPU view: OpenGL error 0x" + [&] {
-            char hex[16];
-            std::snprintf(hex, sizeof hex, "%04X", error);
-            return std::string(hex);
-        }());
+    if (error != GL_NO_ERROR) {
+        char hex[16];
+        std::snprintf(hex, sizeof hex, "%04X", error);
+        throw Error(std::string("GPU view: OpenGL error 0x") + hex);
+    }
     return image;
+}
+
+Image8 Renderer::render(const Scene& scene, const RenderSettings& settings) {
+    Impl& s = *impl_;
+    const FrameLights lights = resolve_lights(scene.lights, settings.timeSeconds);
+    check_drawable(scene, settings, lights);
+    const float aspect = float(settings.width) / float(settings.height);
+    const glm::mat4 clipFromWorld =
+        clip_from_view(scene.camera, aspect) * view_from_world(scene.camera);
+    s.clear(scene, settings);
+    // Stars first, where nothing is yet; the scene then covers them where it lies.
+    s.draw_stars(scene.stars, clipFromWorld);
+    s.draw_mesh(scene, settings, lights, clipFromWorld);
+    return s.read_back(settings.width, settings.height);
 }
 
 std::string renderer_name() {
