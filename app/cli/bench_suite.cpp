@@ -139,7 +139,15 @@ void write_header(std::ostream& md, const json& results, bool quick) {
        << " threads unless stated).\n\n";
 }
 
-// The floor, the built-in scene, the meshes, and the cost against triangles and pixels.
+// A case's OpenGL time and CPU / OpenGL, as two more cells ("-" where not measured).
+std::string gl_cells(const json& r) {
+    if (!r.contains("opengl_ms")) return " | - | -";
+    const double cpu = r["median_ms"], gl = r["opengl_ms"];
+    return " | " + app::fixed(gl) + " | " + app::fixed(cpu / gl, 2);
+}
+
+// The floor, the built-in scene, the meshes, and the cost against triangles and pixels; the
+// OpenGL anchor beside each case it ran for.
 void write_tables(std::ostream& md, const json& results) {
     md << "## The floor: a frame in which nothing is drawn, and memset in the same process\n\n"
           "| case | empty frame | memset of its 8-bit image | memset of 16 B/px | frame / image "
@@ -164,9 +172,24 @@ void write_tables(std::ostream& md, const json& results) {
         }
         md << " | " << app::fixed(rss, 0) << " |\n";
     }
+    // The anchor at 720p: OpenGL's time per model, and the CPU's against it.
+    const auto at720 = [&](const char* model) -> const json& {
+        return find_case(results, "builtin", std::string("1280x720 ") + model);
+    };
+    if (at720("phong").contains("opengl_ms")) {
+        md << "| 1280x720 OpenGL";
+        for (const char* model : kModels) md << " | " << app::fixed(at720(model)["opengl_ms"]);
+        md << " | |\n| 1280x720 CPU / OpenGL";
+        for (const char* model : kModels)
+            md << " | "
+               << app::fixed(at720(model)["median_ms"].get<double>() /
+                                 at720(model)["opengl_ms"].get<double>(),
+                             2);
+        md << " | |\n";
+    }
     md << "\n## Meshes\n\n| case | triangles | median | min | max | vertex | setup | raster | peak "
-          "RSS MB |\n"
-          "|---|---|---|---|---|---|---|---|---|\n";
+          "RSS MB | OpenGL | CPU / OpenGL |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const json& r : results) {
         if (r["group"] != "sphere") continue;
         const json& st = r["stages_median_ms"];
@@ -174,12 +197,12 @@ void write_tables(std::ostream& md, const json& results) {
            << " | " << app::fixed(r["median_ms"]) << " | " << app::fixed(r["min_ms"]) << " | "
            << app::fixed(r["max_ms"]) << " | " << app::fixed(st["vertex"]) << " | "
            << app::fixed(st["setup"]) << " | " << app::fixed(st["raster"]) << " | "
-           << app::fixed(r["peak_rss_mb"], 0) << " |\n";
+           << app::fixed(r["peak_rss_mb"], 0) << gl_cells(r) << " |\n";
     }
     md << "\n## Cost against triangle count (sphere, 1280x720, Phong)\n\n"
           "| triangles | median ms | ms per million triangles | vertex | setup | raster | peak RSS "
-          "MB |\n"
-          "|---|---|---|---|---|---|---|\n";
+          "MB | OpenGL | CPU / OpenGL |\n"
+          "|---|---|---|---|---|---|---|---|---|\n";
     for (const json& r : results) {
         if (r["group"] != "triangles") continue;
         const double tris = double(r["triangles"].get<std::size_t>());
@@ -187,7 +210,8 @@ void write_tables(std::ostream& md, const json& results) {
         md << "| " << r["triangles"].get<std::size_t>() << " | " << app::fixed(r["median_ms"])
            << " | " << app::fixed(r["median_ms"].get<double>() / (tris / 1e6)) << " | "
            << app::fixed(st["vertex"]) << " | " << app::fixed(st["setup"]) << " | "
-           << app::fixed(st["raster"]) << " | " << app::fixed(r["peak_rss_mb"], 0) << " |\n";
+           << app::fixed(st["raster"]) << " | " << app::fixed(r["peak_rss_mb"], 0) << gl_cells(r)
+           << " |\n";
     }
     md << "\n## Cost against pixel count (built-in scene, Phong)\n\n"
           "| size | pixels | pixels shaded | median ms | ns per pixel |\n|---|---|---|---|---|\n";
@@ -200,26 +224,16 @@ void write_tables(std::ostream& md, const json& results) {
     }
 }
 
-// The CPU frame against OpenGL's on the same machine and scene, or why there is none.
+// Which OpenGL the anchor beside the cases ran on, or why there is none.
 void write_gl_anchor(std::ostream& md, const json& results, const std::string& noGl) {
-    md << "\n## Against OpenGL on this machine (bench --gl)\n\n";
+    md << "OpenGL anchor (bench --gl, the same scene and size, each frame read back): ";
     std::string name;
     for (const json& r : results)
         if (r.contains("opengl")) name = r["opengl"];
-    if (name.empty()) {
-        md << "Not measured: " << (noGl.empty() ? std::string("no case ran") : noGl) << ".\n";
-        return;
-    }
-    md << "OpenGL: " << name << ", the same scene and size, each frame read back.\n\n"
-       << "| case | CPU ms | OpenGL ms | CPU / OpenGL |\n|---|---|---|---|\n";
-    for (const json& r : results) {
-        if (!r.contains("opengl_ms")) continue;
-        const double cpu = r["median_ms"], gl = r["opengl_ms"];
-        md << "| " << r["group"].get<std::string>() << " " << r["name"].get<std::string>() << " | "
-           << app::fixed(cpu) << " | " << app::fixed(gl) << " | " << app::fixed(cpu / gl, 2)
-           << " |\n";
-    }
-    if (!noGl.empty()) md << "\nStopped early: " << noGl << "\n";
+    if (name.empty())
+        md << "not measured: " << (noGl.empty() ? std::string("no case ran") : noGl) << ".\n\n";
+    else
+        md << name << (noGl.empty() ? "" : "; stopped early: " + noGl) << ".\n\n";
 }
 
 struct Target {
@@ -330,8 +344,8 @@ int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
 
     std::ostringstream md;
     write_header(md, results, c.quick);
-    write_tables(md, results);
     write_gl_anchor(md, results, noGl);
+    write_tables(md, results);
     const json targets = write_targets(md, measure_targets(md, results));
 
     const std::string mdPath = c.outDir + "/report.md", jsonPath = c.outDir + "/report.json";
