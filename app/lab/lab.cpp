@@ -429,8 +429,8 @@ void Lab::take_finished_frame() {
     ++rateShownFrames_;
     if (frame.error.empty()) learn_budget_scale(frame);
     if (frame.thumbnailsVersion) shownThumbnailsVersion_ = frame.thumbnailsVersion;
-    // The GPU side of this frame's own job (a frame of an earlier job, drawn from another
-    // scene, gets none).
+    // The GPU side of this frame's own job (a frame of an earlier job, drawn from other scene
+    // or settings, gets none).
     if (frame.error.empty() && gpuSide_ && frame.version == gpuSideVersion_ &&
         frame.views[int(stone::View::Color)].width > 0)
         draw_gpu_side(frame);
@@ -467,13 +467,13 @@ void Lab::compare_with_gpu() {
 
 void Lab::draw_gpu_side(RenderedFrame& frame) {
     const stone::Image8& a = frame.views[int(stone::View::Color)];
-    CompareJob b = *gpuSide_;
-    b.settings.width = a.width;
-    b.settings.height = a.height;
+    stone::RenderSettings settings = gpuSide_->settings;
+    settings.width = a.width;
+    settings.height = a.height;
     try {
         if (!gpu_) gpu_ = std::make_unique<stone::gl::Renderer>();
         const double start = glfwGetTime();
-        frame.compareView = gpu_->render(b.scene, b.settings);
+        frame.compareView = gpu_->render(gpuSide_->scene, settings);
         frame.compareMs = (glfwGetTime() - start) * 1000.0;
     } catch (const std::exception& e) {
         status_ = std::string("GPU view: ") + e.what();
@@ -689,24 +689,25 @@ void Lab::draw_comparison(const Rect& viewport, ImDrawList* draw) {
                                                   : ("A: " + side_name(compareSides_[0])).c_str());
     if (haveB) {
         const stone::ImageError& e = shown_.compareError;
-        // The GPU side's mean FLIP: of the frame shown, or of an earlier one while it is
-        // computed (an animated scene changes every frame).
-        char flip[64] = "";
-        if (compareSides_[1].gpu && gpuFlip_ < 0.0)
-            std::snprintf(flip, sizeof flip, ", mean FLIP ...");
-        else if (compareSides_[1].gpu)
-            std::snprintf(flip, sizeof flip, ", mean FLIP %.4f%s", gpuFlip_,
-                          gpuFlipVersion_ == shown_.version ? "" : " (an earlier frame)");
+        const std::string flip = compareSides_[1].gpu ? ", mean FLIP " + gpu_flip_text() : "";
         char caption[240];
         std::snprintf(
             caption, sizeof caption,
             "A against B: PSNR %.1f dB, max %.0f/255, mean %.2f/255%s   (A %.1f ms, B %.1f "
             "ms; C: next mode)",
-            e.psnrDb, e.maxAbsError * 255.0, e.meanAbsError * 255.0, flip,
+            e.psnrDb, e.maxAbsError * 255.0, e.meanAbsError * 255.0, flip.c_str(),
             shown_.stats.times.totalMs, shown_.compareMs);
         draw->AddText(ImVec2(viewport.x + px(6), viewport.y + viewport.h - line), white, caption);
     }
     draw_overlays(shown);
+}
+
+std::string Lab::gpu_flip_text() const {
+    if (gpuFlip_ < 0.0) return "...";
+    char text[48];
+    std::snprintf(text, sizeof text, "%.4f%s", gpuFlip_,
+                  gpuFlipVersion_ == shown_.version ? "" : " (an earlier frame)");
+    return text;
 }
 
 void Lab::draw_gpu_view(const Rect& viewport, ImDrawList* draw) {
@@ -727,14 +728,11 @@ void Lab::draw_gpu_view(const Rect& viewport, ImDrawList* draw) {
                   ("GPU view: " + side_name({scene_.shading, -1, true})).c_str());
     if (have) {
         const stone::ImageError& e = shown_.compareError;
-        char flip[64];
-        std::snprintf(flip, sizeof flip, gpuFlip_ < 0.0 ? "..." : "%.4f%s", gpuFlip_,
-                      gpuFlipVersion_ == shown_.version ? "" : " (an earlier frame)");
         char caption[240];
         std::snprintf(caption, sizeof caption,
                       "against the CPU: PSNR %.1f dB, max %.0f/255, mean FLIP %s   (GPU %.1f ms; "
                       "V: their difference)",
-                      e.psnrDb, e.maxAbsError * 255.0, flip, shown_.compareMs);
+                      e.psnrDb, e.maxAbsError * 255.0, gpu_flip_text().c_str(), shown_.compareMs);
         draw->AddText(ImVec2(viewport.x + px(6), viewport.y + viewport.h - line), white, caption);
     }
     draw_overlays(shown);
@@ -1183,8 +1181,7 @@ void Lab::write_screenshot(const std::string& path) {
                             {"ms", {shown_.stats.times.totalMs, shown_.compareMs}}};
         if (compareSides_[1].gpu) {
             state["compare"]["opengl"] = stone::gl::renderer_name();
-            if (gpuFlip_ >= 0.0 && gpuFlipVersion_ == shown_.version)
-                state["compare"]["mean_flip"] = gpuFlip_;
+            if (shown_flip_known()) state["compare"]["mean_flip"] = gpuFlip_;
         }
     }
     if (compare_ == Compare::Off && gpu_drawn() && shown_.compared) {
@@ -1192,8 +1189,7 @@ void Lab::write_screenshot(const std::string& path) {
                              {"psnr_db", shown_.compareError.psnrDb},
                              {"max_error", shown_.compareError.maxAbsError},
                              {"ms", shown_.compareMs}};
-        if (gpuFlip_ >= 0.0 && gpuFlipVersion_ == shown_.version)
-            state["gpu_view"]["mean_flip"] = gpuFlip_;
+        if (shown_flip_known()) state["gpu_view"]["mean_flip"] = gpuFlip_;
     }
     if (cullingGain_)
         state["culling_gain"] = {{"on_ms", cullingGain_->onMs},

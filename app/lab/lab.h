@@ -130,6 +130,11 @@ class Lab {
     // The main viewport showing the GPU view (mainView_ kGpuView), its error against the CPU's
     // picture in the caption.
     void draw_gpu_view(const Rect& viewport, ImDrawList* draw);
+    // The GPU side's mean FLIP for a caption: of the frame shown, of an earlier one while the
+    // shown one's is computed (an animated scene changes every frame), or "..." before any.
+    std::string gpu_flip_text() const;
+    // Whether gpuFlip_ is the frame shown's (what the screenshot state reports).
+    bool shown_flip_known() const { return gpuFlip_ >= 0.0 && gpuFlipVersion_ == shown_.version; }
     // The inspected pixel's mark and its vectors (N, V, and each light's L, H, R) with their dot
     // products; the mesh's face and vertex normals where asked for.
     void draw_teaching_overlays(const Rect& shown, ImDrawList* draw,

@@ -93,8 +93,8 @@ const char* shading_formula(stone::ShadingModel model) {
     return "";
 }
 
-// A view chooser listing the views in pipeline order, each with its stage.
-// The views in pipeline order; `withGpu`, the GPU view after them (the main view's list).
+// A view chooser listing the views in pipeline order, each with its stage; with `withGpu`
+// (the main view's list), the GPU view after them.
 bool view_combo(const char* label, int& view, bool withGpu = false) {
     bool changed = false;
     const std::string shown = view == kGpuView ? kGpuViewLabel : view_label(stone::View(view));
