@@ -74,13 +74,9 @@ struct Uniforms {
     void set(const char* name, const glm::mat3& m) const {
         glUniformMatrix3fv(at(name), 1, GL_FALSE, glm::value_ptr(m));
     }
-    void set_at(const std::string& name, std::size_t i, int v) const {
-        set((name + "[" + std::to_string(i) + "]").c_str(), v);
-    }
-    void set_at(const std::string& name, std::size_t i, float v) const {
-        set((name + "[" + std::to_string(i) + "]").c_str(), v);
-    }
-    void set_at(const std::string& name, std::size_t i, glm::vec3 v) const {
+    // Element i of the uniform array `name`.
+    template <typename T>
+    void set_at(const std::string& name, std::size_t i, T v) const {
         set((name + "[" + std::to_string(i) + "]").c_str(), v);
     }
 };
