@@ -478,7 +478,6 @@ void Renderer::Impl::set_up_and_bin(const Scene& scene, const FrameUniforms& u,
 }
 
 void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
-    const Clock::time_point jobStart = Clock::now();
     const TileGrid& grid = pass.grid;
     const int place = job / grid.bands;  // the tile's place, tiles numbered column by column
     const int tile = (place % grid.tilesY) * grid.tilesX + place / grid.tilesY;
@@ -494,6 +493,9 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
     const std::vector<PlacedStar>& starsHere = tileStars[std::size_t(tile)];
     bool empty = starsHere.empty() && !pass.wholeTiles;  // background only: no span to draw
     for (int c = 0; c < grid.chunks && empty; ++c) empty = bins[c][tile].empty();
+    // An empty job costs its fill alone, about the same for each: it is left untimed (cost 0),
+    // since reading the clock costs a good share of that fill.
+    const Clock::time_point jobStart = empty ? Clock::time_point() : Clock::now();
     if (!empty) {
         tileScratch.drawn.prepare(visibility, pass.buffers);
         if (pass.wholeTiles) visibility.cover_all();
@@ -517,6 +519,7 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
     // Resolve: the tile's pixels into every image asked for, while they are in cache.
     PixelRect pixels = pixels_of(tileScratch.drawn, x0, y0, x1, y1, visibility.row_stride(),
                                  pass.u.background, &visibility);
+    pixels.blank = empty;
     if (pass.binsWanted) {
         pixels.binned = true;
         pixels.binShare = pass.mostBinned
@@ -533,7 +536,7 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
             resolve_rect(pixels, pass.format, View(v), pass.frame.thumbnails[v],
                          jobThumbnailDepth[job]);
     }
-    nextJobCost[std::size_t(job)] = float(ms_since(jobStart));
+    if (!empty) nextJobCost[std::size_t(job)] = float(ms_since(jobStart));
 }
 
 void Renderer::Impl::finish_depth_views(const FrameRequest& request, Frame& frame,

@@ -86,19 +86,35 @@ int first_sampling(int p, int frame, int out) {
     return o;
 }
 
+// `n` words of `word` from `out`, in blocks of a known length: a row of background is most of a
+// sparse frame, and a fill of unknown length spends longer on its bounds and alignment than on
+// its stores.
+inline void fill_words(std::uint32_t* out, int n, std::uint32_t word) {
+    constexpr int kBlock = 16;
+    for (; n >= kBlock; n -= kBlock, out += kBlock) std::fill_n(out, kBlock, word);
+    std::fill_n(out, n, word);
+}
+
 // The full-size colour view: where rows hold values, display values packed eight pixels at a
 // time or linear ones sRGB-encoded; the background elsewhere. (Streaming stores past the caches
 // were tried here: no faster on the scenes, and slower on an empty frame, whose image stays in
 // the cache.)
 STONE_PACKET_CLONES void resolve_colors(const PixelRect& r, bool linear, Image8& image) {
     const std::uint32_t background = linear ? srgb_rgba(r.background) : rgba(r.background);
+    if (r.blank) {
+        for (int y = r.y0; y < r.y1; ++y)
+            fill_words(reinterpret_cast<std::uint32_t*>(
+                           &image.rgba[4 * (std::size_t(y) * std::size_t(image.width) + r.x0)]),
+                       r.x1 - r.x0, background);
+        return;
+    }
     for (int y = r.y0; y < r.y1; ++y) {
         std::uint32_t* row = reinterpret_cast<std::uint32_t*>(
             &image.rgba[4 * (std::size_t(y) * std::size_t(image.width))]);
         const glm::vec3* color = &r.color[std::size_t(y - r.y0) * r.stride];
         const int begin = r.spanBegin ? std::clamp(r.spanBegin[y - r.y0], r.x0, r.x1) : r.x0;
         const int end = r.spanBegin ? std::clamp(r.spanEnd[y - r.y0], begin, r.x1) : r.x1;
-        std::fill(row + r.x0, row + begin, background);
+        fill_words(row + r.x0, begin - r.x0, background);
         int x = begin;
         if (linear) {
             for (; x < end; ++x) row[x] = srgb_rgba(color[x - r.x0]);
@@ -106,7 +122,7 @@ STONE_PACKET_CLONES void resolve_colors(const PixelRect& r, bool linear, Image8&
             for (; x + kLanes <= end; x += kLanes) put_lanes(row + x, &color[x - r.x0]);
             for (; x < end; ++x) row[x] = rgba(color[x - r.x0]);
         }
-        std::fill(row + end, row + r.x1, background);
+        fill_words(row + end, r.x1 - end, background);
     }
 }
 

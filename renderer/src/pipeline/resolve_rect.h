@@ -38,6 +38,7 @@ struct PixelRect {
     const std::int32_t* spanBegin = nullptr;
     const std::int32_t* spanEnd = nullptr;
     glm::vec3 background{0.0f};
+    bool blank = false;  // every pixel is background (what the spans say, known without them)
     // The binning view's value for the whole rectangle (one tile): its triangles as a share of
     // the most any tile of the frame holds.
     bool binned = false;  // false: no binning view (a Framebuffer holds none)
