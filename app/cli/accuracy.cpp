@@ -139,6 +139,9 @@ struct Result {
     // the judgement.
     stone::LadderPoint ladder;
     std::vector<double> roundMs;
+    // Balanced's time over this rung's in each round (the two ran within a few milliseconds of
+    // each other, so a slow spell of the host touches both): median and 25th-75th percentile.
+    double speedUp = 0.0, speedUpP25 = 0.0, speedUpP75 = 0.0;
     stone::ImageError error;
     double flipMean = 0.0;
     std::string reference;
@@ -233,25 +236,46 @@ std::vector<Prepared> measure_errors(const NamedScene& named, const stone::Rende
     return prepared;
 }
 
-// Timing, interleaved: every round runs each rung in turn, one untimed frame (the other rungs
-// have pushed its data out of the caches) then `frames` frames, so a slow spell of the host falls
-// on every rung alike; a round's figure is its frames' median, a rung's the median of its rounds
-// with their 25th and 75th percentiles. `timed` are the rungs' Results.
+// Untimed frames a rung draws before its timed ones in each round: for at least this long (and
+// at least one). One frame of a 0.1 ms rung did not bring its data back into the caches and its
+// pool's thread, asleep since the last round, back to speed: the fast rung's first timed frames
+// then took up to 4x its others.
+constexpr double kWarmUpMs = 2.0;
+
+// Timing, interleaved: every round runs each rung in turn, untimed frames (the other rungs have
+// pushed its data out of the caches) then `frames` frames, so a slow spell of the host falls on
+// every rung alike; a round's figure is its frames' median, a rung's the median of its rounds
+// with their 25th and 75th percentiles, and its speed-up the same of balanced's round figure
+// over its own. `timed` are the rungs' Results.
 void time_rungs(std::vector<Prepared>& prepared, int frames, int rounds, Result* timed) {
+    using Clock = std::chrono::steady_clock;
     for (int round = 0; round < rounds; ++round)
         for (std::size_t i = 0; i < prepared.size(); ++i) {
             Prepared& p = prepared[i];
+            const Clock::time_point warm = Clock::now();
+            do p.renderer->render(p.scene, p.settings, {}, p.frame);
+            while (std::chrono::duration<double, std::milli>(Clock::now() - warm).count() <
+                   kWarmUpMs);
             std::vector<double> ms;
-            p.renderer->render(p.scene, p.settings, {}, p.frame);  // the rung's data back in cache
             for (int f = 0; f < frames; ++f)
                 ms.push_back(p.renderer->render(p.scene, p.settings, {}, p.frame).times.totalMs);
             timed[i].roundMs.push_back(stone::quantile(ms, 0.5));
         }
+    const Result* balanced = nullptr;
+    for (std::size_t i = 0; i < prepared.size(); ++i)
+        if (timed[i].ladder.name == "balanced") balanced = &timed[i];
     for (std::size_t i = 0; i < prepared.size(); ++i) {
         Result& r = timed[i];
         r.ladder.medianMs = stone::quantile(r.roundMs, 0.5);
         r.ladder.p25Ms = stone::quantile(r.roundMs, 0.25);
         r.ladder.p75Ms = stone::quantile(r.roundMs, 0.75);
+        if (!balanced) continue;
+        std::vector<double> ratios;
+        for (std::size_t k = 0; k < r.roundMs.size(); ++k)
+            ratios.push_back(balanced->roundMs[k] / r.roundMs[k]);
+        r.speedUp = stone::quantile(ratios, 0.5);
+        r.speedUpP25 = stone::quantile(ratios, 0.25);
+        r.speedUpP75 = stone::quantile(ratios, 0.75);
     }
 }
 
@@ -289,6 +313,8 @@ json result_json(const Result& r) {
         {"dominated_by", r.ladder.dominatedBy.empty() ? json(nullptr) : json(r.ladder.dominatedBy)},
         {"within_noise_of",
          r.ladder.withinNoiseOf.empty() ? json(nullptr) : json(r.ladder.withinNoiseOf)}};
+    row["speedup_vs_balanced"] = {
+        {"median", r.speedUp}, {"p25", r.speedUpP25}, {"p75", r.speedUpP75}};
     row["psnr_db"] = std::isinf(r.error.psnrDb) ? json(nullptr) : json(r.error.psnrDb);
     row["flip_mean_vs_supersampled"] = r.ladder.error < 0 ? json(nullptr) : json(r.ladder.error);
     return row;
@@ -304,7 +330,9 @@ std::string report_markdown(const app::AccuracyCommand& c, const std::vector<Nam
           "cache) and "
        << c.frames
        << " timed frames; a rung's time is the median of its rounds' medians, its interval "
-          "the 25th to 75th percentile of the rounds. Errors against the reference renderer "
+          "the 25th to 75th percentile of the rounds; its speed-up is balanced's time over "
+          "its own in each round (median, 25th-75th percentile), a ratio of two rungs timed "
+          "milliseconds apart. Errors against the reference renderer "
           "(double precision; `1x` one sample per pixel centre, `4x4` supersampled, `pbr 1x` the "
           "physically based model). \"FLIP vs 4x4\" scores every Blinn-Phong rung against the "
           "supersampled reference, so aliasing counts. A rung is dominated when another is "
@@ -314,8 +342,9 @@ std::string report_markdown(const app::AccuracyCommand& c, const std::vector<Nam
           "Heatmaps: `<scene>-<rung>-flip.png` (magma, with its colour bar).\n";
     for (const NamedScene& named : scenes) {
         md << "\n## " << named.name << "\n\n"
-           << "| rung | median ms | interval ms | PSNR dB | max error | mean FLIP | FLIP vs 4x4 | "
-              "reference | note |\n|---|---:|---:|---:|---:|---:|---:|---|---|\n";
+           << "| rung | median ms | interval ms | speed-up | PSNR dB | max error | mean FLIP | "
+              "FLIP vs 4x4 | reference | note |\n|---|---:|---:|---:|---:|---:|---:|---:|---|---|"
+              "\n";
         for (const Result& r : results) {
             if (r.scene != named.name) continue;
             const std::string psnr =
@@ -329,8 +358,9 @@ std::string report_markdown(const app::AccuracyCommand& c, const std::vector<Nam
                         r.ladder.withinNoiseOf;
             md << "| " << r.ladder.name << " | " << app::fixed(r.ladder.medianMs, 2) << " | "
                << app::fixed(r.ladder.p25Ms, 2) << "-" << app::fixed(r.ladder.p75Ms, 2) << " | "
-               << psnr << " | " << app::fixed(r.error.maxAbsError, 4) << " | "
-               << app::fixed(r.flipMean, 5) << " | "
+               << app::fixed(r.speedUp, 2) << "x (" << app::fixed(r.speedUpP25, 2) << "-"
+               << app::fixed(r.speedUpP75, 2) << ") | " << psnr << " | "
+               << app::fixed(r.error.maxAbsError, 4) << " | " << app::fixed(r.flipMean, 5) << " | "
                << (r.ladder.error < 0 ? "-" : app::fixed(r.ladder.error, 5)) << " | " << r.reference
                << " | " << note << " |\n";
         }

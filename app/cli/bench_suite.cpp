@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "format.h"
 #include "stone/assets/file_io.h"
@@ -137,6 +138,19 @@ void write_header(std::ostream& md, const json& results, bool quick) {
        << " after warm-up, in ms per whole frame (up to the 8-bit image), on this machine ("
        << find_case(results, "builtin", "1280x720 phong")["threads"].get<int>()
        << " threads unless stated).\n\n";
+    // The host may move its CPUs between dies while the suite runs: the range shows it.
+    std::vector<double> trips;
+    for (const json& r : results)
+        if (r.contains("core_round_trip_ns") && r["core_round_trip_ns"].get<double>() > 0.0)
+            trips.push_back(r["core_round_trip_ns"]);
+    std::sort(trips.begin(), trips.end());
+    if (trips.empty())
+        md << "Core-to-core round trip: not measured (one CPU).\n\n";
+    else
+        md << "Core-to-core round trip (two threads passing a cache line, each case's run): "
+           << app::fixed(trips[trips.size() / 2], 0) << " ns median, "
+           << app::fixed(trips.front(), 0) << "-" << app::fixed(trips.back(), 0)
+           << " ns. Two-thread figures gain less from the second thread the longer it is.\n\n";
 }
 
 // A case's OpenGL time and CPU / OpenGL, as two more cells ("-" where not measured).

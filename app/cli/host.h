@@ -1,5 +1,5 @@
-// Where a benchmark ran: the CPU, the compiler that built this binary, and a bandwidth probe
-// timed in the same process, so every figure carries its own floor.
+// Where a benchmark ran: the CPU, the compiler that built this binary, a bandwidth probe and a
+// core-to-core latency probe timed in the same process, so every figure carries its own floor.
 #pragma once
 
 #include <cstddef>
@@ -18,5 +18,11 @@ Host host();
 // Median milliseconds of memset over a buffer of `bytes` (written once beforehand, so page
 // faults are not counted), over `repeats` runs.
 double memset_ms(std::size_t bytes, int repeats = 31);
+
+// Median nanoseconds for two threads to hand one cache line there and back, over batches of
+// round trips: what each hand-over between the renderer's threads costs at least (a virtual
+// machine's two CPUs may share a core's caches or sit on different dies, and the host may move
+// them). 0 when the machine runs one thread at a time or the other thread does not answer.
+double core_round_trip_ns();
 
 }  // namespace app

@@ -549,12 +549,14 @@ int run_bench(const BenchCommand& c) {
     const std::size_t pixels = std::size_t(settings.width) * std::size_t(settings.height);
     const double memsetImage = app::memset_ms(4 * pixels),
                  memsetFloats = app::memset_ms(16 * pixels);
+    const double roundTripNs = app::core_round_trip_ns();
     if (asJson) {
         const nlohmann::json j = {{"median_ms", median(total)},
                                   {"cpu", host.cpu},
                                   {"vendor", host.vendor},
                                   {"compiler", host.compiler},
                                   {"memset_ms", {{"image", memsetImage}, {"floats", memsetFloats}}},
+                                  {"core_round_trip_ns", roundTripNs},
                                   {"min_ms", minMs},
                                   {"max_ms", maxMs},
                                   {"frames", frames},
@@ -585,6 +587,9 @@ int run_bench(const BenchCommand& c) {
         "frame / image memset %.1fx\n",
         4e-6 * double(pixels), memsetImage, 16e-6 * double(pixels), memsetFloats,
         median(total) / memsetImage);
+    if (roundTripNs > 0.0)
+        std::printf("core-to-core round trip %.0f ns (two threads passing a cache line)\n",
+                    roundTripNs);
     std::printf("stages (median ms): vertex %.3f  setup %.3f  raster %.3f  stars %.3f\n",
                 median(vertex), median(setup), median(raster), median(stars));
     std::printf("peak RSS %.0f MB\n", peak_rss_mb());

@@ -276,15 +276,19 @@ TEST(Cli, BenchPrintsTheDocumentedJson) {
     const CliResult r = run("bench --size 160x90 --frames 3 --warmup 1 --threads 2 --json");
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    for (const char* key :
-         {"median_ms", "min_ms", "max_ms", "frames", "threads", "triangles", "size",
-          "stages_median_ms", "peak_rss_mb", "cpu", "vendor", "compiler", "memset_ms"})
+    for (const char* key : {"median_ms", "min_ms", "max_ms", "frames", "threads", "triangles",
+                            "size", "stages_median_ms", "peak_rss_mb", "cpu", "vendor", "compiler",
+                            "memset_ms", "core_round_trip_ns"})
         EXPECT_TRUE(j.contains(key)) << key;
     EXPECT_NE(j["cpu"].get<std::string>().find("family"), std::string::npos) << j["cpu"];
     EXPECT_NE(j["compiler"].get<std::string>(), "unknown");
     // The floor is timed: 16 bytes a pixel cost more than the 4 of the 8-bit image.
     EXPECT_GT(j["memset_ms"]["image"].get<double>(), 0.0);
     EXPECT_GT(j["memset_ms"]["floats"].get<double>(), j["memset_ms"]["image"].get<double>());
+    // A cache line between two CPUs takes tens to hundreds of nanoseconds each way; 0 says the
+    // probe got no answer (one CPU, or the other thread starved by a busy machine).
+    const double trip = j["core_round_trip_ns"];
+    EXPECT_TRUE(trip == 0.0 || (trip > 10.0 && trip < 1e7)) << trip;
     EXPECT_EQ(j["frames"], 3);
     EXPECT_EQ(j["threads"], 2);
     EXPECT_EQ(j["triangles"], 1132);
@@ -452,8 +456,16 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
         const std::string stem =
             dir.file(rung["scene"].get<std::string>() + "-" + rung["name"].get<std::string>());
         EXPECT_TRUE(std::filesystem::exists(stem + "-flip.png")) << stem;
+        // The speed-up is balanced's time over this rung's, round by round.
+        const nlohmann::json& up = rung["speedup_vs_balanced"];
+        EXPECT_LE(up["p25"].get<double>(), up["median"].get<double>());
+        EXPECT_LE(up["median"].get<double>(), up["p75"].get<double>());
+        if (rung["name"] == "balanced") {
+            EXPECT_EQ(up["median"].get<double>(), 1.0);
+        }
         if (rung["name"] == "exact") {
             ++exact;
+            EXPECT_LT(up["p75"].get<double>(), 1.0);  // 16 samples a pixel
             EXPECT_TRUE(rung["psnr_db"].is_null() || rung["psnr_db"].get<double>() >= 48.0);
             EXPECT_LE(rung["flip_mean"].get<double>(), 0.01);
         }
@@ -486,6 +498,8 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
     const std::string md = stone::test::read_file(dir.file("accuracy.md"));
     EXPECT_NE(md.find("| gouraud |"), std::string::npos);
     EXPECT_NE(md.find("| scale-25% |"), std::string::npos);
+    EXPECT_NE(md.find("| balanced | "), std::string::npos);
+    EXPECT_NE(md.find(" | 1.00x (1.00-1.00) | "), std::string::npos);
 }
 
 TEST(Cli, PresetsAndLadderOptionsRender) {
