@@ -138,10 +138,7 @@ struct Result {
     // rounds), FLIP against the 4x4 reference (< 0: not comparable, another shading model) and
     // the judgement.
     stone::LadderPoint ladder;
-    std::vector<double> roundMs;
-    // Balanced's time over this rung's in each round (the two ran within a few milliseconds of
-    // each other, so a slow spell of the host touches both): median and 25th-75th percentile.
-    double speedUp = 0.0, speedUpP25 = 0.0, speedUpP75 = 0.0;
+    stone::SpeedUp speedUp;  // on balanced
     stone::ImageError error;
     double flipMean = 0.0;
     std::string reference;
@@ -185,20 +182,13 @@ stone::Image8 with_color_bar(const stone::Image8& heatmap) {
     return out;
 }
 
-// A rung ready to time: its own renderer and frame (their buffers stay allocated between
-// rounds), scene and settings.
-struct Prepared {
-    stone::Scene scene;
-    stone::RenderSettings settings;
-    std::unique_ptr<stone::Renderer> renderer;
-    stone::Frame frame;
-};
-
 // The scene's references, then each rung's image and errors against them (images and heatmaps
-// written to outDir); appends one Result a rung and returns the rungs ready to time.
-std::vector<Prepared> measure_errors(const NamedScene& named, const stone::RenderSettings& base,
-                                     const std::vector<Rung>& rungs, const std::string& outDir,
-                                     std::vector<Result>& results) {
+// written to outDir); appends one Result a rung and returns the rungs ready to time, each with
+// its own renderer (its buffers stay allocated between rounds), held in `renderers`.
+std::vector<stone::TimedRung> measure_errors(
+    const NamedScene& named, const stone::RenderSettings& base, const std::vector<Rung>& rungs,
+    const std::string& outDir, std::vector<Result>& results,
+    std::vector<std::unique_ptr<stone::Renderer>>& renderers) {
     std::fprintf(stderr, "accuracy: %s references\n", named.name.c_str());
     stone::Scene blinn = named.scene;
     blinn.shading = stone::ShadingModel::Phong;
@@ -210,10 +200,11 @@ std::vector<Prepared> measure_errors(const NamedScene& named, const stone::Rende
     stone::write_png(outDir + "/" + named.name + "-reference.png", ref1);
     stone::write_png(outDir + "/" + named.name + "-reference-4x4.png", ref4);
 
-    std::vector<Prepared> prepared;
+    std::vector<stone::TimedRung> prepared;
     for (const Rung& rung : rungs) {
         std::fprintf(stderr, "accuracy: %s %s\n", named.name.c_str(), rung.name.c_str());
-        Prepared p{named.scene, base, std::make_unique<stone::Renderer>(), {}};
+        stone::TimedRung p{renderers.emplace_back(std::make_unique<stone::Renderer>()).get(),
+                           named.scene, base};
         rung.apply(p.scene, p.settings);
         const bool isPbr = p.scene.shading == stone::ShadingModel::Pbr;
         const bool super = p.settings.supersample > 1;
@@ -236,46 +227,20 @@ std::vector<Prepared> measure_errors(const NamedScene& named, const stone::Rende
     return prepared;
 }
 
-// Untimed frames a rung draws before its timed ones in each round: for at least this long (and
-// at least one). One frame of a 0.1 ms rung did not bring its data back into the caches and its
-// pool's thread, asleep since the last round, back to speed: the fast rung's first timed frames
-// then took up to 4x its others.
-constexpr double kWarmUpMs = 2.0;
-
-// Timing, interleaved: every round runs each rung in turn, untimed frames (the other rungs have
-// pushed its data out of the caches) then `frames` frames, so a slow spell of the host falls on
-// every rung alike; a round's figure is its frames' median, a rung's the median of its rounds
-// with their 25th and 75th percentiles, and its speed-up the same of balanced's round figure
-// over its own. `timed` are the rungs' Results.
-void time_rungs(std::vector<Prepared>& prepared, int frames, int rounds, Result* timed) {
-    using Clock = std::chrono::steady_clock;
-    for (int round = 0; round < rounds; ++round)
-        for (std::size_t i = 0; i < prepared.size(); ++i) {
-            Prepared& p = prepared[i];
-            const Clock::time_point warm = Clock::now();
-            do p.renderer->render(p.scene, p.settings, {}, p.frame);
-            while (std::chrono::duration<double, std::milli>(Clock::now() - warm).count() <
-                   kWarmUpMs);
-            std::vector<double> ms;
-            for (int f = 0; f < frames; ++f)
-                ms.push_back(p.renderer->render(p.scene, p.settings, {}, p.frame).times.totalMs);
-            timed[i].roundMs.push_back(stone::quantile(ms, 0.5));
-        }
-    const Result* balanced = nullptr;
-    for (std::size_t i = 0; i < prepared.size(); ++i)
-        if (timed[i].ladder.name == "balanced") balanced = &timed[i];
-    for (std::size_t i = 0; i < prepared.size(); ++i) {
+// Timing, interleaved (stone::time_interleaved): a rung's time is the median of its rounds with
+// their 25th and 75th percentiles, and its speed-up balanced's round figures over its own.
+// `timed` are the rungs' Results.
+void time_rungs(const std::vector<stone::TimedRung>& rungs, int frames, int rounds, Result* timed) {
+    const std::vector<std::vector<double>> figures = stone::time_interleaved(rungs, frames, rounds);
+    const std::vector<double>* balanced = nullptr;
+    for (std::size_t i = 0; i < rungs.size(); ++i)
+        if (timed[i].ladder.name == "balanced") balanced = &figures[i];
+    for (std::size_t i = 0; i < rungs.size(); ++i) {
         Result& r = timed[i];
-        r.ladder.medianMs = stone::quantile(r.roundMs, 0.5);
-        r.ladder.p25Ms = stone::quantile(r.roundMs, 0.25);
-        r.ladder.p75Ms = stone::quantile(r.roundMs, 0.75);
-        if (!balanced) continue;
-        std::vector<double> ratios;
-        for (std::size_t k = 0; k < r.roundMs.size(); ++k)
-            ratios.push_back(balanced->roundMs[k] / r.roundMs[k]);
-        r.speedUp = stone::quantile(ratios, 0.5);
-        r.speedUpP25 = stone::quantile(ratios, 0.25);
-        r.speedUpP75 = stone::quantile(ratios, 0.75);
+        r.ladder.medianMs = stone::quantile(figures[i], 0.5);
+        r.ladder.p25Ms = stone::quantile(figures[i], 0.25);
+        r.ladder.p75Ms = stone::quantile(figures[i], 0.75);
+        if (balanced) r.speedUp = stone::speed_up(*balanced, figures[i]);
     }
 }
 
@@ -288,7 +253,9 @@ void measure_scene(const NamedScene& named, const app::AccuracyCommand& c,
     base.threads = c.threads;
     base.timeSeconds = 2.0f;  // the pulse at its widest
     const std::size_t first = results.size();
-    std::vector<Prepared> prepared = measure_errors(named, base, rungs, c.outDir, results);
+    std::vector<std::unique_ptr<stone::Renderer>> renderers;
+    const std::vector<stone::TimedRung> prepared =
+        measure_errors(named, base, rungs, c.outDir, results, renderers);
     std::fprintf(stderr, "accuracy: %s timing, %d rounds\n", named.name.c_str(), c.rounds);
     time_rungs(prepared, c.frames, c.rounds, &results[first]);
     judge(results, first);
@@ -314,7 +281,7 @@ json result_json(const Result& r) {
         {"within_noise_of",
          r.ladder.withinNoiseOf.empty() ? json(nullptr) : json(r.ladder.withinNoiseOf)}};
     row["speedup_vs_balanced"] = {
-        {"median", r.speedUp}, {"p25", r.speedUpP25}, {"p75", r.speedUpP75}};
+        {"median", r.speedUp.median}, {"p25", r.speedUp.p25}, {"p75", r.speedUp.p75}};
     row["psnr_db"] = std::isinf(r.error.psnrDb) ? json(nullptr) : json(r.error.psnrDb);
     row["flip_mean_vs_supersampled"] = r.ladder.error < 0 ? json(nullptr) : json(r.ladder.error);
     return row;
@@ -358,8 +325,8 @@ std::string report_markdown(const app::AccuracyCommand& c, const std::vector<Nam
                         r.ladder.withinNoiseOf;
             md << "| " << r.ladder.name << " | " << app::fixed(r.ladder.medianMs, 2) << " | "
                << app::fixed(r.ladder.p25Ms, 2) << "-" << app::fixed(r.ladder.p75Ms, 2) << " | "
-               << app::fixed(r.speedUp, 2) << "x (" << app::fixed(r.speedUpP25, 2) << "-"
-               << app::fixed(r.speedUpP75, 2) << ") | " << psnr << " | "
+               << app::fixed(r.speedUp.median, 2) << "x (" << app::fixed(r.speedUp.p25, 2) << "-"
+               << app::fixed(r.speedUp.p75, 2) << ") | " << psnr << " | "
                << app::fixed(r.error.maxAbsError, 4) << " | " << app::fixed(r.flipMean, 5) << " | "
                << (r.ladder.error < 0 ? "-" : app::fixed(r.ladder.error, 5)) << " | " << r.reference
                << " | " << note << " |\n";

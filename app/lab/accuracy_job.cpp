@@ -13,7 +13,7 @@ namespace lab {
 
 namespace {
 
-constexpr int kRounds = 7;  // timing rounds, each one frame of every rung in turn
+constexpr int kRounds = 7;  // timing rounds, each one timed frame of every rung in turn
 
 AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float meshShare,
                        float timeSeconds, int w, int h) {
@@ -42,23 +42,24 @@ AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float
             r.scene.stars.enabled = false;  // as measure_rung draws it (the reference has none)
             const stone::RungMeasurement m = stone::measure_rung(
                 renderer, r.scene, r.settings, 1, stone::reference_for(r.scene, r.settings));
-            result.rows.push_back({r.name, 0.0, std::min(m.error.psnrDb, 999.0), m.flip.mean});
+            result.rows.push_back({r.name, 0.0, 0.0, std::min(m.error.psnrDb, 999.0), m.flip.mean});
             if (points.empty()) result.heatmap = stone::flip_heatmap(m.flip);
             stone::LadderPoint& p = points.emplace_back();
             p.name = r.name;
             p.error = m.flip.mean;
         }
         // Interleaved, so a change in the host's speed touches every rung alike.
-        std::vector<std::vector<double>> ms(rungs.size());
-        stone::Frame frame;
-        for (int round = 0; round < kRounds; ++round)
-            for (std::size_t i = 0; i < rungs.size(); ++i)
-                ms[i].push_back(
-                    renderer.render(rungs[i].scene, rungs[i].settings, {}, frame).times.totalMs);
+        std::vector<stone::TimedRung> timed;
+        for (const Rung& r : rungs) timed.push_back({&renderer, r.scene, r.settings});
+        const std::vector<std::vector<double>> ms = stone::time_interleaved(timed, 1, kRounds);
+        std::size_t balanced = 0;
+        for (std::size_t i = 0; i < rungs.size(); ++i)
+            if (rungs[i].name == "balanced") balanced = i;
         for (std::size_t i = 0; i < rungs.size(); ++i) {
             points[i].medianMs = result.rows[i].ms = stone::quantile(ms[i], 0.5);
             points[i].p25Ms = stone::quantile(ms[i], 0.25);
             points[i].p75Ms = stone::quantile(ms[i], 0.75);
+            result.rows[i].speedUp = stone::speed_up(ms[balanced], ms[i]).median;
         }
         stone::judge_ladder(points);
         result.plot = stone::ladder_plot(points, "mean FLIP against the reference");

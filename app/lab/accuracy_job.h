@@ -15,7 +15,9 @@ namespace lab {
 
 struct AccuracyRow {
     std::string name;
-    double ms, psnrDb, flipMean;  // ms: the median of the timing rounds
+    double ms;       // the median of the timing rounds
+    double speedUp;  // on the balanced preset, round by round (stone::speed_up)
+    double psnrDb, flipMean;
 };
 
 struct AccuracyResult {

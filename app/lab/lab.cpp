@@ -1153,6 +1153,7 @@ void Lab::write_screenshot(const std::string& path) {
     for (const AccuracyRow& r : accuracyRows_)
         state["accuracy"].push_back({{"name", r.name},
                                      {"median_ms", r.ms},
+                                     {"speedup_vs_balanced", r.speedUp},
                                      {"psnr_db", r.psnrDb},
                                      {"flip_mean", r.flipMean}});
     state["showing_accuracy"] = showAccuracy_;

@@ -725,16 +725,18 @@ bool Lab::panel_accuracy() {
     }
     remember("accuracy_measure");
     tip("Renders the current settings and each preset at up to 480 pixels wide, and the "
-        "double-precision reference (1x or 4x4), then shows time, PSNR and mean FLIP. Takes a "
-        "second or two, off the UI thread.");
+        "double-precision reference (1x or 4x4), then shows time, speed against the balanced "
+        "preset (round by round), PSNR and mean FLIP. Takes a second or two, off the UI "
+        "thread.");
     if (!accuracyRows_.empty()) {
         ImGui::Checkbox("show FLIP heatmap", &showAccuracy_);
         remember("accuracy_heatmap");
         tip("The main view shows where the current settings differ from the reference (black = "
             "indistinguishable, red, yellow, white = most visible).");
-        ImGui::Text("at %dx%d:   ms     PSNR dB   FLIP", accuracyWidth_, accuracyHeight_);
+        ImGui::Text("at %dx%d:   ms   x balanced  PSNR dB   FLIP", accuracyWidth_, accuracyHeight_);
         for (const AccuracyRow& r : accuracyRows_)
-            ImGui::Text("%-9s %7.2f  %7.2f   %.5f", r.name.c_str(), r.ms, r.psnrDb, r.flipMean);
+            ImGui::Text("%-9s %7.2f  %6.2fx    %7.2f   %.5f", r.name.c_str(), r.ms, r.speedUp,
+                        r.psnrDb, r.flipMean);
         if (accuracyPlot_ && !accuracyPlot_->empty()) {
             const float w = ImGui::GetContentRegionAvail().x;
             ImGui::Image(ImTextureID(std::uintptr_t(accuracyPlot_->id())),

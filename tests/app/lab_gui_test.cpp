@@ -290,6 +290,10 @@ TEST_F(LabGui, AccuracyPanelMeasuresThePresetsAndShowsTheHeatmap) {
     EXPECT_GT(rows["fast"]["flip_mean"].get<double>(), rows["balanced"]["flip_mean"].get<double>());
     EXPECT_GT(rows["exact"]["median_ms"].get<double>(),
               rows["balanced"]["median_ms"].get<double>());
+    // Speed against balanced, round by round: balanced on itself is 1, exact (16 samples a
+    // pixel) well below.
+    EXPECT_EQ(rows["balanced"]["speedup_vs_balanced"].get<double>(), 1.0);
+    EXPECT_LT(rows["exact"]["speedup_vs_balanced"].get<double>(), 0.5);
     // The same plot as stonelab-cli accuracy's, under the table: its Pareto front in green.
     const std::vector<float> plot = measured.rect("accuracy_plot");
     EXPECT_NEAR(plot[2] / plot[3], 720.0f / 440.0f, 0.02f);

@@ -237,5 +237,37 @@ TEST(CullingGain, CountsWhatCullingSkipsOnTheBuiltinScene) {
     EXPECT_EQ(renderer.render(scene, off, {}, frame).trianglesCulled, 0u);
 }
 
+// The speed-up is the base's figure over the rung's in the same round, then quantiles of those
+// ratios: not the ratio of the two medians (the rounds' medians here are 4 and 2, a ratio of 2).
+TEST(SpeedUp, IsTheMedianOfTheRoundsRatios) {
+    const SpeedUp up = speed_up({2.0, 4.0, 6.0, 8.0, 4.0}, {1.0, 1.0, 3.0, 2.0, 2.0});
+    // Ratios 2, 4, 2, 4, 2.
+    EXPECT_DOUBLE_EQ(up.median, 2.0);
+    EXPECT_DOUBLE_EQ(up.p25, 2.0);
+    EXPECT_DOUBLE_EQ(up.p75, 4.0);
+    const SpeedUp same = speed_up({3.0, 5.0}, {3.0, 5.0});
+    EXPECT_DOUBLE_EQ(same.median, 1.0);
+}
+
+// Every rung gets a figure a round; rungs may share a renderer.
+TEST(TimeInterleaved, GivesEachRungAFigureEachRound) {
+    const Scene scene = load_scene(builtin_scene_path()).scene;
+    Renderer renderer;
+    RenderSettings small;
+    small.width = 64;
+    small.height = 36;
+    RenderSettings large = small;
+    large.supersample = 4;
+    const std::vector<std::vector<double>> ms =
+        time_interleaved({{&renderer, scene, small}, {&renderer, scene, large}}, 2, 3);
+    ASSERT_EQ(ms.size(), 2u);
+    for (const std::vector<double>& rung : ms) {
+        ASSERT_EQ(rung.size(), 3u);
+        for (double m : rung) EXPECT_GT(m, 0.0);
+    }
+    // 16 samples a pixel against 1: slower in every round's pairing.
+    EXPECT_LT(speed_up(ms[0], ms[1]).p75, 1.0);
+}
+
 }  // namespace
 }  // namespace stone

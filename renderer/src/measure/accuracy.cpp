@@ -1,7 +1,10 @@
 #include "stone/measure/accuracy.h"
 
 #include <algorithm>
+#include <chrono>
 #include <vector>
+
+#include "stone/measure/ladder_plot.h"
 
 namespace stone {
 
@@ -18,6 +21,35 @@ double median(std::vector<double> v) {
 }
 
 }  // namespace
+
+std::vector<std::vector<double>> time_interleaved(const std::vector<TimedRung>& rungs, int frames,
+                                                  int rounds) {
+    using Clock = std::chrono::steady_clock;
+    std::vector<std::vector<double>> figures(rungs.size());
+    Frame frame;
+    for (int round = 0; round < rounds; ++round)
+        for (std::size_t i = 0; i < rungs.size(); ++i) {
+            const TimedRung& r = rungs[i];
+            const Clock::time_point warm = Clock::now();
+            do r.renderer->render(r.scene, r.settings, FrameRequest{}, frame);
+            while (std::chrono::duration<double, std::milli>(Clock::now() - warm).count() <
+                   kRungWarmUpMs);
+            std::vector<double> ms;
+            for (int f = 0; f < std::max(frames, 1); ++f)
+                ms.push_back(
+                    r.renderer->render(r.scene, r.settings, FrameRequest{}, frame).times.totalMs);
+            figures[i].push_back(median(ms));
+        }
+    return figures;
+}
+
+SpeedUp speed_up(const std::vector<double>& baseRounds, const std::vector<double>& rounds) {
+    std::vector<double> ratios;
+    for (std::size_t k = 0; k < std::min(baseRounds.size(), rounds.size()); ++k)
+        ratios.push_back(baseRounds[k] / rounds[k]);
+    if (ratios.empty()) return {};
+    return {quantile(ratios, 0.5), quantile(ratios, 0.25), quantile(ratios, 0.75)};
+}
 
 CullingGain measure_culling_gain(Renderer& renderer, const Scene& scene,
                                  const RenderSettings& settings, int rounds) {
