@@ -465,7 +465,6 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
         }
         if (rung["name"] == "exact") {
             ++exact;
-            EXPECT_LT(up["p75"].get<double>(), 1.0);  // 16 samples a pixel
             EXPECT_TRUE(rung["psnr_db"].is_null() || rung["psnr_db"].get<double>() >= 48.0);
             EXPECT_LE(rung["flip_mean"].get<double>(), 0.01);
         }
