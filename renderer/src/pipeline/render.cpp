@@ -50,10 +50,13 @@ int chunk_count(std::size_t n, std::size_t chunk) {
     return int((n + chunk - 1) / chunk);
 }
 
-// Items of `n` vertices or triangles for a pool of `threads`, a multiple of kLanes.
+// Items of `n` vertices or triangles for a pool of `threads`, a multiple of kLanes: as many
+// chunks of equal size as the limits above allow (one chunk when n is under two of the least).
 std::size_t chunk_size(std::size_t n, int threads) {
-    const std::size_t share = n / (kChunksPerThread * std::size_t(threads)) / kLanes * kLanes;
-    return std::clamp(share, kLeastPerChunk, kMostPerChunk);
+    const std::size_t chunks =
+        std::clamp<std::size_t>(n / kLeastPerChunk, 1, kChunksPerThread * std::size_t(threads));
+    const std::size_t share = (n + chunks - 1) / chunks;
+    return std::clamp((share + kLanes - 1) / kLanes * kLanes, std::size_t(kLanes), kMostPerChunk);
 }
 
 FrameUniforms make_uniforms(const Scene& scene, const RenderSettings& settings) {
