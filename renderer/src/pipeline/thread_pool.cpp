@@ -1,10 +1,11 @@
 // Thread pool: workers spin briefly, then sleep on a condition variable between loops; items are
-// claimed under the mutex, each thread from its own run first.
+// claimed by compare-and-swap on each thread's run, its own first.
 #include "thread_pool.h"
 
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <utility>
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -33,7 +34,8 @@ void ThreadPool::spin_until(Done done) {
 ThreadPool::ThreadPool(int threads) {
     if (threads <= 0) threads = int(std::thread::hardware_concurrency());
     if (threads <= 0) threads = 1;
-    runs_.resize(std::size_t(threads));
+    runCount_ = threads;
+    runs_ = std::make_unique<Run[]>(std::size_t(threads));
     for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
 }
 
@@ -47,39 +49,58 @@ ThreadPool::~ThreadPool() {
     for (std::thread& t : workers_) t.join();
 }
 
-void ThreadPool::run_items(int self, unsigned generation, std::unique_lock<std::mutex>& lock) {
-    const int n = int(runs_.size());
-    // A worker that woke late must not take items of the loop after its own.
-    while (generation_ == generation) {
-        // Own run from its front; then the others' from their backs, which leaves their owners
-        // the items they had last time.
-        int i = -1;
-        for (int k = 0; k < n && i < 0; ++k) {
-            Run& r = runs_[std::size_t((self + k) % n)];
-            if (r.next < r.end) i = order_[std::size_t(k == 0 ? r.next++ : --r.end)];
+namespace {
+
+std::uint64_t span_of(std::uint32_t next, std::uint32_t end) {
+    return std::uint64_t(next) | std::uint64_t(end) << 32;
+}
+
+}  // namespace
+
+int ThreadPool::claim(int self) {
+    // Own run from its front; then the others' from their backs, which leaves their owners the
+    // items they had last time.
+    for (int k = 0; k < runCount_; ++k) {
+        Run& r = runs_[std::size_t((self + k) % runCount_)];
+        std::uint64_t s = r.span.load(std::memory_order_acquire);
+        for (;;) {
+            const std::uint32_t next = std::uint32_t(s), end = std::uint32_t(s >> 32);
+            if (next >= end) break;
+            const std::uint64_t claimed = k == 0 ? span_of(next + 1, end) : span_of(next, end - 1);
+            if (r.span.compare_exchange_weak(s, claimed, std::memory_order_acq_rel,
+                                             std::memory_order_acquire))
+                return order_[k == 0 ? next : end - 1];
         }
-        if (i < 0) break;
-        const std::function<void(int, int)>* body = body_;
-        activeNow_.store(++active_, std::memory_order_relaxed);
-        lock.unlock();
-        (*body)(i, self);
-        lock.lock();
-        activeNow_.store(--active_, std::memory_order_release);
     }
-    if (active_ == 0) done_.notify_all();
+    return -1;
+}
+
+void ThreadPool::run_items(int self, const std::function<void(int, int)>* body) {
+    int done = 0;
+    for (int i = claim(self); i >= 0; i = claim(self), ++done) (*body)(i, self);
+    // The thread that counts off the last items wakes a caller asleep on them.
+    if (done > 0 && pending_.fetch_sub(done, std::memory_order_acq_rel) == done) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        done_.notify_all();
+    }
 }
 
 void ThreadPool::worker_loop(int self) {
     unsigned seen = 0;
-    std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-        lock.unlock();
         spin_until([&] { return published_.load(std::memory_order_acquire) != seen; });
-        lock.lock();
-        wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-        if (stopping_) return;
-        seen = generation_;
-        run_items(self, seen, lock);
+        const std::function<void(int, int)>* body = nullptr;
+        {
+            std::unique_lock<std::mutex> lock(mutex_);
+            wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+            if (stopping_) return;
+            seen = generation_;
+            body = body_;
+            // Joined under the mutex, which the caller holds while it sets a loop's runs.
+            inLoop_.fetch_add(1, std::memory_order_relaxed);
+        }
+        run_items(self, body);
+        inLoop_.fetch_sub(1, std::memory_order_release);
     }
 }
 
@@ -90,8 +111,19 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
         for (int i = 0; i < count; ++i) body(i, 0);
         return;
     }
-    std::unique_lock<std::mutex> lock(mutex_);
-    const int n = int(runs_.size());
+    // A worker still inside the last loop (finding its runs empty) must leave before they are
+    // set for this one: it would take this loop's items for the last one's body. Waited for
+    // without the mutex (that worker may want it to wake a caller), then checked under it (no
+    // worker joins without it).
+    std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
+    for (;;) {
+        while (inLoop_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
+        lock.lock();
+        if (inLoop_.load(std::memory_order_acquire) == 0) break;
+        lock.unlock();
+    }
+    const int n = runCount_;
+    std::vector<std::pair<int, int>> bounds(static_cast<std::size_t>(n));
     double total = 0.0;
     if (cost && int(cost->size()) == count)
         for (float c : *cost) total += c > 0.0f ? double(c) : 0.0;
@@ -109,32 +141,37 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
                 if (k < n - 1 && sum + share / 2 > target) break;
                 sum += share;
             }
-            runs_[std::size_t(k)] = {first, item};
+            bounds[std::size_t(k)] = {first, item};
         }
     } else {
         for (int k = 0; k < n; ++k)
-            runs_[std::size_t(k)] = {int(std::int64_t(count) * k / n),
-                                     int(std::int64_t(count) * (k + 1) / n)};
+            bounds[std::size_t(k)] = {int(std::int64_t(count) * k / n),
+                                      int(std::int64_t(count) * (k + 1) / n)};
     }
     order_.resize(std::size_t(count));
     std::iota(order_.begin(), order_.end(), 0);
-    if (total > 0.0)
-        for (const Run& r : runs_) {
-            const auto first = order_.begin() + r.next, last = order_.begin() + r.end;
-            const auto dearest = std::max_element(first, last, [&](int a, int b) {
+    for (int k = 0; k < n; ++k) {
+        const auto [first, end] = bounds[std::size_t(k)];
+        if (total > 0.0) {
+            const auto from = order_.begin() + first, to = order_.begin() + end;
+            const auto dearest = std::max_element(from, to, [&](int a, int b) {
                 return (*cost)[std::size_t(a)] < (*cost)[std::size_t(b)];
             });
-            if (dearest != last) std::rotate(first, dearest, dearest + 1);
+            if (dearest != to) std::rotate(from, dearest, dearest + 1);
         }
+        runs_[std::size_t(k)].span.store(span_of(std::uint32_t(first), std::uint32_t(end)),
+                                         std::memory_order_relaxed);
+    }
+    pending_.store(count, std::memory_order_relaxed);
     body_ = &body;
-    const unsigned generation = ++generation_;
+    ++generation_;
     published_.store(generation_, std::memory_order_release);
-    wake_.notify_all();
-    run_items(0, generation, lock);
     lock.unlock();
-    spin_until([&] { return activeNow_.load(std::memory_order_acquire) == 0; });
+    wake_.notify_all();
+    run_items(0, &body);
+    spin_until([&] { return pending_.load(std::memory_order_acquire) == 0; });
     lock.lock();
-    done_.wait(lock, [&] { return active_ == 0; });
+    done_.wait(lock, [&] { return pending_.load(std::memory_order_acquire) == 0; });
     body_ = nullptr;
 }
 

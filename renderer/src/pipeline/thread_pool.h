@@ -3,7 +3,9 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -36,10 +38,13 @@ class ThreadPool {
                       const std::vector<float>* cost = nullptr);
 
   private:
-    // Positions [next, end) of order_.
-    struct Run {
-        int next = 0;
-        int end = 0;
+    // Positions [next, end) of order_, packed in one word (next low, end high) so that a claim is
+    // one compare-and-swap: the owner takes from the front, the others from the back. Each run
+    // on its own cache line: a thread claiming from its own run touches no line the other
+    // threads write (claiming under a shared mutex moved that mutex's line between the cores on
+    // every item, a few hundred nanoseconds each on some hosts).
+    struct alignas(64) Run {
+        std::atomic<std::uint64_t> span{0};
     };
 
     void worker_loop(int self);
@@ -47,26 +52,29 @@ class ThreadPool {
     // thread asleep on a condition variable takes longer to wake than a small frame's loop runs.
     template <typename Done>
     static void spin_until(Done done);
-    // Claims and runs items of loop `generation` until none is left; called and returns with
-    // `lock` held.
-    void run_items(int self, unsigned generation, std::unique_lock<std::mutex>& lock);
+    // Claims and runs items until none is left, then counts them off `pending_`.
+    void run_items(int self, const std::function<void(int, int)>* body);
+    // The next item for thread `self`: its own run's front, else another run's back; -1: none.
+    int claim(int self);
 
     std::vector<std::thread> workers_;
+    std::unique_ptr<Run[]> runs_;  // one per thread, the caller's first
+    int runCount_ = 0;
     std::mutex mutex_;
     std::condition_variable wake_;
     std::condition_variable done_;
-    // Guarded by mutex_ (loops here have tens to hundreds of coarse items, so claiming under the
-    // lock costs nothing measurable):
-    std::vector<Run> runs_;   // one per thread, the caller's first
+    // Written by the caller before it publishes a loop (generation_ under mutex_, then
+    // published_) and read by the workers after:
     std::vector<int> order_;  // the items, each run's in the order its thread takes them
     const std::function<void(int, int)>* body_ = nullptr;
-    int active_ = 0;  // items being run
-    unsigned generation_ = 0;
-    bool stopping_ = false;
-    // Mirrors read without the mutex while spinning: generation_ (bumped on stopping too) and
-    // active_.
+    unsigned generation_ = 0;  // guarded by mutex_
+    bool stopping_ = false;    // guarded by mutex_
+    // Read without the mutex: generation_'s mirror (bumped on stopping too), the items of the
+    // loop not yet run, and the workers inside a loop (a loop's runs are set only when none is:
+    // a worker that joined late finds them empty, never the next loop's items).
     std::atomic<unsigned> published_{0};
-    std::atomic<int> activeNow_{0};
+    std::atomic<int> pending_{0};
+    std::atomic<int> inLoop_{0};
 };
 
 }  // namespace stone
