@@ -75,9 +75,10 @@ int ThreadPool::claim(int self) {
     return -1;
 }
 
-void ThreadPool::run_items(int self, const std::function<void(int, int)>* body) {
+void ThreadPool::run_items(int self, const std::function<void(int, int)>* body, int first) {
     int done = 0;
-    for (int i = claim(self); i >= 0; i = claim(self), ++done) (*body)(i, self);
+    for (int i = first >= 0 ? first : claim(self); i >= 0; i = claim(self), ++done)
+        (*body)(i, self);
     // The thread that counts off the last items wakes a caller asleep on them.
     if (done > 0 && pending_.fetch_sub(done, std::memory_order_acq_rel) == done) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -163,12 +164,14 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
                                          std::memory_order_relaxed);
     }
     pending_.store(count, std::memory_order_relaxed);
+    // The caller's first item (its run's dearest) is its own before any worker can take it.
+    const int first = claim(0);
     body_ = &body;
     ++generation_;
     published_.store(generation_, std::memory_order_release);
     lock.unlock();
     wake_.notify_all();
-    run_items(0, &body);
+    run_items(0, &body, first);
     spin_until([&] { return pending_.load(std::memory_order_acquire) == 0; });
     lock.lock();
     done_.wait(lock, [&] { return pending_.load(std::memory_order_acquire) == 0; });

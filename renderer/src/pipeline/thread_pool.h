@@ -52,8 +52,9 @@ class ThreadPool {
     // thread asleep on a condition variable takes longer to wake than a small frame's loop runs.
     template <typename Done>
     static void spin_until(Done done);
-    // Claims and runs items until none is left, then counts them off `pending_`.
-    void run_items(int self, const std::function<void(int, int)>* body);
+    // Runs `first` (if >= 0), then claims and runs items until none is left, then counts them
+    // off `pending_`.
+    void run_items(int self, const std::function<void(int, int)>* body, int first = -1);
     // The next item for thread `self`: its own run's front, else another run's back; -1: none.
     int claim(int self);
 
