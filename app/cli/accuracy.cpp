@@ -236,11 +236,8 @@ void time_rungs(const std::vector<stone::TimedRung>& rungs, int frames, int roun
     for (std::size_t i = 0; i < rungs.size(); ++i)
         if (timed[i].ladder.name == "balanced") balanced = &figures[i];
     for (std::size_t i = 0; i < rungs.size(); ++i) {
-        Result& r = timed[i];
-        r.ladder.medianMs = stone::quantile(figures[i], 0.5);
-        r.ladder.p25Ms = stone::quantile(figures[i], 0.25);
-        r.ladder.p75Ms = stone::quantile(figures[i], 0.75);
-        if (balanced) r.speedUp = stone::speed_up(*balanced, figures[i]);
+        stone::set_times(timed[i].ladder, figures[i]);
+        if (balanced) timed[i].speedUp = stone::speed_up(*balanced, figures[i]);
     }
 }
 

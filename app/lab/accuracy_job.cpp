@@ -56,9 +56,8 @@ AccuracyResult measure(stone::Scene scene, stone::RenderSettings settings, float
         for (std::size_t i = 0; i < rungs.size(); ++i)
             if (rungs[i].name == "balanced") balanced = i;
         for (std::size_t i = 0; i < rungs.size(); ++i) {
-            points[i].medianMs = result.rows[i].ms = stone::quantile(ms[i], 0.5);
-            points[i].p25Ms = stone::quantile(ms[i], 0.25);
-            points[i].p75Ms = stone::quantile(ms[i], 0.75);
+            stone::set_times(points[i], ms[i]);
+            result.rows[i].ms = points[i].medianMs;
             result.rows[i].speedUp = stone::speed_up(ms[balanced], ms[i]).median;
         }
         stone::judge_ladder(points);

@@ -41,6 +41,12 @@ double quantile(std::vector<double> v, double q) {
     return i + 1 < v.size() ? v[i] + (v[i + 1] - v[i]) * (at - double(i)) : v[i];
 }
 
+void set_times(LadderPoint& point, const std::vector<double>& roundMs) {
+    point.medianMs = quantile(roundMs, 0.5);
+    point.p25Ms = quantile(roundMs, 0.25);
+    point.p75Ms = quantile(roundMs, 0.75);
+}
+
 void judge_ladder(std::vector<LadderPoint>& points) {
     constexpr double kSameError = 1e-6;
     for (LadderPoint& a : points) {

@@ -27,9 +27,9 @@ namespace {
 // (some microseconds of work: an item that another core takes costs that core its data's trip
 // across, a few hundred nanoseconds a cache line on some hosts, and the tiles one bin more to
 // walk; a mesh of a few hundred triangles in chunks of 128 set up 2x slower on 2 threads than
-// on 1 there), and otherwise small enough that each
-// thread gets kChunksPerThread of them, so that the pool can even out their costs: a mesh of a
-// chunk or two left one thread doing nearly all of its stage.
+// on 1 there), and otherwise small enough that each thread gets kChunksPerThread of them, so
+// that the pool can even out their costs: a mesh of a chunk or two left one thread doing nearly
+// all of its stage.
 constexpr std::size_t kMostPerChunk = 8192;
 constexpr std::size_t kLeastPerChunk = 1024;
 constexpr std::size_t kChunksPerThread = 4;

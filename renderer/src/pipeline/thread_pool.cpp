@@ -34,8 +34,8 @@ void ThreadPool::spin_until(Done done) {
 ThreadPool::ThreadPool(int threads) {
     if (threads <= 0) threads = int(std::thread::hardware_concurrency());
     if (threads <= 0) threads = 1;
-    runCount_ = threads;
     runs_ = std::make_unique<Run[]>(std::size_t(threads));
+    bounds_.resize(std::size_t(threads));
     for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
 }
 
@@ -60,8 +60,9 @@ std::uint64_t span_of(std::uint32_t next, std::uint32_t end) {
 int ThreadPool::claim(int self) {
     // Own run from its front; then the others' from their backs, which leaves their owners the
     // items they had last time.
-    for (int k = 0; k < runCount_; ++k) {
-        Run& r = runs_[std::size_t((self + k) % runCount_)];
+    const int n = size();
+    for (int k = 0; k < n; ++k) {
+        Run& r = runs_[std::size_t((self + k) % n)];
         std::uint64_t s = r.span.load(std::memory_order_acquire);
         for (;;) {
             const std::uint32_t next = std::uint32_t(s), end = std::uint32_t(s >> 32);
@@ -123,8 +124,7 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
         if (inLoop_.load(std::memory_order_acquire) == 0) break;
         lock.unlock();
     }
-    const int n = runCount_;
-    std::vector<std::pair<int, int>> bounds(static_cast<std::size_t>(n));
+    const int n = size();
     double total = 0.0;
     if (cost && int(cost->size()) == count)
         for (float c : *cost) total += c > 0.0f ? double(c) : 0.0;
@@ -142,17 +142,17 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
                 if (k < n - 1 && sum + share / 2 > target) break;
                 sum += share;
             }
-            bounds[std::size_t(k)] = {first, item};
+            bounds_[std::size_t(k)] = {first, item};
         }
     } else {
         for (int k = 0; k < n; ++k)
-            bounds[std::size_t(k)] = {int(std::int64_t(count) * k / n),
-                                      int(std::int64_t(count) * (k + 1) / n)};
+            bounds_[std::size_t(k)] = {int(std::int64_t(count) * k / n),
+                                       int(std::int64_t(count) * (k + 1) / n)};
     }
     order_.resize(std::size_t(count));
     std::iota(order_.begin(), order_.end(), 0);
     for (int k = 0; k < n; ++k) {
-        const auto [first, end] = bounds[std::size_t(k)];
+        const auto [first, end] = bounds_[std::size_t(k)];
         if (total > 0.0) {
             const auto from = order_.begin() + first, to = order_.begin() + end;
             const auto dearest = std::max_element(from, to, [&](int a, int b) {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace stone {
@@ -60,13 +61,13 @@ class ThreadPool {
 
     std::vector<std::thread> workers_;
     std::unique_ptr<Run[]> runs_;  // one per thread, the caller's first
-    int runCount_ = 0;
     std::mutex mutex_;
     std::condition_variable wake_;
     std::condition_variable done_;
     // Written by the caller before it publishes a loop (generation_ under mutex_, then
     // published_) and read by the workers after:
     std::vector<int> order_;  // the items, each run's in the order its thread takes them
+    std::vector<std::pair<int, int>> bounds_;  // each run's [first, end) while a loop is set
     const std::function<void(int, int)>* body_ = nullptr;
     unsigned generation_ = 0;  // guarded by mutex_
     bool stopping_ = false;    // guarded by mutex_

@@ -25,6 +25,10 @@ struct LadderPoint {
 // The q-quantile (0..1) of `v` (not empty), linear between order statistics.
 double quantile(std::vector<double> v, double q);
 
+// The point's time from its timing rounds' figures (not empty): their median and their 25th to
+// 75th percentile.
+void set_times(LadderPoint& point, const std::vector<double>& roundMs);
+
 // A point is dominated when another is more accurate and faster beyond both intervals (its 75th
 // percentile below this one's 25th); a more accurate point with a lower median inside the
 // intervals leaves it "within noise" of that one. The rest make the Pareto front.
