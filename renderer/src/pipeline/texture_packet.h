@@ -44,54 +44,63 @@ inline Lanes reduce(Lanes x, bool clamp) {
     return finite & small ? fraction : Lanes{};
 }
 
-// Texels per lane, decoded and times `weight`, added to `out`. Display values decode by
-// arithmetic (the table holds the same products), linear light by the table.
-inline void decode_add(LaneInts t, Lanes weight, bool linear, Vec3Packet& out) {
+// Texels per lane, decoded: display values as their bytes (0 to 255, scaled once at the end),
+// linear light by the table (already in [0, 1]).
+inline Vec3Packet decode(LaneInts t, bool linear) {
     const LaneInts r = t & 0xFF, gr = (t >> 8) & 0xFF, b = (t >> 16) & 0xFF;
-    if (!linear) {
-        const float unorm = 1.0f / 255.0f;
-        out.x += __builtin_convertvector(r, Lanes) * unorm * weight;
-        out.y += __builtin_convertvector(gr, Lanes) * unorm * weight;
-        out.z += __builtin_convertvector(b, Lanes) * unorm * weight;
-        return;
-    }
+    if (!linear)
+        return {__builtin_convertvector(r, Lanes), __builtin_convertvector(gr, Lanes),
+                __builtin_convertvector(b, Lanes)};
     const float* table = texel_decode_table(true);
-    Lanes dr{}, dg{}, db{};
+    Vec3Packet out;
     for (int i = 0; i < kLanes; ++i) {
-        dr[i] = table[r[i]];
-        dg[i] = table[gr[i]];
-        db[i] = table[b[i]];
+        out.x[i] = table[r[i]];
+        out.y[i] = table[gr[i]];
+        out.z[i] = table[b[i]];
     }
-    out.x += dr * weight;
-    out.y += dg * weight;
-    out.z += db * weight;
+    return out;
 }
 
-// The texels at `index` per lane, decoded and times `weight`, added to `out`.
-inline void fetch_add(const Grid& g, LaneInts index, Lanes weight, bool linear, Vec3Packet& out) {
+// What one decoded unit is worth: decode leaves display values as bytes.
+inline float decoded_unit(bool linear) {
+    return linear ? 1.0f : 1.0f / 255.0f;
+}
+
+// The texels at `index` per lane.
+inline LaneInts fetch(const Grid& g, LaneInts index) {
     LaneInts t{};
     for (int i = 0; i < kLanes; ++i) t[i] = std::int32_t(g.texels[index[i]]);
-    decode_add(t, weight, linear, out);
+    return t;
 }
 
-// The texel at `index` and its right-hand neighbour in the same row per lane, as the low and the
-// high half of one 64-bit read, decoded and added as fetch_add does.
-inline void fetch_pair_add(const Grid& g, LaneInts index, Lanes leftWeight, Lanes rightWeight,
-                           bool linear, Vec3Packet& out) {
-    using Pairs = std::uint64_t __attribute__((vector_size(kLanes * sizeof(std::uint64_t))));
-    Pairs pairs{};
-    for (int i = 0; i < kLanes; ++i) {
-        std::uint64_t pair;
-        __builtin_memcpy(&pair, &g.texels[index[i]], sizeof pair);
-        pairs[i] = pair;
-    }
-    decode_add(__builtin_convertvector(pairs & 0xFFFFFFFFu, LaneInts), leftWeight, linear, out);
-    decode_add(__builtin_convertvector(pairs >> 32, LaneInts), rightWeight, linear, out);
+// The texel at `index` per lane (`left`) and its right-hand neighbour in the same row (`right`),
+// read as one 64-bit word a lane. Lanes 0, 1, 4, 5 go to one vector of words and 2, 3, 6, 7 to
+// the other, so that the low halves of the two, taken per 128-bit half, are the lanes in order
+// (and so are the high halves): one shuffle each.
+inline void fetch_pairs(const Grid& g, LaneInts index, LaneInts& left, LaneInts& right) {
+    using Pairs = std::uint64_t __attribute__((vector_size(4 * sizeof(std::uint64_t))));
+    const auto pair = [&](int i) {
+        std::uint64_t p;
+        __builtin_memcpy(&p, &g.texels[index[i]], sizeof p);
+        return p;
+    };
+    const Pairs a = {pair(0), pair(1), pair(4), pair(5)};
+    const Pairs b = {pair(2), pair(3), pair(6), pair(7)};
+    LaneInts x, y;
+    __builtin_memcpy(&x, &a, sizeof x);
+    __builtin_memcpy(&y, &b, sizeof y);
+    static_assert(kLanes == 8);
+    left = STONE_SHUFFLE(LaneInts, x, y, 0, 2, 8, 10, 4, 6, 12, 14);
+    right = STONE_SHUFFLE(LaneInts, x, y, 1, 3, 9, 11, 5, 7, 13, 15);
 }
 
-// Bilinear at reduced coordinates (rx, ry), each lane's result times `scale` added to `out`.
-// When no lane's right-hand texel wraps round (or is clamped) to another column, each row's two
-// texels are read at once.
+inline Lanes lerp(Lanes a, Lanes b, Lanes t) {
+    return a + t * (b - a);
+}
+
+// Bilinear at reduced coordinates (rx, ry), each lane's result times `scale` added to `out`:
+// across each row, then between the rows. When no lane's right-hand texel wraps round (or is
+// clamped) to another column, each row's two texels are read at once.
 inline void bilinear_add(const Grid& g, Lanes rx, Lanes ry, bool clamp, bool linear, Lanes scale,
                          Vec3Packet& out) {
     const Lanes fx = rx * float(g.width) - 0.5f;
@@ -103,17 +112,22 @@ inline void bilinear_add(const Grid& g, Lanes rx, Lanes ry, bool clamp, bool lin
     const LaneInts ix0 = wrap_near(x0, g.width, clamp), ix1 = wrap_near(x0 + 1, g.width, clamp);
     const LaneInts row0 = wrap_near(y0, g.height, clamp) * g.width;
     const LaneInts row1 = wrap_near(y0 + 1, g.height, clamp) * g.width;
-    const Lanes w00 = (1.0f - tx) * (1.0f - ty) * scale, w10 = tx * (1.0f - ty) * scale;
-    const Lanes w01 = (1.0f - tx) * ty * scale, w11 = tx * ty * scale;
+    LaneInts t00, t10, t01, t11;  // t10: the texel right of t00, t01 the one below it
     if (!any_lane(ix1 != ix0 + 1)) {
-        fetch_pair_add(g, row0 + ix0, w00, w10, linear, out);
-        fetch_pair_add(g, row1 + ix0, w01, w11, linear, out);
-        return;
+        fetch_pairs(g, row0 + ix0, t00, t10);
+        fetch_pairs(g, row1 + ix0, t01, t11);
+    } else {
+        t00 = fetch(g, row0 + ix0);
+        t10 = fetch(g, row0 + ix1);
+        t01 = fetch(g, row1 + ix0);
+        t11 = fetch(g, row1 + ix1);
     }
-    fetch_add(g, row0 + ix0, w00, linear, out);
-    fetch_add(g, row0 + ix1, w10, linear, out);
-    fetch_add(g, row1 + ix0, w01, linear, out);
-    fetch_add(g, row1 + ix1, w11, linear, out);
+    const Vec3Packet c00 = decode(t00, linear), c10 = decode(t10, linear);
+    const Vec3Packet c01 = decode(t01, linear), c11 = decode(t11, linear);
+    const Lanes s = scale * decoded_unit(linear);
+    out.x += lerp(lerp(c00.x, c10.x, tx), lerp(c01.x, c11.x, tx), ty) * s;
+    out.y += lerp(lerp(c00.y, c10.y, tx), lerp(c01.y, c11.y, tx), ty) * s;
+    out.z += lerp(lerp(c00.z, c10.z, tx), lerp(c01.z, c11.z, tx), ty) * s;
 }
 
 inline Grid level_grid(const Texture& t, int level) {
@@ -137,8 +151,9 @@ inline Vec3Packet sample_lanes(const Texture& texture, Lanes u, Lanes v, Lanes l
         const LaneInts ix = wrap_near(floor_to_int(rx * float(top.width)), top.width, clamp);
         const LaneInts iy =
             wrap_near(floor_to_int((1.0f - ry) * float(top.height)), top.height, clamp);
-        fetch_add(top, iy * top.width + ix, splat(1.0f), linear, out);
-        return out;
+        const Vec3Packet c = decode(fetch(top, iy * top.width + ix), linear);
+        const float unit = decoded_unit(linear);
+        return {c.x * unit, c.y * unit, c.z * unit};
     }
     const int levels = int(texture.mips.size());
     if (filter == TextureFilter::Bilinear || levels == 0) {
