@@ -339,6 +339,16 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         std::memcpy(&out, &up, sizeof out);
         return out;
     };
+    // The same blend over a run of bytes: the rounded-down mean is the complement of the
+    // rounded-up mean of the complements, so this loop is two rounded-up means a byte, which the
+    // vectoriser turns into pavgb (the lambda above emulates byte shifts, which AVX2 lacks).
+    const auto quarter_bytes = [](const std::uint8_t* nearer, const std::uint8_t* farther,
+                                  std::uint8_t* out, std::size_t bytes) {
+        const auto mean_up = [](unsigned a, unsigned b) { return std::uint8_t((a + b + 1u) >> 1); };
+        for (std::size_t i = 0; i < bytes; ++i)
+            out[i] = mean_up(nearer[i], std::uint8_t(~mean_up(std::uint8_t(~nearer[i]),
+                                                              std::uint8_t(~farther[i]))));
+    };
     const auto quarter_pixel = [&](const std::uint8_t* nearer, const std::uint8_t* farther) {
         std::uint32_t n, f;
         std::memcpy(&n, nearer, 4);
@@ -429,14 +439,7 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             const std::uint8_t* nearer = topNearer ? top : bottom;
             const std::uint8_t* farther = topNearer ? bottom : top;
             if (row.weight == 0) farther = nearer;
-            for (; i + sizeof(Words) <= n; i += sizeof(Words)) {
-                const Words v = quarter(nearer + i, farther + i);
-                std::memcpy(out + i, &v, sizeof v);
-            }
-            for (; i < n; i += 4) {
-                const std::uint32_t v = quarter_pixel(nearer + i, farther + i);
-                std::memcpy(out + i, &v, 4);
-            }
+            quarter_bytes(nearer, farther, out, n);
             continue;
         }
         // Eight pixels at a time; where the two rows agree (the background, a flat surface) the
