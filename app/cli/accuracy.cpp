@@ -9,9 +9,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "arguments.h"
 #include "format.h"
+#include "host.h"
 #include "presets.h"
 #include "stone/assets/file_io.h"
 #include "stone/assets/image_io.h"
@@ -284,15 +286,26 @@ json result_json(const Result& r) {
     return row;
 }
 
-// The Markdown report: how it was measured, then a table a scene.
-std::string report_markdown(const app::AccuracyCommand& c, const std::vector<NamedScene>& scenes,
+// Where the ladder was timed.
+struct Timing {
+    app::Host host;
+    int threads;
+    double roundTripNs;
+};
+
+// The Markdown report: where and how it was measured, then a table a scene.
+std::string report_markdown(const app::AccuracyCommand& c, const Timing& timing,
+                            const std::vector<NamedScene>& scenes,
                             const std::vector<Result>& results) {
     std::ostringstream md;
-    md << "# Accuracy ladder\n\n"
+    md << "# Accuracy ladder\n\nCPU: " << timing.host.cpu << " (" << timing.host.vendor
+       << "). Built by " << timing.host.compiler << ". " << timing.threads
+       << " thread(s); core-to-core round trip " << app::fixed(timing.roundTripNs, 0)
+       << " ns before the timing.\n\n"
        << c.width << "x" << c.height << ". Timing interleaved: " << c.rounds
-       << " rounds, each running every rung in turn for one untimed frame (its data back in "
-          "cache) and "
-       << c.frames
+       << " rounds, each running every rung in turn for untimed frames (at least one, for at "
+          "least "
+       << app::fixed(stone::kRungWarmUpMs, 0) << " ms: its data back in cache) and " << c.frames
        << " timed frames; a rung's time is the median of its rounds' medians, its interval "
           "the 25th to 75th percentile of the rounds; its speed-up is balanced's time over "
           "its own in each round (median, 25th-75th percentile), a ratio of two rungs timed "
@@ -359,11 +372,20 @@ int app::run_accuracy(const AccuracyCommand& c) {
     const std::vector<NamedScene> scenes = {
         circle_scene(), sphere_scene(), model_scene(c.modelPath, float(c.width) / float(c.height))};
     const std::vector<Rung> rungs = ladder();
+    const Timing timing{
+        app::host(),
+        c.threads > 0 ? c.threads : int(std::max(1u, std::thread::hardware_concurrency())),
+        app::core_round_trip_ns()};
     std::vector<Result> results;
     for (const NamedScene& named : scenes) measure_scene(named, c, rungs, results);
 
-    const std::string md = report_markdown(c, scenes, results);
+    const std::string md = report_markdown(c, timing, scenes, results);
     json j;
+    j["cpu"] = timing.host.cpu;
+    j["vendor"] = timing.host.vendor;
+    j["compiler"] = timing.host.compiler;
+    j["threads"] = timing.threads;
+    j["core_round_trip_ns"] = timing.roundTripNs;
     j["size"] = {c.width, c.height};
     j["frames"] = c.frames;
     j["rounds"] = c.rounds;

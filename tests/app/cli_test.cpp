@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "stone/assets/image_io.h"
 #include "temp_dir.h"
@@ -445,6 +447,11 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
     const nlohmann::json j = nlohmann::json::parse(r.out);
     ASSERT_EQ(j["rungs"].size(), 45u);  // 15 rungs on 3 scenes
     EXPECT_EQ(j["rounds"], 3);
+    // Where it was timed, as bench says it.
+    EXPECT_NE(j["cpu"].get<std::string>().find("family"), std::string::npos) << j["cpu"];
+    EXPECT_FALSE(j["compiler"].get<std::string>().empty());
+    EXPECT_EQ(j["threads"].get<int>(), int(std::max(1u, std::thread::hardware_concurrency())));
+    EXPECT_GE(j["core_round_trip_ns"].get<double>(), 0.0);
     int exact = 0;
     for (const nlohmann::json& rung : j["rungs"]) {
         for (const char* key : {"name", "median_ms", "p25_ms", "p75_ms", "psnr_db", "max_abs_error",
@@ -499,6 +506,7 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
     EXPECT_NE(md.find("| scale-25% |"), std::string::npos);
     EXPECT_NE(md.find("| balanced | "), std::string::npos);
     EXPECT_NE(md.find(" | 1.00x (1.00-1.00) | "), std::string::npos);
+    EXPECT_NE(md.find("CPU: " + j["cpu"].get<std::string>()), std::string::npos);
 }
 
 TEST(Cli, PresetsAndLadderOptionsRender) {
