@@ -1,7 +1,8 @@
 // Texture sampling over packets of kLanes coordinates: every step is a loop over all lanes with
 // selects instead of branches, so the pixel stage's x86-64-v3 clone turns it into vector code
-// (texel fetches become gathers). The public stone::sample runs a one-lane packet: there is one
-// implementation of each filter. Internal to the renderer.
+// (texel fetches stay scalar loads, put together into vectors: GCC's generic tuning emits no
+// gathers). The public stone::sample runs a one-lane packet: there is one implementation of each
+// filter. Internal to the renderer.
 #pragma once
 
 #include <algorithm>
