@@ -9,7 +9,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "arguments.h"
 #include "format.h"
@@ -372,10 +371,7 @@ int app::run_accuracy(const AccuracyCommand& c) {
     const std::vector<NamedScene> scenes = {
         circle_scene(), sphere_scene(), model_scene(c.modelPath, float(c.width) / float(c.height))};
     const std::vector<Rung> rungs = ladder();
-    const Timing timing{
-        app::host(),
-        c.threads > 0 ? c.threads : int(std::max(1u, std::thread::hardware_concurrency())),
-        app::core_round_trip_ns()};
+    const Timing timing{app::host(), app::threads_used(c.threads), app::core_round_trip_ns()};
     std::vector<Result> results;
     for (const NamedScene& named : scenes) measure_scene(named, c, rungs, results);
 

@@ -44,6 +44,10 @@ Host host() {
     return {cpu, cpuinfo("vendor_id"), compiler};
 }
 
+int threads_used(int requested) {
+    return requested > 0 ? requested : int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 double memset_ms(std::size_t bytes, int repeats) {
     std::vector<unsigned char> buffer(bytes, 1);
     std::vector<double> ms;

@@ -15,6 +15,10 @@ struct Host {
 
 Host host();
 
+// The threads a render with RenderSettings::threads = `requested` runs on (0 or less: one per
+// hardware thread, as the renderer's pool counts them).
+int threads_used(int requested);
+
 // Median milliseconds of memset over a buffer of `bytes` (written once beforehand, so page
 // faults are not counted), over `repeats` runs.
 double memset_ms(std::size_t bytes, int repeats = 31);

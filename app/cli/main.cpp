@@ -17,7 +17,6 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "accuracy.h"
@@ -538,9 +537,7 @@ int run_bench(const BenchCommand& c) {
         raster.push_back(stats.times.rasterMs);
         stars.push_back(stats.times.starsMs);
     }
-    const int threads = settings.threads > 0
-                            ? settings.threads
-                            : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = app::threads_used(settings.threads);
     const double minMs = *std::min_element(total.begin(), total.end());
     const double maxMs = *std::max_element(total.begin(), total.end());
     // The floor: writing the frame's 8-bit image once, and 16 bytes a pixel (float colour and
