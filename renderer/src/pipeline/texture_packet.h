@@ -147,7 +147,6 @@ inline Vec3Packet sample_lanes(const Texture& texture, Lanes u, Lanes v, Lanes l
     const bool clamp = wrap == TextureWrap::Clamp;
     const Lanes rx = reduce(u, clamp), ry = reduce(v, clamp);
     const Grid top = level_grid(texture, 0);
-    Vec3Packet out{};
     if (filter == TextureFilter::Nearest) {
         const LaneInts ix = wrap_near(floor_to_int(rx * float(top.width)), top.width, clamp);
         const LaneInts iy =
@@ -157,6 +156,7 @@ inline Vec3Packet sample_lanes(const Texture& texture, Lanes u, Lanes v, Lanes l
         return {c.x * unit, c.y * unit, c.z * unit};
     }
     const int levels = int(texture.mips.size());
+    Vec3Packet out{};
     if (filter == TextureFilter::Bilinear || levels == 0) {
         bilinear_add(top, rx, ry, clamp, linear, splat(1.0f), out);
         return out;
