@@ -535,7 +535,7 @@ TEST(Resolve, UpscalingInterpolatesBetweenPixelCentres) {
 // two source pixels, an 8-bit weight, across then down, each step rounded.
 TEST(Resolve, DoublingFollowsTheBilinearRule) {
     for (const auto& [w, h] : {std::pair{37, 5}, std::pair{80, 3}, std::pair{1, 2}, std::pair{9, 4},
-                               std::pair{150, 7}}) {
+                               std::pair{150, 7}, std::pair{10, 2}}) {
         // Noise, but in flat runs on the widest (runs of 23 pixels, rows in pairs), where the
         // rows and pixels agree.
         Image8 from{w, h, std::vector<std::uint8_t>(4 * std::size_t(w) * h)};

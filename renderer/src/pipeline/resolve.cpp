@@ -324,24 +324,11 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         return half(0) | half(8);
     };
     using Words = std::uint32_t __attribute__((vector_size(kLanes * 4)));
-    using Bytes = std::uint8_t __attribute__((vector_size(kLanes * 4)));
     // Doubling (render scale 1/2), every tap lies a quarter of the way from its nearer pixel to
     // the farther one, weight 64 of 256: the blend is then (3 near + far + 2) / 4 per channel,
-    // which is the rounded-up mean of the nearer value and the rounded-down mean of the two (each
-    // mean taken without overflow), eight pixels' 32 bytes at a time.
-    const auto quarter = [](const std::uint8_t* nearer, const std::uint8_t* farther) {
-        Bytes n, f;
-        std::memcpy(&n, nearer, sizeof n);
-        std::memcpy(&f, farther, sizeof f);
-        const Bytes down = (n & f) + ((n ^ f) >> 1);
-        const Bytes up = (n | down) - ((n ^ down) >> 1);
-        Words out;
-        std::memcpy(&out, &up, sizeof out);
-        return out;
-    };
-    // The same blend over a run of bytes: the rounded-down mean is the complement of the
-    // rounded-up mean of the complements, so this loop is two rounded-up means a byte, which the
-    // vectoriser turns into pavgb (the lambda above emulates byte shifts, which AVX2 lacks).
+    // which is the rounded-up mean of the nearer value and the rounded-down mean of the two. The
+    // rounded-down mean is the complement of the rounded-up mean of the complements, so this loop
+    // is two rounded-up means a byte, which the vectoriser turns into pavgb.
     const auto quarter_bytes = [](const std::uint8_t* nearer, const std::uint8_t* farther,
                                   std::uint8_t* out, std::size_t bytes) {
         const auto mean_up = [](unsigned a, unsigned b) { return std::uint8_t((a + b + 1u) >> 1); };
@@ -349,6 +336,8 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             out[i] = mean_up(nearer[i], std::uint8_t(~mean_up(std::uint8_t(~nearer[i]),
                                                               std::uint8_t(~farther[i]))));
     };
+    // The same blend for one pixel, in the 16-bit halves of `blend` (the row ends, where the loop
+    // above costs more to set up than it saves).
     const auto quarter_pixel = [&](const std::uint8_t* nearer, const std::uint8_t* farther) {
         std::uint32_t n, f;
         std::memcpy(&n, nearer, 4);
@@ -384,18 +373,29 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
                 std::memcpy(out + 8 * k, &even, 4);
                 std::memcpy(out + 8 * k + 4, &odd, 4);
             };
+            // Eight pixels k..k+7 at a time (reading k-1..k+8), the last eight overlapping the
+            // ones before them rather than left to the pixel-by-pixel form.
             static_assert(kLanes == 8);
-            pair(0);
-            int k = 1;
-            for (; k + kLanes <= last; k += kLanes) {
-                const Words even = quarter(at(k), at(k - 1));
-                const Words odd = quarter(at(k), at(k + 1));
-                const Words lo = __builtin_shufflevector(even, odd, 0, 8, 1, 9, 2, 10, 3, 11);
-                const Words hi = __builtin_shufflevector(even, odd, 4, 12, 5, 13, 6, 14, 7, 15);
+            const auto eight = [&](int k) {
+                std::uint8_t even[sizeof(Words)], odd[sizeof(Words)];
+                quarter_bytes(at(k), at(k - 1), even, sizeof even);
+                quarter_bytes(at(k), at(k + 1), odd, sizeof odd);
+                Words e, o;
+                std::memcpy(&e, even, sizeof e);
+                std::memcpy(&o, odd, sizeof o);
+                const Words lo = __builtin_shufflevector(e, o, 0, 8, 1, 9, 2, 10, 3, 11);
+                const Words hi = __builtin_shufflevector(e, o, 4, 12, 5, 13, 6, 14, 7, 15);
                 std::memcpy(out + 8 * k, &lo, sizeof lo);
                 std::memcpy(out + 8 * k + sizeof lo, &hi, sizeof hi);
+            };
+            pair(0);
+            pair(last);
+            if (last <= kLanes) {
+                for (int k = 1; k < last; ++k) pair(k);
+                return;
             }
-            for (; k <= last; ++k) pair(k);
+            for (int k = 1; k + kLanes <= last; k += kLanes) eight(k);
+            eight(last - kLanes);
             return;
         }
         int x = 0;
