@@ -62,30 +62,37 @@ Mesh decimate_mesh(const Mesh& mesh, float keep) {
     decimater.decimate_to_faces(0, target);
     om.garbage_collection();
 
-    // Back to the renderer's mesh, triangles grouped by material in their original order.
+    // Back to the renderer's mesh, triangles grouped by material in their original order and
+    // vertices in the order those triangles first use them: OpenMesh's order interleaves the
+    // materials, which split the vertex stage's Gouraud packets (one material each) into runs of
+    // a few vertices.
     Mesh out;
     out.materials = mesh.materials;
     out.normalsFromFile = mesh.normalsFromFile;
     out.uvsFromFile = mesh.uvsFromFile;
-    for (const auto vh : om.vertices()) {
-        const int i = om.property(source, vh);
+    const auto add_vertex = [&](std::uint32_t i) {
         out.positions.push_back(mesh.positions[i]);
         out.normals.push_back(mesh.normals[i]);
         out.uvs.push_back(mesh.uvs[i]);
-    }
+        return std::uint32_t(out.positions.size() - 1);
+    };
     std::vector<std::vector<std::uint32_t>> byMaterial(mesh.materials.size());
     for (const auto fh : om.faces()) {
         auto& list = byMaterial[std::size_t(om.property(material, fh))];
         for (const auto vh : om.fv_range(fh)) list.push_back(std::uint32_t(vh.idx()));
     }
-    for (std::size_t t : refused)
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t i = mesh.indices[3 * t + k];
-            byMaterial[triangleMaterial[t]].push_back(std::uint32_t(out.positions.size()));
-            out.positions.push_back(mesh.positions[i]);
-            out.normals.push_back(mesh.normals[i]);
-            out.uvs.push_back(mesh.uvs[i]);
+    constexpr std::uint32_t kUnused = ~0u;
+    std::vector<std::uint32_t> renumbered(om.n_vertices(), kUnused);
+    for (auto& list : byMaterial)
+        for (std::uint32_t& v : list) {
+            if (renumbered[v] == kUnused)
+                renumbered[v] =
+                    add_vertex(std::uint32_t(om.property(source, OpenMesh::VertexHandle(int(v)))));
+            v = renumbered[v];
         }
+    for (std::size_t t : refused)
+        for (int k = 0; k < 3; ++k)
+            byMaterial[triangleMaterial[t]].push_back(add_vertex(mesh.indices[3 * t + k]));
     for (std::size_t m = 0; m < byMaterial.size(); ++m) {
         if (byMaterial[m].empty()) continue;
         out.groups.push_back({std::uint32_t(out.indices.size() / 3),
