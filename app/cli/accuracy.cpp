@@ -297,8 +297,8 @@ std::string report_markdown(const app::AccuracyCommand& c, const Timing& timing,
                             const std::vector<NamedScene>& scenes,
                             const std::vector<Result>& results) {
     std::ostringstream md;
-    md << "# Accuracy ladder\n\nCPU: " << timing.host.cpu << " (" << timing.host.vendor
-       << "). Built by " << timing.host.compiler << ". " << timing.threads
+    md << "# Accuracy ladder\n\n"
+       << app::describe(timing.host) << " " << timing.threads
        << " thread(s); core-to-core round trip " << app::fixed(timing.roundTripNs, 0)
        << " ns before the timing.\n\n"
        << c.width << "x" << c.height << ". Timing interleaved: " << c.rounds

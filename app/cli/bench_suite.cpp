@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "format.h"
+#include "host.h"
 #include "stone/assets/file_io.h"
 #include "stone/model/error.h"
 
@@ -131,9 +132,10 @@ const json& find_case(const json& results, const std::string& group, const std::
 
 void write_header(std::ostream& md, const json& results, bool quick) {
     const json& first = results.front();
-    md << "# Benchmark report\n\nCPU: " << first["cpu"].get<std::string>() << " ("
-       << first["vendor"].get<std::string>() << "). Built by "
-       << first["compiler"].get<std::string>() << ".\n\nEvery figure is the median of "
+    md << "# Benchmark report\n\n"
+       << app::describe({first["cpu"].get<std::string>(), first["vendor"].get<std::string>(),
+                         first["compiler"].get<std::string>()})
+       << "\n\nEvery figure is the median of "
        << (quick ? "3 frames" : "30 frames (8 for the heavy cases: 4K, 1M and 4M triangles)")
        << " after warm-up, in ms per whole frame (up to the 8-bit image), on this machine ("
        << find_case(results, "builtin", "1280x720 phong")["threads"].get<int>()

@@ -44,6 +44,10 @@ Host host() {
     return {cpu, cpuinfo("vendor_id"), compiler};
 }
 
+std::string describe(const Host& h) {
+    return "CPU: " + h.cpu + " (" + h.vendor + "). Built by " + h.compiler + ".";
+}
+
 int threads_used(int requested) {
     return requested > 0 ? requested : int(std::max(1u, std::thread::hardware_concurrency()));
 }

@@ -15,6 +15,9 @@ struct Host {
 
 Host host();
 
+// "CPU: <cpu> (<vendor>). Built by <compiler>.": how a report says where it ran.
+std::string describe(const Host& h);
+
 // The threads a render with RenderSettings::threads = `requested` runs on (0 or less: one per
 // hardware thread, as the renderer's pool counts them).
 int threads_used(int requested);
