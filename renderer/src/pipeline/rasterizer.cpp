@@ -216,7 +216,16 @@ void TileVisibility::reset(int tileX0, int tileY0, int tileX1, int tileY1) {
 
 void rasterize_into(const RasterTriangle* const* triangles, std::size_t count, TileVisibility& tile,
                     TileBuffers& out) {
+    // The triangles come from whichever thread set up their chunk: when that was another core,
+    // each of a dense mesh's triangles waits for its lines to cross over unless they are
+    // asked for a few triangles ahead.
+    constexpr std::size_t kAhead = 8;
     for (std::size_t i = 0; i < count; ++i) {
+        if (i + kAhead < count) {
+            const char* p = reinterpret_cast<const char*>(triangles[i + kAhead]);
+            __builtin_prefetch(p);
+            __builtin_prefetch(p + 64);
+        }
         const RasterTriangle& t = *triangles[i];
         const int x0 = std::max(t.minX, tile.x0);
         const int y0 = std::max(t.minY, tile.y0);
