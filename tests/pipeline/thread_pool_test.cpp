@@ -107,5 +107,42 @@ TEST(ThreadPool, EachThreadStartsOnItsDearestItem) {
     }
 }
 
+// ThreadChoice keeps the faster way for short frames, tries the other every kTryEvery frames
+// (not counting a try's first frame), and keeps frames that are long on the pool on the pool.
+TEST(ThreadChoice, KeepsTheFasterWayForShortFramesOnly) {
+    // `aloneMs` and `poolMs`: what a frame takes each way; returns how many of `frames` frames,
+    // after the first kTryEvery, ran alone.
+    const auto frames_alone = [](double poolMs, double aloneMs, unsigned frames) {
+        ThreadChoice choice;
+        unsigned alone = 0;
+        for (unsigned f = 0; f < frames; ++f) {
+            const bool a = choice.alone();
+            if (f >= ThreadChoice::kTryEvery && a) ++alone;
+            choice.record(a ? aloneMs : poolMs);
+        }
+        return alone;
+    };
+    constexpr unsigned kFrames = 20 * ThreadChoice::kTryEvery;
+    constexpr unsigned kCounted = kFrames - ThreadChoice::kTryEvery;
+    constexpr unsigned kTries = kCounted / ThreadChoice::kTryEvery * ThreadChoice::kTryFrames;
+    // Alone faster: alone but for the tries of the pool.
+    EXPECT_EQ(frames_alone(0.10, 0.08, kFrames), kCounted - kTries);
+    // The pool faster: the pool but for the tries alone.
+    EXPECT_EQ(frames_alone(0.06, 0.09, kFrames), kTries);
+    // From the start: the first frame (its memory allocated) is not counted, the second is short,
+    // so the third and fourth are tried alone (the third not counted) and, alone being faster, the
+    // fifth on stay alone.
+    ThreadChoice choice;
+    for (int f = 0; f < 8; ++f) {
+        const bool a = choice.alone();
+        if (f >= 4) {
+            EXPECT_TRUE(a) << "frame " << f;
+        }
+        choice.record(f == 0 ? 9.0 : a ? 0.08 : 0.10);
+    }
+    // Long frames stay on the pool, however fast alone would be.
+    EXPECT_EQ(frames_alone(ThreadChoice::kShortMs * 2, 0.01, kFrames), 0u);
+}
+
 }  // namespace
 }  // namespace stone

@@ -303,6 +303,10 @@ void size_outputs(const FrameRequest& request, const RenderSettings& settings,
 struct Renderer::Impl {
     std::unique_ptr<ThreadPool> pool;
     int poolThreads = -1;  // settings.threads the pool was made for
+    ThreadPool alonePool{
+        1};  // the calling thread alone, for frames that ThreadChoice keeps off `pool`
+    ThreadChoice choice;
+    bool alone = false;  // this frame runs on alonePool
     std::vector<ClipVertex> vertices;
     // Each triangle's and each vertex's material, for the mesh `materialsOf` (worked out again
     // only when the mesh changes: for a dense mesh it is a serial pass as long as a thread's share
@@ -341,14 +345,16 @@ struct Renderer::Impl {
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 
-// The pool for `threads` (remade when the count changes) and a scratch per thread.
+// The pool for `threads` (remade when the count changes), or the calling thread alone when the
+// frame's choice says so, and a scratch per thread.
 ThreadPool& Renderer::Impl::pool_for(int threads) {
     if (!pool || poolThreads != threads) {
         pool = std::make_unique<ThreadPool>(threads);
         poolThreads = threads;
+        choice = ThreadChoice{};
     }
     if (scratch.size() < std::size_t(pool->size())) scratch.resize(std::size_t(pool->size()));
-    return *pool;
+    return alone ? alonePool : *pool;
 }
 
 std::uint32_t Renderer::Impl::count_binned(const TileGrid& grid) {
@@ -377,7 +383,7 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
                            int((double(p->y) + 0.5) * drawn.height / settings.height))
               : glm::ivec2(-1);
     }
-    RenderStats stats = render(scene, drawn, drawnRequest, s.scaled);
+    RenderStats stats = draw(scene, drawn, drawnRequest, s.scaled);
     const Clock::time_point t = Clock::now();
     int thumbnailWidth = 0, thumbnailHeight = 0;
     view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
@@ -387,8 +393,9 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
     const auto upscale = [&](const Image8& from, Image8& to, bool wanted, int w, int h) {
         size_image(to, wanted, w, h);
         if (!wanted) return;
-        const int bands = std::min(h, 2 * s.pool->size());
-        s.pool->parallel_for(bands, [&](int c, int) {
+        ThreadPool& pool = s.pool_for(settings.threads);
+        const int bands = std::min(h, 2 * pool.size());
+        pool.parallel_for(bands, [&](int c, int) {
             upscale_bilinear(from, to, int(std::int64_t(h) * c / bands),
                              int(std::int64_t(h) * (c + 1) / bands));
         });
@@ -563,12 +570,21 @@ void Renderer::Impl::finish_depth_views(const FrameRequest& request, Frame& fram
 
 RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
                              const FrameRequest& request, Frame& frame) {
+    Impl& s = *impl_;
+    s.alone = s.pool && s.poolThreads == settings.threads && s.pool->size() > 1 && s.choice.alone();
+    const RenderStats stats = draw(scene, settings, request, frame);
+    if (s.pool && s.pool->size() > 1) s.choice.record(stats.times.totalMs);
+    return stats;
+}
+
+RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
+                           const FrameRequest& request, Frame& frame) {
     const Clock::time_point frameStart = Clock::now();
     check_render_settings(scene, settings);
     Impl& s = *impl_;
     if (!scene.mesh->points.empty()) {
         Scene squares;
-        return render(with_point_sprites(scene, settings, squares), settings, request, frame);
+        return draw(with_point_sprites(scene, settings, squares), settings, request, frame);
     }
     if (settings.renderScale < 1.0f) return render_scaled(scene, settings, request, frame);
     const int samples = settings.supersample;

@@ -178,4 +178,23 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
     body_ = nullptr;
 }
 
+bool ThreadChoice::alone() {
+    const bool shortFrames = ms_[0] > 0.0 && ms_[0] < kShortMs;
+    bool alone = shortFrames && ms_[1] > 0.0 && ms_[1] < ms_[0];
+    // Tried alone as soon as frames are short, then every kTryEvery frames the way not taken.
+    if (shortFrames && (ms_[1] == 0.0 || frame_ % kTryEvery < kTryFrames)) alone = !alone;
+    switched_ = frame_ == 0 || alone != alone_;
+    ++frame_;
+    alone_ = alone;
+    return alone;
+}
+
+void ThreadChoice::record(double ms) {
+    // The first frame after a change pays for bringing the data over to the other way's cores,
+    // and the very first for allocating its memory.
+    if (switched_ || !(ms > 0.0)) return;
+    double& recent = ms_[alone_ ? 1 : 0];
+    recent = recent > 0.0 ? 0.75 * recent + 0.25 * ms : ms;
+}
+
 }  // namespace stone

@@ -79,4 +79,28 @@ class ThreadPool {
     std::atomic<int> inLoop_{0};
 };
 
+// Whether each frame runs on the whole pool or on the calling thread alone. Where a virtual
+// machine's two CPUs sit far apart, a short frame can take longer on two threads than on one:
+// each cache line one thread writes that the other read the frame before waits for a trip between
+// them, and those trips outweigh the work a short frame shares. So frames shorter than kShortMs
+// on the pool are drawn alone now and then, and the faster way is kept; the image is the same
+// either way.
+class ThreadChoice {
+  public:
+    static constexpr double kShortMs = 0.5;
+    static constexpr unsigned kTryEvery = 32;  // frames between tries of the way not taken
+    static constexpr unsigned kTryFrames = 3;  // frames a try lasts (its first is not counted)
+
+    // For the next frame: true = the calling thread alone.
+    bool alone();
+    // The frame alone() was last asked for took `ms`.
+    void record(double ms);
+
+  private:
+    double ms_[2] = {0.0, 0.0};  // [pool, alone]: recent frame times (0 = none yet)
+    unsigned frame_ = 0;
+    bool alone_ = false;     // the way of the frame being drawn
+    bool switched_ = false;  // it is the very first frame, or the first after a change of way
+};
+
 }  // namespace stone

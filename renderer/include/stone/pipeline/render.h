@@ -79,6 +79,9 @@ class Renderer {
                        const FrameRequest& request, Frame& frame);
 
   private:
+    // render's frame, on the pool or the calling thread as ThreadChoice decided for it.
+    RenderStats draw(const Scene& scene, const RenderSettings& settings,
+                     const FrameRequest& request, Frame& frame);
     RenderStats render_scaled(const Scene& scene, const RenderSettings& settings,
                               const FrameRequest& request, Frame& frame);
 
