@@ -129,6 +129,8 @@ TEST(ThreadChoice, KeepsTheFasterWayForShortFramesOnly) {
     EXPECT_EQ(frames_alone(0.10, 0.08, kFrames), kCounted - kTries);
     // The pool faster: the pool but for the tries alone.
     EXPECT_EQ(frames_alone(0.06, 0.09, kFrames), kTries);
+    // Alone faster by less than the margin: the pool too.
+    EXPECT_EQ(frames_alone(0.10, 0.095, kFrames), kTries);
     // From the start: the first frame (its memory allocated) is not counted, the second is short,
     // so the third and fourth are tried alone (the third not counted) and, alone being faster, the
     // fifth on stay alone.

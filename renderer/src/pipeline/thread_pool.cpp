@@ -180,7 +180,7 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
 
 bool ThreadChoice::alone() {
     const bool shortFrames = ms_[0] > 0.0 && ms_[0] < kShortMs;
-    bool alone = shortFrames && ms_[1] > 0.0 && ms_[1] < ms_[0];
+    bool alone = shortFrames && ms_[1] > 0.0 && ms_[1] < kAloneShare * ms_[0];
     // Tried alone as soon as frames are short, then every kTryEvery frames the way not taken.
     if (shortFrames && (ms_[1] == 0.0 || frame_ % kTryEvery < kTryFrames)) alone = !alone;
     switched_ = frame_ == 0 || alone != alone_;

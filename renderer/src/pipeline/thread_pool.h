@@ -83,11 +83,13 @@ class ThreadPool {
 // machine's two CPUs sit far apart, a short frame can take longer on two threads than on one:
 // each cache line one thread writes that the other read the frame before waits for a trip between
 // them, and those trips outweigh the work a short frame shares. So frames shorter than kShortMs
-// on the pool are drawn alone now and then, and the faster way is kept; the image is the same
-// either way.
+// on the pool are drawn alone now and then, and kept alone while that takes under kAloneShare of
+// the pool's time (a frame drawn in bursts, its pool's threads asleep between them, times
+// noisier); the image is the same either way.
 class ThreadChoice {
   public:
-    static constexpr double kShortMs = 0.5;
+    static constexpr double kShortMs = 0.2;
+    static constexpr double kAloneShare = 0.9;
     static constexpr unsigned kTryEvery = 32;  // frames between tries of the way not taken
     static constexpr unsigned kTryFrames = 3;  // frames a try lasts (its first is not counted)
 
