@@ -30,7 +30,7 @@ inline glm::vec4 at_pixel(double x, double y, int w, int h, float clipW = 1.0f) 
 }
 
 struct StageResult {
-    std::vector<ClipVertex> vertices;  // the triangles point into these two
+    TransformedVertices vertices;  // the triangles point into these two
     SetupStorage storage;
     std::vector<RasterTriangle> triangles;
     SetupCounts counts;
@@ -59,15 +59,15 @@ inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, 
     u.farPlane = 100.0f;
 
     StageResult r;
-    std::vector<ClipVertex>& vertices = r.vertices;
+    TransformedVertices& vertices = r.vertices;
     vertices.resize(mesh.positions.size());
     std::vector<std::uint32_t> material(mesh.positions.size(), 0);
-    run_vertex_stage(mesh, u, material, 0, mesh.positions.size(), vertices.data());
+    run_vertex_stage(mesh, u, material, 0, mesh.positions.size(), vertices);
     // w is not a position component: the vertex stage computed clip = (x, y, z, 1); restore w.
     if (!clipFromWorld)
-        for (std::size_t i = 0; i < vertices.size(); ++i) {
-            vertices[i].clip = clipCorners[i];
-            finish_clip_vertex(u, clip_planes_for(u), vertices[i]);
+        for (std::size_t i = 0; i < vertices.vertices.size(); ++i) {
+            vertices.vertices[i].clip = clipCorners[i];
+            vertices.corners[i] = finish_clip_vertex(u, clip_planes_for(u), clipCorners[i]);
         }
 
     std::vector<std::uint32_t> triMaterial(mesh.triangle_count(), 0);

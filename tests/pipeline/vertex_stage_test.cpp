@@ -31,24 +31,25 @@ FrameUniforms uniforms(const glm::mat4& clipFromWorld, int width, int height, in
 }
 
 void expect_as_scalar(const Mesh& mesh, const FrameUniforms& u) {
-    std::vector<ClipVertex> out(mesh.positions.size());
+    TransformedVertices out;
+    out.resize(mesh.positions.size());
     const std::vector<std::uint32_t> material(mesh.positions.size(), 0);
-    run_vertex_stage(mesh, u, material, 0, mesh.positions.size(), out.data());
+    run_vertex_stage(mesh, u, material, 0, mesh.positions.size(), out);
     const ClipPlanes planes = clip_planes_for(u);
     int inside = 0, outside = 0;
-    for (std::size_t i = 0; i < out.size(); ++i) {
+    for (std::size_t i = 0; i < out.vertices.size(); ++i) {
         SCOPED_TRACE(i);
-        const ClipVertex& v = out[i];
-        ClipVertex scalar = v;
-        finish_clip_vertex(u, planes, scalar);
-        EXPECT_EQ(v.finite, scalar.finite);
-        EXPECT_EQ(v.outcode, scalar.outcode);
-        EXPECT_EQ(v.viewportOut, scalar.viewportOut);
-        EXPECT_EQ(v.screen.x, scalar.screen.x);
-        EXPECT_EQ(v.screen.y, scalar.screen.y);
-        EXPECT_EQ(v.screen.z, scalar.screen.z);
-        EXPECT_EQ(v.screen.invW, scalar.screen.invW);
-        (v.outcode == 0 ? inside : outside)++;
+        const ClipVertex& v = out.vertices[i];
+        const VertexCorner& c = out.corners[i];
+        const VertexCorner scalar = finish_clip_vertex(u, planes, v.clip);
+        EXPECT_EQ(c.finite, scalar.finite);
+        EXPECT_EQ(c.outcode, scalar.outcode);
+        EXPECT_EQ(c.viewportOut, scalar.viewportOut);
+        EXPECT_EQ(c.screen.x, scalar.screen.x);
+        EXPECT_EQ(c.screen.y, scalar.screen.y);
+        EXPECT_EQ(c.screen.z, scalar.screen.z);
+        EXPECT_EQ(c.screen.invW, scalar.screen.invW);
+        (c.outcode == 0 ? inside : outside)++;
         // Attributes: world position, unit normal, uv.
         const glm::vec3 world = glm::vec3(u.worldFromObject * glm::vec4(mesh.positions[i], 1));
         if (is_finite(world)) {

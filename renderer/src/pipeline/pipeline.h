@@ -62,12 +62,29 @@ struct ScreenVertex {
 struct ClipVertex {
     glm::vec4 clip;
     std::array<float, kAttrCount> attr;
-    // Filled by finish_clip_vertex, so a triangle that needs no clipping reuses its corners'
-    // tests and snapped positions instead of redoing them per triangle:
+};
+
+// A vertex's tests and snapped position (finish_clip_vertex), so that a triangle that needs no
+// clipping reuses its corners' instead of redoing them per triangle.
+struct VertexCorner {
     ScreenVertex screen;       // valid when outcode == 0
     std::uint8_t outcode;      // ClipPlanes::outcode bits
     std::uint8_t viewportOut;  // viewport_outcode bits
     bool finite;
+};
+
+// The vertex stage's output, two arrays indexed alike: `corners`, what primitive setup reads of
+// every triangle's corners, apart from `vertices`, read only for triangles it clips and by the
+// pixel stage. The setup's pass over a dense mesh then reads 20 bytes a corner rather than a
+// whole vertex, and leaves alone the lines the pixel stage reads on other threads.
+struct TransformedVertices {
+    std::vector<ClipVertex> vertices;
+    std::vector<VertexCorner> corners;
+
+    void resize(std::size_t n) {
+        vertices.resize(n);
+        corners.resize(n);
+    }
 };
 
 // ---- Per-frame state shared by the stages ----------------------------------------------------
@@ -204,15 +221,18 @@ inline ScreenVertex to_screen(const glm::dvec4& clip, int width, int height, int
             float(p.invW)};
 }
 
-// Outcodes, finiteness and (inside every plane) the snapped screen position of v.clip.
-inline void finish_clip_vertex(const FrameUniforms& u, const ClipPlanes& planes, ClipVertex& v) {
-    const glm::dvec4 c(v.clip);
+// Outcodes, finiteness and (inside every plane) the snapped screen position of `clip`.
+inline VertexCorner finish_clip_vertex(const FrameUniforms& u, const ClipPlanes& planes,
+                                       const glm::vec4& clip) {
+    const glm::dvec4 c(clip);
+    VertexCorner v;
     v.finite = std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w);
     v.outcode = std::uint8_t(v.finite ? planes.outcode(c.x, c.y, c.z, c.w) : 0x3F);
     v.viewportOut = std::uint8_t(v.finite ? viewport_outcode(c.x, c.y, c.w) : 0);
     v.screen = v.outcode == 0
                    ? to_screen(c, u.settings.width, u.settings.height, u.settings.subpixelBits)
                    : ScreenVertex{0, 0, 0.0f, 0.0f};
+    return v;
 }
 
 // Flat shading's light: one evaluation per face, at its centroid with the face normal.
@@ -266,15 +286,16 @@ void check_frame_size(int width, int height);
 
 // ---- Stage entry points ----------------------------------------------------------------------
 
-// Vertices [first, last) of the mesh to clip space plus attributes.
+// Vertices [first, last) of the mesh to clip space plus attributes, into the same places of
+// `out` (sized for the mesh).
 void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
                       const std::vector<std::uint32_t>& vertexMaterial, std::size_t first,
-                      std::size_t last, ClipVertex* out);
+                      std::size_t last, TransformedVertices& out);
 
 // Triangles [first, last): cull, clip, snap; appends to `out`, whose triangles point into
 // `vertices` and `storage` (both must outlive them).
 void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
-                         const std::vector<ClipVertex>& vertices,
+                         const TransformedVertices& vertices,
                          const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
                          std::size_t last, std::vector<RasterTriangle>& out, SetupStorage& storage,
                          SetupCounts& counts);

@@ -222,10 +222,12 @@ struct Emitter {
 }  // namespace
 
 void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
-                         const std::vector<ClipVertex>& vertices,
+                         const TransformedVertices& transformed,
                          const std::vector<std::uint32_t>& triangleMaterial, std::size_t first,
                          std::size_t last, std::vector<RasterTriangle>& out, SetupStorage& storage,
                          SetupCounts& counts) {
+    const std::vector<ClipVertex>& vertices = transformed.vertices;
+    const std::vector<VertexCorner>& corners = transformed.corners;
     const ClipPlanes planes = clip_planes_for(u);
     const bool flat = u.shading == ShadingModel::Flat;
     storage.clipped.clear();
@@ -239,13 +241,15 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
     };
 
     for (std::size_t t = first; t < last; ++t) {
-        const ClipVertex* corner[3];
+        std::uint32_t index[3];
+        const VertexCorner* corner[3];
         bool finite = true;
         unsigned orCode = 0;
         unsigned andCode = ~0u;
         unsigned andViewport = ~0u;
         for (int i = 0; i < 3; ++i) {
-            corner[i] = &vertices[mesh.indices[3 * t + i]];
+            index[i] = mesh.indices[3 * t + i];
+            corner[i] = &corners[index[i]];
             finite = finite && corner[i]->finite;
             orCode |= corner[i]->outcode;
             andCode &= corner[i]->outcode;
@@ -260,12 +264,14 @@ void run_primitive_setup(const Mesh& mesh, const FrameUniforms& u,
         if (orCode == 0) {
             // Inside every plane: the corners' own snapped positions and attributes.
             const ScreenVertex* p[3] = {&corner[0]->screen, &corner[1]->screen, &corner[2]->screen};
-            const float* attr[3] = {corner[0]->attr.data(), corner[1]->attr.data(),
-                                    corner[2]->attr.data()};
+            const float* attr[3] = {vertices[index[0]].attr.data(), vertices[index[1]].attr.data(),
+                                    vertices[index[2]].attr.data()};
             count_outcome(emitter.emit(p, attr, t, material, false, 0));
         } else {
             ++counts.clipped;
-            count_outcome(emitter.emit_clipped(corner, orCode, t, material, planes));
+            const ClipVertex* clip[3] = {&vertices[index[0]], &vertices[index[1]],
+                                         &vertices[index[2]]};
+            count_outcome(emitter.emit_clipped(clip, orCode, t, material, planes));
         }
     }
 }

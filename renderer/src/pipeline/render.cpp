@@ -303,11 +303,11 @@ void size_outputs(const FrameRequest& request, const RenderSettings& settings,
 struct Renderer::Impl {
     std::unique_ptr<ThreadPool> pool;
     int poolThreads = -1;  // settings.threads the pool was made for
-    ThreadPool alonePool{
-        1};  // the calling thread alone, for frames that ThreadChoice keeps off `pool`
+    // The calling thread alone, for the frames that `choice` keeps off `pool` (`alone`).
+    ThreadPool alonePool{1};
     ThreadChoice choice;
-    bool alone = false;  // this frame runs on alonePool
-    std::vector<ClipVertex> vertices;
+    bool alone = false;
+    TransformedVertices vertices;
     // Each triangle's and each vertex's material, for the mesh `materialsOf` (worked out again
     // only when the mesh changes: for a dense mesh it is a serial pass as long as a thread's share
     // of the vertex stage).
@@ -433,12 +433,12 @@ bool Renderer::Impl::transform_vertices(const Scene& scene, const FrameUniforms&
         outside_view(meshBounds, u.clipFromWorld * u.worldFromObject, u.nearPlane);
     vertices.resize(mesh.positions.size());
     const std::size_t chunk = chunk_size(mesh.positions.size(), pool.size());
-    pool.parallel_for(
-        nothingInView ? 0 : chunk_count(mesh.positions.size(), chunk), [&](int c, int) {
-            const std::size_t first = std::size_t(c) * chunk;
-            const std::size_t last = std::min(first + chunk, mesh.positions.size());
-            run_vertex_stage(mesh, u, vertexMaterial, first, last, vertices.data() + first);
-        });
+    pool.parallel_for(nothingInView ? 0 : chunk_count(mesh.positions.size(), chunk),
+                      [&](int c, int) {
+                          const std::size_t first = std::size_t(c) * chunk;
+                          const std::size_t last = std::min(first + chunk, mesh.positions.size());
+                          run_vertex_stage(mesh, u, vertexMaterial, first, last, vertices);
+                      });
     return !nothingInView;
 }
 

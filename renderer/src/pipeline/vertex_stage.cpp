@@ -88,7 +88,7 @@ void finish_clip_lanes(const FrameUniforms& u, const ClipPlanes& planes, const L
 // to_screen, and they must land where the neighbouring unclipped triangles put them.
 STONE_PACKET_CLONES
 void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlanes& planes,
-                        std::size_t first, int count, ClipVertex* out) {
+                        std::size_t first, int count, ClipVertex* out, VertexCorner* corners) {
     const Vec3Packet position = load_vertices(&mesh.positions[first], count);
     const Vec3Packet normal = load_vertices(&mesh.normals[first], count);
     const glm::mat4& w = u.worldFromObject;
@@ -124,10 +124,7 @@ void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlan
         v.attr[kAttrUv + 0] = uv.x;
         v.attr[kAttrUv + 1] = uv.y;
         for (int k = 0; k < 3; ++k) v.attr[kAttrDiffuse + k] = v.attr[kAttrSpecular + k] = 0.0f;
-        v.screen = screen[i];
-        v.outcode = outcode[i];
-        v.viewportOut = viewportOut[i];
-        v.finite = finite[i];
+        corners[i] = {screen[i], outcode[i], viewportOut[i], finite[i]};
     }
 }
 
@@ -135,11 +132,12 @@ void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlan
 
 void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
                       const std::vector<std::uint32_t>& vertexMaterial, std::size_t first,
-                      std::size_t last, ClipVertex* out) {
+                      std::size_t last, TransformedVertices& vertices) {
     const ClipPlanes planes = clip_planes_for(u);
+    ClipVertex* out = vertices.vertices.data() + first;
     for (std::size_t i = first; i < last; i += kLanes)
         transform_vertices(mesh, u, planes, i, int(std::min<std::size_t>(kLanes, last - i)),
-                           out + (i - first));
+                           out + (i - first), vertices.corners.data() + i);
     if (u.shading != ShadingModel::Gouraud) return;
     // Runs of up to kLanes consecutive vertices that share a material, one packet each.
     for (std::size_t i = first; i < last;) {
