@@ -34,6 +34,14 @@ constexpr std::size_t kMostPerChunk = 8192;
 constexpr std::size_t kLeastPerChunk = 1024;
 constexpr std::size_t kChunksPerThread = 4;
 
+// A mesh of this many triangles or more sets up each frame's triangles in the other of two sets
+// of arrays. The pixel stage reads a tile's triangles on whichever thread draws it, so the lines
+// of last frame's sit in that core's caches, and the setup overwriting them waited for each to
+// be dropped there; two frames of a dense mesh's triangles no longer fit those caches, so the
+// lines written are mostly the core's own. For a small mesh both sets stay in the caches and
+// alternating only spreads the frame over more lines.
+constexpr std::size_t kAlternateFrom = std::size_t(1) << 16;
+
 // A frame of few tiles for its threads (a small or render-scaled frame) draws each tile as
 // bands of rows, up to kMostBands of them, until each thread has kJobsPerThread jobs: a tile
 // holding most of the scene otherwise left the other threads idle.
@@ -315,7 +323,9 @@ struct Renderer::Impl {
     Bounds meshBounds;  // of `materialsOf`
     std::vector<std::uint32_t> vertexMaterial;
     std::vector<std::uint32_t> triangleMaterial;
-    std::vector<std::vector<RasterTriangle>> chunkTriangles;
+    // Two sets, a dense mesh's frames alternating between them (kAlternateFrom).
+    std::vector<std::vector<RasterTriangle>> chunkTriangles[2];
+    int triangleSet = 0;  // the set this frame's setup writes
     std::vector<SetupStorage> chunkStorage;
     std::vector<SetupCounts> chunkCounts;
     // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
@@ -446,6 +456,8 @@ void Renderer::Impl::set_up_and_bin(const Scene& scene, const FrameUniforms& u,
                                     const TileGrid& grid, ThreadPool& pool, RenderStats& stats) {
     const Mesh& mesh = *scene.mesh;
     const int chunks = grid.chunks;
+    if (mesh.triangle_count() >= kAlternateFrom) triangleSet ^= 1;
+    std::vector<std::vector<RasterTriangle>>& chunkTriangles = this->chunkTriangles[triangleSet];
     chunkTriangles.resize(chunks);
     chunkStorage.resize(chunks);
     chunkCounts.assign(chunks, SetupCounts{});
