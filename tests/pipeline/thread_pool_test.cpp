@@ -131,16 +131,16 @@ TEST(ThreadChoice, KeepsTheFasterWayForShortFramesOnly) {
     EXPECT_EQ(frames_alone(0.06, 0.09, kFrames), kTries);
     // Alone faster by less than the margin: the pool too.
     EXPECT_EQ(frames_alone(0.10, 0.095, kFrames), kTries);
-    // From the start: the first frame (its memory allocated) is not counted, the second is short,
-    // so the third and fourth are tried alone (the third not counted) and, alone being faster, the
-    // fifth on stay alone.
+    // From the start: the first two frames (their memory allocated) are not counted, the third
+    // is short, so the fourth and fifth are tried alone (the fourth not counted) and, alone being
+    // faster, the sixth on stay alone.
     ThreadChoice choice;
-    for (int f = 0; f < 8; ++f) {
+    for (int f = 0; f < 10; ++f) {
         const bool a = choice.alone();
-        if (f >= 4) {
+        if (f >= 3) {
             EXPECT_TRUE(a) << "frame " << f;
         }
-        choice.record(f == 0 ? 9.0 : a ? 0.08 : 0.10);
+        choice.record(f < 2 ? 9.0 : a ? 0.08 : 0.10);
     }
     // Long frames stay on the pool, however fast alone would be.
     EXPECT_EQ(frames_alone(ThreadChoice::kShortMs * 2, 0.01, kFrames), 0u);

@@ -583,9 +583,11 @@ void Renderer::Impl::finish_depth_views(const FrameRequest& request, Frame& fram
 RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
                              const FrameRequest& request, Frame& frame) {
     Impl& s = *impl_;
-    s.alone = s.pool && s.poolThreads == settings.threads && s.pool->size() > 1 && s.choice.alone();
+    // A choice once the pool this frame runs on exists and has threads to leave idle.
+    const bool choosing = s.pool && s.poolThreads == settings.threads && s.pool->size() > 1;
+    s.alone = choosing && s.choice.alone();
     const RenderStats stats = draw(scene, settings, request, frame);
-    if (s.pool && s.pool->size() > 1) s.choice.record(stats.times.totalMs);
+    if (choosing) s.choice.record(stats.times.totalMs);
     return stats;
 }
 

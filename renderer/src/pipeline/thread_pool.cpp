@@ -183,7 +183,7 @@ bool ThreadChoice::alone() {
     bool alone = shortFrames && ms_[1] > 0.0 && ms_[1] < kAloneShare * ms_[0];
     // Tried alone as soon as frames are short, then every kTryEvery frames the way not taken.
     if (shortFrames && (ms_[1] == 0.0 || frame_ % kTryEvery < kTryFrames)) alone = !alone;
-    switched_ = frame_ == 0 || alone != alone_;
+    switched_ = frame_ < 2 || alone != alone_;
     ++frame_;
     alone_ = alone;
     return alone;
@@ -191,10 +191,10 @@ bool ThreadChoice::alone() {
 
 void ThreadChoice::record(double ms) {
     // The first frame after a change pays for bringing the data over to the other way's cores,
-    // and the very first for allocating its memory.
+    // and the first two for allocating their memory and filling the caches.
     if (switched_ || !(ms > 0.0)) return;
     double& recent = ms_[alone_ ? 1 : 0];
-    recent = recent > 0.0 ? 0.75 * recent + 0.25 * ms : ms;
+    recent = recent > 0.0 ? 0.5 * (recent + ms) : ms;
 }
 
 }  // namespace stone

@@ -102,7 +102,7 @@ class ThreadChoice {
     double ms_[2] = {0.0, 0.0};  // [pool, alone]: recent frame times (0 = none yet)
     unsigned frame_ = 0;
     bool alone_ = false;     // the way of the frame being drawn
-    bool switched_ = false;  // it is the very first frame, or the first after a change of way
+    bool switched_ = false;  // it is one of the first two frames, or the first after a change
 };
 
 }  // namespace stone
