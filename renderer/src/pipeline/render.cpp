@@ -400,10 +400,10 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
               thumbnailWidth, thumbnailHeight);
     // Each requested image at its size from the drawn one, in two bands of rows per thread (a
     // band works out its column weights and the source rows it reads once).
+    ThreadPool& pool = s.pool_for(settings.threads);
     const auto upscale = [&](const Image8& from, Image8& to, bool wanted, int w, int h) {
         size_image(to, wanted, w, h);
         if (!wanted) return;
-        ThreadPool& pool = s.pool_for(settings.threads);
         const int bands = std::min(h, 2 * pool.size());
         pool.parallel_for(bands, [&](int c, int) {
             upscale_bilinear(from, to, int(std::int64_t(h) * c / bands),

@@ -132,12 +132,12 @@ void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlan
 
 void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
                       const std::vector<std::uint32_t>& vertexMaterial, std::size_t first,
-                      std::size_t last, TransformedVertices& vertices) {
+                      std::size_t last, TransformedVertices& out) {
     const ClipPlanes planes = clip_planes_for(u);
-    ClipVertex* out = vertices.vertices.data() + first;
+    ClipVertex* vertices = out.vertices.data();
     for (std::size_t i = first; i < last; i += kLanes)
         transform_vertices(mesh, u, planes, i, int(std::min<std::size_t>(kLanes, last - i)),
-                           out + (i - first), vertices.corners.data() + i);
+                           vertices + i, out.corners.data() + i);
     if (u.shading != ShadingModel::Gouraud) return;
     // Runs of up to kLanes consecutive vertices that share a material, one packet each.
     for (std::size_t i = first; i < last;) {
@@ -145,7 +145,7 @@ void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
         std::size_t end = i + 1;
         while (end < last && end - i < std::size_t(kLanes) && vertexMaterial[end] == material)
             ++end;
-        light_vertices(u, u.materials[material], out + (i - first), int(end - i));
+        light_vertices(u, u.materials[material], vertices + i, int(end - i));
         i = end;
     }
 }
