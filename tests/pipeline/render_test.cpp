@@ -227,22 +227,33 @@ TEST(Render, MetallicRoughnessTextureScalesTheFactorsPerPixel) {
     EXPECT_EQ(test::render_color(renderer, a, s).rgba, test::render_color(renderer, c, s).rgba);
 }
 
+// The built-in scene is one setup chunk, which each thread of a pool sets up in its own copy
+// and draws its tiles from: the images and counts are those of one thread.
 TEST(Render, SameImageForAnyThreadCount) {
     const Scene scene = builtin();
     std::vector<std::uint8_t> reference;
+    RenderStats first;
     for (int threads : {1, 2, 7}) {
         Renderer renderer;
         Frame frame;
         const RenderSettings settings{.width = 320, .height = 180, .threads = threads};
-        renderer.render(scene, settings, {.views = kAllViews}, frame);
+        const RenderStats stats = renderer.render(scene, settings, {.views = kAllViews}, frame);
         std::vector<std::uint8_t> bytes;
         for (const Image8& image : frame.views)
             bytes.insert(bytes.end(), image.rgba.begin(), image.rgba.end());
-        if (reference.empty())
+        if (reference.empty()) {
             reference = bytes;
-        else
-            EXPECT_EQ(bytes, reference) << threads << " threads";
+            first = stats;
+            continue;
+        }
+        EXPECT_EQ(bytes, reference) << threads << " threads";
+        EXPECT_EQ(stats.trianglesCulled, first.trianglesCulled) << threads << " threads";
+        EXPECT_EQ(stats.trianglesClipped, first.trianglesClipped) << threads << " threads";
+        EXPECT_EQ(stats.trianglesDropped, first.trianglesDropped) << threads << " threads";
+        EXPECT_EQ(stats.trianglesDrawn, first.trianglesDrawn) << threads << " threads";
+        EXPECT_EQ(stats.pixelsShaded, first.pixelsShaded) << threads << " threads";
     }
+    EXPECT_GT(first.trianglesDrawn, 0u);
 }
 
 // The built-in scene is the lab's first picture: each shading model must look different in it,

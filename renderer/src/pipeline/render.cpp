@@ -308,21 +308,10 @@ void size_outputs(const FrameRequest& request, const RenderSettings& settings,
 
 }  // namespace
 
-struct Renderer::Impl {
-    std::unique_ptr<ThreadPool> pool;
-    int poolThreads = -1;  // settings.threads the pool was made for
-    // The calling thread alone, for the frames that `choice` keeps off `pool` (`alone`).
-    ThreadPool alonePool{1};
-    ThreadChoice choice;
-    bool alone = false;
+// What the vertex stage and primitive setup make of the mesh in a frame, and the bins that lead
+// each tile to its triangles.
+struct FrameGeometry {
     TransformedVertices vertices;
-    // Each triangle's and each vertex's material, for the mesh `materialsOf` (worked out again
-    // only when the mesh changes: for a dense mesh it is a serial pass as long as a thread's share
-    // of the vertex stage).
-    std::weak_ptr<const Mesh> materialsOf;
-    Bounds meshBounds;  // of `materialsOf`
-    std::vector<std::uint32_t> vertexMaterial;
-    std::vector<std::uint32_t> triangleMaterial;
     // Two sets, a dense mesh's frames alternating between them (kAlternateFrom).
     std::vector<std::vector<RasterTriangle>> chunkTriangles[2];
     int triangleSet = 0;  // the set this frame's setup writes
@@ -330,6 +319,27 @@ struct Renderer::Impl {
     std::vector<SetupCounts> chunkCounts;
     // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
     std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
+    bool made = false;  // a copy (Renderer::Impl::copies): made for this frame
+};
+
+struct Renderer::Impl {
+    std::unique_ptr<ThreadPool> pool;
+    int poolThreads = -1;  // settings.threads the pool was made for
+    // The calling thread alone, for the frames that `choice` keeps off `pool` (`alone`).
+    ThreadPool alonePool{1};
+    ThreadChoice choice;
+    bool alone = false;
+    // geometry[0], or with copies > 1 one copy per thread of the pool, each thread's tiles read
+    // from its own (see draw_copies).
+    std::vector<FrameGeometry> geometry;
+    int copies = 1;
+    // Each triangle's and each vertex's material, for the mesh `materialsOf` (worked out again
+    // only when the mesh changes: for a dense mesh it is a serial pass as long as a thread's share
+    // of the vertex stage).
+    std::weak_ptr<const Mesh> materialsOf;
+    Bounds meshBounds;  // of `materialsOf`
+    std::vector<std::uint32_t> vertexMaterial;
+    std::vector<std::uint32_t> triangleMaterial;
     StarSet stars;
     std::vector<std::vector<PlacedStar>> tileStars;  // [tile]: the stars landing in it, in order
     std::vector<std::uint64_t> jobShaded;
@@ -344,9 +354,24 @@ struct Renderer::Impl {
 
     // The steps of a frame, in order (render() is their outline).
     ThreadPool& pool_for(int threads);
-    bool transform_vertices(const Scene& scene, const FrameUniforms& u, ThreadPool& pool);
+    // The mesh's materials per triangle and vertex (when the mesh changed); false when the mesh
+    // lies wholly outside the view.
+    bool mesh_in_view(const Scene& scene, const FrameUniforms& u);
+    void transform_vertices(const Scene& scene, const FrameUniforms& u, ThreadPool& pool);
     void set_up_and_bin(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
                         ThreadPool& pool, RenderStats& stats);
+    // Both stages for a mesh of one chunk, once per thread into a copy of its own.
+    void draw_copies(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
+                     ThreadPool& pool, RenderStats& stats);
+    // Sizes g's containers for the grid; the setup's triangles go to the other set when the
+    // mesh alternates.
+    void prepare_setup(const Mesh& mesh, const TileGrid& grid, FrameGeometry& g);
+    // Setup chunk c into g, binned.
+    void set_up_chunk(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
+                      FrameGeometry& g, int c);
+    void place_stars(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
+                     RenderStats& stats);
+    void count_setup(const FrameGeometry& g, RenderStats& stats) const;
     // The binning view's count per tile (tileTriangles); returns the most any tile holds.
     std::uint32_t count_binned(const TileGrid& grid);
     void draw_tile(const TilePass& pass, int job, int thread);
@@ -369,9 +394,10 @@ ThreadPool& Renderer::Impl::pool_for(int threads) {
 
 std::uint32_t Renderer::Impl::count_binned(const TileGrid& grid) {
     tileTriangles.assign(std::size_t(grid.count), 0);
+    const FrameGeometry& g = geometry[0];
     for (int c = 0; c < grid.chunks; ++c)
         for (int tile = 0; tile < grid.count; ++tile)
-            tileTriangles[std::size_t(tile)] += std::uint32_t(bins[c][tile].size());
+            tileTriangles[std::size_t(tile)] += std::uint32_t(g.bins[c][tile].size());
     return *std::max_element(tileTriangles.begin(), tileTriangles.end());
 }
 
@@ -427,8 +453,7 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
     return stats;
 }
 
-bool Renderer::Impl::transform_vertices(const Scene& scene, const FrameUniforms& u,
-                                        ThreadPool& pool) {
+bool Renderer::Impl::mesh_in_view(const Scene& scene, const FrameUniforms& u) {
     const Mesh& mesh = *scene.mesh;
     if (materialsOf.lock() != scene.mesh) {
         triangle_materials(mesh, triangleMaterial);
@@ -439,67 +464,125 @@ bool Renderer::Impl::transform_vertices(const Scene& scene, const FrameUniforms&
         meshBounds = compute_bounds(mesh);
         materialsOf = scene.mesh;
     }
-    const bool nothingInView =
-        outside_view(meshBounds, u.clipFromWorld * u.worldFromObject, u.nearPlane);
-    vertices.resize(mesh.positions.size());
-    const std::size_t chunk = chunk_size(mesh.positions.size(), pool.size());
-    pool.parallel_for(nothingInView ? 0 : chunk_count(mesh.positions.size(), chunk),
-                      [&](int c, int) {
-                          const std::size_t first = std::size_t(c) * chunk;
-                          const std::size_t last = std::min(first + chunk, mesh.positions.size());
-                          run_vertex_stage(mesh, u, vertexMaterial, first, last, vertices);
-                      });
-    return !nothingInView;
+    return !outside_view(meshBounds, u.clipFromWorld * u.worldFromObject, u.nearPlane);
 }
 
-void Renderer::Impl::set_up_and_bin(const Scene& scene, const FrameUniforms& u,
-                                    const TileGrid& grid, ThreadPool& pool, RenderStats& stats) {
+void Renderer::Impl::transform_vertices(const Scene& scene, const FrameUniforms& u,
+                                        ThreadPool& pool) {
     const Mesh& mesh = *scene.mesh;
-    const int chunks = grid.chunks;
-    if (mesh.triangle_count() >= kAlternateFrom) triangleSet ^= 1;
-    std::vector<std::vector<RasterTriangle>>& chunkTriangles = this->chunkTriangles[triangleSet];
-    chunkTriangles.resize(chunks);
-    chunkStorage.resize(chunks);
-    chunkCounts.assign(chunks, SetupCounts{});
-    bins.resize(chunks);
-    tileStars.resize(std::size_t(grid.count));
-    // One more job than chunks: the star field's, placing each star in its tile.
-    pool.parallel_for(chunks + 1, [&](int c, int) {
-        if (c == chunks) {
-            const Clock::time_point starsStart = Clock::now();
-            place_star_field(scene.stars, u, grid.tilesX, stars, tileStars);
-            stats.times.starsMs = ms_since(starsStart);
-            return;
-        }
-        const std::size_t first = std::size_t(c) * grid.chunkSize;
-        const std::size_t last = std::min(first + grid.chunkSize, mesh.triangle_count());
-        // The chunk's containers and counts are worked on as locals and put back at the end:
-        // neighbouring chunks' vector and deque headers share cache lines, and two threads
-        // growing them in place fought over those lines on every triangle (setup on the 100k
-        // sphere ran no faster on 2 threads than on 1). Moving keeps the elements where they are.
-        std::vector<RasterTriangle> tris = std::move(chunkTriangles[c]);
-        SetupStorage storage = std::move(chunkStorage[c]);
-        SetupCounts counts;
-        tris.clear();
-        run_primitive_setup(mesh, u, vertices, triangleMaterial, first, last, tris, storage,
-                            counts);
-        std::vector<std::vector<const RasterTriangle*>>& chunkBins = bins[c];
-        chunkBins.resize(grid.count);
-        for (auto& bin : chunkBins) bin.clear();
-        for (const RasterTriangle& r : tris)
-            for (int ty = r.minY / kTileSize; ty <= r.maxY / kTileSize; ++ty)
-                for (int tx = r.minX / kTileSize; tx <= r.maxX / kTileSize; ++tx)
-                    chunkBins[std::size_t(ty) * grid.tilesX + tx].push_back(&r);
-        chunkTriangles[c] = std::move(tris);
-        chunkStorage[c] = std::move(storage);
-        chunkCounts[c] = counts;
+    TransformedVertices& vertices = geometry[0].vertices;
+    vertices.resize(mesh.positions.size());
+    const std::size_t chunk = chunk_size(mesh.positions.size(), pool.size());
+    pool.parallel_for(chunk_count(mesh.positions.size(), chunk), [&](int c, int) {
+        const std::size_t first = std::size_t(c) * chunk;
+        const std::size_t last = std::min(first + chunk, mesh.positions.size());
+        run_vertex_stage(mesh, u, vertexMaterial, first, last, vertices);
     });
-    for (const SetupCounts& c : chunkCounts) {
+}
+
+void Renderer::Impl::prepare_setup(const Mesh& mesh, const TileGrid& grid, FrameGeometry& g) {
+    if (mesh.triangle_count() >= kAlternateFrom) g.triangleSet ^= 1;
+    g.chunkTriangles[g.triangleSet].resize(grid.chunks);
+    g.chunkStorage.resize(grid.chunks);
+    g.chunkCounts.assign(grid.chunks, SetupCounts{});
+    g.bins.resize(grid.chunks);
+}
+
+void Renderer::Impl::set_up_chunk(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
+                                  FrameGeometry& g, int c) {
+    const Mesh& mesh = *scene.mesh;
+    const std::size_t first = std::size_t(c) * grid.chunkSize;
+    const std::size_t last = std::min(first + grid.chunkSize, mesh.triangle_count());
+    // The chunk's containers and counts are worked on as locals and put back at the end:
+    // neighbouring chunks' vector and deque headers share cache lines, and two threads growing
+    // them in place fought over those lines on every triangle (setup on the 100k sphere ran no
+    // faster on 2 threads than on 1). Moving keeps the elements where they are.
+    std::vector<RasterTriangle>& chunkTriangles = g.chunkTriangles[g.triangleSet][c];
+    std::vector<RasterTriangle> tris = std::move(chunkTriangles);
+    SetupStorage storage = std::move(g.chunkStorage[c]);
+    SetupCounts counts;
+    tris.clear();
+    run_primitive_setup(mesh, u, g.vertices, triangleMaterial, first, last, tris, storage, counts);
+    std::vector<std::vector<const RasterTriangle*>>& chunkBins = g.bins[c];
+    chunkBins.resize(grid.count);
+    for (auto& bin : chunkBins) bin.clear();
+    for (const RasterTriangle& r : tris)
+        for (int ty = r.minY / kTileSize; ty <= r.maxY / kTileSize; ++ty)
+            for (int tx = r.minX / kTileSize; tx <= r.maxX / kTileSize; ++tx)
+                chunkBins[std::size_t(ty) * grid.tilesX + tx].push_back(&r);
+    chunkTriangles = std::move(tris);
+    g.chunkStorage[c] = std::move(storage);
+    g.chunkCounts[c] = counts;
+}
+
+void Renderer::Impl::place_stars(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
+                                 RenderStats& stats) {
+    const Clock::time_point start = Clock::now();
+    place_star_field(scene.stars, u, grid.tilesX, stars, tileStars);
+    stats.times.starsMs = ms_since(start);
+}
+
+void Renderer::Impl::count_setup(const FrameGeometry& g, RenderStats& stats) const {
+    for (const SetupCounts& c : g.chunkCounts) {
         stats.trianglesCulled += c.culled;
         stats.trianglesClipped += c.clipped;
         stats.trianglesDropped += c.dropped;
         stats.trianglesDrawn += c.drawn;
     }
+}
+
+void Renderer::Impl::set_up_and_bin(const Scene& scene, const FrameUniforms& u,
+                                    const TileGrid& grid, ThreadPool& pool, RenderStats& stats) {
+    FrameGeometry& g = geometry[0];
+    prepare_setup(*scene.mesh, grid, g);
+    tileStars.resize(std::size_t(grid.count));
+    // One more job than chunks: the star field's, placing each star in its tile.
+    pool.parallel_for(grid.chunks + 1, [&](int c, int) {
+        if (c == grid.chunks) {
+            place_stars(scene, u, grid, stats);
+            return;
+        }
+        set_up_chunk(scene, u, grid, g, c);
+    });
+    count_setup(g, stats);
+}
+
+// A mesh of one chunk has both stages run by one thread while the others wait, and then the
+// other threads' tiles read every triangle and vertex they draw from that thread's caches. Where
+// the cores are slow to pass cache lines, that made the other threads' tiles slow, and the next
+// frame's setup, writing over the lines they had read, several times slower than alone. Each
+// thread instead runs both stages into a copy of its own, at the same time (the copies are the
+// same), and draws its tiles from it. Copy k is made by thread k only: the calling thread
+// makes copy 0 (the pool gives it its first item) and does not make another's, which would add
+// a copy's time to its own; a thread that makes no copy draws from copy 0.
+void Renderer::Impl::draw_copies(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
+                                 ThreadPool& pool, RenderStats& stats) {
+    const Mesh& mesh = *scene.mesh;
+    for (int k = 0; k < copies; ++k) {
+        FrameGeometry& g = geometry[std::size_t(k)];
+        g.made = false;
+        g.vertices.resize(mesh.positions.size());
+        prepare_setup(mesh, grid, g);
+    }
+    tileStars.resize(std::size_t(grid.count));
+    pool.parallel_for(copies + 1, [&](int k, int thread) {
+        if (k == copies) {
+            place_stars(scene, u, grid, stats);
+            return;
+        }
+        if (k != thread) return;
+        FrameGeometry& g = geometry[std::size_t(k)];
+        g.made = true;
+        const Clock::time_point start = Clock::now();
+        run_vertex_stage(mesh, u, vertexMaterial, 0, mesh.positions.size(), g.vertices);
+        const Clock::time_point setUp = Clock::now();
+        set_up_chunk(scene, u, grid, g, 0);
+        if (k == 0) {  // the stage times of the first copy's thread
+            stats.times.vertexMs = std::chrono::duration<double, std::milli>(setUp - start).count();
+            stats.times.setupMs = ms_since(setUp);
+        }
+    });
+    count_setup(geometry[0], stats);
 }
 
 void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
@@ -517,7 +600,9 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
     visibility.reset(x0, y0, x1, y1);
     const std::vector<PlacedStar>& starsHere = tileStars[std::size_t(tile)];
     bool empty = starsHere.empty() && !pass.wholeTiles;  // background only: no span to draw
-    for (int c = 0; c < grid.chunks && empty; ++c) empty = bins[c][tile].empty();
+    const FrameGeometry& own = geometry[copies > 1 ? std::size_t(thread) : 0];
+    const FrameGeometry& g = own.made ? own : geometry[0];
+    for (int c = 0; c < grid.chunks && empty; ++c) empty = g.bins[c][tile].empty();
     // An empty job costs its fill alone, about the same for each: it is left untimed (cost 0),
     // since reading the clock costs a good share of that fill.
     const Clock::time_point jobStart = empty ? Clock::time_point() : Clock::now();
@@ -525,7 +610,7 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
         tileScratch.drawn.prepare(visibility, pass.buffers);
         if (pass.wholeTiles) visibility.cover_all();
         for (int c = 0; c < grid.chunks; ++c) {
-            const auto& bin = bins[c][tile];
+            const auto& bin = g.bins[c][tile];
             rasterize_into(bin.data(), bin.size(), visibility, tileScratch.drawn);
         }
         for (const PlacedStar& star : starsHere)
@@ -629,13 +714,9 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
     const std::optional<glm::ivec2> inspected = inspected_pixel(request, settings);
     std::optional<FragmentTrace> trace;
 
-    // ---- Vertex stage
+    // ---- Vertex stage, primitive setup and binning
     Clock::time_point t = Clock::now();
-    const bool inView = s.transform_vertices(scene, u, pool);
-    stats.times.vertexMs = ms_since(t);
-
-    // ---- Primitive setup and binning
-    t = Clock::now();
+    const bool inView = s.mesh_in_view(scene, u);
     TileGrid grid;
     grid.tilesX = (drawn.width + kTileSize - 1) / kTileSize;
     grid.tilesY = (drawn.height + kTileSize - 1) / kTileSize;
@@ -647,11 +728,24 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
     grid.chunkSize = chunk_size(mesh.triangle_count(), pool.size());
     grid.chunks = inView ? chunk_count(mesh.triangle_count(), grid.chunkSize) : 0;
     if (!inView) stats.trianglesDropped = mesh.triangle_count();
-    s.set_up_and_bin(scene, u, grid, pool, stats);
+    s.copies = pool.size() > 1 && grid.chunks == 1 &&
+                       chunk_count(mesh.positions.size(),
+                                   chunk_size(mesh.positions.size(), pool.size())) == 1
+                   ? pool.size()
+                   : 1;
+    if (s.geometry.size() < std::size_t(s.copies)) s.geometry.resize(std::size_t(s.copies));
+    if (s.copies > 1) {
+        s.draw_copies(scene, u, grid, pool, stats);
+    } else {
+        if (inView) s.transform_vertices(scene, u, pool);
+        stats.times.vertexMs = ms_since(t);
+        t = Clock::now();
+        s.set_up_and_bin(scene, u, grid, pool, stats);
+        stats.times.setupMs = ms_since(t);
+    }
     // The binning view: each tile's triangles, against the most any tile holds.
     const bool binsWanted = (request.views | request.thumbnails) & view_bit(View::Bins);
     const std::uint32_t mostBinned = binsWanted ? s.count_binned(grid) : 0;
-    stats.times.setupMs = ms_since(t);
 
     // ---- Rasterization, pixel stage, output merge, resolve
     t = Clock::now();
