@@ -423,8 +423,15 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             std::memcpy(out + 4 * x, &v, 4);
         }
     };
+    // Doubling, the taps above in integers: output 2k a quarter of the way from source k to
+    // k - 1 (weight 192 on k; at k = 0, pixel 0 itself), 2k + 1 from k to k + 1 (weight 64).
+    const auto doubled = [](int o, int fromSize) {
+        const int k = o / 2;
+        if (o % 2) return Tap{k, std::min(k + 1, fromSize - 1), 64};
+        return k == 0 ? Tap{0, std::min(1, fromSize - 1), 0} : Tap{k - 1, k, 192};
+    };
     for (int y = y0; y < y1; ++y) {
-        const Tap row = taps(y, from.height, to.height);
+        const Tap row = doublingDown ? doubled(y, from.height) : taps(y, from.height, to.height);
         // Slots by source row parity, so that the next output row finds its rows held.
         row_across(row.a, row.a & 1);
         row_across(row.b, row.b & 1);
