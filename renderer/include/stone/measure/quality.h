@@ -27,8 +27,10 @@ struct QualityPreset {
     float meshShare;
 };
 
-// fast:     Gouraud, nearest texels, affine interpolation, 4 subpixel bits, 1 sample, fast maths,
-//           half the pixels on each axis (render scale 0.5), a quarter of the triangles
+// fast:     Gouraud, nearest texels, affine interpolation, 4 subpixel bits, 1 sample, half the
+//           pixels on each axis (render scale 0.5), a quarter of the triangles (not fast maths:
+//           its wider highlight was most of the error on a glossy surface, and Gouraud lights
+//           vertices, so it saved nothing there)
 // balanced: Phong, bilinear, perspective-correct, 8 subpixel bits, 1 sample
 // exact:    balanced with 4x4 supersampling
 const std::vector<QualityPreset>& quality_presets();
