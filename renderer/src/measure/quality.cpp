@@ -5,9 +5,8 @@ namespace stone {
 const std::vector<QualityPreset>& quality_presets() {
     static const std::vector<QualityPreset> presets = {
         {"fast",
-         "Gouraud, nearest texels, affine, 4 subpixel bits, render scale 1/2, a quarter of the "
-         "triangles",
-         ShadingModel::Gouraud, TextureFilter::Nearest, false, 4, 1, false, 0.5f, 0.25f},
+         "Gouraud, nearest texels, 4 subpixel bits, render scale 1/2, a quarter of the triangles",
+         ShadingModel::Gouraud, TextureFilter::Nearest, true, 4, 1, false, 0.5f, 0.25f},
         {"balanced", "Phong, bilinear, perspective-correct, 8 subpixel bits", ShadingModel::Phong,
          TextureFilter::Bilinear, true, 8, 1, false, 1.0f, 1.0f},
         {"exact", "balanced with 4x4 supersampling", ShadingModel::Phong, TextureFilter::Bilinear,

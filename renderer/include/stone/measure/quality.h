@@ -27,10 +27,11 @@ struct QualityPreset {
     float meshShare;
 };
 
-// fast:     Gouraud, nearest texels, affine interpolation, 4 subpixel bits, 1 sample, half the
-//           pixels on each axis (render scale 0.5), a quarter of the triangles (not fast maths:
-//           its wider highlight was most of the error on a glossy surface, and Gouraud lights
-//           vertices, so it saved nothing there)
+// fast:     Gouraud, nearest texels, 4 subpixel bits, 1 sample, half the pixels on each axis
+//           (render scale 0.5), a quarter of the triangles. Not fast maths (its wider highlight
+//           was most of the error on a glossy surface, and Gouraud lights vertices, so it saved
+//           nothing there) nor affine interpolation (a quarter of the error on the built-in
+//           circle's ground, at no measurable cost at this pixel count)
 // balanced: Phong, bilinear, perspective-correct, 8 subpixel bits, 1 sample
 // exact:    balanced with 4x4 supersampling
 const std::vector<QualityPreset>& quality_presets();
