@@ -3,7 +3,8 @@
 //   parallel, in the tile's own storage: rasterization, pixel stage, output merge, the tile's
 //   stars, and the resolve into each image the frame asks for -> the depth view's grey levels.
 // Triangles are set up in chunks whose results are kept in chunk order, and each tile (or band of
-// a tile) draws its triangles in that order, so the image is the same for any thread count.
+// a tile) draws its triangles in that order, so the image is the same for any thread count. A
+// mesh of one chunk is set up by each thread into a copy of its own (draw_copies).
 #include "stone/pipeline/render.h"
 
 #include <chrono>
