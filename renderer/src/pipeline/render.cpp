@@ -736,7 +736,9 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
                    : 1;
     if (s.geometry.size() < std::size_t(s.copies)) s.geometry.resize(std::size_t(s.copies));
     if (s.copies > 1) {
+        const double materialsMs = ms_since(t);  // the vertex stage's share before the copies
         s.draw_copies(scene, u, grid, pool, stats);
+        stats.times.vertexMs += materialsMs;
     } else {
         if (inView) s.transform_vertices(scene, u, pool);
         stats.times.vertexMs = ms_since(t);
@@ -744,9 +746,11 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
         s.set_up_and_bin(scene, u, grid, pool, stats);
         stats.times.setupMs = ms_since(t);
     }
-    // The binning view: each tile's triangles, against the most any tile holds.
+    // The binning view: each tile's triangles, against the most any tile holds (setup's time).
+    t = Clock::now();
     const bool binsWanted = (request.views | request.thumbnails) & view_bit(View::Bins);
     const std::uint32_t mostBinned = binsWanted ? s.count_binned(grid) : 0;
+    stats.times.setupMs += ms_since(t);
 
     // ---- Rasterization, pixel stage, output merge, resolve
     t = Clock::now();
