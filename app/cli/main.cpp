@@ -528,7 +528,7 @@ int run_bench(const BenchCommand& c) {
     stone::Frame frame;
     stone::RenderStats stats;
     for (int i = 0; i < warmup; ++i) renderer.render(scene, settings, request, frame);
-    std::vector<double> total, vertex, setup, raster, stars;
+    std::vector<double> total, vertex, setup, raster, stars, upscale;
     for (int i = 0; i < frames; ++i) {
         stats = renderer.render(scene, settings, request, frame);
         total.push_back(stats.times.totalMs);
@@ -536,6 +536,7 @@ int run_bench(const BenchCommand& c) {
         setup.push_back(stats.times.setupMs);
         raster.push_back(stats.times.rasterMs);
         stars.push_back(stats.times.starsMs);
+        upscale.push_back(stats.times.upscaleMs);
     }
     const int threads = app::threads_used(settings.threads);
     const double minMs = *std::min_element(total.begin(), total.end());
@@ -569,7 +570,8 @@ int run_bench(const BenchCommand& c) {
                                    {{"vertex", median(vertex)},
                                     {"setup", median(setup)},
                                     {"raster", median(raster)},
-                                    {"stars", median(stars)}}}};
+                                    {"stars", median(stars)},
+                                    {"upscale", median(upscale)}}}};
         std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
         return 0;
     }
@@ -587,8 +589,10 @@ int run_bench(const BenchCommand& c) {
     if (roundTripNs > 0.0)
         std::printf("core-to-core round trip %.0f ns (two threads passing a cache line)\n",
                     roundTripNs);
-    std::printf("stages (median ms): vertex %.3f  setup %.3f  raster %.3f  stars %.3f\n",
+    std::printf("stages (median ms): vertex %.3f  setup %.3f  raster %.3f  stars %.3f",
                 median(vertex), median(setup), median(raster), median(stars));
+    if (settings.renderScale < 1.0f) std::printf("  upscale %.3f", median(upscale));
+    std::printf("\n");
     std::printf("peak RSS %.0f MB\n", peak_rss_mb());
     return 0;
 }

@@ -773,7 +773,9 @@ void Lab::panel_stats() {
     ImGui::Text("vertex %.2f  setup %.2f  raster %.2f", s.times.vertexMs, s.times.setupMs,
                 s.times.rasterMs);
     tip("raster: the tiles (coverage, shading, stars, and each tile's resolve into the views).");
-    ImGui::Text("stars %.2f  total %.2f ms", s.times.starsMs, s.times.totalMs);
+    ImGui::Text("stars %.2f  upscale %.2f  total %.2f ms", s.times.starsMs, s.times.upscaleMs,
+                s.times.totalMs);
+    tip("upscale: a render-scaled frame's views brought to the output size (0 at full scale).");
     ImGui::Text("triangles in %llu  culled %llu", (unsigned long long)s.trianglesIn,
                 (unsigned long long)s.trianglesCulled);
     ImGui::Text("clipped %llu  dropped %llu  drawn %llu", (unsigned long long)s.trianglesClipped,

@@ -486,18 +486,23 @@ TEST(Render, AMeshBeyondTheViewIsSkippedAndOneReachingItIsDrawn) {
 }
 
 // Render scale draws a smaller frame and upscales its images: the same bytes as drawing that
-// frame and upscaling it, every view and the thumbnails at their asked size.
+// frame and upscaling it, every view and the thumbnails at their asked size. The smaller frame is
+// drawn on 7 threads (its tiles in bands, in row order) and compared with one drawn on 1; the
+// upscale has a stage time of its own, which a full-size frame leaves at 0.
 TEST(Render, RenderScaleIsTheSmallerFrameUpscaled) {
     const Scene scene = builtin();
-    RenderSettings settings{.width = 333, .height = 190};
+    RenderSettings settings{.width = 333, .height = 190, .threads = 7};
     settings.renderScale = 0.5f;
-    Renderer renderer;
+    Renderer renderer, alone;
     Frame scaled, small;
     const FrameRequest request{
         .views = kAllViews, .thumbnails = kAllViews, .thumbnailWidth = 120, .thumbnailHeight = 60};
-    renderer.render(scene, settings, request, scaled);
-    const RenderSettings half{.width = 167, .height = 95};  // 333 * 0.5 and 190 * 0.5, rounded
-    renderer.render(scene, half, request, small);
+    const RenderStats scaledStats = renderer.render(scene, settings, request, scaled);
+    EXPECT_GT(scaledStats.times.upscaleMs, 0.0);
+    EXPECT_LT(scaledStats.times.upscaleMs, scaledStats.times.totalMs);
+    // 333 * 0.5 and 190 * 0.5, rounded
+    const RenderSettings half{.width = 167, .height = 95, .threads = 1};
+    EXPECT_EQ(alone.render(scene, half, request, small).times.upscaleMs, 0.0);
     // `image` is `from` upscaled to w x h.
     const auto expect_upscaled = [](const Image8& image, const Image8& from, int w, int h, View v) {
         ASSERT_EQ(image.width, w);

@@ -248,6 +248,7 @@ struct TileGrid {
     int jobs = 0;               // count * bands
     int chunks = 0;             // setup chunks (0 when nothing is in view)
     std::size_t chunkSize = 0;  // triangles per setup chunk
+    bool byRows = false;        // jobs number the tiles row by row (else column by column)
 };
 
 // What every tile of a frame reads: the frame-wide choices the tile loop shares.
@@ -420,7 +421,7 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
                            int((double(p->y) + 0.5) * drawn.height / settings.height))
               : glm::ivec2(-1);
     }
-    RenderStats stats = draw(scene, drawn, drawnRequest, s.scaled);
+    RenderStats stats = draw(scene, drawn, drawnRequest, s.scaled, true);
     const Clock::time_point t = Clock::now();
     int thumbnailWidth = 0, thumbnailHeight = 0;
     view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
@@ -450,7 +451,8 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
         frame.inspection.y = request.inspect->y;
         set_inspected_color(frame.inspection, frame, *request.inspect, settings);
     }
-    stats.times.totalMs += ms_since(t);
+    stats.times.upscaleMs = ms_since(t);
+    stats.times.totalMs += stats.times.upscaleMs;
     return stats;
 }
 
@@ -588,8 +590,9 @@ void Renderer::Impl::draw_copies(const Scene& scene, const FrameUniforms& u, con
 
 void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
     const TileGrid& grid = pass.grid;
-    const int place = job / grid.bands;  // the tile's place, tiles numbered column by column
-    const int tile = (place % grid.tilesY) * grid.tilesX + place / grid.tilesY;
+    const int place = job / grid.bands;  // the tile's place in the jobs' order
+    const int tile =
+        grid.byRows ? place : (place % grid.tilesY) * grid.tilesX + place / grid.tilesY;
     const int rows = kTileSize / grid.bands;
     const int x0 = (tile % grid.tilesX) * kTileSize;
     const int y0 = (tile / grid.tilesX) * kTileSize + job % grid.bands * rows;
@@ -678,13 +681,14 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
 }
 
 RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
-                           const FrameRequest& request, Frame& frame) {
+                           const FrameRequest& request, Frame& frame, bool toUpscale) {
     const Clock::time_point frameStart = Clock::now();
     check_render_settings(scene, settings);
     Impl& s = *impl_;
     if (!scene.mesh->points.empty()) {
         Scene squares;
-        return draw(with_point_sprites(scene, settings, squares), settings, request, frame);
+        return draw(with_point_sprites(scene, settings, squares), settings, request, frame,
+                    toUpscale);
     }
     if (settings.renderScale < 1.0f) return render_scaled(scene, settings, request, frame);
     const int samples = settings.supersample;
@@ -722,6 +726,7 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
     grid.tilesX = (drawn.width + kTileSize - 1) / kTileSize;
     grid.tilesY = (drawn.height + kTileSize - 1) / kTileSize;
     grid.count = grid.tilesX * grid.tilesY;
+    grid.byRows = toUpscale;
     while (pool.size() > 1 && grid.bands < kMostBands &&
            grid.count * grid.bands < kJobsPerThread * pool.size())
         grid.bands *= 2;
@@ -763,7 +768,11 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
     // cores), and threads helping each other draw tiles one above the other, never side by side
     // (side-by-side tiles share a cache line at their border in every row). Row-major order with
     // items handed out one by one ran 2 threads only 1.35x faster than 1 on the built-in scene,
-    // Gouraud 1.05x. Each job's time this frame splits the jobs between the threads next frame.
+    // Gouraud 1.05x. A frame drawn to be upscaled numbers them row by row instead: the upscale
+    // splits the threads' work into bands of rows, so a thread then draws mostly the rows its
+    // band reads (drawn by columns, each band read half its rows from the other core's cache,
+    // and the tiles wrote over lines the other core had read). Each job's time this frame splits
+    // the jobs between the threads next frame.
     const bool costKnown = s.jobCost.size() == std::size_t(grid.jobs);
     s.nextJobCost.assign(std::size_t(grid.jobs), 0.0f);
     // Supersampled tiles and float copies want every pixel of the tile in its storage.

@@ -46,9 +46,10 @@ struct Frame {
 
 struct StageTimes {
     double vertexMs = 0.0;
-    double setupMs = 0.0;   // culling, clipping, snapping, binning
-    double rasterMs = 0.0;  // the tiles (coverage, shading, stars, resolve) and the depth view
-    double starsMs = 0.0;   // placing the star field (beside setup; tiles draw their stars)
+    double setupMs = 0.0;    // culling, clipping, snapping, binning
+    double rasterMs = 0.0;   // the tiles (coverage, shading, stars, resolve) and the depth view
+    double starsMs = 0.0;    // placing the star field (beside setup; tiles draw their stars)
+    double upscaleMs = 0.0;  // a render-scaled frame's images upscaled to the output size
     double totalMs = 0.0;
 };
 
@@ -79,9 +80,10 @@ class Renderer {
                        const FrameRequest& request, Frame& frame);
 
   private:
-    // render's frame, on the pool or the calling thread as ThreadChoice decided for it.
+    // render's frame, on the pool or the calling thread as ThreadChoice decided for it;
+    // `toUpscale`: render_scaled's frame, whose images it upscales next.
     RenderStats draw(const Scene& scene, const RenderSettings& settings,
-                     const FrameRequest& request, Frame& frame);
+                     const FrameRequest& request, Frame& frame, bool toUpscale = false);
     RenderStats render_scaled(const Scene& scene, const RenderSettings& settings,
                               const FrameRequest& request, Frame& frame);
 
