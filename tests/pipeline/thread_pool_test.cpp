@@ -60,6 +60,40 @@ TEST(ThreadPool, BackToBackLoopsStayApart) {
     }
 }
 
+// Loops far enough apart that the workers fall asleep between them (they spin about 50 us) must
+// wake them: each loop's eight items of 200 us cannot finish in time unless both threads run
+// them, and the caller, its own run done, sleeps until the worker counts off the last item.
+TEST(ThreadPool, SleepingWorkersWakeForTheNextLoop) {
+    ThreadPool pool(2);
+    int shared = 0;
+    for (int loop = 0; loop < 30; ++loop) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        std::atomic<int> done{0};
+        std::atomic<unsigned> threads{0};
+        pool.parallel_for(8, [&](int i, int thread) {
+            threads |= 1u << thread;
+            std::this_thread::sleep_for(std::chrono::microseconds(i == 7 ? 2000 : 200));
+            ++done;
+        });
+        EXPECT_EQ(done.load(), 8) << "loop " << loop;
+        shared += threads.load() == 3u;
+    }
+    // Both threads in most loops (a worker that never woke would leave none).
+    EXPECT_GT(shared, 20);
+}
+
+// A pool destroyed right after a loop whose items the caller ran alone (its worker still on its
+// way in) stops: the worker may join the generation the destructor starts, and must still see
+// that it is stopping. A hang here is a worker asleep for good.
+TEST(ThreadPool, StopsWhileAWorkerJoinsLate) {
+    for (int i = 0; i < 500; ++i) {
+        ThreadPool pool(2 + i % 3);
+        std::atomic<int> done{0};
+        pool.parallel_for(2, [&](int, int) { ++done; });
+        ASSERT_EQ(done.load(), 2);
+    }
+}
+
 // When one thread's run is stuck, the others take what is left of it. Item 0 (the caller's run
 // is 0..9) waits until every other item is done: with a thread that only ran its own run, items
 // 1..9 would queue behind it and the wait would time out.

@@ -1,5 +1,5 @@
-// Thread pool: workers spin briefly, then sleep on a condition variable between loops; items are
-// claimed by compare-and-swap on each thread's run, its own first.
+// Thread pool: workers spin briefly, then sleep on a condition variable between loops; they join a
+// loop, and claim its items from each thread's run (their own first), by compare-and-swap.
 #include "thread_pool.h"
 
 #include <algorithm>
@@ -16,15 +16,19 @@ namespace {
 
 constexpr int kSpinMicroseconds = 50;
 
+void spin_pause() {
+#if defined(__SSE2__)
+    _mm_pause();
+#endif
+}
+
 }  // namespace
 
 template <typename Done>
 void ThreadPool::spin_until(Done done) {
     const auto start = std::chrono::steady_clock::now();
     for (int i = 1; !done(); ++i) {
-#if defined(__SSE2__)
-        _mm_pause();
-#endif
+        spin_pause();
         if (i % 64 == 0 &&
             std::chrono::steady_clock::now() - start > std::chrono::microseconds(kSpinMicroseconds))
             return;
@@ -42,8 +46,8 @@ ThreadPool::ThreadPool(int threads) {
 ThreadPool::~ThreadPool() {
     {
         std::lock_guard<std::mutex> lock(mutex_);
-        stopping_ = true;
-        published_.fetch_add(1, std::memory_order_release);
+        stopping_.store(true, std::memory_order_seq_cst);
+        state_.fetch_add(std::uint64_t(1) << 32, std::memory_order_seq_cst);
     }
     wake_.notify_all();
     for (std::thread& t : workers_) t.join();
@@ -81,28 +85,46 @@ void ThreadPool::run_items(int self, const std::function<void(int, int)>* body, 
     for (int i = first >= 0 ? first : claim(self); i >= 0; i = claim(self), ++done)
         (*body)(i, self);
     // The thread that counts off the last items wakes a caller asleep on them.
-    if (done > 0 && pending_.fetch_sub(done, std::memory_order_acq_rel) == done) {
+    if (done > 0 && pending_.fetch_sub(done, std::memory_order_seq_cst) == done &&
+        callerWaits_.load(std::memory_order_seq_cst)) {
         std::lock_guard<std::mutex> lock(mutex_);
         done_.notify_all();
     }
 }
 
 void ThreadPool::worker_loop(int self) {
-    unsigned seen = 0;
+    std::uint32_t seen = 0;
+    const auto generation = [](std::uint64_t s) { return std::uint32_t(s >> 32); };
     for (;;) {
-        spin_until([&] { return published_.load(std::memory_order_acquire) != seen; });
-        const std::function<void(int, int)>* body = nullptr;
-        {
+        // A new loop, or stopping (a worker that joined the generation the destructor bumped
+        // to sees no other).
+        std::uint64_t s = 0;
+        const auto woken = [&](std::memory_order order) {
+            s = state_.load(order);
+            return generation(s) != seen || stopping_.load(order);
+        };
+        spin_until([&] { return woken(std::memory_order_acquire); });
+        if (!woken(std::memory_order_acquire)) {
             std::unique_lock<std::mutex> lock(mutex_);
-            wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-            if (stopping_) return;
-            seen = generation_;
-            body = body_;
-            // Joined under the mutex, which the caller holds while it sets a loop's runs.
-            inLoop_.fetch_add(1, std::memory_order_relaxed);
+            sleepers_.fetch_add(1, std::memory_order_seq_cst);
+            wake_.wait(lock, [&] { return woken(std::memory_order_seq_cst); });
+            sleepers_.fetch_sub(1, std::memory_order_relaxed);
         }
-        run_items(self, body);
-        inLoop_.fetch_sub(1, std::memory_order_release);
+        if (stopping_.load(std::memory_order_acquire)) return;
+        // Join the open loop (one the caller has closed is about to be the next: wait for it).
+        for (;;) {
+            if (s & kClosed) {
+                spin_pause();
+                s = state_.load(std::memory_order_acquire);
+                continue;
+            }
+            if (state_.compare_exchange_weak(s, s + 1, std::memory_order_acq_rel,
+                                             std::memory_order_acquire))
+                break;
+        }
+        seen = generation(s);
+        run_items(self, body_);
+        state_.fetch_sub(1, std::memory_order_release);
     }
 }
 
@@ -113,16 +135,19 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
         for (int i = 0; i < count; ++i) body(i, 0);
         return;
     }
-    // A worker still inside the last loop (finding its runs empty) must leave before they are
-    // set for this one: it would take this loop's items for the last one's body. Waited for
-    // without the mutex (that worker may want it to wake a caller), then checked under it (no
-    // worker joins without it).
-    std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
+    // Close the last loop once no worker is inside it (a worker that joined late finds its runs
+    // empty, but must leave before they are set for this one). The close reads what the workers
+    // wrote in it (their leaving is a release).
+    std::uint64_t s = state_.load(std::memory_order_acquire);
     for (;;) {
-        while (inLoop_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
-        lock.lock();
-        if (inLoop_.load(std::memory_order_acquire) == 0) break;
-        lock.unlock();
+        if ((s & kInside) != 0) {
+            std::this_thread::yield();
+            s = state_.load(std::memory_order_acquire);
+            continue;
+        }
+        if (state_.compare_exchange_weak(s, s | kClosed, std::memory_order_acq_rel,
+                                         std::memory_order_acquire))
+            break;
     }
     const int n = size();
     double total = 0.0;
@@ -167,15 +192,22 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
     // The caller's first item (its run's dearest) is its own before any worker can take it.
     const int first = claim(0);
     body_ = &body;
-    ++generation_;
-    published_.store(generation_, std::memory_order_release);
-    lock.unlock();
-    wake_.notify_all();
+    // Open: the next generation, nobody inside. A worker going to sleep counts itself in
+    // sleepers_ before it looks at state_ again, and this looks at sleepers_ after the store
+    // (both sequentially consistent), so one of the two sees the other.
+    state_.store((s & ~(kClosed | kInside)) + (std::uint64_t(1) << 32), std::memory_order_seq_cst);
+    if (sleepers_.load(std::memory_order_seq_cst) > 0) {
+        { std::lock_guard<std::mutex> lock(mutex_); }
+        wake_.notify_all();
+    }
     run_items(0, &body, first);
     spin_until([&] { return pending_.load(std::memory_order_acquire) == 0; });
-    lock.lock();
-    done_.wait(lock, [&] { return pending_.load(std::memory_order_acquire) == 0; });
-    body_ = nullptr;
+    if (pending_.load(std::memory_order_acquire) != 0) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        callerWaits_.store(true, std::memory_order_seq_cst);
+        done_.wait(lock, [&] { return pending_.load(std::memory_order_seq_cst) == 0; });
+        callerWaits_.store(false, std::memory_order_relaxed);
+    }
 }
 
 bool ThreadChoice::alone() {

@@ -61,22 +61,26 @@ class ThreadPool {
 
     std::vector<std::thread> workers_;
     std::unique_ptr<Run[]> runs_;  // one per thread, the caller's first
-    std::mutex mutex_;
-    std::condition_variable wake_;
-    std::condition_variable done_;
-    // Written by the caller before it publishes a loop (generation_ under mutex_, then
-    // published_) and read by the workers after:
+    // Written by the caller while the loop is closed, read by the workers that join it:
     std::vector<int> order_;  // the items, each run's in the order its thread takes them
     std::vector<std::pair<int, int>> bounds_;  // each run's [first, end) while a loop is set
     const std::function<void(int, int)>* body_ = nullptr;
-    unsigned generation_ = 0;  // guarded by mutex_
-    bool stopping_ = false;    // guarded by mutex_
-    // Read without the mutex: generation_'s mirror (bumped on stopping too), the items of the
-    // loop not yet run, and the workers inside a loop (a loop's runs are set only when none is:
-    // a worker that joined late finds them empty, never the next loop's items).
-    std::atomic<unsigned> published_{0};
-    std::atomic<int> pending_{0};
-    std::atomic<int> inLoop_{0};
+    // The loop's generation (high 32 bits, bumped on stopping too), kClosed while the caller sets
+    // up the next loop, and the workers inside the loop (the low bits). A worker joins by a
+    // compare-and-swap on this one word, and the caller closes it once no worker is inside (a
+    // worker that joined late finds the runs empty, never the next loop's items). Taking a mutex
+    // on both sides instead moved its cache line between the cores twice a loop, a few hundred
+    // nanoseconds each on some hosts; the mutex is left to the threads that sleep.
+    static constexpr std::uint64_t kClosed = std::uint64_t(1) << 31;
+    static constexpr std::uint64_t kInside = kClosed - 1;
+    std::atomic<std::uint64_t> state_{0};
+    std::atomic<int> pending_{0};           // the loop's items not yet run
+    std::atomic<int> sleepers_{0};          // workers asleep on wake_, or about to be
+    std::atomic<bool> callerWaits_{false};  // the caller asleep on done_
+    std::atomic<bool> stopping_{false};
+    std::mutex mutex_;  // for wake_ and done_
+    std::condition_variable wake_;
+    std::condition_variable done_;
 };
 
 // Whether each frame runs on the whole pool or on the calling thread alone. Where a virtual
