@@ -70,15 +70,16 @@ class ThreadPool {
     // compare-and-swap on this one word, and the caller closes it once no worker is inside (a
     // worker that joined late finds the runs empty, never the next loop's items). Taking a mutex
     // on both sides instead moved its cache line between the cores twice a loop, a few hundred
-    // nanoseconds each on some hosts; the mutex is left to the threads that sleep.
+    // nanoseconds each on some hosts; the mutex is left to the threads that sleep. These words
+    // share one cache line, apart from what the caller writes while it sets up a loop.
     static constexpr std::uint64_t kClosed = std::uint64_t(1) << 31;
     static constexpr std::uint64_t kInside = kClosed - 1;
-    std::atomic<std::uint64_t> state_{0};
+    alignas(64) std::atomic<std::uint64_t> state_{0};
     std::atomic<int> pending_{0};           // the loop's items not yet run
     std::atomic<int> sleepers_{0};          // workers asleep on wake_, or about to be
     std::atomic<bool> callerWaits_{false};  // the caller asleep on done_
     std::atomic<bool> stopping_{false};
-    std::mutex mutex_;  // for wake_ and done_
+    alignas(64) std::mutex mutex_;  // for wake_ and done_
     std::condition_variable wake_;
     std::condition_variable done_;
 };
