@@ -61,8 +61,9 @@ TEST(ThreadPool, BackToBackLoopsStayApart) {
 }
 
 // Loops far enough apart that the workers fall asleep between them (they spin about 50 us) must
-// wake them: each loop's eight items of 200 us cannot finish in time unless both threads run
-// them, and the caller, its own run done, sleeps until the worker counts off the last item.
+// wake them: the worker's run holds an item of 2 ms, so a woken worker takes part in the loop
+// while the caller works, and the caller, its own run done, sleeps until the last item is
+// counted off. A worker that never woke would leave the caller every item of every loop.
 TEST(ThreadPool, SleepingWorkersWakeForTheNextLoop) {
     ThreadPool pool(2);
     int shared = 0;

@@ -47,7 +47,7 @@ ThreadPool::~ThreadPool() {
     {
         std::lock_guard<std::mutex> lock(mutex_);
         stopping_.store(true, std::memory_order_seq_cst);
-        state_.fetch_add(std::uint64_t(1) << 32, std::memory_order_seq_cst);
+        state_.fetch_add(kNextGeneration, std::memory_order_seq_cst);
     }
     wake_.notify_all();
     for (std::thread& t : workers_) t.join();
@@ -94,7 +94,7 @@ void ThreadPool::run_items(int self, const std::function<void(int, int)>* body, 
 
 void ThreadPool::worker_loop(int self) {
     std::uint32_t seen = 0;
-    const auto generation = [](std::uint64_t s) { return std::uint32_t(s >> 32); };
+    const auto generation = [](std::uint64_t s) { return std::uint32_t(s / kNextGeneration); };
     for (;;) {
         // A new loop, or stopping (a worker that joined the generation the destructor bumped
         // to sees no other).
@@ -195,7 +195,7 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
     // Open: the next generation, nobody inside. A worker going to sleep counts itself in
     // sleepers_ before it looks at state_ again, and this looks at sleepers_ after the store
     // (both sequentially consistent), so one of the two sees the other.
-    state_.store((s & ~(kClosed | kInside)) + (std::uint64_t(1) << 32), std::memory_order_seq_cst);
+    state_.store((s & ~(kClosed | kInside)) + kNextGeneration, std::memory_order_seq_cst);
     if (sleepers_.load(std::memory_order_seq_cst) > 0) {
         { std::lock_guard<std::mutex> lock(mutex_); }
         wake_.notify_all();

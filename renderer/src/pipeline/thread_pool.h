@@ -72,6 +72,7 @@ class ThreadPool {
     // on both sides instead moved its cache line between the cores twice a loop, a few hundred
     // nanoseconds each on some hosts; the mutex is left to the threads that sleep. These words
     // share one cache line, apart from what the caller writes while it sets up a loop.
+    static constexpr std::uint64_t kNextGeneration = std::uint64_t(1) << 32;
     static constexpr std::uint64_t kClosed = std::uint64_t(1) << 31;
     static constexpr std::uint64_t kInside = kClosed - 1;
     alignas(64) std::atomic<std::uint64_t> state_{0};
