@@ -488,36 +488,51 @@ TEST(Render, AMeshBeyondTheViewIsSkippedAndOneReachingItIsDrawn) {
 // Render scale draws a smaller frame and upscales its images: the same bytes as drawing that
 // frame and upscaling it, every view and the thumbnails at their asked size. The smaller frame is
 // drawn on 7 threads (its tiles in bands, in row order) and compared with one drawn on 1; the
-// upscale has a stage time of its own, which a full-size frame leaves at 0.
+// upscale has a stage time of its own, which a full-size frame leaves at 0. Twice over: the
+// built-in scene at a size that does not halve evenly, and the same scene small in a starless
+// frame that doubles exactly (most tiles and rows background, which the upscale fills from the
+// rows' spans).
 TEST(Render, RenderScaleIsTheSmallerFrameUpscaled) {
-    const Scene scene = builtin();
-    RenderSettings settings{.width = 333, .height = 190, .threads = 7};
-    settings.renderScale = 0.5f;
-    Renderer renderer, alone;
-    Frame scaled, small;
-    const FrameRequest request{
-        .views = kAllViews, .thumbnails = kAllViews, .thumbnailWidth = 120, .thumbnailHeight = 60};
-    const RenderStats scaledStats = renderer.render(scene, settings, request, scaled);
-    EXPECT_GT(scaledStats.times.upscaleMs, 0.0);
-    EXPECT_LT(scaledStats.times.upscaleMs, scaledStats.times.totalMs);
-    // 333 * 0.5 and 190 * 0.5, rounded
-    const RenderSettings half{.width = 167, .height = 95, .threads = 1};
-    EXPECT_EQ(alone.render(scene, half, request, small).times.upscaleMs, 0.0);
-    // `image` is `from` upscaled to w x h.
-    const auto expect_upscaled = [](const Image8& image, const Image8& from, int w, int h, View v) {
-        ASSERT_EQ(image.width, w);
-        ASSERT_EQ(image.height, h);
-        Image8 expected{w, h, std::vector<std::uint8_t>(image.rgba.size())};
-        upscale_bilinear(from, expected, 0, h);
-        EXPECT_EQ(image.rgba, expected.rgba) << to_string(v) << " at " << w << "x" << h;
-    };
-    for (int v = 0; v < kViewCount; ++v) {
-        expect_upscaled(scaled.views[v], small.views[v], 333, 190, View(v));
-        expect_upscaled(scaled.thumbnails[v], small.thumbnails[v], 120, 60, View(v));
-    }
-    for (float bad : {0.0f, 0.05f, 1.5f, NAN}) {
-        settings.renderScale = bad;
-        EXPECT_THROW(renderer.render(scene, settings, {}, scaled), Error) << bad;
+    Scene sparse = builtin();
+    sparse.stars.enabled = false;
+    sparse.camera.eye *= 3.0f;
+    const struct {
+        Scene scene;
+        int width, height;
+    } cases[] = {{builtin(), 333, 190}, {sparse, 320, 180}};
+    for (const auto& c : cases) {
+        RenderSettings settings{.width = c.width, .height = c.height, .threads = 7};
+        settings.renderScale = 0.5f;
+        Renderer renderer, alone;
+        Frame scaled, small;
+        const FrameRequest request{.views = kAllViews,
+                                   .thumbnails = kAllViews,
+                                   .thumbnailWidth = 120,
+                                   .thumbnailHeight = 60};
+        const RenderStats scaledStats = renderer.render(c.scene, settings, request, scaled);
+        EXPECT_GT(scaledStats.times.upscaleMs, 0.0);
+        EXPECT_LT(scaledStats.times.upscaleMs, scaledStats.times.totalMs);
+        const RenderSettings half{.width = int(std::lround(c.width * 0.5)),
+                                  .height = int(std::lround(c.height * 0.5)),
+                                  .threads = 1};
+        EXPECT_EQ(alone.render(c.scene, half, request, small).times.upscaleMs, 0.0);
+        // `image` is `from` upscaled to w x h.
+        const auto expect_upscaled = [](const Image8& image, const Image8& from, int w, int h,
+                                        View v) {
+            ASSERT_EQ(image.width, w);
+            ASSERT_EQ(image.height, h);
+            Image8 expected{w, h, std::vector<std::uint8_t>(image.rgba.size())};
+            upscale_bilinear(from, expected, 0, h);
+            EXPECT_EQ(image.rgba, expected.rgba) << to_string(v) << " at " << w << "x" << h;
+        };
+        for (int v = 0; v < kViewCount; ++v) {
+            expect_upscaled(scaled.views[v], small.views[v], c.width, c.height, View(v));
+            expect_upscaled(scaled.thumbnails[v], small.thumbnails[v], 120, 60, View(v));
+        }
+        for (float bad : {0.0f, 0.05f, 1.5f, NAN}) {
+            settings.renderScale = bad;
+            EXPECT_THROW(renderer.render(c.scene, settings, {}, scaled), Error) << bad;
+        }
     }
 }
 
@@ -587,6 +602,53 @@ TEST(Resolve, DoublingFollowsTheBilinearRule) {
                     ASSERT_EQ(int(to.rgba[4 * (std::size_t(y) * to.width + x) + c]), expected)
                         << w << "x" << h << " at " << x << "," << y << " channel " << c;
                 }
+    }
+}
+
+// Rows that hold one word on each side of a span: the upscale fills the output that reads only
+// those words, and its bytes are the ones it gives without the spans. Random spans (some rows
+// one word throughout, some with no word outside), random words inside them, a different word
+// on each side; doubling and other sizes, whole images and bands.
+TEST(Resolve, UpscalingWithSpansGivesTheSameBytes) {
+    std::uint32_t seed = 777u;
+    const auto next = [&](std::uint32_t range) {
+        seed = seed * 1664525u + 1013904223u;
+        return int((seed >> 8) % range);
+    };
+    const struct {
+        int w, h, toW, toH;
+    } sizes[] = {{37, 5, 74, 10},   {80, 6, 160, 12}, {1, 2, 2, 4},    {9, 4, 18, 8},
+                 {150, 7, 300, 14}, {40, 9, 97, 20},  {64, 8, 64, 17}, {33, 5, 66, 11}};
+    for (const auto& size : sizes) {
+        const int w = size.w, h = size.h;
+        Image8 from{w, h, std::vector<std::uint8_t>(4 * std::size_t(w) * h)};
+        std::vector<RowSpan> spans(static_cast<std::size_t>(h));
+        for (int y = 0; y < h; ++y) {
+            RowSpan& span = spans[std::size_t(y)];
+            span.begin = next(std::uint32_t(w + 1));
+            span.end = y % 4 == 1 ? next(std::uint32_t(span.begin + 1)) : span.begin + next(w + 1);
+            if (y % 5 == 3) span = {0, w};
+            const std::uint32_t leftWord = std::uint32_t(next(1u << 24)) * 131u;
+            const std::uint32_t rightWord = std::uint32_t(next(1u << 24)) * 257u;
+            for (int x = 0; x < w; ++x) {
+                std::uint32_t word = std::uint32_t(next(1u << 24)) * 97u;
+                if (x < span.begin) word = leftWord;
+                if (x >= std::max(span.begin, span.end)) word = rightWord;
+                if (span.end <= span.begin) word = leftWord;  // one word throughout
+                std::memcpy(&from.rgba[4 * (std::size_t(y) * w + x)], &word, 4);
+            }
+        }
+        const std::string what = std::to_string(w) + "x" + std::to_string(h) + " to " +
+                                 std::to_string(size.toW) + "x" + std::to_string(size.toH);
+        Image8 plain{size.toW, size.toH,
+                     std::vector<std::uint8_t>(4 * std::size_t(size.toW) * size.toH)};
+        upscale_bilinear(from, plain, 0, plain.height);
+        Image8 spanned = plain;
+        std::fill(spanned.rgba.begin(), spanned.rgba.end(), std::uint8_t(0));
+        const int cut = size.toH / 3;
+        upscale_bilinear(from, spanned, 0, cut, spans.data());
+        upscale_bilinear(from, spanned, cut, size.toH, spans.data());
+        EXPECT_EQ(spanned.rgba, plain.rgba) << what;
     }
 }
 

@@ -266,6 +266,9 @@ struct TilePass {
     std::uint32_t mostBinned;  // the busiest tile's triangles (the bins view)
     glm::ivec2 inspected;      // the inspected drawn pixel; -1 = none
     std::optional<FragmentTrace>& trace;
+    // A frame drawn to be upscaled, one sample a pixel: [tile column * drawn height + row], the
+    // columns each tile drew in each of its rows (null otherwise).
+    RowSpan* tileSpans;
 };
 
 // Throws stone::Error for settings outside their documented ranges and a scene without a mesh.
@@ -353,6 +356,9 @@ struct Renderer::Impl {
     // (kept when the pool is remade, so its memory is not allocated again).
     std::vector<TileScratch> scratch;
     Frame scaled;  // the frame drawn at the render scale, before its images are upscaled
+    // A frame drawn to be upscaled: the columns each tile drew in each row (TilePass::tileSpans),
+    // and per row the columns its tiles drew, outside which its images hold the background.
+    std::vector<RowSpan> tileSpans, rowSpans;
 
     // The steps of a frame, in order (render() is their outline).
     ThreadPool& pool_for(int threads);
@@ -377,6 +383,8 @@ struct Renderer::Impl {
     // The binning view's count per tile (tileTriangles); returns the most any tile holds.
     std::uint32_t count_binned(const TileGrid& grid);
     void draw_tile(const TilePass& pass, int job, int thread);
+    // rowSpans from tileSpans (`recorded`), or whole rows.
+    void join_tile_spans(const TileGrid& grid, int width, int height, bool recorded);
     void finish_depth_views(const FrameRequest& request, Frame& frame, ThreadPool& pool) const;
 };
 
@@ -429,20 +437,25 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
     // Each requested image at its size from the drawn one, in two bands of rows per thread (a
     // band works out its column weights and the source rows it reads once).
     ThreadPool& pool = s.pool_for(settings.threads);
-    const auto upscale = [&](const Image8& from, Image8& to, bool wanted, int w, int h) {
+    // Every view but the binning view (a colour per tile) holds the background's word outside
+    // the drawn frame's row spans, and the upscale fills what reads only that. The thumbnails
+    // are sampled, not drawn, and get no spans.
+    const auto upscale = [&](const Image8& from, Image8& to, bool wanted, int w, int h,
+                             const RowSpan* spans) {
         size_image(to, wanted, w, h);
         if (!wanted) return;
         const int bands = std::min(h, 2 * pool.size());
         pool.parallel_for(bands, [&](int c, int) {
             upscale_bilinear(from, to, int(std::int64_t(h) * c / bands),
-                             int(std::int64_t(h) * (c + 1) / bands));
+                             int(std::int64_t(h) * (c + 1) / bands), spans);
         });
     };
     for (int v = 0; v < kViewCount; ++v) {
         upscale(s.scaled.views[v], frame.views[v], request.views & view_bit(View(v)),
-                settings.width, settings.height);
+                settings.width, settings.height,
+                View(v) == View::Bins ? nullptr : s.rowSpans.data());
         upscale(s.scaled.thumbnails[v], frame.thumbnails[v], request.thumbnails & view_bit(View(v)),
-                thumbnailWidth, thumbnailHeight);
+                thumbnailWidth, thumbnailHeight, nullptr);
     }
     std::swap(frame.floats, s.scaled.floats);
     frame.inspection = s.scaled.inspection;
@@ -650,7 +663,26 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
             resolve_rect(pixels, pass.format, View(v), pass.frame.thumbnails[v],
                          jobThumbnailDepth[job]);
     }
+    if (pass.tileSpans)
+        for (int y = y0; y < y1; ++y)
+            pass.tileSpans[std::size_t(tile % grid.tilesX) * std::size_t(pass.drawnHeight) +
+                           std::size_t(y)] = {
+                std::clamp(visibility.spanBegin[std::size_t(y - y0)], x0, x1),
+                std::clamp(visibility.spanEnd[std::size_t(y - y0)], x0, x1)};
     if (!empty) nextJobCost[std::size_t(job)] = float(ms_since(jobStart));
+}
+
+void Renderer::Impl::join_tile_spans(const TileGrid& grid, int width, int height, bool recorded) {
+    rowSpans.assign(std::size_t(height), recorded ? RowSpan{width, 0} : RowSpan{0, width});
+    if (!recorded) return;
+    for (int column = 0; column < grid.tilesX; ++column) {
+        const RowSpan* spans = &tileSpans[std::size_t(column) * std::size_t(height)];
+        for (std::size_t y = 0; y < rowSpans.size(); ++y) {
+            if (spans[y].begin >= spans[y].end) continue;
+            rowSpans[y].begin = std::min(rowSpans[y].begin, spans[y].begin);
+            rowSpans[y].end = std::max(rowSpans[y].end, spans[y].end);
+        }
+    }
 }
 
 void Renderer::Impl::finish_depth_views(const FrameRequest& request, Frame& frame,
@@ -774,6 +806,7 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
     // and the tiles wrote over lines the other core had read). Each job's time this frame splits
     // the jobs between the threads next frame.
     const bool costKnown = s.jobCost.size() == std::size_t(grid.jobs);
+    if (toUpscale) s.tileSpans.resize(std::size_t(grid.tilesX) * std::size_t(drawn.height));
     s.nextJobCost.assign(std::size_t(grid.jobs), 0.0f);
     // Supersampled tiles and float copies want every pixel of the tile in its storage.
     const TilePass pass{.u = u,
@@ -789,11 +822,13 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
                         .binsWanted = binsWanted,
                         .mostBinned = mostBinned,
                         .inspected = inspected ? *inspected * samples : glm::ivec2(-1),
-                        .trace = trace};
+                        .trace = trace,
+                        .tileSpans = toUpscale && samples == 1 ? s.tileSpans.data() : nullptr};
     pool.parallel_for(
         grid.jobs, [&](int job, int thread) { s.draw_tile(pass, job, thread); },
         costKnown ? &s.jobCost : nullptr);
     std::swap(s.jobCost, s.nextJobCost);
+    if (toUpscale) s.join_tile_spans(grid, drawn.width, drawn.height, pass.tileSpans != nullptr);
     for (std::uint64_t n : s.jobShaded) stats.pixelsShaded += n;
     s.finish_depth_views(request, frame, pool);
     stats.times.rasterMs = ms_since(t);

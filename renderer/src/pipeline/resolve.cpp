@@ -301,7 +301,8 @@ void finish_depth(Image8& image, const DepthRange& range, int y0, int y1) {
     }
 }
 
-STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0, int y1) {
+STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0, int y1,
+                                          const RowSpan* spans) {
     // Source position of output pixel o's centre: (o + 0.5) * from / to - 0.5, as a pair of
     // neighbouring source pixels and the weight of the second in 1/256.
     struct Tap {
@@ -313,6 +314,13 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         const int b = std::min(a + 1, fromSize - 1);
         const int weight = p <= 0.0 ? 0 : std::clamp(int(std::lround((p - a) * 256.0)), 0, 256);
         return Tap{a, b, weight};
+    };
+    // Doubling, the taps above in integers: output 2k a quarter of the way from source k to
+    // k - 1 (weight 192 on k; at k = 0, pixel 0 itself), 2k + 1 from k to k + 1 (weight 64).
+    const auto doubled = [](int o, int fromSize) {
+        const int k = o / 2;
+        if (o % 2) return Tap{k, std::min(k + 1, fromSize - 1), 64};
+        return k == 0 ? Tap{0, std::min(1, fromSize - 1), 0} : Tap{k - 1, k, 192};
     };
     // A pixel's four channels at once, two to a 32-bit word in 16-bit halves (each sum is at most
     // 255 * 256 + 128, so the halves never carry into each other), eight pixels to a vector.
@@ -355,10 +363,71 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
     const std::size_t n = 4 * std::size_t(to.width);
     std::vector<std::uint8_t> across[2] = {std::vector<std::uint8_t>(n),
                                            std::vector<std::uint8_t>(n)};
+    // [s]: the first output column whose first tap (reachedA) or second (reachedB) is source
+    // column s or past it, s in [0, from.width] (the taps grow with the column).
+    std::vector<int> reachedA, reachedB;
+    if (spans && !doublingAcross) {
+        reachedA.resize(std::size_t(from.width) + 1);
+        reachedB.resize(std::size_t(from.width) + 1);
+        int xa = 0, xb = 0;
+        for (int source = 0; source <= from.width; ++source) {
+            while (xa < to.width && columns[std::size_t(xa)].a < source) ++xa;
+            while (xb < to.width && columns[std::size_t(xb)].b < source) ++xb;
+            reachedA[std::size_t(source)] = xa;
+            reachedB[std::size_t(source)] = xb;
+        }
+    }
+    // The same for doubling's taps: column 2k + 1 is the first whose first tap is k (0 for 0),
+    // 2k - 1 the first whose second is (0 for 0 and 1, the first column's taps being 0 and 1).
+    // Selects rather than branches: the spans vary from row to row.
+    const auto reached = [&](int source, bool second) {
+        if (!doublingAcross) return (second ? reachedB : reachedA)[std::size_t(source)];
+        int x = second ? 2 * source - 1 : 2 * source + 1;
+        x = source <= int(second) ? 0 : x;
+        return source >= from.width ? to.width : x;
+    };
+    // The output columns [left, right) that read a pixel within the spans of source rows [first,
+    // last]; those left of it read only the pixels before the spans, those right of it only the
+    // ones after (each row's one word on that side). Ends narrower than kShortest are left to
+    // the blend: a fill costs more to set up than it saves there.
+    constexpr int kShortest = 32;
+    const auto reach = [&](int first, int last, int& left, int& right) {
+        left = 0;
+        right = to.width;
+        if (!spans) return;
+        int lo = from.width, hi = 0;
+        for (int r = first; r <= last; ++r) {
+            lo = std::min(lo, spans[r].begin);
+            hi = std::max(hi, spans[r].end);
+        }
+        left = reached(std::clamp(lo, 0, from.width), true);
+        right = std::max(left, reached(std::clamp(hi, 0, from.width), false));
+        if (left < kShortest) left = 0;
+        if (to.width - right < kShortest) right = to.width;
+        right = std::max(left, right);
+    };
+    // Spans that leave every row of the band whole (a sky of stars) are dropped, so such a frame
+    // pays for none of the above per row.
+    const auto tap_of_row = [&](int y) {
+        return doublingDown ? doubled(y, from.height) : taps(y, from.height, to.height);
+    };
+    if (spans && y0 < y1) {
+        bool whole = true;
+        for (int r = tap_of_row(y0).a; r <= tap_of_row(y1 - 1).b && whole; ++r) {
+            int left, right;
+            reach(r, r, left, right);
+            whole = left == 0 && right == to.width;
+        }
+        if (whole) spans = nullptr;
+    }
     int held[2] = {-1, -1};  // the source row each holds
+    // Over the columns that the output rows reading it need: those that the spans of the row and
+    // its neighbours reach (each output row reads two neighbouring rows).
     const auto row_across = [&](int sourceRow, int slot) {
         if (held[slot] == sourceRow) return;
         held[slot] = sourceRow;
+        int left, right;
+        reach(std::max(sourceRow - 1, 0), std::min(sourceRow + 1, from.height - 1), left, right);
         const std::uint8_t* in = &from.rgba[4 * std::size_t(sourceRow) * std::size_t(from.width)];
         std::uint8_t* out = across[slot].data();
         if (doublingAcross) {
@@ -378,8 +447,9 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             static_assert(kLanes == 8);
             const auto eight = [&](int k) {
                 std::uint8_t even[sizeof(Words)], odd[sizeof(Words)];
-                quarter_bytes(at(k), at(k - 1), even, sizeof even);
-                quarter_bytes(at(k), at(k + 1), odd, sizeof odd);
+                const std::uint8_t* p = in + 4 * k;  // 1 <= k, k + 8 <= last: no clamps
+                quarter_bytes(p, p - 4, even, sizeof even);
+                quarter_bytes(p, p + 4, odd, sizeof odd);
                 Words e, o;
                 std::memcpy(&e, even, sizeof e);
                 std::memcpy(&o, odd, sizeof o);
@@ -388,18 +458,21 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
                 std::memcpy(out + 8 * k, &lo, sizeof lo);
                 std::memcpy(out + 8 * k + sizeof lo, &hi, sizeof hi);
             };
-            pair(0);
-            pair(last);
-            if (last <= kLanes) {
-                for (int k = 1; k < last; ++k) pair(k);
+            // Source pixels [k, end) make outputs [2k, 2 end); the first and the last pixel
+            // (whose neighbours clamp) and runs shorter than eight go pixel by pixel.
+            int k = left / 2, end = (right + 1) / 2;
+            if (k == 0 && k < end) pair(k++);
+            if (end == last + 1 && k < end) pair(--end);
+            if (end - k < kLanes) {
+                for (; k < end; ++k) pair(k);
                 return;
             }
-            for (int k = 1; k + kLanes <= last; k += kLanes) eight(k);
-            eight(last - kLanes);
+            for (; k + kLanes <= end; k += kLanes) eight(k);
+            if (k < end) eight(end - kLanes);
             return;
         }
-        int x = 0;
-        for (; x + kLanes <= to.width; x += kLanes) {
+        int x = left;
+        for (; x + kLanes <= right; x += kLanes) {
             Words p, q, w;
             for (int i = 0; i < kLanes; ++i) {
                 const Tap& c = columns[std::size_t(x + i)];
@@ -413,7 +486,7 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             const Words v = blend(p, q, w);
             std::memcpy(out + 4 * x, &v, sizeof v);
         }
-        for (; x < to.width; ++x) {
+        for (; x < right; ++x) {
             const Tap& c = columns[std::size_t(x)];
             std::uint32_t p, q;
             std::memcpy(&p, in + 4 * c.a, 4);
@@ -423,36 +496,45 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             std::memcpy(out + 4 * x, &v, 4);
         }
     };
-    // Doubling, the taps above in integers: output 2k a quarter of the way from source k to
-    // k - 1 (weight 192 on k; at k = 0, pixel 0 itself), 2k + 1 from k to k + 1 (weight 64).
-    const auto doubled = [](int o, int fromSize) {
-        const int k = o / 2;
-        if (o % 2) return Tap{k, std::min(k + 1, fromSize - 1), 64};
-        return k == 0 ? Tap{0, std::min(1, fromSize - 1), 0} : Tap{k - 1, k, 192};
-    };
     for (int y = y0; y < y1; ++y) {
-        const Tap row = doublingDown ? doubled(y, from.height) : taps(y, from.height, to.height);
+        const Tap row = tap_of_row(y);
+        int left, right;
+        reach(row.a, row.b, left, right);
         // Slots by source row parity, so that the next output row finds its rows held.
         row_across(row.a, row.a & 1);
         row_across(row.b, row.b & 1);
+        const std::uint32_t w = std::uint32_t(row.weight);
+        std::uint8_t* out = &to.rgba[4 * std::size_t(y) * std::size_t(to.width)];
+        // Columns [x0, x1) from source column `x`'s words in the two rows, blended by the rule
+        // (which doubling's byte means below follow).
+        const auto fill = [&](int x, int x0, int x1) {
+            if (x0 >= x1) return;
+            const std::size_t rowBytes = 4 * std::size_t(from.width);
+            std::uint32_t t, b;
+            std::memcpy(&t, &from.rgba[std::size_t(row.a) * rowBytes + 4 * std::size_t(x)], 4);
+            std::memcpy(&b, &from.rgba[std::size_t(row.b) * rowBytes + 4 * std::size_t(x)], 4);
+            fill_words(reinterpret_cast<std::uint32_t*>(out) + x0, x1 - x0, blend(t, b, w));
+        };
+        fill(0, 0, left);
+        fill(from.width - 1, right, to.width);
+        // Bytes [first, last) between the rows interpolated across.
+        const std::size_t first = 4 * std::size_t(left), last = 4 * std::size_t(right);
         const std::uint8_t* top = across[row.a & 1].data();
         const std::uint8_t* bottom = across[row.b & 1].data();
-        std::uint8_t* out = &to.rgba[4 * std::size_t(y) * std::size_t(to.width)];
-        std::size_t i = 0;
         if (doublingDown) {
             // The weight is 0 (the first row), 64 (the nearer row on top) or 192 (at the
             // bottom).
-            const bool topNearer = row.weight <= 64;
+            const bool topNearer = w <= 64;
             const std::uint8_t* nearer = topNearer ? top : bottom;
             const std::uint8_t* farther = topNearer ? bottom : top;
-            if (row.weight == 0) farther = nearer;
-            quarter_bytes(nearer, farther, out, n);
+            if (w == 0) farther = nearer;
+            quarter_bytes(nearer + first, farther + first, out + first, last - first);
             continue;
         }
         // Eight pixels at a time; where the two rows agree (the background, a flat surface) the
         // output is that row, copied.
-        const std::uint32_t w = std::uint32_t(row.weight);
-        for (; i + sizeof(Words) <= n; i += sizeof(Words)) {
+        std::size_t i = first;
+        for (; i + sizeof(Words) <= last; i += sizeof(Words)) {
             Words t, b;
             std::memcpy(&t, top + i, sizeof t);
             std::memcpy(&b, bottom + i, sizeof b);
@@ -460,7 +542,7 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             const Words v = any ? blend(t, b, w) : t;
             std::memcpy(out + i, &v, sizeof v);
         }
-        for (; i < n; i += 4) {
+        for (; i < last; i += 4) {
             std::uint32_t t, b;
             std::memcpy(&t, top + i, 4);
             std::memcpy(&b, bottom + i, 4);

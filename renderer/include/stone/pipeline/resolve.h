@@ -56,9 +56,17 @@ void view_size(int frameWidth, int frameHeight, int width, int height, int& outW
 // width/height as view_size takes them; a thumbnail's depth is auto-ranged over its own samples.
 Image8 resolve(const Framebuffer& framebuffer, View view, int width = 0, int height = 0);
 
+// The columns [begin, end) of an image's row outside which the row holds one word on each side
+// (its first pixel's before begin, its last pixel's from end on): where a frame drew something.
+struct RowSpan {
+    int begin = 0, end = 0;
+};
+
 // Rows [y0, y1) of `to` (its size set, its pixels allocated) from `from` by bilinear
 // interpolation between pixel centres (edges clamped), with 8-bit weights: across, then down,
-// each step rounded to 8 bits.
-void upscale_bilinear(const Image8& from, Image8& to, int y0, int y1);
+// each step rounded to 8 bits. With `spans` (one per row of `from`), the output pixels that read
+// only the words outside them are filled with their blend instead: the same bytes.
+void upscale_bilinear(const Image8& from, Image8& to, int y0, int y1,
+                      const RowSpan* spans = nullptr);
 
 }  // namespace stone
