@@ -166,23 +166,33 @@ void load_corner_columns(const FragmentBatch& batch, int first, CornerColumns& o
 // corner weights; batches on four or more triangles read `columns` (loaded for these attributes).
 void interpolate(const FragmentBatch& batch, const CornerColumns& columns, int first, int count,
                  Lanes* out) {
-    for (int k = first; k < first + count; ++k) {
-        const auto at = [&](const RasterTriangle* t) {
-            return batch.b0 * t->attr[0][k] + batch.b1 * t->attr[1][k] + batch.b2 * t->attr[2][k];
-        };
-        if (batch.distinct == 1) {
-            out[k] = at(batch.low);
-        } else if (batch.distinct == 2) {
-            out[k] = batch.onHigh ? at(batch.high) : at(batch.low);
-        } else if (batch.distinct == 3) {
-            out[k] = batch.onHigh     ? at(batch.high)
-                     : batch.onMiddle ? at(batch.middle)
-                                      : at(batch.low);
-        } else {
-            const int c = k - columns.first;
-            out[k] = batch.b0 * columns.corner[0][c] + batch.b1 * columns.corner[1][c] +
-                     batch.b2 * columns.corner[2][c];
-        }
+    // The batch's case chosen once, each attribute's loop inside it.
+    const auto each = [&](auto value) {
+        for (int k = first; k < first + count; ++k) out[k] = value(k);
+    };
+    const auto at = [&](const RasterTriangle* t, int k) {
+        return batch.b0 * t->attr[0][k] + batch.b1 * t->attr[1][k] + batch.b2 * t->attr[2][k];
+    };
+    switch (batch.distinct) {
+        case 1:
+            each([&](int k) { return at(batch.low, k); });
+            return;
+        case 2:
+            each([&](int k) { return batch.onHigh ? at(batch.high, k) : at(batch.low, k); });
+            return;
+        case 3:
+            each([&](int k) {
+                return batch.onHigh     ? at(batch.high, k)
+                       : batch.onMiddle ? at(batch.middle, k)
+                                        : at(batch.low, k);
+            });
+            return;
+        default:
+            each([&](int k) {
+                const int c = k - columns.first;
+                return batch.b0 * columns.corner[0][c] + batch.b1 * columns.corner[1][c] +
+                       batch.b2 * columns.corner[2][c];
+            });
     }
 }
 
