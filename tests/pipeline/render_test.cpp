@@ -607,8 +607,8 @@ TEST(Resolve, DoublingFollowsTheBilinearRule) {
 
 // Rows that hold one word on each side of a span: the upscale fills the output that reads only
 // those words, and its bytes are the ones it gives without the spans. Random spans (some rows
-// one word throughout, some with no word outside), random words inside them, a different word
-// on each side; doubling and other sizes, whole images and bands.
+// one word throughout, some with no word outside, some drawn in nowhere), random words inside
+// them, a different word on each side; doubling and other sizes, whole images and bands.
 TEST(Resolve, UpscalingWithSpansGivesTheSameBytes) {
     std::uint32_t seed = 777u;
     const auto next = [&](std::uint32_t range) {
@@ -617,8 +617,9 @@ TEST(Resolve, UpscalingWithSpansGivesTheSameBytes) {
     };
     const struct {
         int w, h, toW, toH;
-    } sizes[] = {{37, 5, 74, 10},   {80, 6, 160, 12}, {1, 2, 2, 4},    {9, 4, 18, 8},
-                 {150, 7, 300, 14}, {40, 9, 97, 20},  {64, 8, 64, 17}, {33, 5, 66, 11}};
+    } sizes[] = {{37, 5, 74, 10},    {80, 6, 160, 12},  {1, 2, 2, 4},    {9, 4, 18, 8},
+                 {150, 7, 300, 14},  {40, 9, 97, 20},   {64, 8, 64, 17}, {33, 5, 66, 11},
+                 {450, 12, 900, 24}, {450, 12, 900, 25}};
     for (const auto& size : sizes) {
         const int w = size.w, h = size.h;
         Image8 from{w, h, std::vector<std::uint8_t>(4 * std::size_t(w) * h)};
@@ -628,6 +629,7 @@ TEST(Resolve, UpscalingWithSpansGivesTheSameBytes) {
             span.begin = next(std::uint32_t(w + 1));
             span.end = y % 4 == 1 ? next(std::uint32_t(span.begin + 1)) : span.begin + next(w + 1);
             if (y % 5 == 3) span = {0, w};
+            if (y % 3 == 2) span = {w, 0};  // as the renderer gives a row it drew nothing in
             const std::uint32_t leftWord = std::uint32_t(next(1u << 24)) * 131u;
             const std::uint32_t rightWord = std::uint32_t(next(1u << 24)) * 257u;
             for (int x = 0; x < w; ++x) {

@@ -90,8 +90,17 @@ int first_sampling(int p, int frame, int out) {
 // sparse frame, and a fill of unknown length spends longer on its bounds and alignment than on
 // its stores.
 inline void fill_words(std::uint32_t* out, int n, std::uint32_t word) {
-    constexpr int kBlock = 16;
-    for (; n >= kBlock; n -= kBlock, out += kBlock) std::fill_n(out, kBlock, word);
+    for (; n >= 32; n -= 32, out += 32) std::fill_n(out, 32, word);
+    if (n >= 16) {
+        std::fill_n(out, 16, word);
+        n -= 16;
+        out += 16;
+    }
+    if (n >= 8) {
+        std::fill_n(out, 8, word);
+        n -= 8;
+        out += 8;
+    }
     std::fill_n(out, n, word);
 }
 
@@ -400,8 +409,15 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             lo = std::min(lo, spans[r].begin);
             hi = std::max(hi, spans[r].end);
         }
-        left = reached(std::clamp(lo, 0, from.width), true);
-        right = std::max(left, reached(std::clamp(hi, 0, from.width), false));
+        lo = std::clamp(lo, 0, from.width);
+        hi = std::clamp(hi, 0, from.width);
+        if (lo >= hi) {  // every row one word throughout: all of it filled
+            left = right = to.width;
+            return;
+        }
+        // Widened to whole groups of eight pixels, so the blends run in whole vectors.
+        left = reached(lo, true) / kLanes * kLanes;
+        right = std::min(to.width, (reached(hi, false) + kLanes - 1) / kLanes * kLanes);
         if (left < kShortest) left = 0;
         if (to.width - right < kShortest) right = to.width;
         right = std::max(left, right);
