@@ -357,7 +357,8 @@ struct Renderer::Impl {
     std::vector<TileScratch> scratch;
     Frame scaled;  // the frame drawn at the render scale, before its images are upscaled
     // A frame drawn to be upscaled: the columns each tile drew in each row (TilePass::tileSpans),
-    // and per row the columns its tiles drew, outside which its images hold the background.
+    // and per row the columns its tiles drew, outside which its images hold the background (none
+    // when the tiles recorded no spans: a supersampled frame).
     std::vector<RowSpan> tileSpans, rowSpans;
 
     // The steps of a frame, in order (render() is their outline).
@@ -383,7 +384,7 @@ struct Renderer::Impl {
     // The binning view's count per tile (tileTriangles); returns the most any tile holds.
     std::uint32_t count_binned(const TileGrid& grid);
     void draw_tile(const TilePass& pass, int job, int thread);
-    // rowSpans from tileSpans (`recorded`), or whole rows.
+    // rowSpans from tileSpans (`recorded`), or none.
     void join_tile_spans(const TileGrid& grid, int width, int height, bool recorded);
     void finish_depth_views(const FrameRequest& request, Frame& frame, ThreadPool& pool) const;
 };
@@ -450,10 +451,10 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
                              int(std::int64_t(h) * (c + 1) / bands), spans);
         });
     };
+    const RowSpan* spans = s.rowSpans.empty() ? nullptr : s.rowSpans.data();
     for (int v = 0; v < kViewCount; ++v) {
         upscale(s.scaled.views[v], frame.views[v], request.views & view_bit(View(v)),
-                settings.width, settings.height,
-                View(v) == View::Bins ? nullptr : s.rowSpans.data());
+                settings.width, settings.height, View(v) == View::Bins ? nullptr : spans);
         upscale(s.scaled.thumbnails[v], frame.thumbnails[v], request.thumbnails & view_bit(View(v)),
                 thumbnailWidth, thumbnailHeight, nullptr);
     }
@@ -673,8 +674,9 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
 }
 
 void Renderer::Impl::join_tile_spans(const TileGrid& grid, int width, int height, bool recorded) {
-    rowSpans.assign(std::size_t(height), recorded ? RowSpan{width, 0} : RowSpan{0, width});
+    rowSpans.clear();
     if (!recorded) return;
+    rowSpans.assign(std::size_t(height), RowSpan{width, 0});
     for (int column = 0; column < grid.tilesX; ++column) {
         const RowSpan* spans = &tileSpans[std::size_t(column) * std::size_t(height)];
         for (std::size_t y = 0; y < rowSpans.size(); ++y) {
