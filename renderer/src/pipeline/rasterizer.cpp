@@ -54,7 +54,6 @@ struct TriangleScan {
     Edge e0, e1, e2;
     float invArea;
     bool overdraw;
-    bool narrow;  // 32-bit lanes (see kNarrowEdgeLimit)
     LaneInts laneIndex;
     LaneInts narrowStep0, narrowStep1, narrowStep2;  // with narrow: lane i's offset, i * stepX
 
@@ -84,11 +83,12 @@ struct TriangleScan {
     // Rows by0..by1 of the group starting at column gx, lanes outside `columns` masked off;
     // r0..r2 are the edge values at (gx, by0). A pixel is inside when every edge value plus its
     // bias is >= 0 (top-left rule).
+    template <bool Narrow>
     void scan(int gx, int by0, int by1, LaneInts columns, std::int64_t r0, std::int64_t r1,
               std::int64_t r2) {
         TileVisibility::Group* g = &tile.groups[tile.group(gx, by0)];  // row by0; next row + stride
         const int stride = tile.groupsPerRow;
-        if (narrow) {
+        if constexpr (Narrow) {
             LaneInts i0 = narrowStep0 + std::int32_t(r0), i1 = narrowStep1 + std::int32_t(r1),
                      i2 = narrowStep2 + std::int32_t(r2);
             const std::int32_t down0 = std::int32_t(e0.stepY), down1 = std::int32_t(e1.stepY),
@@ -103,20 +103,20 @@ struct TriangleScan {
                 merge(*g, gx, y, inside, __builtin_convertvector(i0, Lanes),
                       __builtin_convertvector(i1, Lanes), __builtin_convertvector(i2, Lanes));
             }
-            return;
-        }
-        const Doubles lane = __builtin_convertvector(laneIndex, Doubles);
-        const Doubles step0 = lane * double(e0.stepX), step1 = lane * double(e1.stepX),
-                      step2 = lane * double(e2.stepX);
-        for (int y = by0; y <= by1;
-             ++y, r0 += e0.stepY, r1 += e1.stepY, r2 += e2.stepY, g += stride) {
-            const Lanes f0 = __builtin_convertvector(double(r0) + step0, Lanes);
-            const Lanes f1 = __builtin_convertvector(double(r1) + step1, Lanes);
-            const Lanes f2 = __builtin_convertvector(double(r2) + step2, Lanes);
-            const LaneInts inside = (f0 >= float(-e0.bias)) & (f1 >= float(-e1.bias)) &
-                                    (f2 >= float(-e2.bias)) & columns;
-            if (!any_lane(inside)) continue;
-            merge(*g, gx, y, inside, f0, f1, f2);
+        } else {
+            const Doubles lane = __builtin_convertvector(laneIndex, Doubles);
+            const Doubles step0 = lane * double(e0.stepX), step1 = lane * double(e1.stepX),
+                          step2 = lane * double(e2.stepX);
+            for (int y = by0; y <= by1;
+                 ++y, r0 += e0.stepY, r1 += e1.stepY, r2 += e2.stepY, g += stride) {
+                const Lanes f0 = __builtin_convertvector(double(r0) + step0, Lanes);
+                const Lanes f1 = __builtin_convertvector(double(r1) + step1, Lanes);
+                const Lanes f2 = __builtin_convertvector(double(r2) + step2, Lanes);
+                const LaneInts inside = (f0 >= float(-e0.bias)) & (f1 >= float(-e1.bias)) &
+                                        (f2 >= float(-e2.bias)) & columns;
+                if (!any_lane(inside)) continue;
+                merge(*g, gx, y, inside, f0, f1, f2);
+            }
         }
     }
 };
@@ -158,7 +158,6 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
                           e2,
                           float(1.0 / double(t.area2)),
                           (out.buffers & kBufferOverdraw) != 0,
-                          narrow,
                           laneIndex,
                           laneIndex * std::int32_t(narrow ? e0.stepX : 0),
                           laneIndex * std::int32_t(narrow ? e1.stepX : 0),
@@ -175,24 +174,32 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
     };
     constexpr int kBlock = kLanes;
     const bool oneBlock = y1 - y0 < kBlock && x1 < firstGroup + kLanes;
-    for (int by = y0; by <= y1; by += kBlock) {
-        const int by1 = std::min(by + kBlock - 1, y1);
-        const std::int64_t dy = by - y0;
-        for (int gx = firstGroup; gx <= x1; gx += kLanes) {
-            const int bx0 = std::max(gx, x0), bx1 = std::min(gx + kLanes - 1, x1);
-            const std::int64_t dx = gx - x0;
-            const std::int64_t r0 = row0 + dx * e0.stepX + dy * e0.stepY;
-            const std::int64_t r1 = row1 + dx * e1.stepX + dy * e1.stepY;
-            const std::int64_t r2 = row2 + dx * e2.stepX + dy * e2.stepY;
-            const int skip = bx0 - gx, w = bx1 - bx0, h = by1 - by;
-            if (!oneBlock && (outside(r0 + skip * e0.stepX, e0, w, h) ||
-                              outside(r1 + skip * e1.stepX, e1, w, h) ||
-                              outside(r2 + skip * e2.stepX, e2, w, h)))
-                continue;
-            const LaneInts columns = (laneIndex >= skip) & (laneIndex <= bx1 - gx);
-            triangle.scan(gx, by, by1, columns, r0, r1, r2);
+    // Each lane width its own loop: the compiler hoists a path's set-up out of the loops, and
+    // with one loop for both every triangle paid for the other path's too.
+    const auto blocks = [&]<bool Narrow>() {
+        for (int by = y0; by <= y1; by += kBlock) {
+            const int by1 = std::min(by + kBlock - 1, y1);
+            const std::int64_t dy = by - y0;
+            for (int gx = firstGroup; gx <= x1; gx += kLanes) {
+                const int bx0 = std::max(gx, x0), bx1 = std::min(gx + kLanes - 1, x1);
+                const std::int64_t dx = gx - x0;
+                const std::int64_t r0 = row0 + dx * e0.stepX + dy * e0.stepY;
+                const std::int64_t r1 = row1 + dx * e1.stepX + dy * e1.stepY;
+                const std::int64_t r2 = row2 + dx * e2.stepX + dy * e2.stepY;
+                const int skip = bx0 - gx, w = bx1 - bx0, h = by1 - by;
+                if (!oneBlock && (outside(r0 + skip * e0.stepX, e0, w, h) ||
+                                  outside(r1 + skip * e1.stepX, e1, w, h) ||
+                                  outside(r2 + skip * e2.stepX, e2, w, h)))
+                    continue;
+                const LaneInts columns = (laneIndex >= skip) & (laneIndex <= bx1 - gx);
+                triangle.template scan<Narrow>(gx, by, by1, columns, r0, r1, r2);
+            }
         }
-    }
+    };
+    if (narrow)
+        blocks.template operator()<true>();
+    else
+        blocks.template operator()<false>();
 }
 
 }  // namespace
