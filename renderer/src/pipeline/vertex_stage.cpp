@@ -10,18 +10,27 @@ namespace stone {
 
 namespace {
 
-// Gouraud light for vertices [first, first + count) (count <= kLanes, one material), as one
-// packet: eight vertices cost about what one does.
+// Gouraud light of a packet of vertices of material m: eight vertices cost about what one does.
+void light_packet(const FrameUniforms& u, const FrameMaterial& m, const Vec3Packet& position,
+                  const Vec3Packet& normal, Vec3Packet& diffuse, Vec3Packet& specular) {
+    SurfacePacket s{};
+    s.position = position;
+    s.normal = normal;
+    set_material(s, m, u.settings);
+    shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
+}
+
+// Gouraud light for vertices [first, first + count) (count <= kLanes, one material), from their
+// stored world positions and normals.
 void light_vertices(const FrameUniforms& u, const FrameMaterial& m, ClipVertex* out, int count) {
-    SurfacePacket s{};  // unused lanes stay zero
+    Vec3Packet position{}, normal{};  // unused lanes stay zero
     for (int i = 0; i < count; ++i) {
         const float* a = out[i].attr.data();
-        set_lane(s.position, i, {a[kAttrWorldPos], a[kAttrWorldPos + 1], a[kAttrWorldPos + 2]});
-        set_lane(s.normal, i, {a[kAttrNormal], a[kAttrNormal + 1], a[kAttrNormal + 2]});
+        set_lane(position, i, {a[kAttrWorldPos], a[kAttrWorldPos + 1], a[kAttrWorldPos + 2]});
+        set_lane(normal, i, {a[kAttrNormal], a[kAttrNormal + 1], a[kAttrNormal + 2]});
     }
-    set_material(s, m, u.settings);
     Vec3Packet diffuse, specular;
-    shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
+    light_packet(u, m, position, normal, diffuse, specular);
     for (int i = 0; i < count; ++i) {
         float* a = out[i].attr.data();
         a[kAttrDiffuse] = diffuse.x[i];
@@ -86,9 +95,12 @@ void finish_clip_lanes(const FrameUniforms& u, const ClipPlanes& planes, const L
 // without fused multiply-adds, so every lane rounds as glm's and finish_clip_vertex's scalar
 // arithmetic does: primitive setup snaps the unmodified corners of a clipped triangle again with
 // to_screen, and they must land where the neighbouring unclipped triangles put them.
+// With `light` (Gouraud, every one of the vertices of that material) they are lit here, from the
+// lanes at hand; else their light is left zero.
 STONE_PACKET_CLONES
 void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlanes& planes,
-                        std::size_t first, int count, ClipVertex* out, VertexCorner* corners) {
+                        std::size_t first, int count, const FrameMaterial* light, ClipVertex* out,
+                        VertexCorner* corners) {
     const Vec3Packet position = load_vertices(&mesh.positions[first], count);
     const Vec3Packet normal = load_vertices(&mesh.normals[first], count);
     const glm::mat4& w = u.worldFromObject;
@@ -111,6 +123,9 @@ void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlan
         finish_clip_lanes(u, planes, clip, half, screen + 4 * half, outcode + 4 * half,
                           viewportOut + 4 * half, finite + 4 * half);
 
+    Vec3Packet diffuse{}, specular{};
+    if (light) light_packet(u, *light, world, worldNormal, diffuse, specular);
+
     for (int i = 0; i < count; ++i) {
         ClipVertex& v = out[i];
         const glm::vec2 uv = mesh.uvs[first + std::size_t(i)];
@@ -123,7 +138,12 @@ void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlan
         v.attr[kAttrNormal + 2] = worldNormal.z[i];
         v.attr[kAttrUv + 0] = uv.x;
         v.attr[kAttrUv + 1] = uv.y;
-        for (int k = 0; k < 3; ++k) v.attr[kAttrDiffuse + k] = v.attr[kAttrSpecular + k] = 0.0f;
+        v.attr[kAttrDiffuse + 0] = diffuse.x[i];
+        v.attr[kAttrDiffuse + 1] = diffuse.y[i];
+        v.attr[kAttrDiffuse + 2] = diffuse.z[i];
+        v.attr[kAttrSpecular + 0] = specular.x[i];
+        v.attr[kAttrSpecular + 1] = specular.y[i];
+        v.attr[kAttrSpecular + 2] = specular.z[i];
         corners[i] = {screen[i], outcode[i], viewportOut[i], finite[i]};
     }
 }
@@ -135,18 +155,23 @@ void run_vertex_stage(const Mesh& mesh, const FrameUniforms& u,
                       std::size_t last, TransformedVertices& out) {
     const ClipPlanes planes = clip_planes_for(u);
     ClipVertex* vertices = out.vertices.data();
-    for (std::size_t i = first; i < last; i += kLanes)
-        transform_vertices(mesh, u, planes, i, int(std::min<std::size_t>(kLanes, last - i)),
-                           vertices + i, out.corners.data() + i);
-    if (u.shading != ShadingModel::Gouraud) return;
-    // Runs of up to kLanes consecutive vertices that share a material, one packet each.
-    for (std::size_t i = first; i < last;) {
+    const bool gouraud = u.shading == ShadingModel::Gouraud;
+    for (std::size_t i = first; i < last; i += kLanes) {
+        const std::size_t end = std::min(i + kLanes, last);
+        // A packet of one material is lit with its transform; else by runs of one material.
         const std::uint32_t material = vertexMaterial[i];
-        std::size_t end = i + 1;
-        while (end < last && end - i < std::size_t(kLanes) && vertexMaterial[end] == material)
-            ++end;
-        light_vertices(u, u.materials[material], vertices + i, int(end - i));
-        i = end;
+        bool one = gouraud;
+        for (std::size_t k = i + 1; k < end && one; ++k) one = vertexMaterial[k] == material;
+        transform_vertices(mesh, u, planes, i, int(end - i), one ? &u.materials[material] : nullptr,
+                           vertices + i, out.corners.data() + i);
+        if (!gouraud || one) continue;
+        for (std::size_t run = i; run < end;) {
+            const std::uint32_t m = vertexMaterial[run];
+            std::size_t next = run + 1;
+            while (next < end && vertexMaterial[next] == m) ++next;
+            light_vertices(u, u.materials[m], vertices + run, int(next - run));
+            run = next;
+        }
     }
 }
 
