@@ -145,7 +145,9 @@ struct Emitter {
         const std::int32_t x1 = std::min(last_pixel(maxX), u.settings.width - 1);
         const std::int32_t y1 = std::min(last_pixel(maxY), u.settings.height - 1);
         if (x0 > x1 || y0 > y1) return Outcome::Dropped;  // covers no pixel centre
-        RasterTriangle& r = out.emplace_back();
+        // Built here and copied in: emplace_back() would zero it first, and the string store
+        // that does so costs a small triangle's setup about a tenth of its time.
+        RasterTriangle r;
         r.minX = x0;
         r.minY = y0;
         r.maxX = x1;
@@ -170,6 +172,7 @@ struct Emitter {
         r.nearEdges = 0;
         for (int k = 0; k < 3; ++k)
             if (nearEdges & (1u << order[k])) r.nearEdges |= std::uint8_t(1u << k);
+        out.push_back(r);
         return Outcome::Drawn;
     }
 
