@@ -20,6 +20,8 @@ namespace {
 // instantiations leave out what their combination cannot use (attributes, the texture, the
 // debug-buffer writes); they give the same image.
 constexpr int kAnyModel = -1;
+// The most lanes of a batch that shade_tile_as packs with others rather than shades alone.
+constexpr int kPackedMost = kLanes / 2;
 
 // The fragments a batch shades: each lane's triangle and perspective-correct corner weights.
 // Lanes outside the mask repeat its first lane, so every lane reads a valid triangle and finite
@@ -284,23 +286,36 @@ SurfacePacket surface_of(const FrameUniforms& u, const FragmentBatch& batch, Sha
     return s;
 }
 
+// Where a batch's lanes lie in the tile's buffers: lane i at first + i (a group's), or at
+// pixel[i] (a packed batch's, see shade_tile_as).
+struct BatchPixels {
+    std::size_t first = 0;
+    const std::uint32_t* pixel = nullptr;
+    std::size_t at(int lane) const {
+        return pixel ? std::size_t(pixel[lane]) : first + std::size_t(lane);
+    }
+};
+
 // Output merge (the depth test already passed in the rasterizer): the colour, and the debug
 // values asked for.
 template <bool Debug>
-void write_fragments(const FragmentBatch& batch, std::uint32_t mask, std::size_t first,
+void write_fragments(const FragmentBatch& batch, std::uint32_t mask, BatchPixels to,
                      const Vec3Packet& color, const Vec3Packet& lighting, const SurfacePacket& s,
                      const Lanes (&a)[kAttrCount], TileBuffers& out) {
-    if (mask == (1u << kLanes) - 1) {
-        store_interleaved(color, &out.color[first]);
+    if (to.pixel) {
+        for (int i = 0; i < kLanes; ++i)
+            if (mask & (1u << i)) out.color[to.pixel[i]] = get_lane(color, i);
+    } else if (mask == (1u << kLanes) - 1) {
+        store_interleaved(color, &out.color[to.first]);
     } else {
         for (int i = 0; i < kLanes; ++i)
-            if (mask & (1u << i)) out.color[first + std::size_t(i)] = get_lane(color, i);
+            if (mask & (1u << i)) out.color[to.first + std::size_t(i)] = get_lane(color, i);
     }
     if (!Debug) return;
     const std::uint32_t buffers = out.buffers;
     for (int i = 0; i < kLanes; ++i) {
         if (!(mask & (1u << i))) continue;
-        const std::size_t p = first + std::size_t(i);
+        const std::size_t p = to.at(i);
         if (buffers & kBufferNormals) out.normal[p] = get_lane(s.normal, i);
         if (buffers & kBufferLighting) out.lighting[p] = get_lane(lighting, i);
         if (buffers & kBufferUv) out.uv[p] = {a[kAttrUv][i], a[kAttrUv + 1][i]};
@@ -312,7 +327,7 @@ void write_fragments(const FragmentBatch& batch, std::uint32_t mask, std::size_t
 // With `trace` (the pixel inspector; shade_tile passes none), also records what it computed.
 template <int Model, bool Textured, bool Debug>
 void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
-                 const TileVisibility::Group& group, std::uint32_t mask, std::size_t first,
+                 const TileVisibility::Group& group, std::uint32_t mask, BatchPixels to,
                  TileBuffers& out, FragmentTrace* trace = nullptr) {
     const FragmentBatch batch = batch_of(tile, group, mask);
     const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
@@ -376,15 +391,52 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
         trace->uv = {a[kAttrUv][trace->lane], a[kAttrUv + 1][trace->lane]};
     }
 
-    write_fragments<Debug>(batch, mask, first, color, lighting, s, a, out);
+    write_fragments<Debug>(batch, mask, to, color, lighting, s, a, out);
+}
+
+// shade_batch on the first `count` lanes of a packed batch (see shade_tile_as), lane i at
+// pixel[i]; `textured`: its material has a texture. Kept out of line: the tile loop's own batches
+// are shaded inline, and a second inlined copy there changed how the compiler built those (about
+// 1% more instructions on a frame that packs nothing).
+template <int Model, bool Debug>
+__attribute__((noinline)) STONE_PACKET_CLONES void shade_packed(
+    const FrameUniforms& u, const TileVisibility& tile, const TileVisibility::Group& packed,
+    int count, const std::uint32_t* pixel, bool textured, TileBuffers& out) {
+    if (textured)
+        shade_batch<Model, true, Debug>(u, tile, packed, (1u << count) - 1, {0, pixel}, out);
+    else
+        shade_batch<Model, false, Debug>(u, tile, packed, (1u << count) - 1, {0, pixel}, out);
 }
 
 // The tile loop for one shading model and debug choice, over the groups in the tile's spans; the
 // material's texture picks the textured or untextured batch per group. kAnyModel with Debug is
 // the general path (every batch through the general stage).
+//
+// A batch costs about the same whatever share of its lanes is covered, and thin or small
+// triangles and silhouettes leave most groups' batches a few lanes each. A batch of at most
+// half the lanes is packed instead: its lanes join those of the tile's other such batches of its
+// material, shaded together once the packed batch is full. Each lane's arithmetic does not
+// depend on the others', so the image is the same.
 template <int Model, bool Debug>
 STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisibility& tile,
                                                 TileBuffers& out) {
+    const auto textured = [&](std::uint32_t material) {
+        return Model == kAnyModel || u.materials[material].texture ||
+               u.materials[material].metallicRoughness;
+    };
+    // Gouraud's and flat shading's untextured batches cost too little for packing to gain.
+    constexpr bool kLitPerPixel =
+        Model == kAnyModel || Model == int(ShadingModel::Phong) || Model == int(ShadingModel::Pbr);
+    TileVisibility::Group packed;  // lanes [0, packedCount) in use
+    std::uint32_t packedPixel[kLanes];
+    int packedCount = 0;
+    std::uint32_t packedMaterial = 0;
+    const auto flush = [&] {
+        if (packedCount)
+            shade_packed<Model, Debug>(u, tile, packed, packedCount, packedPixel,
+                                       textured(packedMaterial), out);
+        packedCount = 0;
+    };
     std::uint64_t shaded = 0;
     glm::vec3 background[kLanes];
     std::fill(std::begin(background), std::end(background), u.background);
@@ -421,18 +473,33 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
                 std::uint32_t mask = oneMaterial ? covered : 0;
                 for (int i = 0; i < kLanes && !oneMaterial; ++i)
                     if ((covered & (1u << i)) && material_of(i) == material) mask |= 1u << i;
-                if (Model == kAnyModel || u.materials[material].texture ||
-                    u.materials[material].metallicRoughness)
-                    shade_batch<Model, true, Debug>(u, tile, g, mask, first, out);
-                else
-                    shade_batch<Model, false, Debug>(u, tile, g, mask, first, out);
-                shaded += std::uint64_t(__builtin_popcount(mask));
+                const int count = __builtin_popcount(mask);
+                shaded += std::uint64_t(count);
                 covered &= ~mask;
+                if (count > kPackedMost || !(kLitPerPixel || textured(material))) {
+                    if (textured(material))
+                        shade_batch<Model, true, Debug>(u, tile, g, mask, {first, nullptr}, out);
+                    else
+                        shade_batch<Model, false, Debug>(u, tile, g, mask, {first, nullptr}, out);
+                    continue;
+                }
+                if (packedCount + count > kLanes || (packedCount && material != packedMaterial))
+                    flush();
+                packedMaterial = material;
+                for (std::uint32_t m = mask; m; m &= m - 1) {
+                    const int i = __builtin_ctz(m);
+                    packed.triangle[packedCount] = g.triangle[i];
+                    packed.q0[packedCount] = g.q0[i];
+                    packed.q1[packedCount] = g.q1[i];
+                    packed.q2[packedCount] = g.q2[i];
+                    packedPixel[packedCount++] = std::uint32_t(first) + std::uint32_t(i);
+                }
             }
             g.depth = splat(1.0f);  // empty for the next tile
             g.triangle = LaneInts{};
         }
     }
+    flush();
     return shaded;
 }
 
@@ -451,9 +518,9 @@ void trace_as(const FrameUniforms& u, const TileVisibility& tile, const TileVisi
     const FrameMaterial& m =
         u.materials[tile.triangles[std::size_t(g.triangle[out.lane])]->material];
     if (Model == kAnyModel || m.texture || m.metallicRoughness)
-        shade_batch<Model, true, Debug>(u, tile, g, 1u << out.lane, 0, scratch, &out);
+        shade_batch<Model, true, Debug>(u, tile, g, 1u << out.lane, {}, scratch, &out);
     else
-        shade_batch<Model, false, Debug>(u, tile, g, 1u << out.lane, 0, scratch, &out);
+        shade_batch<Model, false, Debug>(u, tile, g, 1u << out.lane, {}, scratch, &out);
 }
 
 // Where Gouraud and flat shading evaluate the light: the corners' and the face's shading, traced.
