@@ -20,6 +20,13 @@ void light_packet(const FrameUniforms& u, const FrameMaterial& m, const Vec3Pack
     shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
 }
 
+// Lane i of p into a[0], a[1], a[2].
+void put_lane(float* a, const Vec3Packet& p, int i) {
+    a[0] = p.x[i];
+    a[1] = p.y[i];
+    a[2] = p.z[i];
+}
+
 // Gouraud light for vertices [first, first + count) (count <= kLanes, one material), from their
 // stored world positions and normals.
 void light_vertices(const FrameUniforms& u, const FrameMaterial& m, ClipVertex* out, int count) {
@@ -32,13 +39,8 @@ void light_vertices(const FrameUniforms& u, const FrameMaterial& m, ClipVertex* 
     Vec3Packet diffuse, specular;
     light_packet(u, m, position, normal, diffuse, specular);
     for (int i = 0; i < count; ++i) {
-        float* a = out[i].attr.data();
-        a[kAttrDiffuse] = diffuse.x[i];
-        a[kAttrDiffuse + 1] = diffuse.y[i];
-        a[kAttrDiffuse + 2] = diffuse.z[i];
-        a[kAttrSpecular] = specular.x[i];
-        a[kAttrSpecular + 1] = specular.y[i];
-        a[kAttrSpecular + 2] = specular.z[i];
+        put_lane(&out[i].attr[kAttrDiffuse], diffuse, i);
+        put_lane(&out[i].attr[kAttrSpecular], specular, i);
     }
 }
 
@@ -130,20 +132,12 @@ void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlan
         ClipVertex& v = out[i];
         const glm::vec2 uv = mesh.uvs[first + std::size_t(i)];
         v.clip = {clip[0][i], clip[1][i], clip[2][i], clip[3][i]};
-        v.attr[kAttrWorldPos + 0] = world.x[i];
-        v.attr[kAttrWorldPos + 1] = world.y[i];
-        v.attr[kAttrWorldPos + 2] = world.z[i];
-        v.attr[kAttrNormal + 0] = worldNormal.x[i];
-        v.attr[kAttrNormal + 1] = worldNormal.y[i];
-        v.attr[kAttrNormal + 2] = worldNormal.z[i];
+        put_lane(&v.attr[kAttrWorldPos], world, i);
+        put_lane(&v.attr[kAttrNormal], worldNormal, i);
         v.attr[kAttrUv + 0] = uv.x;
         v.attr[kAttrUv + 1] = uv.y;
-        v.attr[kAttrDiffuse + 0] = diffuse.x[i];
-        v.attr[kAttrDiffuse + 1] = diffuse.y[i];
-        v.attr[kAttrDiffuse + 2] = diffuse.z[i];
-        v.attr[kAttrSpecular + 0] = specular.x[i];
-        v.attr[kAttrSpecular + 1] = specular.y[i];
-        v.attr[kAttrSpecular + 2] = specular.z[i];
+        put_lane(&v.attr[kAttrDiffuse], diffuse, i);
+        put_lane(&v.attr[kAttrSpecular], specular, i);
         corners[i] = {screen[i], outcode[i], viewportOut[i], finite[i]};
     }
 }
