@@ -139,8 +139,10 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
     // The columns the groups cover, [firstGroup, lastColumn]; 32-bit lanes for a small triangle,
     // or when every edge value there (largest at a corner of the rectangle: the functions are
     // linear) is small enough.
-    const int firstGroup = tile.x0 + (x0 - tile.x0) / kLanes * kLanes;
-    const int lastColumn = firstGroup + (x1 - firstGroup) / kLanes * kLanes + kLanes - 1;
+    // (Both offsets are >= 0: masking rounds them down as dividing would, without its sign fix.)
+    static_assert((kLanes & (kLanes - 1)) == 0);
+    const int firstGroup = tile.x0 + ((x0 - tile.x0) & -kLanes);
+    const int lastColumn = firstGroup + ((x1 - firstGroup) & -kLanes) + kLanes - 1;
     const auto fits = [&](std::int64_t r, const Edge& e) {
         const std::int64_t left = r + (firstGroup - x0) * e.stepX;
         const std::int64_t right = r + (lastColumn - x0) * e.stepX;
