@@ -302,14 +302,11 @@ template <bool Debug>
 void write_fragments(const FragmentBatch& batch, std::uint32_t mask, BatchPixels to,
                      const Vec3Packet& color, const Vec3Packet& lighting, const SurfacePacket& s,
                      const Lanes (&a)[kAttrCount], TileBuffers& out) {
-    if (to.pixel) {
-        for (int i = 0; i < kLanes; ++i)
-            if (mask & (1u << i)) out.color[to.pixel[i]] = get_lane(color, i);
-    } else if (mask == (1u << kLanes) - 1) {
+    if (mask == (1u << kLanes) - 1 && !to.pixel) {
         store_interleaved(color, &out.color[to.first]);
     } else {
         for (int i = 0; i < kLanes; ++i)
-            if (mask & (1u << i)) out.color[to.first + std::size_t(i)] = get_lane(color, i);
+            if (mask & (1u << i)) out.color[to.at(i)] = get_lane(color, i);
     }
     if (!Debug) return;
     const std::uint32_t buffers = out.buffers;
@@ -394,18 +391,32 @@ void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
     write_fragments<Debug>(batch, mask, to, color, lighting, s, a, out);
 }
 
-// shade_batch on the first `count` lanes of a packed batch (see shade_tile_as), lane i at
-// pixel[i]; `textured`: its material has a texture. Kept out of line: the tile loop's own batches
-// are shaded inline, and a second inlined copy there changed how the compiler built those (about
-// 1% more instructions on a frame that packs nothing).
+// Whether a batch of material m takes shade_batch's textured instantiation.
+template <int Model>
+bool textured_batch(const FrameMaterial& m) {
+    return Model == kAnyModel || m.texture || m.metallicRoughness;
+}
+
+// shade_batch in the instantiation for the batch's material.
+template <int Model, bool Debug>
+void shade_batch_of(const FrameUniforms& u, const TileVisibility& tile,
+                    const TileVisibility::Group& group, std::uint32_t mask, std::uint32_t material,
+                    BatchPixels to, TileBuffers& out, FragmentTrace* trace = nullptr) {
+    if (textured_batch<Model>(u.materials[material]))
+        shade_batch<Model, true, Debug>(u, tile, group, mask, to, out, trace);
+    else
+        shade_batch<Model, false, Debug>(u, tile, group, mask, to, out, trace);
+}
+
+// shade_batch on the first `count` lanes of a packed batch of `material` (see shade_tile_as),
+// lane i at pixel[i]. Kept out of line: the tile loop's own batches are shaded inline, and a
+// second inlined copy there changed how the compiler built those (about 1% more instructions on
+// a frame that packs nothing).
 template <int Model, bool Debug>
 __attribute__((noinline)) STONE_PACKET_CLONES void shade_packed(
     const FrameUniforms& u, const TileVisibility& tile, const TileVisibility::Group& packed,
-    int count, const std::uint32_t* pixel, bool textured, TileBuffers& out) {
-    if (textured)
-        shade_batch<Model, true, Debug>(u, tile, packed, (1u << count) - 1, {0, pixel}, out);
-    else
-        shade_batch<Model, false, Debug>(u, tile, packed, (1u << count) - 1, {0, pixel}, out);
+    int count, const std::uint32_t* pixel, std::uint32_t material, TileBuffers& out) {
+    shade_batch_of<Model, Debug>(u, tile, packed, (1u << count) - 1, material, {0, pixel}, out);
 }
 
 // The tile loop for one shading model and debug choice, over the groups in the tile's spans; the
@@ -420,10 +431,6 @@ __attribute__((noinline)) STONE_PACKET_CLONES void shade_packed(
 template <int Model, bool Debug>
 STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisibility& tile,
                                                 TileBuffers& out) {
-    const auto textured = [&](std::uint32_t material) {
-        return Model == kAnyModel || u.materials[material].texture ||
-               u.materials[material].metallicRoughness;
-    };
     // Gouraud's and flat shading's untextured batches cost too little for packing to gain.
     constexpr bool kLitPerPixel =
         Model == kAnyModel || Model == int(ShadingModel::Phong) || Model == int(ShadingModel::Pbr);
@@ -433,8 +440,8 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
     std::uint32_t packedMaterial = 0;
     const auto flush = [&] {
         if (packedCount)
-            shade_packed<Model, Debug>(u, tile, packed, packedCount, packedPixel,
-                                       textured(packedMaterial), out);
+            shade_packed<Model, Debug>(u, tile, packed, packedCount, packedPixel, packedMaterial,
+                                       out);
         packedCount = 0;
     };
     std::uint64_t shaded = 0;
@@ -476,11 +483,9 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
                 const int count = __builtin_popcount(mask);
                 shaded += std::uint64_t(count);
                 covered &= ~mask;
-                if (count > kPackedMost || !(kLitPerPixel || textured(material))) {
-                    if (textured(material))
-                        shade_batch<Model, true, Debug>(u, tile, g, mask, {first, nullptr}, out);
-                    else
-                        shade_batch<Model, false, Debug>(u, tile, g, mask, {first, nullptr}, out);
+                if (count > kPackedMost ||
+                    !(kLitPerPixel || textured_batch<Model>(u.materials[material]))) {
+                    shade_batch_of<Model, Debug>(u, tile, g, mask, material, {first, nullptr}, out);
                     continue;
                 }
                 if (packedCount + count > kLanes || (packedCount && material != packedMaterial))
@@ -515,12 +520,9 @@ std::uint64_t shade_tile_for(bool debug, const FrameUniforms& u, TileVisibility&
 template <int Model, bool Debug>
 void trace_as(const FrameUniforms& u, const TileVisibility& tile, const TileVisibility::Group& g,
               TileBuffers& scratch, FragmentTrace& out) {
-    const FrameMaterial& m =
-        u.materials[tile.triangles[std::size_t(g.triangle[out.lane])]->material];
-    if (Model == kAnyModel || m.texture || m.metallicRoughness)
-        shade_batch<Model, true, Debug>(u, tile, g, 1u << out.lane, {}, scratch, &out);
-    else
-        shade_batch<Model, false, Debug>(u, tile, g, 1u << out.lane, {}, scratch, &out);
+    shade_batch_of<Model, Debug>(u, tile, g, 1u << out.lane,
+                                 tile.triangles[std::size_t(g.triangle[out.lane])]->material, {},
+                                 scratch, &out);
 }
 
 // Where Gouraud and flat shading evaluate the light: the corners' and the face's shading, traced.
