@@ -6,6 +6,7 @@
 #include "render_helpers.h"
 #include "stone/assets/scene_io.h"
 #include "stone/model/color.h"
+#include "stone/model/mesh_shapes.h"
 
 namespace stone {
 namespace {
@@ -88,6 +89,51 @@ TEST(BuiltinScene, ItsLightsReachTheStoneFacesTheCameraSees) {
     behind.camera.target = {-0.3f, 0.3f, 0.4f};
     const Reach back = light_reach(behind);
     EXPECT_LT(back.directional, back.stonePixels * 2 / 10);
+}
+
+// The share of the drawn pixels that the scene's directional lights reach (without ambient, point
+// and spot lights).
+double directional_share(Scene scene) {
+    scene.lights.ambient.strength = 0.0f;
+    scene.stars.enabled = false;
+    for (PointLight& p : scene.lights.point) p.enabled = false;
+    for (SpotLight& p : scene.lights.spot) p.enabled = false;
+    Renderer renderer;
+    const RenderSettings settings{.width = 320, .height = 180};
+    const Framebuffer f = test::render_floats(renderer, scene, settings, view_bit(View::Lighting));
+    int drawn = 0, lit = 0;
+    for (std::size_t i = 0; i < f.depth.size(); ++i) {
+        if (f.depth[i] >= 1.0f) continue;
+        ++drawn;
+        lit += f.lighting[i].x + f.lighting[i].y + f.lighting[i].z > 0.3f;
+    }
+    return drawn ? double(lit) / drawn : 0.0;
+}
+
+// A mesh opened into the scene is seen from the side its light falls on: the built-in light
+// travels toward +z, and the three-quarter view from +z sees it reach two fifths of a sphere.
+TEST(BuiltinScene, AnOpenedMeshIsSeenFromTheSideItsLightFallsOn) {
+    Scene scene = load_scene(builtin_scene_path()).scene;
+    const auto sphere = std::make_shared<const Mesh>(make_uv_sphere(2000));
+    open_mesh(scene, sphere, "sphere.obj", 16.0f / 9.0f);
+    EXPECT_GT(directional_share(scene), 0.8);
+    Scene threeQuarter = scene;
+    threeQuarter.camera =
+        frame_bounds(compute_bounds(*sphere), scene.camera.fovYDegrees, 16.0f / 9.0f);
+    EXPECT_LT(directional_share(threeQuarter), 0.5);
+
+    // The same about another up axis, and with a point light only.
+    scene.camera.up = {0.0f, 0.0f, 1.0f};
+    scene.lights.directional[0].direction = {0.0f, 1.0f, -0.3f};
+    frame_mesh(scene, 16.0f / 9.0f);
+    EXPECT_GT(directional_share(scene), 0.8);
+    const glm::vec3 view = glm::normalize(scene.camera.eye - scene.camera.target);
+    EXPECT_GT(view.z, 0.2f);  // above, up being +z
+    scene.lights.directional.clear();
+    scene.lights.point[0].position = {0.0f, -5.0f, 1.0f};
+    scene.lights.point[0].pulse.enabled = false;
+    frame_mesh(scene, 16.0f / 9.0f);
+    EXPECT_LT(glm::normalize(scene.camera.eye - scene.camera.target).y, -0.5f);
 }
 
 }  // namespace

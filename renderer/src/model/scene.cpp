@@ -33,7 +33,7 @@ glm::mat4 clip_from_view(const Camera& c, float aspect) {
     return glm::perspective(glm::radians(c.fovYDegrees), aspect, c.nearPlane, c.farPlane);
 }
 
-Camera frame_bounds(const Bounds& b, float fovYDegrees, float aspect) {
+Camera frame_bounds(const Bounds& b, float fovYDegrees, float aspect, glm::vec3 towardEye) {
     Camera c;
     c.fovYDegrees = fovYDegrees;
     const glm::vec3 center = (b.min + b.max) * 0.5f;
@@ -42,13 +42,54 @@ Camera frame_bounds(const Bounds& b, float fovYDegrees, float aspect) {
     const float halfY = glm::radians(fovYDegrees) * 0.5f;
     const float halfX = std::atan(std::tan(halfY) * std::fmax(aspect, 1e-3f));
     const float distance = radius / std::sin(std::fmin(halfX, halfY)) * 1.05f;
-    const glm::vec3 direction = glm::normalize(glm::vec3(0.55f, 0.45f, 1.0f));
+    const glm::vec3 direction = glm::normalize(towardEye);
     c.target = center;
     c.eye = center + direction * distance;
     c.nearPlane = std::fmax(distance - radius * 1.5f, distance * 0.01f);
     c.farPlane = distance + radius * 4.0f;
     return c;
 }
+
+namespace {
+
+// Where frame_mesh looks from: the side the scene's key light falls on (its brightest enabled
+// directional light, else its brightest point light as seen from `center`), turned 40 degrees
+// about the camera's up axis so that the light meets the visible surface from the front and one
+// side (straight from behind the camera it would flatten the shape), 22 degrees above the
+// horizon. Without such a light, or with it straight above or below, the three-quarter view.
+glm::vec3 lit_view(const Scene& scene, glm::vec3 center) {
+    const auto brightness = [](glm::vec3 color, float intensity) {
+        return intensity * std::fmax(color.r, std::fmax(color.g, color.b));
+    };
+    const auto usable = [](glm::vec3 v) {
+        return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) &&
+               glm::length(v) > 1e-6f;
+    };
+    glm::vec3 toLight(0.0f);
+    float best = 0.0f;
+    for (const DirectionalLight& d : scene.lights.directional)
+        if (d.enabled && usable(d.direction) && brightness(d.color, d.intensity) > best) {
+            best = brightness(d.color, d.intensity);
+            toLight = -glm::normalize(d.direction);
+        }
+    if (best == 0.0f)
+        for (const PointLight& p : scene.lights.point)
+            if (p.enabled && usable(p.position - center) &&
+                brightness(p.color, p.intensity) > best) {
+                best = brightness(p.color, p.intensity);
+                toLight = glm::normalize(p.position - center);
+            }
+    const glm::vec3 up =
+        usable(scene.camera.up) ? glm::normalize(scene.camera.up) : glm::vec3(0.0f, 1.0f, 0.0f);
+    const glm::vec3 across = toLight - glm::dot(toLight, up) * up;
+    if (best == 0.0f || !usable(across) || glm::length(across) < 1e-3f) return kThreeQuarterView;
+    const glm::vec3 front = glm::normalize(across);
+    const glm::vec3 side = glm::normalize(glm::cross(up, front));
+    const float turn = glm::radians(40.0f);
+    return std::cos(turn) * front + std::sin(turn) * side + 0.4f * up;
+}
+
+}  // namespace
 
 void frame_mesh(Scene& scene, float aspect) {
     if (!scene.mesh) return;
@@ -57,7 +98,8 @@ void frame_mesh(Scene& scene, float aspect) {
     const glm::vec3 hi = glm::vec3(scene.worldFromObject * glm::vec4(b.max, 1.0f));
     b.min = glm::min(lo, hi);
     b.max = glm::max(lo, hi);
-    const Camera framed = frame_bounds(b, scene.camera.fovYDegrees, aspect);
+    const Camera framed =
+        frame_bounds(b, scene.camera.fovYDegrees, aspect, lit_view(scene, (b.min + b.max) * 0.5f));
     scene.camera.eye = framed.eye;
     scene.camera.target = framed.target;
     scene.camera.nearPlane = framed.nearPlane;

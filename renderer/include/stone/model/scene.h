@@ -31,8 +31,12 @@ glm::mat4 view_from_world(const Camera& camera);
 // outside (0, 180) degrees, near <= 0, far <= near or a non-finite value.
 glm::mat4 clip_from_view(const Camera& camera, float aspect);
 
-// A camera that looks at the bounds from a three-quarter view and fits them in the frame.
-Camera frame_bounds(const Bounds& bounds, float fovYDegrees, float aspect);
+// From the target toward the eye: a three-quarter view from the front (+z), right and above.
+inline constexpr glm::vec3 kThreeQuarterView{0.55f, 0.45f, 1.0f};
+
+// A camera that looks at the bounds from `towardEye` and fits them in the frame.
+Camera frame_bounds(const Bounds& bounds, float fovYDegrees, float aspect,
+                    glm::vec3 towardEye = kThreeQuarterView);
 
 // Stars at fixed pseudo-random directions, infinitely far (they turn with the camera and never
 // move with it, as a sky does), drawn behind the scene where no surface is.
@@ -67,8 +71,10 @@ struct Scene {
 
 Material apply_override(const Material& material, const MaterialOverride& override);
 
-// The scene's camera moved to fit its mesh's bounds in world space (worldFromObject applied), in
-// frame_bounds' three-quarter view: eye, target, near and far change, the fov and up stay.
+// The scene's camera moved to fit its mesh's bounds in world space (worldFromObject applied),
+// looking from the side its key light falls on (the brightest directional light, else point
+// light), from the front and one side of the light and above: eye, target, near and far change,
+// the fov and up stay.
 void frame_mesh(Scene& scene, float aspect);
 
 // Opening a mesh into a scene, the one way the CLI and the lab do it: the mesh replaces the
