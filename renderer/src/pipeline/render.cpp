@@ -313,6 +313,14 @@ void size_outputs(const FrameRequest& request, const RenderSettings& settings,
 
 }  // namespace
 
+// An image of a render-scaled frame and the output image it is upscaled into, with the rows'
+// spans of the drawn frame (or none).
+struct UpscaledImage {
+    const Image8* from;
+    Image8* to;
+    const RowSpan* spans;
+};
+
 // What the vertex stage and primitive setup make of the mesh in a frame, and the bins that lead
 // each tile to its triangles.
 struct FrameGeometry {
@@ -360,6 +368,7 @@ struct Renderer::Impl {
     // and per row the columns its tiles drew, outside which its images hold the background (none
     // when the tiles recorded no spans: a supersampled frame).
     std::vector<RowSpan> tileSpans, rowSpans;
+    std::vector<UpscaledImage> upscaled;  // a render-scaled frame's images, to be upscaled
 
     // The steps of a frame, in order (render() is their outline).
     ThreadPool& pool_for(int threads);
@@ -435,29 +444,35 @@ RenderStats Renderer::render_scaled(const Scene& scene, const RenderSettings& se
     int thumbnailWidth = 0, thumbnailHeight = 0;
     view_size(settings.width, settings.height, request.thumbnailWidth, request.thumbnailHeight,
               thumbnailWidth, thumbnailHeight);
-    // Each requested image at its size from the drawn one, in two bands of rows per thread (a
-    // band works out its column weights and the source rows it reads once).
+    // Each requested image at its size from the drawn one, in one loop of two bands of rows per
+    // thread, each band upscaling its share of the rows of every image (a loop per image, at
+    // thumbnail size a few rows a thread, cost each image a round trip between the cores to start
+    // and end it). Every view but the binning view (a colour per tile) holds the background's
+    // word outside the drawn frame's row spans, and the upscale fills what reads only that. The
+    // thumbnails are sampled, not drawn, and get no spans.
     ThreadPool& pool = s.pool_for(settings.threads);
-    // Every view but the binning view (a colour per tile) holds the background's word outside
-    // the drawn frame's row spans, and the upscale fills what reads only that. The thumbnails
-    // are sampled, not drawn, and get no spans.
-    const auto upscale = [&](const Image8& from, Image8& to, bool wanted, int w, int h,
-                             const RowSpan* spans) {
-        size_image(to, wanted, w, h);
-        if (!wanted) return;
-        const int bands = std::min(h, 2 * pool.size());
-        pool.parallel_for(bands, [&](int c, int) {
-            upscale_bilinear(from, to, int(std::int64_t(h) * c / bands),
-                             int(std::int64_t(h) * (c + 1) / bands), spans);
-        });
-    };
     const RowSpan* spans = s.rowSpans.empty() ? nullptr : s.rowSpans.data();
+    std::vector<UpscaledImage>& images = s.upscaled;
+    images.clear();
+    const auto wanted = [&](const Image8& from, Image8& to, bool asked, int w, int h,
+                            const RowSpan* rowSpans) {
+        size_image(to, asked, w, h);
+        if (asked) images.push_back({&from, &to, rowSpans});
+    };
     for (int v = 0; v < kViewCount; ++v) {
-        upscale(s.scaled.views[v], frame.views[v], request.views & view_bit(View(v)),
-                settings.width, settings.height, View(v) == View::Bins ? nullptr : spans);
-        upscale(s.scaled.thumbnails[v], frame.thumbnails[v], request.thumbnails & view_bit(View(v)),
-                thumbnailWidth, thumbnailHeight, nullptr);
+        wanted(s.scaled.views[v], frame.views[v], request.views & view_bit(View(v)), settings.width,
+               settings.height, View(v) == View::Bins ? nullptr : spans);
+        wanted(s.scaled.thumbnails[v], frame.thumbnails[v], request.thumbnails & view_bit(View(v)),
+               thumbnailWidth, thumbnailHeight, nullptr);
     }
+    const int bands = 2 * pool.size();
+    pool.parallel_for(images.empty() ? 0 : bands, [&](int c, int) {
+        for (const UpscaledImage& image : images) {
+            const std::int64_t h = image.to->height;
+            const int y0 = int(h * c / bands), y1 = int(h * (c + 1) / bands);
+            if (y0 < y1) upscale_bilinear(*image.from, *image.to, y0, y1, image.spans);
+        }
+    });
     std::swap(frame.floats, s.scaled.floats);
     frame.inspection = s.scaled.inspection;
     if (request.inspect) {
