@@ -95,6 +95,19 @@ TEST_F(SceneFiles, UnknownKeysWarn) {
     EXPECT_NE(all.find("'camera.zoom'"), std::string::npos);
 }
 
+// Without a camera the scene frames its mesh as opening one does: from the side its light falls
+// on (frame_mesh), here a light travelling toward -x seen from +x.
+TEST_F(SceneFiles, WithoutACameraTheMeshIsFramedFromItsLitSide) {
+    const LoadedScene s = parse(R"({"mesh": "tri.obj",
+      "lights": {"directional": [{"direction": [-1, 0, 0]}]}})");
+    const Camera& c = s.scene.camera;
+    EXPECT_NEAR(glm::length(c.target - glm::vec3(0.5f, 0.5f, 0.0f)), 0.0f, 1e-5f);
+    const glm::vec3 view = glm::normalize(c.eye - c.target);
+    EXPECT_GT(view.x, 0.6f);  // the three-quarter view from +z: 0.45
+    EXPECT_GT(view.y, 0.2f);  // and from above
+    EXPECT_LT(c.nearPlane, glm::length(c.eye - c.target));
+}
+
 TEST_F(SceneFiles, SaveThenLoadRoundTrips) {
     LoadedScene a = parse(R"({"mesh": "tri.obj", "shading": "pbr",
       "lights": {"spot": [{"position": [1, 2, 3], "inner_angle": 5, "outer_angle": 15}]},

@@ -406,12 +406,8 @@ LoadedScene parse_scene(const std::string& text, const std::string& baseDir,
                                      : baseDir + "/" + scene.meshPath;
     LoadedMesh mesh = load_mesh(meshFile, progress);
     result.warnings.insert(result.warnings.end(), mesh.warnings.begin(), mesh.warnings.end());
-    const Bounds bounds = compute_bounds(mesh.mesh);
     scene.mesh = std::make_shared<const Mesh>(std::move(mesh.mesh));
-    if (!cameraGiven) {
-        const float fov = scene.camera.fovYDegrees;
-        scene.camera = frame_bounds(bounds, fov, 16.0f / 9.0f);
-    }
+    if (!cameraGiven) frame_mesh(scene, 16.0f / 9.0f);
     return result;
 }
 
