@@ -177,6 +177,7 @@ void Lab::frame(float dtSeconds) {
     if (rateSeconds_ >= 1.0) {
         windowFps_ = rateWindowFrames_ / rateSeconds_;
         shownFps_ = rateShownFrames_ / rateSeconds_;
+        rateKnown_ = true;
         rateSeconds_ = 0.0;
         rateWindowFrames_ = rateShownFrames_ = 0;
     }
@@ -804,11 +805,15 @@ void Lab::draw_overlays(const Rect& shown) {
     else if (shown_.renderScale != 1.0f || shown_.supersample != 1)
         std::snprintf(drawnAt, sizeof drawnAt, "  drawn at %.2f %s", shown_.renderScale,
                       samples(shown_.supersample));
+    // Frame rates once a second has been counted (until then they would read 0).
+    char rates[64] = "measuring fps";
+    if (rateKnown_)
+        std::snprintf(rates, sizeof rates, "%.0f fps (window %.0f)", shownFps_, windowFps_);
     std::snprintf(
-        line, sizeof line, "%s  %.1f ms  %.0f fps (window %.0f)  %llu tris drawn  %dx%d%s",
+        line, sizeof line, "%s  %.1f ms  %s  %llu tris drawn  %dx%d%s",
         stone::to_string(compare_ != Compare::Off ? compareSides_[0].model : scene_.shading),
-        shown_.stats.times.totalMs, shownFps_, windowFps_,
-        (unsigned long long)shown_.stats.trianglesDrawn, shown_.width, shown_.height, drawnAt);
+        shown_.stats.times.totalMs, rates, (unsigned long long)shown_.stats.trianglesDrawn,
+        shown_.width, shown_.height, drawnAt);
     draw->AddText(ImVec2(shown.x + px(6), shown.y + px(4)), IM_COL32(255, 255, 255, 220), line);
     if (!shown_.error.empty())
         draw->AddText(

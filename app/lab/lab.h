@@ -258,6 +258,7 @@ class Lab {
     double rateSeconds_ = 0.0;
     int rateWindowFrames_ = 0, rateShownFrames_ = 0;
     double windowFps_ = 0.0, shownFps_ = 0.0;
+    bool rateKnown_ = false;  // a whole second has passed since the window opened
     RenderedFrame shown_;
     std::array<std::unique_ptr<ViewTexture>, kViewCount> textures_;
     std::array<std::unique_ptr<ViewTexture>, kViewCount> thumbnailTextures_;
