@@ -61,10 +61,7 @@ glm::vec3 lit_view(const Scene& scene, glm::vec3 center) {
     const auto brightness = [](glm::vec3 color, float intensity) {
         return intensity * std::fmax(color.r, std::fmax(color.g, color.b));
     };
-    const auto usable = [](glm::vec3 v) {
-        return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) &&
-               glm::length(v) > 1e-6f;
-    };
+    const auto usable = [](glm::vec3 v) { return is_finite(v) && glm::length(v) > 1e-6f; };
     glm::vec3 toLight(0.0f);
     float best = 0.0f;
     for (const DirectionalLight& d : scene.lights.directional)
@@ -81,8 +78,9 @@ glm::vec3 lit_view(const Scene& scene, glm::vec3 center) {
             }
     const glm::vec3 up =
         usable(scene.camera.up) ? glm::normalize(scene.camera.up) : glm::vec3(0.0f, 1.0f, 0.0f);
+    // No such light leaves toLight zero, and so `across`.
     const glm::vec3 across = toLight - glm::dot(toLight, up) * up;
-    if (best == 0.0f || !usable(across) || glm::length(across) < 1e-3f) return kThreeQuarterView;
+    if (glm::length(across) < 1e-3f) return kThreeQuarterView;
     const glm::vec3 front = glm::normalize(across);
     const glm::vec3 side = glm::normalize(glm::cross(up, front));
     const float turn = glm::radians(40.0f);
