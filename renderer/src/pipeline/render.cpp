@@ -4,9 +4,10 @@
 //   stars, and the resolve into each image the frame asks for -> the depth view's grey levels.
 // Triangles are set up in chunks whose results are kept in chunk order, and each tile (or band of
 // a tile) draws its triangles in that order, so the image is the same for any thread count. A
-// mesh of one chunk is set up by each thread into a copy of its own (draw_copies).
+// mesh of one chunk is set up by each thread into a copy of its own (make_copy).
 #include "stone/pipeline/render.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <glm/matrix.hpp>
@@ -253,6 +254,7 @@ struct TileGrid {
 
 // What every tile of a frame reads: the frame-wide choices the tile loop shares.
 struct TilePass {
+    const Scene& scene;
     const FrameUniforms& u;
     const FrameRequest& request;
     const FrameFormat& format;
@@ -263,8 +265,7 @@ struct TilePass {
     std::uint32_t buffers;  // DebugBuffer bits the views need
     bool wholeTiles;        // every pixel of a tile in its storage (supersampling, floats)
     bool binsWanted;
-    std::uint32_t mostBinned;  // the busiest tile's triangles (the bins view)
-    glm::ivec2 inspected;      // the inspected drawn pixel; -1 = none
+    glm::ivec2 inspected;  // the inspected drawn pixel; -1 = none
     std::optional<FragmentTrace>& trace;
     // A frame drawn to be upscaled, one sample a pixel: [tile column * drawn height + row], the
     // columns each tile drew in each of its rows (null otherwise).
@@ -321,8 +322,8 @@ struct UpscaledImage {
     const RowSpan* spans;
 };
 
-// What the vertex stage and primitive setup make of the mesh in a frame, and the bins that lead
-// each tile to its triangles.
+// What the vertex stage and primitive setup make of the mesh in a frame, the bins that lead each
+// tile to its triangles, and the stars each tile draws.
 struct FrameGeometry {
     TransformedVertices vertices;
     // Two sets, a dense mesh's frames alternating between them (kAlternateFrom).
@@ -332,7 +333,14 @@ struct FrameGeometry {
     std::vector<SetupCounts> chunkCounts;
     // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
     std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
-    bool made = false;  // a copy (Renderer::Impl::copies): made for this frame
+    StarSet stars;
+    std::vector<std::vector<PlacedStar>> tileStars;  // [tile]: the stars landing in it, in order
+    // The bins view: [tile] triangles binned to it, and the most any tile holds.
+    std::vector<std::uint32_t> tileTriangles;
+    std::uint32_t mostBinned = 0;
+    // A copy (Renderer::Impl::copies): made this frame, and its stages' times (ms).
+    bool made = false;
+    double vertexMs = 0.0, setupMs = 0.0, starsMs = 0.0;
 };
 
 struct Renderer::Impl {
@@ -343,9 +351,10 @@ struct Renderer::Impl {
     ThreadChoice choice;
     bool alone = false;
     // geometry[0], or with copies > 1 one copy per thread of the pool, each thread's tiles read
-    // from its own (see draw_copies).
+    // from its own (see geometry_for).
     std::vector<FrameGeometry> geometry;
     int copies = 1;
+    std::atomic<bool> firstCopyMade{false};  // geometry[0] is made this frame (copies > 1)
     // Each triangle's and each vertex's material, for the mesh `materialsOf` (worked out again
     // only when the mesh changes: for a dense mesh it is a serial pass as long as a thread's share
     // of the vertex stage).
@@ -353,10 +362,7 @@ struct Renderer::Impl {
     Bounds meshBounds;  // of `materialsOf`
     std::vector<std::uint32_t> vertexMaterial;
     std::vector<std::uint32_t> triangleMaterial;
-    StarSet stars;
-    std::vector<std::vector<PlacedStar>> tileStars;  // [tile]: the stars landing in it, in order
     std::vector<std::uint64_t> jobShaded;
-    std::vector<std::uint32_t> tileTriangles;  // [tile]: triangles binned to it (the bins view)
     std::vector<float> jobCost, nextJobCost;   // ms per job of the tile loop, last frame and this
     // [job]: the eye distances of the depth view's and the depth thumbnail's pixels in its band.
     std::vector<DepthRange> jobDepth, jobThumbnailDepth;
@@ -378,20 +384,21 @@ struct Renderer::Impl {
     void transform_vertices(const Scene& scene, const FrameUniforms& u, ThreadPool& pool);
     void set_up_and_bin(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
                         ThreadPool& pool, RenderStats& stats);
-    // Both stages for a mesh of one chunk, once per thread into a copy of its own.
-    void draw_copies(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
-                     ThreadPool& pool, RenderStats& stats);
+    // Both stages, the stars and the bins view's counts for a mesh of one chunk, into the copy
+    // of thread k; and the geometry a thread's tiles read.
+    void make_copy(const TilePass& pass, int k);
+    const FrameGeometry& geometry_for(const TilePass& pass, int thread);
     // Sizes g's containers for the grid; the setup's triangles go to the other set when the
     // mesh alternates.
     void prepare_setup(const Mesh& mesh, const TileGrid& grid, FrameGeometry& g);
     // Setup chunk c into g, binned.
     void set_up_chunk(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
                       FrameGeometry& g, int c);
-    void place_stars(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
-                     RenderStats& stats);
-    void count_setup(const FrameGeometry& g, RenderStats& stats) const;
-    // The binning view's count per tile (tileTriangles); returns the most any tile holds.
-    std::uint32_t count_binned(const TileGrid& grid);
+    static void place_stars(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
+                            FrameGeometry& g);
+    static void count_setup(const FrameGeometry& g, RenderStats& stats);
+    // The binning view's count per tile, and the most any tile holds.
+    static void count_binned(const TileGrid& grid, FrameGeometry& g);
     void draw_tile(const TilePass& pass, int job, int thread);
     // rowSpans from tileSpans (`recorded`), or none.
     void join_tile_spans(const TileGrid& grid, int width, int height, bool recorded);
@@ -412,13 +419,12 @@ ThreadPool& Renderer::Impl::pool_for(int threads) {
     return alone ? alonePool : *pool;
 }
 
-std::uint32_t Renderer::Impl::count_binned(const TileGrid& grid) {
-    tileTriangles.assign(std::size_t(grid.count), 0);
-    const FrameGeometry& g = geometry[0];
+void Renderer::Impl::count_binned(const TileGrid& grid, FrameGeometry& g) {
+    g.tileTriangles.assign(std::size_t(grid.count), 0);
     for (int c = 0; c < grid.chunks; ++c)
         for (int tile = 0; tile < grid.count; ++tile)
-            tileTriangles[std::size_t(tile)] += std::uint32_t(g.bins[c][tile].size());
-    return *std::max_element(tileTriangles.begin(), tileTriangles.end());
+            g.tileTriangles[std::size_t(tile)] += std::uint32_t(g.bins[c][tile].size());
+    g.mostBinned = *std::max_element(g.tileTriangles.begin(), g.tileTriangles.end());
 }
 
 Renderer::~Renderer() = default;
@@ -548,13 +554,14 @@ void Renderer::Impl::set_up_chunk(const Scene& scene, const FrameUniforms& u, co
 }
 
 void Renderer::Impl::place_stars(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
-                                 RenderStats& stats) {
+                                 FrameGeometry& g) {
     const Clock::time_point start = Clock::now();
-    place_star_field(scene.stars, u, grid.tilesX, stars, tileStars);
-    stats.times.starsMs = ms_since(start);
+    g.tileStars.resize(std::size_t(grid.count));
+    place_star_field(scene.stars, u, grid.tilesX, g.stars, g.tileStars);
+    g.starsMs = ms_since(start);
 }
 
-void Renderer::Impl::count_setup(const FrameGeometry& g, RenderStats& stats) const {
+void Renderer::Impl::count_setup(const FrameGeometry& g, RenderStats& stats) {
     for (const SetupCounts& c : g.chunkCounts) {
         stats.trianglesCulled += c.culled;
         stats.trianglesClipped += c.clipped;
@@ -567,16 +574,16 @@ void Renderer::Impl::set_up_and_bin(const Scene& scene, const FrameUniforms& u,
                                     const TileGrid& grid, ThreadPool& pool, RenderStats& stats) {
     FrameGeometry& g = geometry[0];
     prepare_setup(*scene.mesh, grid, g);
-    tileStars.resize(std::size_t(grid.count));
     // One more job than chunks: the star field's, placing each star in its tile.
     pool.parallel_for(grid.chunks + 1, [&](int c, int) {
         if (c == grid.chunks) {
-            place_stars(scene, u, grid, stats);
+            place_stars(scene, u, grid, g);
             return;
         }
         set_up_chunk(scene, u, grid, g, c);
     });
     count_setup(g, stats);
+    stats.times.starsMs = g.starsMs;
 }
 
 // A mesh of one chunk has both stages run by one thread while the others wait, and then the
@@ -584,37 +591,35 @@ void Renderer::Impl::set_up_and_bin(const Scene& scene, const FrameUniforms& u,
 // the cores are slow to pass cache lines, that made the other threads' tiles slow, and the next
 // frame's setup, writing over the lines they had read, several times slower than alone. Each
 // thread instead runs both stages into a copy of its own, at the same time (the copies are the
-// same), and draws its tiles from it. Copy k is made by thread k only: the calling thread
-// makes copy 0 (the pool gives it its first item) and does not make another's, which would add
-// a copy's time to its own; a thread that makes no copy draws from copy 0.
-void Renderer::Impl::draw_copies(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
-                                 ThreadPool& pool, RenderStats& stats) {
-    const Mesh& mesh = *scene.mesh;
-    for (int k = 0; k < copies; ++k) {
-        FrameGeometry& g = geometry[std::size_t(k)];
-        g.made = false;
-        g.vertices.resize(mesh.positions.size());
-        prepare_setup(mesh, grid, g);
-    }
-    tileStars.resize(std::size_t(grid.count));
-    pool.parallel_for(copies + 1, [&](int k, int thread) {
-        if (k == copies) {
-            place_stars(scene, u, grid, stats);
-            return;
-        }
-        if (k != thread) return;
-        FrameGeometry& g = geometry[std::size_t(k)];
-        g.made = true;
-        const Clock::time_point start = Clock::now();
-        run_vertex_stage(mesh, u, vertexMaterial, 0, mesh.positions.size(), g.vertices);
-        const Clock::time_point setUp = Clock::now();
-        set_up_chunk(scene, u, grid, g, 0);
-        if (k == 0) {  // the stage times of the first copy's thread
-            stats.times.vertexMs = std::chrono::duration<double, std::milli>(setUp - start).count();
-            stats.times.setupMs = ms_since(setUp);
-        }
-    });
-    count_setup(geometry[0], stats);
+// same), before the first tile it draws, and draws its tiles from it: no thread waits for
+// another's copy (a loop making the copies before the tile loop made each thread wait for the
+// slower copy, and cost a loop's start and end). Copy k is made by thread k only. A thread that
+// comes to the tiles once copy 0 is made (a worker that was asleep) draws from copy 0 instead of
+// keeping its tile waiting on a copy of its own.
+void Renderer::Impl::make_copy(const TilePass& pass, int k) {
+    const Mesh& mesh = *pass.scene.mesh;
+    FrameGeometry& g = geometry[std::size_t(k)];
+    const Clock::time_point start = Clock::now();
+    g.vertices.resize(mesh.positions.size());
+    prepare_setup(mesh, pass.grid, g);
+    run_vertex_stage(mesh, pass.u, vertexMaterial, 0, mesh.positions.size(), g.vertices);
+    const Clock::time_point setUp = Clock::now();
+    set_up_chunk(pass.scene, pass.u, pass.grid, g, 0);
+    if (pass.binsWanted) count_binned(pass.grid, g);
+    g.vertexMs = std::chrono::duration<double, std::milli>(setUp - start).count();
+    g.setupMs = ms_since(setUp);
+    place_stars(pass.scene, pass.u, pass.grid, g);
+    g.made = true;
+}
+
+const FrameGeometry& Renderer::Impl::geometry_for(const TilePass& pass, int thread) {
+    if (copies == 1) return geometry[0];
+    FrameGeometry& own = geometry[std::size_t(thread)];
+    if (own.made) return own;
+    if (thread != 0 && firstCopyMade.load(std::memory_order_acquire)) return geometry[0];
+    make_copy(pass, thread);
+    if (thread == 0) firstCopyMade.store(true, std::memory_order_release);
+    return own;
 }
 
 void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
@@ -628,13 +633,12 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
     const int x1 = std::min(x0 + kTileSize, pass.drawnWidth);
     const int y1 = std::min(y0 + rows, pass.drawnHeight);
     if (y0 >= y1) return;  // a band below the frame's last row
+    const FrameGeometry& g = geometry_for(pass, thread);
     TileScratch& tileScratch = scratch[std::size_t(thread)];
     TileVisibility& visibility = tileScratch.visibility;
     visibility.reset(x0, y0, x1, y1);
-    const std::vector<PlacedStar>& starsHere = tileStars[std::size_t(tile)];
+    const std::vector<PlacedStar>& starsHere = g.tileStars[std::size_t(tile)];
     bool empty = starsHere.empty() && !pass.wholeTiles;  // background only: no span to draw
-    const FrameGeometry& own = geometry[copies > 1 ? std::size_t(thread) : 0];
-    const FrameGeometry& g = own.made ? own : geometry[0];
     for (int c = 0; c < grid.chunks && empty; ++c) empty = g.bins[c][tile].empty();
     // An empty job costs its fill alone, about the same for each: it is left untimed (cost 0),
     // since reading the clock costs a good share of that fill.
@@ -665,9 +669,8 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
     pixels.blank = empty;
     if (pass.binsWanted) {
         pixels.binned = true;
-        pixels.binShare = pass.mostBinned
-                              ? float(tileTriangles[std::size_t(tile)]) / float(pass.mostBinned)
-                              : 0.0f;
+        pixels.binShare =
+            g.mostBinned ? float(g.tileTriangles[std::size_t(tile)]) / float(g.mostBinned) : 0.0f;
     }
     if (pass.samples > 1) pixels = downsample(pixels, pass.samples, tileScratch.reduced);
     const FrameRequest& request = pass.request;
@@ -789,22 +792,21 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
                    ? pool.size()
                    : 1;
     if (s.geometry.size() < std::size_t(s.copies)) s.geometry.resize(std::size_t(s.copies));
+    const bool binsWanted = (request.views | request.thumbnails) & view_bit(View::Bins);
+    // The copies are made in the tile loop (make_copy); the vertex stage's share before them.
+    stats.times.vertexMs = ms_since(t);
     if (s.copies > 1) {
-        const double materialsMs = ms_since(t);  // the vertex stage's share before the copies
-        s.draw_copies(scene, u, grid, pool, stats);
-        stats.times.vertexMs += materialsMs;
+        for (FrameGeometry& g : s.geometry) g.made = false;
+        s.firstCopyMade.store(false, std::memory_order_relaxed);
     } else {
         if (inView) s.transform_vertices(scene, u, pool);
         stats.times.vertexMs = ms_since(t);
         t = Clock::now();
         s.set_up_and_bin(scene, u, grid, pool, stats);
+        // The binning view: each tile's triangles, against the most any tile holds.
+        if (binsWanted) s.count_binned(grid, s.geometry[0]);
         stats.times.setupMs = ms_since(t);
     }
-    // The binning view: each tile's triangles, against the most any tile holds (setup's time).
-    t = Clock::now();
-    const bool binsWanted = (request.views | request.thumbnails) & view_bit(View::Bins);
-    const std::uint32_t mostBinned = binsWanted ? s.count_binned(grid) : 0;
-    stats.times.setupMs += ms_since(t);
 
     // ---- Rasterization, pixel stage, output merge, resolve
     t = Clock::now();
@@ -826,7 +828,8 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
     if (toUpscale) s.tileSpans.resize(std::size_t(grid.tilesX) * std::size_t(drawn.height));
     s.nextJobCost.assign(std::size_t(grid.jobs), 0.0f);
     // Supersampled tiles and float copies want every pixel of the tile in its storage.
-    const TilePass pass{.u = u,
+    const TilePass pass{.scene = scene,
+                        .u = u,
                         .request = request,
                         .format = format,
                         .frame = frame,
@@ -837,7 +840,6 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
                         .buffers = buffers,
                         .wholeTiles = samples > 1 || request.floats,
                         .binsWanted = binsWanted,
-                        .mostBinned = mostBinned,
                         .inspected = inspected ? *inspected * samples : glm::ivec2(-1),
                         .trace = trace,
                         .tileSpans = toUpscale && samples == 1 ? s.tileSpans.data() : nullptr};
@@ -845,10 +847,23 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
         grid.jobs, [&](int job, int thread) { s.draw_tile(pass, job, thread); },
         costKnown ? &s.jobCost : nullptr);
     std::swap(s.jobCost, s.nextJobCost);
+    double copyMs = 0.0;  // the loop's time making the copy counted below
+    if (s.copies > 1) {
+        // Every job was drawn from a copy: the first made stands for them all.
+        const FrameGeometry& g =
+            *std::find_if(s.geometry.begin(), s.geometry.end(), [](const FrameGeometry& c) {
+                return c.made;
+            });
+        Impl::count_setup(g, stats);
+        stats.times.vertexMs += g.vertexMs;
+        stats.times.setupMs = g.setupMs;
+        stats.times.starsMs = g.starsMs;
+        copyMs = g.vertexMs + g.setupMs + g.starsMs;
+    }
     if (toUpscale) s.join_tile_spans(grid, drawn.width, drawn.height, pass.tileSpans != nullptr);
     for (std::uint64_t n : s.jobShaded) stats.pixelsShaded += n;
     s.finish_depth_views(request, frame, pool);
-    stats.times.rasterMs = ms_since(t);
+    stats.times.rasterMs = std::max(0.0, ms_since(t) - copyMs);
     frame.inspection = PixelInspection{};
     if (inspected) {
         frame.inspection =
