@@ -363,7 +363,7 @@ struct Renderer::Impl {
     std::vector<std::uint32_t> vertexMaterial;
     std::vector<std::uint32_t> triangleMaterial;
     std::vector<std::uint64_t> jobShaded;
-    std::vector<float> jobCost, nextJobCost;   // ms per job of the tile loop, last frame and this
+    std::vector<float> jobCost, nextJobCost;  // ms per job of the tile loop, last frame and this
     // [job]: the eye distances of the depth view's and the depth thumbnail's pixels in its band.
     std::vector<DepthRange> jobDepth, jobThumbnailDepth;
     // [thread of the pool]: where it draws its tiles, reused tile after tile and frame after frame
@@ -850,10 +850,8 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
     double copyMs = 0.0;  // the loop's time making the copy counted below
     if (s.copies > 1) {
         // Every job was drawn from a copy: the first made stands for them all.
-        const FrameGeometry& g =
-            *std::find_if(s.geometry.begin(), s.geometry.end(), [](const FrameGeometry& c) {
-                return c.made;
-            });
+        const FrameGeometry& g = *std::find_if(s.geometry.begin(), s.geometry.end(),
+                                               [](const FrameGeometry& c) { return c.made; });
         Impl::count_setup(g, stats);
         stats.times.vertexMs += g.vertexMs;
         stats.times.setupMs = g.setupMs;
