@@ -290,6 +290,7 @@ struct Timing {
     app::Host host;
     int threads;
     double roundTripNs;
+    std::vector<app::CpuSpeed> speeds;
 };
 
 // The Markdown report: where and how it was measured, then a table a scene.
@@ -300,7 +301,8 @@ std::string report_markdown(const app::AccuracyCommand& c, const Timing& timing,
     md << "# Accuracy ladder\n\n"
        << app::describe(timing.host) << " " << timing.threads
        << " thread(s); core-to-core round trip " << app::fixed(timing.roundTripNs, 0)
-       << " ns before the timing.\n\n"
+       << " ns before the timing; the same arithmetic pinned to each CPU: "
+       << app::describe(timing.speeds) << ".\n\n"
        << c.width << "x" << c.height << ". Timing interleaved: " << c.rounds
        << " rounds, each running every rung in turn for untimed frames (at least one, for at "
           "least "
@@ -371,7 +373,8 @@ int app::run_accuracy(const AccuracyCommand& c) {
     const std::vector<NamedScene> scenes = {
         circle_scene(), sphere_scene(), model_scene(c.modelPath, float(c.width) / float(c.height))};
     const std::vector<Rung> rungs = ladder();
-    const Timing timing{app::host(), app::threads_used(c.threads), app::core_round_trip_ns()};
+    const Timing timing{app::host(), app::threads_used(c.threads), app::core_round_trip_ns(),
+                        app::cpu_speeds()};
     std::vector<Result> results;
     for (const NamedScene& named : scenes) measure_scene(named, c, rungs, results);
 
@@ -382,6 +385,9 @@ int app::run_accuracy(const AccuracyCommand& c) {
     j["compiler"] = timing.host.compiler;
     j["threads"] = timing.threads;
     j["core_round_trip_ns"] = timing.roundTripNs;
+    j["cpu_probe_ms"] = json::array();
+    for (const app::CpuSpeed& s : timing.speeds)
+        j["cpu_probe_ms"].push_back({{"cpu", s.cpu}, {"ms", s.ms}});
     j["size"] = {c.width, c.height};
     j["frames"] = c.frames;
     j["rounds"] = c.rounds;

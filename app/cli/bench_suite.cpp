@@ -153,6 +153,20 @@ void write_header(std::ostream& md, const json& results, bool quick) {
            << app::fixed(trips[trips.size() / 2], 0) << " ns median, "
            << app::fixed(trips.front(), 0) << "-" << app::fixed(trips.back(), 0)
            << " ns. Two-thread figures gain less from the second thread the longer it is.\n\n";
+    // And may give one CPU a core that another guest shares, for a while.
+    std::vector<double> spreads;
+    for (const json& r : results) {
+        if (!r.contains("cpu_probe_ms") || r["cpu_probe_ms"].size() < 2) continue;
+        std::vector<app::CpuSpeed> speeds;
+        for (const json& s : r["cpu_probe_ms"]) speeds.push_back({s["cpu"], s["ms"]});
+        spreads.push_back(app::slowest_over_fastest(speeds));
+    }
+    std::sort(spreads.begin(), spreads.end());
+    if (!spreads.empty())
+        md << "The same arithmetic pinned to each CPU (each case's run): the slowest CPU took "
+           << app::fixed(spreads[spreads.size() / 2], 2) << "x the fastest's time (median; "
+           << app::fixed(spreads.front(), 2) << "-" << app::fixed(spreads.back(), 2)
+           << "x). Well above 1, a two-thread frame waits for the slower CPU.\n\n";
 }
 
 // A case's OpenGL time and CPU / OpenGL, as two more cells ("-" where not measured).

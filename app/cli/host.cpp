@@ -4,10 +4,14 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <thread>
 #include <vector>
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 namespace app {
 
@@ -108,6 +112,80 @@ double core_round_trip_ns() {
     if (ns.size() < std::size_t(kBatches)) return 0.0;
     std::sort(ns.begin(), ns.end());
     return ns[ns.size() / 2];
+}
+
+namespace {
+
+// About a third of a millisecond of arithmetic on one core: eight independent float chains,
+// enough to keep its floating-point units busy (so that a neighbour sharing them shows, as well as
+// the core's clock), and an integer hash.
+double arithmetic_ms() {
+    constexpr int kSteps = 200000, kChains = 8;
+    const auto start = std::chrono::steady_clock::now();
+    float chain[kChains];
+    for (int k = 0; k < kChains; ++k) chain[k] = float(k + 1);
+    std::uint32_t h = 2166136261u;
+    for (int i = 0; i < kSteps; ++i) {
+        for (int k = 0; k < kChains; ++k) chain[k] = chain[k] * 0.9999991f + 1e-6f * float(k + 1);
+        h = (h ^ std::uint32_t(i)) * 16777619u;
+    }
+    // The results are kept: they escape to memory the compiler cannot see through.
+    asm volatile("" : : "r"(h), "r"(chain) : "memory");
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+}
+
+}  // namespace
+
+std::vector<CpuSpeed> cpu_speeds() {
+    std::vector<CpuSpeed> speeds;
+#if defined(__linux__)
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return speeds;
+    constexpr int kRuns = 9;
+    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+        if (!CPU_ISSET(cpu, &allowed)) continue;
+        double ms = -1.0;
+        // A thread of its own, pinned (0: the calling thread), so this one's CPUs stay as they
+        // were.
+        std::thread probe([&] {
+            cpu_set_t one;
+            CPU_ZERO(&one);
+            CPU_SET(cpu, &one);
+            if (sched_setaffinity(0, sizeof one, &one) != 0) return;
+            arithmetic_ms();  // the core up to speed
+            std::vector<double> runs;
+            for (int i = 0; i < kRuns; ++i) runs.push_back(arithmetic_ms());
+            std::sort(runs.begin(), runs.end());
+            ms = runs[runs.size() / 2];
+        });
+        probe.join();
+        if (ms > 0.0) speeds.push_back({cpu, ms});
+    }
+#endif
+    return speeds;
+}
+
+double slowest_over_fastest(const std::vector<CpuSpeed>& speeds) {
+    if (speeds.empty()) return 1.0;
+    const auto [fastest, slowest] =
+        std::minmax_element(speeds.begin(), speeds.end(),
+                            [](const CpuSpeed& x, const CpuSpeed& y) { return x.ms < y.ms; });
+    return slowest->ms / fastest->ms;
+}
+
+std::string describe(const std::vector<CpuSpeed>& speeds) {
+    if (speeds.empty()) return "not measured";
+    std::string out;
+    char cell[64];
+    for (const CpuSpeed& s : speeds) {
+        std::snprintf(cell, sizeof cell, "%scpu%d %.3f ms", out.empty() ? "" : ", ", s.cpu, s.ms);
+        out += cell;
+    }
+    std::snprintf(cell, sizeof cell, ": the slowest %.2fx the fastest",
+                  slowest_over_fastest(speeds));
+    return out + cell;
 }
 
 }  // namespace app

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace app {
 
@@ -31,5 +32,21 @@ double memset_ms(std::size_t bytes, int repeats = 31);
 // machine's two CPUs may share a core's caches or sit on different dies, and the host may move
 // them). 0 when the machine runs one thread at a time or the other thread does not answer.
 double core_round_trip_ns();
+
+// The same fixed arithmetic timed on each CPU this process may run on, a thread pinned to each in
+// turn (median ms of several runs): a virtual machine's CPUs need not be equally fast (the host
+// may give one of them a core that another guest shares), and a frame split between two threads
+// waits for the slower. Empty where threads cannot be pinned (outside Linux, or refused).
+struct CpuSpeed {
+    int cpu;
+    double ms;
+};
+std::vector<CpuSpeed> cpu_speeds();
+
+// The slowest CPU's time over the fastest's (1 for one CPU or none).
+double slowest_over_fastest(const std::vector<CpuSpeed>& speeds);
+
+// "cpu0 0.412 ms, cpu1 0.611 ms: the slowest 1.48x the fastest", or "not measured".
+std::string describe(const std::vector<CpuSpeed>& speeds);
 
 }  // namespace app

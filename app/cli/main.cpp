@@ -548,13 +548,17 @@ int run_bench(const BenchCommand& c) {
     const double memsetImage = app::memset_ms(4 * pixels),
                  memsetFloats = app::memset_ms(16 * pixels);
     const double roundTripNs = app::core_round_trip_ns();
+    const std::vector<app::CpuSpeed> speeds = app::cpu_speeds();
     if (asJson) {
+        nlohmann::json perCpu = nlohmann::json::array();
+        for (const app::CpuSpeed& s : speeds) perCpu.push_back({{"cpu", s.cpu}, {"ms", s.ms}});
         const nlohmann::json j = {{"median_ms", median(total)},
                                   {"cpu", host.cpu},
                                   {"vendor", host.vendor},
                                   {"compiler", host.compiler},
                                   {"memset_ms", {{"image", memsetImage}, {"floats", memsetFloats}}},
                                   {"core_round_trip_ns", roundTripNs},
+                                  {"cpu_probe_ms", perCpu},
                                   {"min_ms", minMs},
                                   {"max_ms", maxMs},
                                   {"frames", frames},
@@ -589,6 +593,7 @@ int run_bench(const BenchCommand& c) {
     if (roundTripNs > 0.0)
         std::printf("core-to-core round trip %.0f ns (two threads passing a cache line)\n",
                     roundTripNs);
+    std::printf("the same arithmetic pinned to each CPU: %s\n", app::describe(speeds).c_str());
     std::printf("stages (median ms): vertex %.3f  setup %.3f  raster %.3f  stars %.3f",
                 median(vertex), median(setup), median(raster), median(stars));
     if (settings.renderScale < 1.0f) std::printf("  upscale %.3f", median(upscale));

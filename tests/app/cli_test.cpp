@@ -9,7 +9,11 @@
 #include <fstream>
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 #include "stone/assets/image_io.h"
 #include "temp_dir.h"
@@ -280,7 +284,7 @@ TEST(Cli, BenchPrintsTheDocumentedJson) {
     const nlohmann::json j = nlohmann::json::parse(r.out);
     for (const char* key : {"median_ms", "min_ms", "max_ms", "frames", "threads", "triangles",
                             "size", "stages_median_ms", "peak_rss_mb", "cpu", "vendor", "compiler",
-                            "memset_ms", "core_round_trip_ns"})
+                            "memset_ms", "core_round_trip_ns", "cpu_probe_ms"})
         EXPECT_TRUE(j.contains(key)) << key;
     EXPECT_NE(j["cpu"].get<std::string>().find("family"), std::string::npos) << j["cpu"];
     EXPECT_NE(j["compiler"].get<std::string>(), "unknown");
@@ -291,6 +295,19 @@ TEST(Cli, BenchPrintsTheDocumentedJson) {
     // probe got no answer (one CPU, or the other thread starved by a busy machine).
     const double trip = j["core_round_trip_ns"];
     EXPECT_TRUE(trip == 0.0 || (trip > 10.0 && trip < 1e7)) << trip;
+    // One timing per CPU this process may run on (Linux pins a thread to each), none twice.
+    std::set<int> cpus;
+    for (const nlohmann::json& c : j["cpu_probe_ms"]) {
+        EXPECT_TRUE(cpus.insert(c["cpu"].get<int>()).second) << c;
+        EXPECT_GT(c["ms"].get<double>(), 0.0) << c;
+        EXPECT_LT(c["ms"].get<double>(), 1000.0) << c;
+    }
+#if defined(__linux__)
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
+    EXPECT_EQ(cpus.size(), std::size_t(CPU_COUNT(&allowed)));
+#endif
     EXPECT_EQ(j["frames"], 3);
     EXPECT_EQ(j["threads"], 2);
     EXPECT_EQ(j["triangles"], 1132);
@@ -452,6 +469,7 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
     EXPECT_FALSE(j["compiler"].get<std::string>().empty());
     EXPECT_EQ(j["threads"].get<int>(), int(std::max(1u, std::thread::hardware_concurrency())));
     EXPECT_GE(j["core_round_trip_ns"].get<double>(), 0.0);
+    EXPECT_TRUE(j["cpu_probe_ms"].is_array());
     int exact = 0;
     for (const nlohmann::json& rung : j["rungs"]) {
         for (const char* key : {"name", "median_ms", "p25_ms", "p75_ms", "psnr_db", "max_abs_error",
