@@ -303,10 +303,21 @@ TEST(Cli, BenchPrintsTheDocumentedJson) {
         EXPECT_LT(c["ms"].get<double>(), 1000.0) << c;
     }
 #if defined(__linux__)
+    // As many as a thread here can be pinned to (all of the affinity mask, unless refused).
     cpu_set_t allowed;
     CPU_ZERO(&allowed);
     ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
-    EXPECT_EQ(cpus.size(), std::size_t(CPU_COUNT(&allowed)));
+    std::size_t pinnable = 0;
+    std::thread([&] {
+        for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+            if (!CPU_ISSET(cpu, &allowed)) continue;
+            cpu_set_t one;
+            CPU_ZERO(&one);
+            CPU_SET(cpu, &one);
+            if (sched_setaffinity(0, sizeof one, &one) == 0) ++pinnable;
+        }
+    }).join();
+    EXPECT_EQ(cpus.size(), pinnable);
 #endif
     EXPECT_EQ(j["frames"], 3);
     EXPECT_EQ(j["threads"], 2);
