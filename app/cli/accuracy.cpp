@@ -385,9 +385,7 @@ int app::run_accuracy(const AccuracyCommand& c) {
     j["compiler"] = timing.host.compiler;
     j["threads"] = timing.threads;
     j["core_round_trip_ns"] = timing.roundTripNs;
-    j["cpu_probe_ms"] = json::array();
-    for (const app::CpuSpeed& s : timing.speeds)
-        j["cpu_probe_ms"].push_back({{"cpu", s.cpu}, {"ms", s.ms}});
+    j["cpu_probe_ms"] = app::to_json(timing.speeds);
     j["size"] = {c.width, c.height};
     j["frames"] = c.frames;
     j["rounds"] = c.rounds;

@@ -155,12 +155,10 @@ void write_header(std::ostream& md, const json& results, bool quick) {
            << " ns. Two-thread figures gain less from the second thread the longer it is.\n\n";
     // And may give one CPU a core that another guest shares, for a while.
     std::vector<double> spreads;
-    for (const json& r : results) {
-        if (!r.contains("cpu_probe_ms") || r["cpu_probe_ms"].size() < 2) continue;
-        std::vector<app::CpuSpeed> speeds;
-        for (const json& s : r["cpu_probe_ms"]) speeds.push_back({s["cpu"], s["ms"]});
-        spreads.push_back(app::slowest_over_fastest(speeds));
-    }
+    for (const json& r : results)
+        if (r.contains("cpu_probe_ms") && r["cpu_probe_ms"].size() >= 2)
+            spreads.push_back(
+                app::slowest_over_fastest(app::cpu_speeds_from_json(r["cpu_probe_ms"])));
     std::sort(spreads.begin(), spreads.end());
     if (!spreads.empty())
         md << "The same arithmetic pinned to each CPU (each case's run): the slowest CPU took "

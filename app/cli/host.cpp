@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
 #if defined(__linux__)
@@ -186,6 +187,18 @@ std::string describe(const std::vector<CpuSpeed>& speeds) {
     std::snprintf(cell, sizeof cell, ": the slowest %.2fx the fastest",
                   slowest_over_fastest(speeds));
     return out + cell;
+}
+
+nlohmann::json to_json(const std::vector<CpuSpeed>& speeds) {
+    nlohmann::json array = nlohmann::json::array();
+    for (const CpuSpeed& s : speeds) array.push_back({{"cpu", s.cpu}, {"ms", s.ms}});
+    return array;
+}
+
+std::vector<CpuSpeed> cpu_speeds_from_json(const nlohmann::json& array) {
+    std::vector<CpuSpeed> speeds;
+    for (const nlohmann::json& s : array) speeds.push_back({s["cpu"], s["ms"]});
+    return speeds;
 }
 
 }  // namespace app

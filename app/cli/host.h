@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -48,5 +49,9 @@ double slowest_over_fastest(const std::vector<CpuSpeed>& speeds);
 
 // "cpu0 0.412 ms, cpu1 0.611 ms: the slowest 1.48x the fastest", or "not measured".
 std::string describe(const std::vector<CpuSpeed>& speeds);
+
+// The reports' `cpu_probe_ms`: an array of {"cpu", "ms"}, and back.
+nlohmann::json to_json(const std::vector<CpuSpeed>& speeds);
+std::vector<CpuSpeed> cpu_speeds_from_json(const nlohmann::json& array);
 
 }  // namespace app

@@ -550,15 +550,13 @@ int run_bench(const BenchCommand& c) {
     const double roundTripNs = app::core_round_trip_ns();
     const std::vector<app::CpuSpeed> speeds = app::cpu_speeds();
     if (asJson) {
-        nlohmann::json perCpu = nlohmann::json::array();
-        for (const app::CpuSpeed& s : speeds) perCpu.push_back({{"cpu", s.cpu}, {"ms", s.ms}});
         const nlohmann::json j = {{"median_ms", median(total)},
                                   {"cpu", host.cpu},
                                   {"vendor", host.vendor},
                                   {"compiler", host.compiler},
                                   {"memset_ms", {{"image", memsetImage}, {"floats", memsetFloats}}},
                                   {"core_round_trip_ns", roundTripNs},
-                                  {"cpu_probe_ms", perCpu},
+                                  {"cpu_probe_ms", app::to_json(speeds)},
                                   {"min_ms", minMs},
                                   {"max_ms", maxMs},
                                   {"frames", frames},

@@ -793,9 +793,9 @@ RenderStats Renderer::draw(const Scene& scene, const RenderSettings& settings,
                    : 1;
     if (s.geometry.size() < std::size_t(s.copies)) s.geometry.resize(std::size_t(s.copies));
     const bool binsWanted = (request.views | request.thumbnails) & view_bit(View::Bins);
-    // The copies are made in the tile loop (make_copy); the vertex stage's share before them.
-    stats.times.vertexMs = ms_since(t);
     if (s.copies > 1) {
+        // The copies are made in the tile loop (make_copy); the vertex stage's share before them.
+        stats.times.vertexMs = ms_since(t);
         for (FrameGeometry& g : s.geometry) g.made = false;
         s.firstCopyMade.store(false, std::memory_order_relaxed);
     } else {
