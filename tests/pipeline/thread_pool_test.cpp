@@ -142,30 +142,75 @@ TEST(ThreadPool, EachThreadStartsOnItsDearestItem) {
     }
 }
 
-// ThreadChoice keeps the faster way for short frames, tries the other every kTryEvery frames
-// (not counting a try's first frame), and keeps frames that are long on the pool on the pool.
-TEST(ThreadChoice, KeepsTheFasterWayForShortFramesOnly) {
-    // `aloneMs` and `poolMs`: what a frame takes each way; returns how many of `frames` frames,
-    // after the first kTryEvery, ran alone.
-    const auto frames_alone = [](double poolMs, double aloneMs, unsigned frames) {
-        ThreadChoice choice;
-        unsigned alone = 0;
-        for (unsigned f = 0; f < frames; ++f) {
-            const bool a = choice.alone();
-            if (f >= ThreadChoice::kTryEvery && a) ++alone;
-            choice.record(a ? aloneMs : poolMs);
+// The ways ThreadChoice picks (true = alone) for `frames` frames, a frame taking poolMs or aloneMs
+// (each a function of the frame).
+template <typename PoolMs, typename AloneMs>
+std::vector<bool> ways(PoolMs poolMs, AloneMs aloneMs, int frames) {
+    ThreadChoice choice;
+    std::vector<bool> out;
+    for (int f = 0; f < frames; ++f) {
+        const bool a = choice.alone();
+        out.push_back(a);
+        choice.record(a ? aloneMs(f) : poolMs(f));
+    }
+    return out;
+}
+
+std::vector<bool> ways(double poolMs, double aloneMs, int frames) {
+    return ways([=](int) { return poolMs; }, [=](int) { return aloneMs; }, frames);
+}
+
+// The first frames of the runs of frames from `from` on that went the way other than `usual`,
+// and the runs' lengths.
+struct Runs {
+    std::vector<int> starts, lengths;
+};
+Runs runs_against(const std::vector<bool>& way, bool usual, int from) {
+    Runs r;
+    for (int f = from; f < int(way.size()); ++f) {
+        if (way[std::size_t(f)] == usual) continue;
+        if (f == from || way[std::size_t(f - 1)] == usual) {
+            r.starts.push_back(f);
+            r.lengths.push_back(0);
         }
-        return alone;
-    };
-    constexpr unsigned kFrames = 20 * ThreadChoice::kTryEvery;
-    constexpr unsigned kCounted = kFrames - ThreadChoice::kTryEvery;
-    constexpr unsigned kTries = kCounted / ThreadChoice::kTryEvery * ThreadChoice::kTryFrames;
-    // Alone faster: alone but for the tries of the pool.
-    EXPECT_EQ(frames_alone(0.10, 0.08, kFrames), kCounted - kTries);
+        ++r.lengths.back();
+    }
+    return r;
+}
+
+// Where a try of the way not taken starts, frame by frame, while every try keeps the way: the
+// first after kTryEvery short frames, each next twice as far off, at most kMostTryEvery. The
+// first two frames are not counted (their memory allocated) and the third, the first short one,
+// tries alone for two (the first not counted), so short frame s is frame s + 3.
+std::vector<int> expected_tries(int frames) {
+    std::vector<int> starts;
+    int gap = int(ThreadChoice::kTryEvery);
+    for (int s = int(ThreadChoice::kTryEvery); s + 3 < frames;) {
+        starts.push_back(s + 3);
+        gap = std::min(2 * gap, int(ThreadChoice::kMostTryEvery));
+        s += gap;
+    }
+    return starts;
+}
+
+// ThreadChoice keeps the faster way for short frames, tries the other ever more rarely while the
+// tries keep the way, and keeps frames that are long on the pool on the pool.
+TEST(ThreadChoice, KeepsTheFasterWayTryingTheOtherEverMoreRarely) {
+    constexpr int kFrames = 5000;
+    const std::vector<int> tries = expected_tries(kFrames);
+    ASSERT_GE(tries.size(), 6u);  // the gaps reach kMostTryEvery
+    const std::vector<int> lengths(tries.size(), int(ThreadChoice::kTryFrames));
+    // Alone faster: alone from the sixth frame on but for the tries of the pool.
+    Runs r = runs_against(ways(0.10, 0.08, kFrames), true, 5);
+    EXPECT_EQ(r.starts, tries);
+    EXPECT_EQ(r.lengths, lengths);
     // The pool faster: the pool but for the tries alone.
-    EXPECT_EQ(frames_alone(0.06, 0.09, kFrames), kTries);
+    r = runs_against(ways(0.06, 0.09, kFrames), false, 5);
+    EXPECT_EQ(r.starts, tries);
+    EXPECT_EQ(r.lengths, lengths);
     // Alone faster by less than the margin: the pool too.
-    EXPECT_EQ(frames_alone(0.10, 0.095, kFrames), kTries);
+    r = runs_against(ways(0.10, 0.095, kFrames), false, 5);
+    EXPECT_EQ(r.starts, tries);
     // From the start: the first two frames (their memory allocated) are not counted, the third
     // is short, so the fourth and fifth are tried alone (the fourth not counted) and, alone being
     // faster, the sixth on stay alone.
@@ -178,7 +223,30 @@ TEST(ThreadChoice, KeepsTheFasterWayForShortFramesOnly) {
         choice.record(f < 2 ? 9.0 : a ? 0.08 : 0.10);
     }
     // Long frames stay on the pool, however fast alone would be.
-    EXPECT_EQ(frames_alone(ThreadChoice::kShortMs * 2, 0.01, kFrames), 0u);
+    r = runs_against(ways(ThreadChoice::kShortMs * 2, 0.01, kFrames), false, 0);
+    EXPECT_TRUE(r.starts.empty());
+}
+
+// When alone becomes the faster way, the next try finds it and keeps it, and the tries of the
+// pool after it start again kTryEvery short frames after that try's start.
+TEST(ThreadChoice, FollowsAChangeAtTheNextTry) {
+    constexpr int kChange = 1500, kFrames = 4000;
+    const std::vector<bool> way =
+        ways([](int) { return 0.06; }, [](int f) { return f < kChange ? 0.09 : 0.03; }, kFrames);
+    const std::vector<int> tries = expected_tries(kFrames);
+    const int found = *std::find_if(tries.begin(), tries.end(), [](int f) { return f > kChange; });
+    const Runs before = runs_against({way.begin(), way.begin() + found}, false, 5);
+    EXPECT_EQ(before.starts,
+              std::vector<int>(tries.begin(), std::find(tries.begin(), tries.end(), found)));
+    EXPECT_LE(found - kChange, int(ThreadChoice::kMostTryEvery));
+    // Alone from the try on, but for the pool's tries, the first kTryEvery after it.
+    const Runs after = runs_against(way, true, found);
+    ASSERT_FALSE(after.starts.empty());
+    EXPECT_EQ(after.starts[0], found + int(ThreadChoice::kTryEvery));
+    EXPECT_EQ(after.lengths[0], int(ThreadChoice::kTryFrames));
+    if (after.starts.size() > 1) {
+        EXPECT_EQ(after.starts[1] - after.starts[0], 2 * int(ThreadChoice::kTryEvery));
+    }
 }
 
 }  // namespace

@@ -212,9 +212,24 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
 
 bool ThreadChoice::alone() {
     const bool shortFrames = ms_[0] > 0.0 && ms_[0] < kShortMs;
-    bool alone = shortFrames && ms_[1] > 0.0 && ms_[1] < kAloneShare * ms_[0];
-    // Tried alone as soon as frames are short, then every kTryEvery frames the way not taken.
-    if (shortFrames && (ms_[1] == 0.0 || frame_ % kTryEvery < kTryFrames)) alone = !alone;
+    const bool chosen = shortFrames && ms_[1] > 0.0 && ms_[1] < kAloneShare * ms_[0];
+    bool alone = chosen;
+    if (shortFrames) {
+        // Tried alone as soon as frames are short, then from time to time the way not taken,
+        // counted in short frames: a try that kept the way puts the next twice as far off, one
+        // that changed it kTryEvery off.
+        if (short_ == nextTry_) triedFrom_ = chosen;
+        if (short_ == nextTry_ + kTryFrames) {
+            tryEvery_ = chosen == triedFrom_ ? std::min<std::uint64_t>(2 * tryEvery_, kMostTryEvery)
+                                             : kTryEvery;
+            nextTry_ += tryEvery_;
+        }
+        if (ms_[1] == 0.0)
+            alone = true;
+        else if (short_ >= nextTry_ && short_ < nextTry_ + kTryFrames)
+            alone = !triedFrom_;
+        ++short_;
+    }
     switched_ = frame_ < 2 || alone != alone_;
     ++frame_;
     alone_ = alone;

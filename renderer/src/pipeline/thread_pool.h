@@ -91,12 +91,17 @@ class ThreadPool {
 // them, and those trips outweigh the work a short frame shares. So frames shorter than kShortMs
 // on the pool are drawn alone now and then, and kept alone while that takes under kAloneShare of
 // the pool's time (a frame drawn in bursts, its pool's threads asleep between them, times
-// noisier); the image is the same either way.
+// noisier); the image is the same either way. A try of the way not taken costs its frames, so
+// each try that keeps the way doubles the frames to the next, up to kMostTryEvery: at a fixed
+// period the tries fell on the same frames of every burst of a caller that draws bursts of about
+// that many frames (the accuracy tool timed fast's textured-model rung on its tries alone).
 class ThreadChoice {
   public:
     static constexpr double kShortMs = 0.2;
     static constexpr double kAloneShare = 0.9;
-    static constexpr unsigned kTryEvery = 32;  // frames between tries of the way not taken
+    // Short frames to the first try, and from a try that changed the way to the next.
+    static constexpr unsigned kTryEvery = 32;
+    static constexpr unsigned kMostTryEvery = 1024;  // the most short frames between tries
     static constexpr unsigned kTryFrames = 3;  // frames a try lasts (its first is not counted)
 
     // For the next frame: true = the calling thread alone.
@@ -106,8 +111,12 @@ class ThreadChoice {
 
   private:
     double ms_[2] = {0.0, 0.0};  // [pool, alone]: recent frame times (0 = none yet)
-    unsigned frame_ = 0;
-    bool alone_ = false;     // the way of the frame being drawn
+    std::uint64_t frame_ = 0;
+    std::uint64_t short_ = 0;             // short frames so far
+    std::uint64_t tryEvery_ = kTryEvery;  // short frames from the start of the last try to the next
+    std::uint64_t nextTry_ = kTryEvery;   // the short frame the next try starts on
+    bool triedFrom_ = false;              // the way chosen when the current try began
+    bool alone_ = false;                  // the way of the frame being drawn
     bool switched_ = false;  // it is one of the first two frames, or the first after a change
 };
 
