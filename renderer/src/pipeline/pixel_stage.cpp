@@ -134,33 +134,13 @@ inline Lanes load_lanes(const float* p) {
 }
 
 void load_corner_columns(const FragmentBatch& batch, int first, CornerColumns& out) {
-    static_assert(kLanes == 8 && kAttrCount >= kLanes);
+    static_assert(kAttrCount >= kLanes);
     out.first = first;
     for (int k = 0; k < 3; ++k) {
-        // Rows: lane i's corner k. Pairs of rows interleaved, then pairs of pairs, then halves.
-        Lanes t[kLanes], q[kLanes];
-#pragma GCC unroll 4
-        for (int i = 0; i < kLanes; i += 2) {
-            const Lanes a = load_lanes(batch.triangle[i]->attr[k] + first);
-            const Lanes b = load_lanes(batch.triangle[i + 1]->attr[k] + first);
-            t[i] = STONE_SHUFFLE(LaneInts, a, b, 0, 8, 1, 9, 4, 12, 5, 13);
-            t[i + 1] = STONE_SHUFFLE(LaneInts, a, b, 2, 10, 3, 11, 6, 14, 7, 15);
-        }
-#pragma GCC unroll 4
-        for (int i = 0; i < kLanes; i += 4)
-#pragma GCC unroll 2
-            for (int j = 0; j < 2; ++j) {
-                q[i + 2 * j] =
-                    STONE_SHUFFLE(LaneInts, t[i + j], t[i + j + 2], 0, 1, 8, 9, 4, 5, 12, 13);
-                q[i + 2 * j + 1] =
-                    STONE_SHUFFLE(LaneInts, t[i + j], t[i + j + 2], 2, 3, 10, 11, 6, 7, 14, 15);
-            }
-#pragma GCC unroll 4
-        for (int a = 0; a < 4; ++a) {
-            out.corner[k][a] = STONE_SHUFFLE(LaneInts, q[a], q[a + 4], 0, 1, 2, 3, 8, 9, 10, 11);
-            out.corner[k][a + 4] =
-                STONE_SHUFFLE(LaneInts, q[a], q[a + 4], 4, 5, 6, 7, 12, 13, 14, 15);
-        }
+        Lanes rows[kLanes];  // lane i's corner k
+#pragma GCC unroll 8
+        for (int i = 0; i < kLanes; ++i) rows[i] = load_lanes(batch.triangle[i]->attr[k] + first);
+        transpose_lanes(rows, out.corner[k]);
     }
 }
 

@@ -166,6 +166,32 @@ inline Vec3Packet broadcast(glm::vec3 v) {
     return {splat(v.x), splat(v.y), splat(v.z)};
 }
 
+// An 8x8 transpose: out[j][i] = in[i][j]. Pairs of rows interleaved, then pairs of pairs, then
+// halves: 24 shuffles.
+inline void transpose_lanes(const Lanes (&in)[kLanes], Lanes (&out)[kLanes]) {
+    static_assert(kLanes == 8);
+    Lanes t[kLanes], q[kLanes];
+#pragma GCC unroll 4
+    for (int i = 0; i < kLanes; i += 2) {
+        t[i] = STONE_SHUFFLE(LaneInts, in[i], in[i + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[i + 1] = STONE_SHUFFLE(LaneInts, in[i], in[i + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+#pragma GCC unroll 4
+    for (int i = 0; i < kLanes; i += 4)
+#pragma GCC unroll 2
+        for (int j = 0; j < 2; ++j) {
+            q[i + 2 * j] =
+                STONE_SHUFFLE(LaneInts, t[i + j], t[i + j + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+            q[i + 2 * j + 1] =
+                STONE_SHUFFLE(LaneInts, t[i + j], t[i + j + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+        }
+#pragma GCC unroll 4
+    for (int a = 0; a < 4; ++a) {
+        out[a] = STONE_SHUFFLE(LaneInts, q[a], q[a + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+        out[a + 4] = STONE_SHUFFLE(LaneInts, q[a], q[a + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+    }
+}
+
 // kLanes vec3s (x y z x y z ...) to and from a packet: three vector loads or stores and shuffles,
 // instead of a lane insert or extract per float.
 static_assert(sizeof(glm::vec3) == 3 * sizeof(float) && kLanes == 8);

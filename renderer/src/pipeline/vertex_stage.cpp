@@ -1,6 +1,8 @@
 // Vertex stage: object -> world -> clip, world normal, UV; Gouraud lighting evaluated here in
 // world space and carried to the pixels as the vertex's light colour.
 #include <algorithm>
+#include <cstddef>
+#include <cstring>
 #include <glm/geometric.hpp>
 
 #include "pipeline.h"
@@ -58,11 +60,34 @@ Vec3Packet load_vertices(const glm::vec3* in, int count) {
     return load_interleaved(padded);
 }
 
+// The four columns a..d as four rows (row i: a[i], b[i], c[i], d[i]), each stored to
+// out + i * stride bytes.
+void store_rows4(Ints4 a, Ints4 b, Ints4 c, Ints4 d, char* out, std::size_t stride) {
+    const Ints4 ab0 = STONE_SHUFFLE(Ints4, a, b, 0, 4, 1, 5),
+                ab1 = STONE_SHUFFLE(Ints4, a, b, 2, 6, 3, 7);
+    const Ints4 cd0 = STONE_SHUFFLE(Ints4, c, d, 0, 4, 1, 5),
+                cd1 = STONE_SHUFFLE(Ints4, c, d, 2, 6, 3, 7);
+    const Ints4 rows[4] = {
+        STONE_SHUFFLE(Ints4, ab0, cd0, 0, 1, 4, 5), STONE_SHUFFLE(Ints4, ab0, cd0, 2, 3, 6, 7),
+        STONE_SHUFFLE(Ints4, ab1, cd1, 0, 1, 4, 5), STONE_SHUFFLE(Ints4, ab1, cd1, 2, 3, 6, 7)};
+    for (int i = 0; i < 4; ++i)
+        std::memcpy(out + std::size_t(i) * stride, &rows[i], sizeof rows[i]);
+}
+
+// The eight columns as eight rows (row i: lane i of each column), each stored to out + i * stride
+// bytes.
+void store_rows8(const Lanes (&column)[kLanes], char* out, std::size_t stride) {
+    Lanes rows[kLanes];
+    transpose_lanes(column, rows);
+    for (int i = 0; i < kLanes; ++i)
+        std::memcpy(out + std::size_t(i) * stride, &rows[i], sizeof rows[i]);
+}
+
 // finish_clip_vertex for half `half` of the packet `clip` (lanes 4 half to 4 half + 3): its
-// formulas (ClipPlanes::outcode, viewport_outcode, screen_point) on four lanes of doubles.
+// formulas (ClipPlanes::outcode, viewport_outcode, screen_point) on four lanes of doubles, into
+// corners[0..3].
 void finish_clip_lanes(const FrameUniforms& u, const ClipPlanes& planes, const Lanes clip[4],
-                       int half, ScreenVertex* screen, std::uint8_t* outcodes,
-                       std::uint8_t* viewportOutcodes, bool* finiteOut) {
+                       int half, VertexCorner* corners) {
     const auto row = [&](int r) {
         return __builtin_convertvector(half_of(clip[r], half), Doubles4);
     };
@@ -82,13 +107,16 @@ void finish_clip_lanes(const FrameUniforms& u, const ClipPlanes& planes, const L
     const auto lanes_inside = [&](Doubles4 v) { return inside ? v : Doubles4{}; };
     const Ints4 sx = __builtin_convertvector(lanes_inside(p.x), Ints4) * step;
     const Ints4 sy = __builtin_convertvector(lanes_inside(p.y), Ints4) * step;
-    const Floats4 sz = __builtin_convertvector(lanes_inside(p.z), Floats4);
+    const Floats4 depth = __builtin_convertvector(lanes_inside(p.z), Floats4);
+    const Floats4 sz =
+        depth > 0.0f ? (depth < 1.0f ? depth : Floats4{} + 1.0f) : Floats4{};  // saturate
     const Floats4 sw = __builtin_convertvector(lanes_inside(p.invW), Floats4);
+    static_assert(offsetof(VertexCorner, screen) == 0 && sizeof(ScreenVertex) == sizeof(Ints4));
+    store_rows4(sx, sy, Ints4(sz), Ints4(sw), reinterpret_cast<char*>(corners), sizeof *corners);
     for (int i = 0; i < 4; ++i) {
-        screen[i] = {sx[i], sy[i], saturate(sz[i]), sw[i]};
-        outcodes[i] = std::uint8_t(outcode[i]);
-        viewportOutcodes[i] = std::uint8_t(viewportOut[i]);
-        finiteOut[i] = finite[i] != 0;
+        corners[i].outcode = std::uint8_t(outcode[i]);
+        corners[i].viewportOut = std::uint8_t(viewportOut[i]);
+        corners[i].finite = finite[i] != 0;
     }
 }
 
@@ -118,27 +146,47 @@ void transform_vertices(const Mesh& mesh, const FrameUniforms& u, const ClipPlan
     const Lanes clip[4] = {transform_row(c, 0, world), transform_row(c, 1, world),
                            transform_row(c, 2, world), transform_row(c, 3, world)};
 
-    ScreenVertex screen[kLanes];
-    std::uint8_t outcode[kLanes], viewportOut[kLanes];
-    bool finite[kLanes];
+    // A whole packet goes straight to `out` and `corners`, a partial one through copies.
+    const bool whole = count == kLanes;
+    VertexCorner cornerCopy[kLanes];
+    VertexCorner* cornersTo = whole ? corners : cornerCopy;
     for (int half = 0; half < 2; ++half)
-        finish_clip_lanes(u, planes, clip, half, screen + 4 * half, outcode + 4 * half,
-                          viewportOut + 4 * half, finite + 4 * half);
+        finish_clip_lanes(u, planes, clip, half, cornersTo + 4 * half);
 
     Vec3Packet diffuse{}, specular{};
     if (light) light_packet(u, *light, world, worldNormal, diffuse, specular);
 
-    for (int i = 0; i < count; ++i) {
-        ClipVertex& v = out[i];
-        const glm::vec2 uv = mesh.uvs[first + std::size_t(i)];
-        v.clip = {clip[0][i], clip[1][i], clip[2][i], clip[3][i]};
-        put_lane(&v.attr[kAttrWorldPos], world, i);
-        put_lane(&v.attr[kAttrNormal], worldNormal, i);
-        v.attr[kAttrUv + 0] = uv.x;
-        v.attr[kAttrUv + 1] = uv.y;
-        put_lane(&v.attr[kAttrDiffuse], diffuse, i);
-        put_lane(&v.attr[kAttrSpecular], specular, i);
-        corners[i] = {screen[i], outcode[i], viewportOut[i], finite[i]};
+    // Each vertex's 18 floats (clip, then the attributes) from the columns, by eight: floats
+    // 0-7, 8-15 and 10-17 (the last overlapping the second with the same values).
+    static_assert(offsetof(ClipVertex, attr) == sizeof(glm::vec4) &&
+                  sizeof(ClipVertex) == (4 + kAttrCount) * sizeof(float) && kAttrCount == 14);
+    static_assert(kAttrWorldPos == 0 && kAttrNormal == 3 && kAttrUv == 6 && kAttrDiffuse == 8 &&
+                  kAttrSpecular == 11);
+    glm::vec2 uvCopy[kLanes];
+    const glm::vec2* uvs = &mesh.uvs[first];
+    if (!whole) {
+        for (int i = 0; i < kLanes; ++i) uvCopy[i] = uvs[std::min(i, count - 1)];
+        uvs = uvCopy;
+    }
+    Lanes uvLow, uvHigh;  // u0 v0 .. u3 v3, u4 v4 .. u7 v7
+    std::memcpy(&uvLow, uvs, sizeof uvLow);
+    std::memcpy(&uvHigh, reinterpret_cast<const float*>(uvs) + kLanes, sizeof uvHigh);
+    const Lanes uvU = STONE_SHUFFLE(LaneInts, uvLow, uvHigh, 0, 2, 4, 6, 8, 10, 12, 14);
+    const Lanes uvV = STONE_SHUFFLE(LaneInts, uvLow, uvHigh, 1, 3, 5, 7, 9, 11, 13, 15);
+    ClipVertex vertexCopy[kLanes];
+    char* to = reinterpret_cast<char*>(whole ? out : vertexCopy);
+    const Lanes floats0[kLanes] = {clip[0], clip[1], clip[2], clip[3],
+                                   world.x, world.y, world.z, worldNormal.x};
+    const Lanes floats8[kLanes] = {worldNormal.y, worldNormal.z, uvU,       uvV,
+                                   diffuse.x,     diffuse.y,     diffuse.z, specular.x};
+    const Lanes floats10[kLanes] = {uvU,       uvV,        diffuse.x,  diffuse.y,
+                                    diffuse.z, specular.x, specular.y, specular.z};
+    store_rows8(floats0, to, sizeof(ClipVertex));
+    store_rows8(floats8, to + 8 * sizeof(float), sizeof(ClipVertex));
+    store_rows8(floats10, to + 10 * sizeof(float), sizeof(ClipVertex));
+    if (!whole) {
+        std::copy_n(vertexCopy, count, out);
+        std::copy_n(cornerCopy, count, corners);
     }
 }
 
