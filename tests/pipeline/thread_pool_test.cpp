@@ -249,5 +249,33 @@ TEST(ThreadChoice, FollowsAChangeAtTheNextTry) {
     }
 }
 
+// A caller drawing bursts of frames with pauses between them (the accuracy tool): the first frame
+// of each burst pays for waking the pool and is not counted, so the pool, faster inside the
+// bursts, keeps them (but for the tries alone). Counted, that frame tipped the choice to alone.
+TEST(ThreadChoice, TheFirstFrameOfABurstIsNotCounted) {
+    constexpr int kBurst = 30, kBursts = 40;
+    ThreadChoice choice;
+    int alone = 0;
+    for (int f = 0; f < kBurst * kBursts; ++f) {
+        const bool first = f % kBurst == 0;
+        const bool a = choice.alone(first && f > 0 ? 30.0 : 0.01);
+        if (f >= kBurst && a) ++alone;
+        choice.record(first ? 0.15 : a ? 0.075 : 0.06);
+    }
+    // The tries alone: at most kTryFrames each, and with the gaps doubling from kTryEvery, no
+    // more than eight in these frames.
+    EXPECT_LE(alone, 8 * int(ThreadChoice::kTryFrames));
+    // Pauses of a steady rhythm (the lab: a frame every 16 ms) are no bursts: every frame counts,
+    // and alone, faster, is kept.
+    ThreadChoice steady;
+    int steadyAlone = 0;
+    for (int f = 0; f < 200; ++f) {
+        const bool a = steady.alone(f > 0 ? 16.0 : 0.0);
+        if (f >= int(ThreadChoice::kTryEvery) && a) ++steadyAlone;
+        steady.record(a ? 0.05 : 0.08);
+    }
+    EXPECT_GE(steadyAlone, 200 - int(ThreadChoice::kTryEvery) - 3 * int(ThreadChoice::kTryFrames));
+}
+
 }  // namespace
 }  // namespace stone

@@ -350,6 +350,7 @@ struct Renderer::Impl {
     ThreadPool alonePool{1};
     ThreadChoice choice;
     bool alone = false;
+    Clock::time_point lastFrameEnd;  // of the last frame render() drew (none yet: the epoch)
     // geometry[0], or with copies > 1 one copy per thread of the pool, each thread's tiles read
     // from its own (see geometry_for).
     std::vector<FrameGeometry> geometry;
@@ -726,9 +727,11 @@ RenderStats Renderer::render(const Scene& scene, const RenderSettings& settings,
     Impl& s = *impl_;
     // A choice once the pool this frame runs on exists and has threads to leave idle.
     const bool choosing = s.pool && s.poolThreads == settings.threads && s.pool->size() > 1;
-    s.alone = choosing && s.choice.alone();
+    const double gapMs = s.lastFrameEnd == Clock::time_point() ? 0.0 : ms_since(s.lastFrameEnd);
+    s.alone = choosing && s.choice.alone(gapMs);
     const RenderStats stats = draw(scene, settings, request, frame);
     if (choosing) s.choice.record(stats.times.totalMs);
+    s.lastFrameEnd = Clock::now();
     return stats;
 }
 

@@ -210,7 +210,7 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
     }
 }
 
-bool ThreadChoice::alone() {
+bool ThreadChoice::alone(double gapMs) {
     const bool shortFrames = ms_[0] > 0.0 && ms_[0] < kShortMs;
     const bool chosen = shortFrames && ms_[1] > 0.0 && ms_[1] < kAloneShare * ms_[0];
     bool alone = chosen;
@@ -230,7 +230,9 @@ bool ThreadChoice::alone() {
             alone = !triedFrom_;
         ++short_;
     }
-    switched_ = frame_ < 2 || alone != alone_;
+    const bool burst = frame_ > 0 && gapMs > std::max(kBurstGapMs, kBurstGapShare * gapMs_);
+    gapMs_ = frame_ > 0 ? 0.5 * (gapMs_ + gapMs) : gapMs;
+    switched_ = frame_ < 2 || alone != alone_ || burst;
     ++frame_;
     alone_ = alone;
     return alone;
@@ -238,7 +240,8 @@ bool ThreadChoice::alone() {
 
 void ThreadChoice::record(double ms) {
     // The first frame after a change pays for bringing the data over to the other way's cores,
-    // and the first two for allocating their memory and filling the caches.
+    // the first two for allocating their memory and filling the caches, and the first of a burst
+    // for waking the pool.
     if (switched_ || !(ms > 0.0)) return;
     double& recent = ms_[alone_ ? 1 : 0];
     recent = recent > 0.0 ? 0.5 * (recent + ms) : ms;

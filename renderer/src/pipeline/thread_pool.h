@@ -94,7 +94,11 @@ class ThreadPool {
 // noisier); the image is the same either way. A try of the way not taken costs its frames, so
 // each try that keeps the way doubles the frames to the next, up to kMostTryEvery: at a fixed
 // period the tries fell on the same frames of every burst of a caller that draws bursts of about
-// that many frames (the accuracy tool timed fast's textured-model rung on its tries alone).
+// that many frames (the accuracy tool timed fast's textured-model rung on its tries alone). The
+// first frame of a burst (after a pause over kBurstGapShare times the recent pauses, and over
+// kBurstGapMs) pays for waking the pool's threads and refilling its caches, which a way's frames
+// inside the burst do not: it is not counted either (counted, it had that rung drawn alone for
+// most of a burst at 0.073-0.14 ms a frame, against 0.061-0.065 ms on the pool).
 class ThreadChoice {
   public:
     static constexpr double kShortMs = 0.2;
@@ -103,21 +107,26 @@ class ThreadChoice {
     static constexpr unsigned kTryEvery = 32;
     static constexpr unsigned kMostTryEvery = 1024;  // the most short frames between tries
     static constexpr unsigned kTryFrames = 3;  // frames a try lasts (its first is not counted)
+    static constexpr double kBurstGapMs = 1.0;
+    static constexpr double kBurstGapShare = 8.0;
 
-    // For the next frame: true = the calling thread alone.
-    bool alone();
+    // For the next frame, which starts `gapMs` after the last one ended: true = the calling thread
+    // alone.
+    bool alone(double gapMs = 0.0);
     // The frame alone() was last asked for took `ms`.
     void record(double ms);
 
   private:
     double ms_[2] = {0.0, 0.0};  // [pool, alone]: recent frame times (0 = none yet)
+    double gapMs_ = 0.0;         // recent pauses between frames
     std::uint64_t frame_ = 0;
     std::uint64_t short_ = 0;             // short frames so far
     std::uint64_t tryEvery_ = kTryEvery;  // short frames from the start of the last try to the next
     std::uint64_t nextTry_ = kTryEvery;   // the short frame the next try starts on
     bool triedFrom_ = false;              // the way chosen when the current try began
     bool alone_ = false;                  // the way of the frame being drawn
-    bool switched_ = false;  // it is one of the first two frames, or the first after a change
+    // It is one of the first two frames, the first after a change, or the first of a burst.
+    bool switched_ = false;
 };
 
 }  // namespace stone
