@@ -96,9 +96,12 @@ inline LaneInts lanes_of(std::uint32_t bits) {
     return ((LaneInts{} + std::int32_t(bits)) & bit) != 0;
 }
 
-// Clamps to [0, 1] per lane; NaN maps to 0 (as stone::saturate).
+// Clamps to [0, 1] per lane; NaN maps to 0 (as stone::saturate). For eight lanes and four.
 inline Lanes saturate(Lanes x) {
     return x > 0.0f ? (x < 1.0f ? x : splat(1.0f)) : splat(0.0f);
+}
+inline Floats4 saturate(Floats4 x) {
+    return x > 0.0f ? (x < 1.0f ? x : Floats4{} + 1.0f) : Floats4{};
 }
 
 // Functions whose loops run over packets are built twice, for x86-64-v3 (AVX2 and FMA: fused

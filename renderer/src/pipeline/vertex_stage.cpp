@@ -107,9 +107,7 @@ void finish_clip_lanes(const FrameUniforms& u, const ClipPlanes& planes, const L
     const auto lanes_inside = [&](Doubles4 v) { return inside ? v : Doubles4{}; };
     const Ints4 sx = __builtin_convertvector(lanes_inside(p.x), Ints4) * step;
     const Ints4 sy = __builtin_convertvector(lanes_inside(p.y), Ints4) * step;
-    const Floats4 depth = __builtin_convertvector(lanes_inside(p.z), Floats4);
-    const Floats4 sz =
-        depth > 0.0f ? (depth < 1.0f ? depth : Floats4{} + 1.0f) : Floats4{};  // saturate
+    const Floats4 sz = saturate(__builtin_convertvector(lanes_inside(p.z), Floats4));
     const Floats4 sw = __builtin_convertvector(lanes_inside(p.invW), Floats4);
     static_assert(offsetof(VertexCorner, screen) == 0 && sizeof(ScreenVertex) == sizeof(Ints4));
     store_rows4(sx, sy, Ints4(sz), Ints4(sw), reinterpret_cast<char*>(corners), sizeof *corners);
