@@ -71,25 +71,29 @@ NamedScene sphere_scene() {
     return {"sphere-close-light", s};
 }
 
-// A textured real model, framed, lit by the circle's directional light and a point light above.
+// A textured real model, lit by the circle's directional light and framed as the lab opens a
+// mesh (stone::frame_mesh: from the side that light falls on), with a point light above it on the
+// camera's side.
 NamedScene model_scene(const std::string& path, float aspect) {
     stone::LoadedMesh loaded = stone::load_mesh(path);
     stone::Scene s;
     const stone::Bounds b = stone::compute_bounds(loaded.mesh);
-    s.camera = stone::frame_bounds(b, 45.0f, aspect);
     const glm::vec3 centre = (b.min + b.max) * 0.5f;
     const float extent = glm::length(b.max - b.min);
     s.mesh = std::make_shared<const stone::Mesh>(std::move(loaded.mesh));
     s.lights.directional.push_back({true, {-0.577f, -0.577f, 0.577f}, {0.75f, 0.75f, 0.94f}, 1.0f});
+    s.lights.ambient = {{1.0f, 1.0f, 1.0f}, 0.12f};
+    s.stars.enabled = false;
+    s.camera.fovYDegrees = 45.0f;
+    stone::frame_mesh(s, aspect);
+    const glm::vec3 towardEye = glm::normalize(s.camera.eye - s.camera.target);
     s.lights.point.push_back({true,
-                              centre + glm::vec3(0.0f, 0.4f, 0.3f) * extent,
+                              centre + (glm::vec3(0.0f, 0.4f, 0.0f) + 0.3f * towardEye) * extent,
                               {1.0f, 1.0f, 0.6f},
                               1.0f,
                               0.9f * extent,
                               stone::Falloff::Quadratic,
                               {}});
-    s.lights.ambient = {{1.0f, 1.0f, 1.0f}, 0.12f};
-    s.stars.enabled = false;
     return {"textured-model", s};
 }
 
