@@ -23,16 +23,21 @@ test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 	$(MAKE) test-sanitize test-fuzz
 
+# The sanitizer and fuzz builds: optimised, with line tables only (-g1), which is all their reports'
+# stack traces read (file and line, inlined frames included); full debug information made them
+# compile about a quarter slower.
+CHECKED = -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
+
 test-sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTONE_SANITIZE=address -DSTONE_BUILD_LAB=OFF
+	cmake -S . -B build-asan $(CHECKED) -DSTONE_SANITIZE=address -DSTONE_BUILD_LAB=OFF
 	cmake --build build-asan -j $(JOBS) --target renderer_tests cli_tests
 	ctest --test-dir build-asan --output-on-failure -j $(JOBS)
-	cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTONE_SANITIZE=thread -DSTONE_BUILD_LAB=OFF
+	cmake -S . -B build-tsan $(CHECKED) -DSTONE_SANITIZE=thread -DSTONE_BUILD_LAB=OFF
 	cmake --build build-tsan -j $(JOBS) --target renderer_tests
 	ctest --test-dir build-tsan --output-on-failure -j $(JOBS) -R '^(Render|Resolve|ThreadPool)\.'
 
 FUZZ_SECONDS ?= 60
-FUZZ_CONFIGURE = CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTONE_FUZZ=ON -DSTONE_BUILD_LAB=OFF
+FUZZ_CONFIGURE = CXX=clang++ cmake -S . -B build-fuzz $(CHECKED) -DSTONE_FUZZ=ON -DSTONE_BUILD_LAB=OFF
 FUZZ_TARGETS = fuzz_obj fuzz_openmesh fuzz_texture fuzz_scene fuzz_pipeline fuzz_gltf
 
 test-fuzz: deps
