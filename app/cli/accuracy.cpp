@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "arguments.h"
 #include "format.h"
 #include "host.h"
 #include "presets.h"
@@ -351,26 +350,6 @@ std::string report_markdown(const app::AccuracyCommand& c, const Timing& timing,
 }
 
 }  // namespace
-
-void app::add_accuracy(CLI::App& cli, AccuracyCommand& c) {
-    c.command = cli.add_subcommand(
-        "accuracy",
-        "the speed/accuracy ladder against the reference renderer: a table, JSON, "
-        "plots and FLIP heatmaps");
-    c.command->add_option("--out", c.outDir, "the report's folder (default accuracy)")
-        ->type_name("DIR");
-    c.command->add_flag("--json", c.asJson, "the results as JSON on stdout");
-    c.command
-        ->add_option("--model", c.modelPath, "the third scene's mesh (default: assimp's spider)")
-        ->type_name("FILE");
-    app::add_size(*c.command, "--size", c.width, c.height, 4096, "frame size (default 640x360)");
-    app::add_int(*c.command, "--frames", c.frames, 1, 1000,
-                 "frames per rung per round (default 3)");
-    app::add_int(*c.command, "--rounds", c.rounds, 1, 1000,
-                 "rounds over all rungs, interleaved (default 7)");
-    app::add_int(*c.command, "--threads", c.threads, 0, 256,
-                 "worker threads (0 = one per hardware thread)");
-}
 
 int app::run_accuracy(const AccuracyCommand& c) {
     std::filesystem::create_directories(c.outDir);

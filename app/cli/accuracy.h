@@ -5,20 +5,17 @@
 // heatmap per rung and scene.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <string>
 
 namespace app {
 
 struct AccuracyCommand {
-    CLI::App* command = nullptr;
     std::string outDir = "accuracy";
     std::string modelPath = "/usr/share/assimp/models/OBJ/spider.obj";
     bool asJson = false;
     int width = 640, height = 360, frames = 3, rounds = 7, threads = 0;
 };
 
-void add_accuracy(CLI::App& cli, AccuracyCommand& c);
 // Returns the exit status.
 int run_accuracy(const AccuracyCommand& c);
 

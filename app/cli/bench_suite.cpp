@@ -349,12 +349,6 @@ json write_targets(std::ostream& md, const std::vector<Target>& targets) {
 
 }  // namespace
 
-void app::add_bench_suite(CLI::App& cli, BenchSuiteCommand& c) {
-    c.command = cli.add_subcommand("bench-suite", "the benchmark report (Markdown + JSON)");
-    c.command->add_option("--out", c.outDir, "the report's folder")->type_name("DIR")->required();
-    c.command->add_flag("--quick", c.quick, "fewer frames a case (a smoke run)");
-}
-
 int app::run_bench_suite(const std::string& self, const BenchSuiteCommand& c) {
     std::filesystem::create_directories(c.outDir);
     json results = json::array();

@@ -747,6 +747,49 @@ int run_info(const InfoCommand& c) {
     return 0;
 }
 
+// ---- bench-suite, soak, accuracy: their options (each runs in a file of its own) ---------------
+
+CLI::App* add_bench_suite(CLI::App& cli, app::BenchSuiteCommand& c) {
+    CLI::App* command = cli.add_subcommand("bench-suite", "the benchmark report (Markdown + JSON)");
+    command->add_option("--out", c.outDir, "the report's folder")->type_name("DIR")->required();
+    command->add_flag("--quick", c.quick, "fewer frames a case (a smoke run)");
+    return command;
+}
+
+CLI::App* add_soak(CLI::App& cli, app::SoakCommand& c) {
+    CLI::App* command = cli.add_subcommand(
+        "soak",
+        "render many frames with every parameter random; fail on a NaN, a crash or "
+        "growing memory");
+    app::add_int(*command, "--frames", c.frames, 1, 100'000'000, "frames (default 10000)");
+    app::add_size(*command, "--size", c.maxWidth, c.maxHeight, 4096,
+                  "the largest frame (default 160x120)");
+    app::add_int(*command, "--seed", c.seed, 0, 2'000'000'000, "the random seed (default 1)");
+    command->add_flag_callback(
+        "--no-memory-check", [&c] { c.checkMemory = false; },
+        "skip the memory check (AddressSanitizer's quarantine keeps freed memory)");
+    return command;
+}
+
+CLI::App* add_accuracy(CLI::App& cli, app::AccuracyCommand& c) {
+    CLI::App* command = cli.add_subcommand(
+        "accuracy",
+        "the speed/accuracy ladder against the reference renderer: a table, JSON, "
+        "plots and FLIP heatmaps");
+    command->add_option("--out", c.outDir, "the report's folder (default accuracy)")
+        ->type_name("DIR");
+    command->add_flag("--json", c.asJson, "the results as JSON on stdout");
+    command->add_option("--model", c.modelPath, "the third scene's mesh (default: assimp's spider)")
+        ->type_name("FILE");
+    app::add_size(*command, "--size", c.width, c.height, 4096, "frame size (default 640x360)");
+    app::add_int(*command, "--frames", c.frames, 1, 1000, "frames per rung per round (default 3)");
+    app::add_int(*command, "--rounds", c.rounds, 1, 1000,
+                 "rounds over all rungs, interleaved (default 7)");
+    app::add_int(*command, "--threads", c.threads, 0, 256,
+                 "worker threads (0 = one per hardware thread)");
+    return command;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -770,22 +813,22 @@ int main(int argc, char** argv) {
     add_render(cli, render);
     add_inspect(cli, inspect);
     add_bench(cli, bench);
-    app::add_bench_suite(cli, benchSuite);
-    app::add_soak(cli, soak);
+    CLI::App* benchSuiteCommand = add_bench_suite(cli, benchSuite);
+    CLI::App* soakCommand = add_soak(cli, soak);
     add_compare(cli, compare);
-    app::add_accuracy(cli, accuracy);
+    CLI::App* accuracyCommand = add_accuracy(cli, accuracy);
     add_info(cli, info);
     if (const int status = app::parse_command_line(cli, argc, argv); status >= 0) return status;
     try {
         if (render.command->parsed()) return run_render(render);
         if (inspect.command->parsed()) return run_inspect(inspect);
         if (bench.command->parsed()) return run_bench(bench);
-        if (benchSuite.command->parsed())
+        if (benchSuiteCommand->parsed())
             return app::run_bench_suite(std::filesystem::read_symlink("/proc/self/exe").string(),
                                         benchSuite);
-        if (soak.command->parsed()) return app::run_soak(soak);
+        if (soakCommand->parsed()) return app::run_soak(soak);
         if (compare.command->parsed()) return run_compare(compare);
-        if (accuracy.command->parsed()) return app::run_accuracy(accuracy);
+        if (accuracyCommand->parsed()) return app::run_accuracy(accuracy);
         return run_info(info);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());

@@ -8,7 +8,6 @@
 #include <limits>
 #include <random>
 
-#include "arguments.h"
 #include "stone/assets/scene_io.h"
 #include "stone/model/error.h"
 #include "stone/pipeline/render.h"
@@ -127,20 +126,6 @@ bool all_finite(const std::vector<T>& v) {
 }
 
 }  // namespace
-
-void app::add_soak(CLI::App& cli, SoakCommand& c) {
-    c.command = cli.add_subcommand(
-        "soak",
-        "render many frames with every parameter random; fail on a NaN, a crash or "
-        "growing memory");
-    app::add_int(*c.command, "--frames", c.frames, 1, 100'000'000, "frames (default 10000)");
-    app::add_size(*c.command, "--size", c.maxWidth, c.maxHeight, 4096,
-                  "the largest frame (default 160x120)");
-    app::add_int(*c.command, "--seed", c.seed, 0, 2'000'000'000, "the random seed (default 1)");
-    c.command->add_flag_callback(
-        "--no-memory-check", [&c] { c.checkMemory = false; },
-        "skip the memory check (AddressSanitizer's quarantine keeps freed memory)");
-}
 
 int app::run_soak(const SoakCommand& c) {
     const int frames = c.frames, maxWidth = c.maxWidth, maxHeight = c.maxHeight;

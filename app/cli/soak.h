@@ -3,17 +3,13 @@
 // growing after warm-up.
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 namespace app {
 
 struct SoakCommand {
-    CLI::App* command = nullptr;
     int frames = 10000, maxWidth = 160, maxHeight = 120, seed = 1;
     bool checkMemory = true;
 };
 
-void add_soak(CLI::App& cli, SoakCommand& c);
 // Returns the exit status.
 int run_soak(const SoakCommand& c);
 
