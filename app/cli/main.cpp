@@ -311,23 +311,23 @@ CLI::Option* add_view(CLI::App& command, stone::View& view) {
 // ---- render ------------------------------------------------------------------------------------
 
 struct RenderCommand {
-    CLI::App* command = nullptr;
     SceneOptions options;
     std::string out;
     stone::View view = stone::View::Color;
     bool gl = false;
 };
 
-void add_render(CLI::App& cli, RenderCommand& c) {
-    c.command = cli.add_subcommand("render", "draw a scene (or a mesh) to a PNG, any view");
-    c.options.add_to(*c.command);
-    c.command->add_option("--out", c.out, "the PNG to write")->type_name("FILE.png")->required();
-    add_view(*c.command, c.view);
-    c.command
+CLI::App* add_render(CLI::App& cli, RenderCommand& c) {
+    CLI::App* command = cli.add_subcommand("render", "draw a scene (or a mesh) to a PNG, any view");
+    c.options.add_to(*command);
+    command->add_option("--out", c.out, "the PNG to write")->type_name("FILE.png")->required();
+    add_view(*command, c.view);
+    command
         ->add_flag("--gl", c.gl,
                    "draw the colour view through OpenGL instead (the lab's GPU view; needs a "
                    "display, e.g. under xvfb-run)")
         ->excludes("--view");
+    return command;
 }
 
 int run_render(const RenderCommand& c) {
@@ -403,21 +403,21 @@ void print_inspection(const stone::PixelInspection& p) {
 }
 
 struct InspectCommand {
-    CLI::App* command = nullptr;
     SceneOptions options;
     int x = 0, y = 0;
     bool asJson = false;
 };
 
-void add_inspect(CLI::App& cli, InspectCommand& c) {
-    c.command = cli.add_subcommand(
+CLI::App* add_inspect(CLI::App& cli, InspectCommand& c) {
+    CLI::App* command = cli.add_subcommand(
         "inspect",
         "explain one pixel: its surface, each light's terms, the sum and the clamp (the pixel "
         "inspector)");
-    c.options.add_to(*c.command);
-    app::add_int(*c.command, "--x", c.x, 0, 16383, "the pixel's column, from the left")->required();
-    app::add_int(*c.command, "--y", c.y, 0, 16383, "the pixel's row, from the top")->required();
-    c.command->add_flag("--json", c.asJson, "the inspection as JSON (docs/lighting.md's keys)");
+    c.options.add_to(*command);
+    app::add_int(*command, "--x", c.x, 0, 16383, "the pixel's column, from the left")->required();
+    app::add_int(*command, "--y", c.y, 0, 16383, "the pixel's row, from the top")->required();
+    command->add_flag("--json", c.asJson, "the inspection as JSON (docs/lighting.md's keys)");
+    return command;
 }
 
 int run_inspect(const InspectCommand& c) {
@@ -453,7 +453,6 @@ double peak_rss_mb() {
 }
 
 struct BenchCommand {
-    CLI::App* command = nullptr;
     SceneOptions options;
     int frames = 30;
     int warmup = 3;
@@ -462,20 +461,21 @@ struct BenchCommand {
     bool gl = false;
 };
 
-void add_bench(CLI::App& cli, BenchCommand& c) {
-    c.command = cli.add_subcommand(
+CLI::App* add_bench(CLI::App& cli, BenchCommand& c) {
+    CLI::App* command = cli.add_subcommand(
         "bench", "time whole frames (each ending in the 8-bit image) with the host's floor");
-    c.options.add_to(*c.command);
-    app::add_int(*c.command, "--frames", c.frames, 1, 100000, "frames timed (default 30)");
-    app::add_int(*c.command, "--warmup", c.warmup, 0, 100000,
+    c.options.add_to(*command);
+    app::add_int(*command, "--frames", c.frames, 1, 100000, "frames timed (default 30)");
+    app::add_int(*command, "--warmup", c.warmup, 0, 100000,
                  "frames drawn first, untimed (default 3)");
-    add_view(*c.command, c.view);
-    c.command->add_flag("--json", c.asJson, "the figures as JSON");
-    c.command
+    add_view(*command, c.view);
+    command->add_flag("--json", c.asJson, "the figures as JSON");
+    command
         ->add_flag("--gl", c.gl,
                    "time the same frames through OpenGL instead (the GPU view, each frame read "
                    "back; needs a display)")
         ->excludes("--view");
+    return command;
 }
 
 // bench --gl: the GPU view's whole frames (drawn and read back), on this machine's OpenGL.
@@ -615,26 +615,24 @@ stone::Image8 read_image(const std::string& path) {
 }
 
 struct CompareCommand {
-    CLI::App* command = nullptr;
     std::vector<std::string> paths;
     std::string heatmap;
     bool asJson = false;
     std::optional<float> maxFlip, minPsnr;
 };
 
-void add_compare(CLI::App& cli, CompareCommand& c) {
-    c.command = cli.add_subcommand(
+CLI::App* add_compare(CLI::App& cli, CompareCommand& c) {
+    CLI::App* command = cli.add_subcommand(
         "compare",
         "PSNR, max and mean abs error and mean FLIP of B against A; exits 1 when "
         "B falls outside --max-flip or --min-psnr");
-    c.command->add_option("images", c.paths, "A.png B.png")
+    command->add_option("images", c.paths, "A.png B.png")
         ->expected(2)
         ->required()
         ->multi_option_policy(CLI::MultiOptionPolicy::Throw);
-    c.command->add_option("--heatmap", c.heatmap, "write |A - B| as a heatmap")
-        ->type_name("OUT.png");
-    c.command->add_flag("--json", c.asJson, "the figures as JSON");
-    c.command
+    command->add_option("--heatmap", c.heatmap, "write |A - B| as a heatmap")->type_name("OUT.png");
+    command->add_flag("--json", c.asJson, "the figures as JSON");
+    command
         ->add_option_function<std::string>(
             "--max-flip",
             [&c](const std::string& t) {
@@ -642,12 +640,13 @@ void add_compare(CLI::App& cli, CompareCommand& c) {
             },
             "fail when the mean FLIP is above this (0 to 1)")
         ->type_name("F");
-    c.command
+    command
         ->add_option_function<std::string>(
             "--min-psnr",
             [&c](const std::string& t) { c.minPsnr = app::parse_number("--min-psnr", t); },
             "fail when the PSNR is below this many dB")
         ->type_name("DB");
+    return command;
 }
 
 int run_compare(const CompareCommand& c) {
@@ -682,16 +681,16 @@ int run_compare(const CompareCommand& c) {
 // ---- info --------------------------------------------------------------------------------------
 
 struct InfoCommand {
-    CLI::App* command = nullptr;
     std::string path;
     bool asJson = false;
 };
 
-void add_info(CLI::App& cli, InfoCommand& c) {
-    c.command = cli.add_subcommand(
+CLI::App* add_info(CLI::App& cli, InfoCommand& c) {
+    CLI::App* command = cli.add_subcommand(
         "info", "describe a mesh file: counts, attributes, materials, textures, bounds, warnings");
-    c.command->add_option("mesh", c.path, "the mesh file")->required();
-    c.command->add_flag("--json", c.asJson, "the description as JSON");
+    command->add_option("mesh", c.path, "the mesh file")->required();
+    command->add_flag("--json", c.asJson, "the description as JSON");
+    return command;
 }
 
 int run_info(const InfoCommand& c) {
@@ -810,24 +809,24 @@ int main(int argc, char** argv) {
     CompareCommand compare;
     app::AccuracyCommand accuracy;
     InfoCommand info;
-    add_render(cli, render);
-    add_inspect(cli, inspect);
-    add_bench(cli, bench);
+    CLI::App* renderCommand = add_render(cli, render);
+    CLI::App* inspectCommand = add_inspect(cli, inspect);
+    CLI::App* benchCommand = add_bench(cli, bench);
     CLI::App* benchSuiteCommand = add_bench_suite(cli, benchSuite);
     CLI::App* soakCommand = add_soak(cli, soak);
-    add_compare(cli, compare);
+    CLI::App* compareCommand = add_compare(cli, compare);
     CLI::App* accuracyCommand = add_accuracy(cli, accuracy);
-    add_info(cli, info);
+    add_info(cli, info);  // the one left when no other subcommand was parsed
     if (const int status = app::parse_command_line(cli, argc, argv); status >= 0) return status;
     try {
-        if (render.command->parsed()) return run_render(render);
-        if (inspect.command->parsed()) return run_inspect(inspect);
-        if (bench.command->parsed()) return run_bench(bench);
+        if (renderCommand->parsed()) return run_render(render);
+        if (inspectCommand->parsed()) return run_inspect(inspect);
+        if (benchCommand->parsed()) return run_bench(bench);
         if (benchSuiteCommand->parsed())
             return app::run_bench_suite(std::filesystem::read_symlink("/proc/self/exe").string(),
                                         benchSuite);
         if (soakCommand->parsed()) return app::run_soak(soak);
-        if (compare.command->parsed()) return run_compare(compare);
+        if (compareCommand->parsed()) return run_compare(compare);
         if (accuracyCommand->parsed()) return app::run_accuracy(accuracy);
         return run_info(info);
     } catch (const std::exception& e) {
