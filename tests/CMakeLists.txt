@@ -9,6 +9,7 @@ add_executable(renderer_tests
   assets/mesh_obj_test.cpp
   assets/mesh_openmesh_test.cpp
   assets/mesh_normals_test.cpp
+  assets/mesh_lod_test.cpp
   assets/mesh_gltf_test.cpp
   assets/scene_io_test.cpp
   assets/file_io_test.cpp

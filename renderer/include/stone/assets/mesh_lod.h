@@ -7,11 +7,13 @@
 
 namespace stone {
 
-// A copy of `mesh` with about `keep` (0 < keep <= 1) of its triangles. Corners split by UV or
-// normal seams are mesh boundaries here; they are locked, so seams and open edges stay exactly
-// where they are and only the interior is simplified (a mesh made only of seams, such as flat-
-// shaded boxes, keeps every triangle). Surviving vertices keep their normals and UVs; triangles
-// keep their materials. Throws stone::Error for keep outside (0, 1].
+// A copy of `mesh` with about `keep` (0 < keep <= 1) of its triangles. The decimater works on
+// the surface, its vertices merged by position, so UV and normal seams do not stop it: a vertex
+// inside one patch of attributes collapses along any edge, a vertex on a seam only along the seam
+// (each side's corners keeping that side's normal and UV), and vertices where seams meet (a
+// flat-shaded box's corners) stay, as do open edges and triangles OpenMesh cannot hold (an edge
+// of three faces) with their vertices. Surviving vertices keep their positions, normals and UVs;
+// triangles keep their materials. Throws stone::Error for keep outside (0, 1].
 Mesh decimate_mesh(const Mesh& mesh, float keep);
 
 }  // namespace stone
