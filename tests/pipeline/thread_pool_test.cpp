@@ -8,6 +8,9 @@
 #include <random>
 #include <thread>
 #include <vector>
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 namespace stone {
 namespace {
@@ -82,6 +85,38 @@ TEST(ThreadPool, SleepingWorkersWakeForTheNextLoop) {
     // Both threads in most loops (a worker that never woke would leave none).
     EXPECT_GT(shared, 20);
 }
+
+#if defined(__linux__)
+// A worker woken for a loop may not run on the CPU its caller runs on, where the process may use
+// more CPUs than the pool has workers: the kernel placed woken workers there on some virtual
+// machines, and the two threads then took turns on one CPU.
+TEST(ThreadPool, WokenWorkersStayOffTheCallersCpu) {
+    cpu_set_t allowed;
+    ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
+    if (CPU_COUNT(&allowed) < 2) GTEST_SKIP() << "one CPU";
+    ThreadPool pool(2);
+    int checked = 0, apart = 0;
+    for (int loop = 0; loop < 10; ++loop) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the worker asleep
+        const int callerCpu = sched_getcpu();
+        std::atomic<int> workerCpuAllowed{-1};
+        pool.parallel_for(2, [&](int, int thread) {
+            if (thread == 1) {
+                cpu_set_t mine;
+                if (sched_getaffinity(0, sizeof mine, &mine) == 0)
+                    workerCpuAllowed = CPU_ISSET(callerCpu, &mine) ? 1 : 0;
+            }
+            std::this_thread::sleep_for(std::chrono::microseconds(500));
+        });
+        if (workerCpuAllowed.load() < 0) continue;  // the caller ran both items
+        ++checked;
+        apart += workerCpuAllowed.load() == 0;
+    }
+    ASSERT_GT(checked, 5);
+    // Most loops: the caller may move to another CPU between its look and the pool's.
+    EXPECT_GE(apart, checked - 2);
+}
+#endif
 
 // A pool destroyed right after a loop whose items the caller ran alone (its worker still on its
 // way in) stops: the worker may join the generation the destructor starts, and must still see
@@ -275,6 +310,23 @@ TEST(ThreadChoice, TheFirstFrameOfABurstIsNotCounted) {
         steady.record(a ? 0.05 : 0.08);
     }
     EXPECT_GE(steadyAlone, 200 - int(ThreadChoice::kTryEvery) - 3 * int(ThreadChoice::kTryFrames));
+}
+
+// A slow frame now and then on the faster way (the second frame of a burst, a hiccup of the
+// host's) does not move the choice: a way's time is the median of its last frames. Averaged, one
+// frame at five times the pool's usual had the accuracy tool's fast textured-model rung drawn
+// alone, at 0.095 ms a frame against 0.055 ms on the pool, until the next try.
+TEST(ThreadChoice, ASlowFrameNowAndThenKeepsTheWay) {
+    constexpr int kFrames = 2000;
+    const auto poolMs = [](int f) { return f % 17 == 0 ? 0.27 : 0.055; };
+    const std::vector<bool> way = ways(
+        poolMs, [](int) { return 0.095; }, kFrames);
+    const Runs r = runs_against(way, false, 5);
+    EXPECT_EQ(r.starts, expected_tries(kFrames));
+    // And the other way round: alone faster, a slow frame alone now and then.
+    const std::vector<bool> alone =
+        ways([](int) { return 0.10; }, [](int f) { return f % 17 == 0 ? 0.5 : 0.05; }, kFrames);
+    EXPECT_EQ(runs_against(alone, true, 5).starts, expected_tries(kFrames));
 }
 
 }  // namespace

@@ -9,6 +9,10 @@
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
+#if defined(__linux__)
+#include <pthread.h>
+#include <sched.h>
+#endif
 
 namespace stone {
 
@@ -41,6 +45,27 @@ ThreadPool::ThreadPool(int threads) {
     runs_ = std::make_unique<Run[]>(std::size_t(threads));
     bounds_.resize(std::size_t(threads));
     for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_loop(i); });
+#if defined(__linux__)
+    cpu_set_t allowed;
+    if (sched_getaffinity(0, sizeof allowed, &allowed) == 0)
+        for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+            if (CPU_ISSET(cpu, &allowed)) cpus_.push_back(cpu);
+#endif
+}
+
+void ThreadPool::keep_workers_off_caller() {
+#if defined(__linux__)
+    if (cpus_.size() <= workers_.size()) return;
+    const int cpu = sched_getcpu();
+    if (cpu < 0 || cpu == keptOff_) return;
+    cpu_set_t others;
+    CPU_ZERO(&others);
+    for (int c : cpus_)
+        if (c != cpu) CPU_SET(c, &others);
+    for (std::thread& t : workers_)
+        pthread_setaffinity_np(t.native_handle(), sizeof others, &others);
+    keptOff_ = cpu;
+#endif
 }
 
 ThreadPool::~ThreadPool() {
@@ -197,6 +222,7 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
     // (both sequentially consistent), so one of the two sees the other.
     state_.store((s & ~(kClosed | kInside)) + kNextGeneration, std::memory_order_seq_cst);
     if (sleepers_.load(std::memory_order_seq_cst) > 0) {
+        keep_workers_off_caller();
         { std::lock_guard<std::mutex> lock(mutex_); }
         wake_.notify_all();
     }
@@ -210,9 +236,22 @@ void ThreadPool::parallel_for(int count, const std::function<void(int, int)>& bo
     }
 }
 
+void ThreadChoice::Recent::add(double frameMs) {
+    ms[next] = frameMs;
+    next = (next + 1) % kRecent;
+    count = std::min(count + 1, kRecent);
+}
+
+double ThreadChoice::Recent::typical() const {
+    if (count < kRecent) return count == 0 ? 0.0 : count == 1 ? ms[0] : 0.5 * (ms[0] + ms[1]);
+    static_assert(kRecent == 3);
+    return std::max(std::min(ms[0], ms[1]), std::min(std::max(ms[0], ms[1]), ms[2]));
+}
+
 bool ThreadChoice::alone(double gapMs) {
-    const bool shortFrames = ms_[0] > 0.0 && ms_[0] < kShortMs;
-    const bool chosen = shortFrames && ms_[1] > 0.0 && ms_[1] < kAloneShare * ms_[0];
+    const double poolMs = ms_[0].typical(), aloneMs = ms_[1].typical();
+    const bool shortFrames = poolMs > 0.0 && poolMs < kShortMs;
+    const bool chosen = shortFrames && aloneMs > 0.0 && aloneMs < kAloneShare * poolMs;
     bool alone = chosen;
     if (shortFrames) {
         // Tried alone as soon as frames are short, then from time to time the way not taken,
@@ -224,7 +263,7 @@ bool ThreadChoice::alone(double gapMs) {
                                              : kTryEvery;
             nextTry_ += tryEvery_;
         }
-        if (ms_[1] == 0.0)
+        if (aloneMs == 0.0)
             alone = true;
         else if (short_ >= nextTry_ && short_ < nextTry_ + kTryFrames)
             alone = !triedFrom_;
@@ -243,8 +282,7 @@ void ThreadChoice::record(double ms) {
     // the first two for allocating their memory and filling the caches, and the first of a burst
     // for waking the pool.
     if (switched_ || !(ms > 0.0)) return;
-    double& recent = ms_[alone_ ? 1 : 0];
-    recent = recent > 0.0 ? 0.5 * (recent + ms) : ms;
+    ms_[alone_ ? 1 : 0].add(ms);
 }
 
 }  // namespace stone

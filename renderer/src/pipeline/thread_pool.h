@@ -49,6 +49,14 @@ class ThreadPool {
     };
 
     void worker_loop(int self);
+    // Before waking sleeping workers: takes the CPU the caller runs on out of the workers'
+    // affinity, where the other CPUs the process may use are enough for every worker. Woken, a
+    // worker goes where the kernel places it, which on some virtual machines (whose CPUs share no
+    // cache that the guest knows of) is the waking thread's own CPU: the two then took turns on
+    // one CPU, each spinning while the other worked, for a whole burst of frames (which then took
+    // as long as on one thread, or longer). The masks change only when the caller wakes them from
+    // another CPU than last time.
+    void keep_workers_off_caller();
     // Spins until `done` holds or about kSpinMicroseconds pass: frames come back to back, and a
     // thread asleep on a condition variable takes longer to wake than a small frame's loop runs.
     template <typename Done>
@@ -60,6 +68,8 @@ class ThreadPool {
     int claim(int self);
 
     std::vector<std::thread> workers_;
+    std::vector<int> cpus_;        // the CPUs the process may run on (at the pool's making)
+    int keptOff_ = -1;             // the CPU the workers are kept off (-1: none)
     std::unique_ptr<Run[]> runs_;  // one per thread, the caller's first
     // Written by the caller while the loop is closed, read by the workers that join it:
     std::vector<int> order_;  // the items, each run's in the order its thread takes them
@@ -117,8 +127,17 @@ class ThreadChoice {
     void record(double ms);
 
   private:
-    double ms_[2] = {0.0, 0.0};  // [pool, alone]: recent frame times (0 = none yet)
-    double gapMs_ = 0.0;         // recent pauses between frames
+    // A way's last kRecent counted frame times, and their median (0 = none yet): one slow frame
+    // (the second of a burst, a host's hiccup) does not move it.
+    struct Recent {
+        static constexpr int kRecent = 3;
+        double ms[kRecent] = {};
+        int count = 0, next = 0;
+        void add(double frameMs);
+        double typical() const;
+    };
+    Recent ms_[2];        // [pool, alone]
+    double gapMs_ = 0.0;  // recent pauses between frames
     std::uint64_t frame_ = 0;
     std::uint64_t short_ = 0;             // short frames so far
     std::uint64_t tryEvery_ = kTryEvery;  // short frames from the start of the last try to the next
