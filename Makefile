@@ -38,7 +38,7 @@ test-sanitize: deps
 
 FUZZ_SECONDS ?= 60
 FUZZ_CONFIGURE = CXX=clang++ cmake -S . -B build-fuzz $(CHECKED) -DSTONE_FUZZ=ON -DSTONE_BUILD_LAB=OFF
-FUZZ_TARGETS = fuzz_obj fuzz_openmesh fuzz_texture fuzz_scene fuzz_pipeline fuzz_gltf
+FUZZ_TARGETS = fuzz_obj fuzz_openmesh fuzz_texture fuzz_scene fuzz_pipeline fuzz_gltf fuzz_lod
 
 test-fuzz: deps
 	$(FUZZ_CONFIGURE) -DFUZZ_SECONDS=0
