@@ -127,30 +127,42 @@ TEST(MeshLod, HardCornersStayAndSmoothSurfacesSimplify) {
     EXPECT_THROW(decimate_mesh(*scene.mesh, 1.5f), Error);
 }
 
+// A flat square grid of kGrid x kGrid quads, `spacing` apart, facing up.
+constexpr int kGrid = 12;
+std::uint32_t grid_vertex(int i, int j) {
+    return std::uint32_t(j * (kGrid + 1) + i);
+}
+Mesh flat_grid(float spacing) {
+    Mesh m;
+    for (int j = 0; j <= kGrid; ++j)
+        for (int i = 0; i <= kGrid; ++i) {
+            m.positions.push_back(
+                {float(i - kGrid / 2) * spacing, 0.0f, float(j - kGrid / 2) * spacing});
+            m.normals.push_back({0.0f, 1.0f, 0.0f});
+            m.uvs.push_back({float(i) / kGrid, float(j) / kGrid});
+        }
+    const auto at = grid_vertex;
+    for (int j = 0; j < kGrid; ++j)
+        for (int i = 0; i < kGrid; ++i)
+            m.indices.insert(m.indices.end(), {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i, j),
+                                               at(i + 1, j + 1), at(i + 1, j)});
+    m.materials.push_back(Material{});
+    m.groups.push_back({0, std::uint32_t(m.triangle_count()), 0});
+    return m;
+}
+
 // A fin on a flat grid (a third triangle on one of its edges) is more than OpenMesh's halfedges
 // hold: it is kept as it is, and so are the two vertices it shares, while the flat grid around
 // it simplifies.
 TEST(MeshLod, ATriangleOpenMeshRefusesKeepsItsNeighbours) {
-    constexpr int n = 12;
-    Mesh m;
-    for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) {
-            m.positions.push_back({float(i), 0.0f, float(j)});
-            m.normals.push_back({0.0f, 1.0f, 0.0f});
-            m.uvs.push_back({float(i) / n, float(j) / n});
-        }
-    const auto at = [](int i, int j) { return std::uint32_t(j * (n + 1) + i); };
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i)
-            m.indices.insert(m.indices.end(), {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i, j),
-                                               at(i + 1, j + 1), at(i + 1, j)});
-    const std::uint32_t base0 = at(5, 6), base1 = at(6, 6);
-    m.positions.push_back({5.5f, 1.0f, 6.0f});
+    Mesh m = flat_grid(1.0f);
+    const std::uint32_t base0 = grid_vertex(5, 6), base1 = grid_vertex(6, 6);
+    const glm::vec3 apex = 0.5f * (m.positions[base0] + m.positions[base1]) + glm::vec3(0, 1, 0);
+    m.positions.push_back(apex);
     m.normals.push_back({0.0f, 0.0f, 1.0f});
     m.uvs.push_back({0.5f, 0.5f});
     m.indices.insert(m.indices.end(), {base0, base1, std::uint32_t(m.positions.size() - 1)});
-    m.materials.push_back(Material{});
-    m.groups.push_back({0, std::uint32_t(m.triangle_count()), 0});
+    m.groups = {{0, std::uint32_t(m.triangle_count()), 0}};
     validate_mesh(m);
 
     const Mesh lod = decimate_mesh(m, 0.25f);
@@ -161,10 +173,20 @@ TEST(MeshLod, ATriangleOpenMeshRefusesKeepsItsNeighbours) {
         for (std::uint32_t v : lod.indices) uses += lod.positions[v] == p;
         return uses;
     };
-    EXPECT_EQ(uses_of({5.5f, 1.0f, 6.0f}), 1);  // the fin's apex
+    EXPECT_EQ(uses_of(apex), 1);
     // The fin's base stays in the grid: the fin and at least one grid triangle on each corner.
     EXPECT_GE(uses_of(m.positions[base0]), 2);
     EXPECT_GE(uses_of(m.positions[base1]), 2);
+}
+
+// A mesh spanning most of float's range (its bounding box's diagonal overflows a float) is
+// decimated like any other, not welded into one point.
+TEST(MeshLod, AMeshSpanningMostOfFloatsRangeSimplifies) {
+    const Mesh m = flat_grid(3e37f);
+    validate_mesh(m);
+    const Mesh lod = decimate_mesh(m, 0.25f);
+    validate_mesh(lod);
+    EXPECT_LT(lod.triangle_count(), m.triangle_count() / 2);
 }
 
 }  // namespace

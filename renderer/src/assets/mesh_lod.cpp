@@ -46,12 +46,15 @@ struct Welding {
 
 Welding weld(const Mesh& mesh) {
     const Bounds b = compute_bounds(mesh);
-    const float tolerance = std::max(1e-6f * glm::length(b.max - b.min), 1e-30f);
+    // In double: the diagonal of a mesh spanning most of float's range overflows in float.
+    const double tolerance =
+        std::max(1e-6 * glm::length(glm::dvec3(b.max) - glm::dvec3(b.min)), 1e-30);
     using Cell = std::array<std::int64_t, 3>;
     const auto cell_of = [&](const glm::vec3& p) {
         Cell c;
         for (int k = 0; k < 3; ++k)
-            c[std::size_t(k)] = std::int64_t(std::floor(double(p[k] - b.min[k]) / tolerance));
+            c[std::size_t(k)] =
+                std::int64_t(std::floor((double(p[k]) - double(b.min[k])) / tolerance));
         return c;
     };
     const auto key = [](const Cell& c, int dx, int dy, int dz) {
@@ -73,7 +76,8 @@ Welding weld(const Mesh& mesh) {
                 for (int dx = -1; dx <= 1 && found < 0; ++dx) {
                     const auto [first, last] = cells.equal_range(key(c, dx, dy, dz));
                     for (auto it = first; it != last; ++it) {
-                        const glm::vec3 d = glm::abs(w.positions[std::size_t(it->second)] - p);
+                        const glm::dvec3 d = glm::abs(
+                            glm::dvec3(w.positions[std::size_t(it->second)]) - glm::dvec3(p));
                         if (std::max({d.x, d.y, d.z}) <= tolerance) {
                             found = it->second;
                             break;
