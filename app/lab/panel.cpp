@@ -713,9 +713,9 @@ bool Lab::panel_accuracy() {
         changed = true;
     }
     remember("mesh_share");
-    tip("Level of detail: the mesh decimated (OpenMesh's quadric decimater; seams and open edges "
-        "stay) to this share of its triangles, the vertex and setup work with it. The fast preset "
-        "draws a quarter.");
+    tip("Level of detail: the mesh decimated (OpenMesh's quadric decimater, along UV and normal "
+        "seams too; corners where seams meet and open edges stay) to this share of its triangles, "
+        "the vertex and setup work with it. The fast preset draws a quarter.");
     if (accuracyJob_.running()) {
         ImGui::TextDisabled("measuring against the reference...");
     } else if (ImGui::Button("measure against the reference")) {
