@@ -1,8 +1,9 @@
-// Helpers shared by the mesh loaders (internal to the renderer).
+// Helpers shared by the mesh loaders and the mesh code beside them (internal to the renderer).
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <glm/vec3.hpp>
 #include <string>
 #include <vector>
@@ -10,6 +11,36 @@
 #include "stone/assets/mesh_io.h"
 
 namespace stone {
+
+// A hash map's key for some floats: equal exactly when their values are (+0.0 and -0.0 alike).
+template <std::size_t N>
+struct FloatsKey {
+    std::array<std::uint32_t, N> bits;
+    bool operator==(const FloatsKey&) const = default;
+};
+
+template <std::size_t N>
+FloatsKey<N> floats_key(const std::array<float, N>& values) {
+    FloatsKey<N> k;
+    for (std::size_t i = 0; i < N; ++i) {
+        const float v = values[i] == 0.0f ? 0.0f : values[i];
+        std::memcpy(&k.bits[i], &v, sizeof v);
+    }
+    return k;
+}
+
+inline FloatsKey<3> floats_key(glm::vec3 v) {
+    return floats_key<3>({v.x, v.y, v.z});
+}
+
+struct FloatsKeyHash {
+    template <std::size_t N>
+    std::size_t operator()(const FloatsKey<N>& k) const {
+        std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the words
+        for (std::uint32_t b : k.bits) h = (h ^ b) * 1099511628211ull;
+        return std::size_t(h);
+    }
+};
 
 // Reads a whole file; false when it cannot be opened. Throws stone::Error for a directory or a
 // file above kMaxMeshFileBytes (checked before reading).

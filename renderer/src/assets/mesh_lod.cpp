@@ -8,12 +8,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <optional>
 #include <unordered_map>
 
+#include "mesh_loading.h"
 #include "stone/model/error.h"
 
 namespace stone {
@@ -66,7 +66,7 @@ Welding weld(const Mesh& mesh) {
     w.welded.resize(mesh.positions.size());
     w.attributes.resize(mesh.positions.size());
     std::unordered_multimap<std::uint64_t, int> cells;  // welded vertices by their cell
-    std::unordered_multimap<std::uint64_t, std::uint32_t> values;
+    std::unordered_map<FloatsKey<8>, std::uint32_t, FloatsKeyHash> values;  // the first of each
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
         const glm::vec3& p = mesh.positions[i];
         const Cell c = cell_of(p);
@@ -91,33 +91,11 @@ Welding weld(const Mesh& mesh) {
         }
         w.welded[i] = found;
 
-        std::array<float, 8> v{p.x,
-                               p.y,
-                               p.z,
-                               mesh.normals[i].x,
-                               mesh.normals[i].y,
-                               mesh.normals[i].z,
-                               mesh.uvs[i].x,
-                               mesh.uvs[i].y};
-        std::uint64_t h = 1469598103934665603ull;
-        for (float f : v) {
-            std::uint32_t bits;
-            std::memcpy(&bits, &f, sizeof bits);
-            h = (h ^ bits) * 1099511628211ull;
-        }
-        const auto same = [&](std::uint32_t j) {
-            return mesh.positions[j] == p && mesh.normals[j] == mesh.normals[i] &&
-                   mesh.uvs[j] == mesh.uvs[i];
-        };
-        std::uint32_t attributes = std::uint32_t(i);
-        const auto [first, last] = values.equal_range(h);
-        for (auto it = first; it != last; ++it)
-            if (same(it->second)) {
-                attributes = it->second;
-                break;
-            }
-        if (attributes == i) values.emplace(h, attributes);
-        w.attributes[i] = attributes;
+        const glm::vec3& n = mesh.normals[i];
+        const glm::vec2& uv = mesh.uvs[i];
+        const auto added = values.emplace(floats_key<8>({p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y}),
+                                          std::uint32_t(i));
+        w.attributes[i] = added.first->second;
     }
     return w;
 }

@@ -11,36 +11,13 @@
 #include <map>
 #include <unordered_map>
 
+#include "mesh_loading.h"
 #include "stone/assets/mesh_io.h"
 #include "stone/model/math.h"
 
 namespace stone {
 
 namespace {
-
-struct PositionKey {
-    std::uint32_t bits[3];
-    bool operator==(const PositionKey& o) const {
-        return std::memcmp(bits, o.bits, sizeof bits) == 0;
-    }
-};
-
-struct PositionHash {
-    std::size_t operator()(const PositionKey& k) const {
-        return (std::size_t(k.bits[0]) * 73856093u) ^ (std::size_t(k.bits[1]) * 19349663u) ^
-               (std::size_t(k.bits[2]) * 83492791u);
-    }
-};
-
-PositionKey key_of(glm::vec3 p) {
-    PositionKey k;
-    // +0.0 and -0.0 are the same point.
-    for (int i = 0; i < 3; ++i) {
-        const float v = p[i] == 0.0f ? 0.0f : p[i];
-        std::memcpy(&k.bits[i], &v, 4);
-    }
-    return k;
-}
 
 float corner_angle(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
     const glm::vec3 u = safe_normalize(b - a, glm::vec3(0.0f));
@@ -64,9 +41,9 @@ void compute_normals(Mesh& mesh, float creaseDegrees) {
         angle[3 * t + 2] = corner_angle(p2, p0, p1);
     }
     // Corners grouped by position.
-    std::unordered_map<PositionKey, std::vector<std::uint32_t>, PositionHash> cornersAt;
+    std::unordered_map<FloatsKey<3>, std::vector<std::uint32_t>, FloatsKeyHash> cornersAt;
     for (std::size_t c = 0; c < 3 * triangles; ++c)
-        cornersAt[key_of(mesh.positions[mesh.indices[c]])].push_back(std::uint32_t(c));
+        cornersAt[floats_key(mesh.positions[mesh.indices[c]])].push_back(std::uint32_t(c));
 
     const float cosCrease = std::cos(creaseDegrees * 3.14159265f / 180.0f);
     std::vector<glm::vec3> cornerNormal(3 * triangles);
@@ -82,10 +59,10 @@ void compute_normals(Mesh& mesh, float creaseDegrees) {
         distinct.clear();
         weighted.clear();
         distinctOf.clear();
-        std::unordered_map<PositionKey, std::uint32_t, PositionHash> indexOf;
+        std::unordered_map<FloatsKey<3>, std::uint32_t, FloatsKeyHash> indexOf;
         for (std::uint32_t c : corners) {
             const glm::vec3 n = faceNormal[c / 3];
-            const auto [it, added] = indexOf.emplace(key_of(n), std::uint32_t(distinct.size()));
+            const auto [it, added] = indexOf.emplace(floats_key(n), std::uint32_t(distinct.size()));
             if (added) {
                 distinct.push_back(n);
                 weighted.push_back(glm::vec3(0.0f));
