@@ -123,12 +123,13 @@ class ModSeamsT : public OpenMesh::Decimater::ModBaseT<MeshT> {
             throw Error("level of detail: the mesh has no corners to keep");
     }
 
-    // Where seams meet, a vertex stays whatever its neighbours do (their collapses keep its
-    // corners' patches); locked, the decimater does not test its collapses at all.
+    // Open edges stay, and so do vertices where seams meet, whatever their neighbours do (their
+    // collapses keep its corners' patches); locked, the decimater does not test their collapses
+    // at all, so plan() sees only interior vertices of at most two patches.
     void initialize() override {
         MeshT& m = Base::mesh();
         for (const auto vh : m.vertices())
-            if (!m.is_boundary(vh) && seams_at(vh) > 2) m.status(vh).set_locked(true);
+            if (m.is_boundary(vh) || seams_at(vh) > 2) m.status(vh).set_locked(true);
     }
 
     float collapse_priority(const CollapseInfo& ci) override {
@@ -174,9 +175,8 @@ class ModSeamsT : public OpenMesh::Decimater::ModBaseT<MeshT> {
         return seams + (previous != first ? 1 : 0);
     }
 
+    // For an interior v0 (see initialize), so both faces of the edge exist.
     std::optional<Plan> plan(const CollapseInfo& ci) {
-        MeshT& m = Base::mesh();
-        if (!ci.fl.is_valid() || !ci.fr.is_valid() || m.is_boundary(ci.v0)) return std::nullopt;
         const int seams = seams_at(ci.v0);
         const std::uint32_t v0L = corner(ci.fl, ci.v0).attributes;
         const std::uint32_t v0R = corner(ci.fr, ci.v0).attributes;
@@ -218,7 +218,6 @@ Mesh decimate_mesh(const Mesh& mesh, float keep) {
     // than two faces) are kept as they are, and so are their vertices, so that nothing moves
     // away from them.
     std::vector<std::size_t> refused;
-    std::vector<bool> pinned(w.positions.size(), false);
     for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
         FaceCorners cs;
         for (int k = 0; k < 3; ++k) {
@@ -236,11 +235,9 @@ Mesh decimate_mesh(const Mesh& mesh, float keep) {
             om.property(material, f) = int(triangleMaterial[t]);
         } else {
             refused.push_back(t);
-            for (const Corner& c : cs) pinned[std::size_t(c.welded)] = true;
+            for (const Corner& c : cs) om.status(LodMesh::VertexHandle(c.welded)).set_locked(true);
         }
     }
-    for (const auto vh : om.vertices())
-        if (om.is_boundary(vh) || pinned[std::size_t(vh.idx())]) om.status(vh).set_locked(true);
 
     OpenMesh::Decimater::DecimaterT<LodMesh> decimater(om);
     OpenMesh::Decimater::ModQuadricT<LodMesh>::Handle quadric;
