@@ -422,5 +422,18 @@ TEST(ShadingPackets, EachLaneMatchesTheScalarModel) {
     }
 }
 
+// bits_of reads back every mask lanes_of makes, whichever lanes are set.
+TEST(ShadingPackets, LaneMasksAndTheirBitsRoundTrip) {
+    for (std::uint32_t bits = 0; bits < (1u << kLanes); ++bits) {
+        const LaneInts mask = lanes_of(bits);
+        EXPECT_EQ(bits_of(mask), bits) << bits;
+        for (int i = 0; i < kLanes; ++i) EXPECT_EQ(mask[i] != 0, ((bits >> i) & 1u) != 0) << bits;
+    }
+    LaneInts ids{};  // a comparison's mask, as the pixel stage takes it
+    ids[2] = 7;
+    ids[5] = 3;
+    EXPECT_EQ(bits_of(ids != 0), (1u << 2) | (1u << 5));
+}
+
 }  // namespace
 }  // namespace stone

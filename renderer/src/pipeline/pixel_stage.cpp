@@ -439,14 +439,11 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
                 __builtin_memcpy(&out.color[first], background, sizeof background);
                 continue;
             }
-            std::uint32_t covered = 0;
-            if (!any_lane(g.triangle == 0)) {  // all drawn
-                covered = (1u << kLanes) - 1;
-            } else {
-                for (int i = 0; i < kLanes; ++i) covered |= g.triangle[i] ? 1u << i : 0u;
-                for (int i = 0; i < kLanes; ++i)
-                    if (!(covered & (1u << i))) out.color[first + std::size_t(i)] = u.background;
-            }
+            // A group partly drawn gets the background under every lane first; its batches
+            // then write over the drawn ones.
+            std::uint32_t covered = bits_of(g.triangle != 0);
+            if (covered != (1u << kLanes) - 1)
+                __builtin_memcpy(&out.color[first], background, sizeof background);
             // One batch per material in the group (one batch when there is one material, or one
             // triangle under every covered lane).
             const auto material_of = [&](int lane) {

@@ -96,6 +96,19 @@ inline LaneInts lanes_of(std::uint32_t bits) {
     return ((LaneInts{} + std::int32_t(bits)) & bit) != 0;
 }
 
+// The bits of a mask's set lanes (bit i: lane i), the inverse of lanes_of: each lane's bit kept
+// where it is set, then the lanes or-ed together by halves.
+inline std::uint32_t bits_of(LaneInts mask) {
+    LaneInts bit{};
+    for (int i = 0; i < kLanes; ++i) bit[i] = 1 << i;
+    LaneInts v = mask & bit;
+    static_assert(kLanes == 8);
+    v |= STONE_SHUFFLE(LaneInts, v, v, 4, 5, 6, 7, 0, 1, 2, 3);
+    v |= STONE_SHUFFLE(LaneInts, v, v, 2, 3, 0, 1, 6, 7, 4, 5);
+    v |= STONE_SHUFFLE(LaneInts, v, v, 1, 0, 3, 2, 5, 4, 7, 6);
+    return std::uint32_t(v[0]);
+}
+
 // Clamps to [0, 1] per lane; NaN maps to 0 (as stone::saturate). For eight lanes and four.
 inline Lanes saturate(Lanes x) {
     return x > 0.0f ? (x < 1.0f ? x : splat(1.0f)) : splat(0.0f);
