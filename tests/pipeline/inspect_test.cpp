@@ -101,6 +101,42 @@ TEST(Inspect, TheFinalColourIsTheRenderedPixelForEveryModelAndLight) {
     }
 }
 
+// Small triangles of many materials, alternating triangle by triangle (some textured): the pixel
+// stage packs the few lanes each group has of a material with other groups' (more materials than
+// it keeps packed batches for), and every pixel still gets its own fragment's colour, as the
+// inspector shades it alone.
+TEST(Inspect, PackedLanesOfManyMaterialsKeepEachPixelsColour) {
+    auto mesh = std::make_shared<Mesh>(make_uv_sphere(20000));
+    const glm::vec3 colors[] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {0, 1, 1}, {1, 0, 1}};
+    const auto checker = std::make_shared<const Texture>(make_checker_texture(16, 4));
+    mesh->materials.clear();
+    for (int k = 0; k < 6; ++k) {
+        Material m;
+        m.baseColor = colors[k];
+        if (k % 2) m.texture = checker;
+        mesh->materials.push_back(m);
+    }
+    mesh->groups.clear();
+    for (std::uint32_t t = 0; t < std::uint32_t(mesh->triangle_count()); ++t)
+        mesh->groups.push_back({t, 1, (t * 7 / 3) % 6});
+    Renderer renderer;
+    Frame frame;
+    for (ShadingModel model : {ShadingModel::Gouraud, ShadingModel::Phong}) {
+        Scene scene = lit_sphere(model);
+        scene.mesh = mesh;
+        int surfaces = 0;
+        for (int y = 1; y < kHeight; y += 4)
+            for (int x = 2; x < kWidth; x += 4) {
+                const PixelInspection p = inspect(renderer, scene, small_settings(), x, y, frame);
+                ASSERT_EQ(p.color, pixel_of(frame, x, y));
+                if (!p.surface) continue;
+                ++surfaces;
+                EXPECT_EQ(p.fragmentColor, p.color) << to_string(model) << " at " << x << "," << y;
+            }
+        EXPECT_GT(surfaces, 300) << to_string(model);
+    }
+}
+
 TEST(Inspect, PhongTermsAreTheFormulasAtThePixel) {
     Renderer renderer;
     Frame frame;

@@ -406,23 +406,43 @@ __attribute__((noinline)) STONE_PACKET_CLONES void shade_packed(
 // A batch costs about the same whatever share of its lanes is covered, and thin or small
 // triangles and silhouettes leave most groups' batches a few lanes each. A batch of at most
 // half the lanes is packed instead: its lanes join those of the tile's other such batches of its
-// material, shaded together once the packed batch is full. Each lane's arithmetic does not
-// depend on the others', so the image is the same.
+// material, shaded together whenever kLanes of them are waiting (the rest at the tile's end).
+// Each of the tile's last few materials has its packed batch, so that a mesh whose materials
+// alternate from group to group (a textured model's seams) fills them too: with one packed batch,
+// each change of material shaded it part full. Each lane's arithmetic does not depend on the
+// others', so the image is the same.
 template <int Model, bool Debug>
 STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisibility& tile,
                                                 TileBuffers& out) {
     // Gouraud's and flat shading's untextured batches cost too little for packing to gain.
     constexpr bool kLitPerPixel =
         Model == kAnyModel || Model == int(ShadingModel::Phong) || Model == int(ShadingModel::Pbr);
-    TileVisibility::Group packed;  // lanes [0, packedCount) in use
-    std::uint32_t packedPixel[kLanes];
-    int packedCount = 0;
-    std::uint32_t packedMaterial = 0;
-    const auto flush = [&] {
-        if (packedCount)
-            shade_packed<Model, Debug>(u, tile, packed, packedCount, packedPixel, packedMaterial,
-                                       out);
-        packedCount = 0;
+    struct Packed {
+        TileVisibility::Group lanes;  // [0, count) in use
+        std::uint32_t pixel[kLanes];
+        int count = 0;
+        std::uint32_t material = 0;
+    };
+    constexpr int kPackedMaterials = 4;
+    Packed packs[kPackedMaterials];
+    const auto flush = [&](Packed& p) {
+        if (p.count)
+            shade_packed<Model, Debug>(u, tile, p.lanes, p.count, p.pixel, p.material, out);
+        p.count = 0;
+    };
+    // The packed batch of `material`: its own, else an empty one, else the fullest, shaded first.
+    const auto pack_for = [&](std::uint32_t material) -> Packed& {
+        Packed* fullest = &packs[0];
+        Packed* empty = nullptr;
+        for (Packed& p : packs) {
+            if (p.count && p.material == material) return p;
+            if (!p.count && !empty) empty = &p;
+            if (p.count > fullest->count) fullest = &p;
+        }
+        Packed& p = empty ? *empty : *fullest;
+        flush(p);
+        p.material = material;
+        return p;
     };
     std::uint64_t shaded = 0;
     glm::vec3 background[kLanes];
@@ -465,23 +485,22 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
                     shade_batch_of<Model, Debug>(u, tile, g, mask, material, {first, nullptr}, out);
                     continue;
                 }
-                if (packedCount + count > kLanes || (packedCount && material != packedMaterial))
-                    flush();
-                packedMaterial = material;
+                Packed& p = pack_for(material);
                 for (std::uint32_t m = mask; m; m &= m - 1) {
                     const int i = __builtin_ctz(m);
-                    packed.triangle[packedCount] = g.triangle[i];
-                    packed.q0[packedCount] = g.q0[i];
-                    packed.q1[packedCount] = g.q1[i];
-                    packed.q2[packedCount] = g.q2[i];
-                    packedPixel[packedCount++] = std::uint32_t(first) + std::uint32_t(i);
+                    p.lanes.triangle[p.count] = g.triangle[i];
+                    p.lanes.q0[p.count] = g.q0[i];
+                    p.lanes.q1[p.count] = g.q1[i];
+                    p.lanes.q2[p.count] = g.q2[i];
+                    p.pixel[p.count++] = std::uint32_t(first) + std::uint32_t(i);
+                    if (p.count == kLanes) flush(p);
                 }
             }
             g.depth = splat(1.0f);  // empty for the next tile
             g.triangle = LaneInts{};
         }
     }
-    flush();
+    for (Packed& p : packs) flush(p);
     return shaded;
 }
 
