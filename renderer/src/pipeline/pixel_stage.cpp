@@ -38,14 +38,6 @@ struct FragmentBatch {
     LaneInts onMiddle, onHigh;     // lanes on `middle`, on `high`
 };
 
-// The lanes folded into one by `pick` (lane-wise), by halves.
-template <typename F>
-std::int32_t fold_lanes(LaneInts v, F pick) {
-    static_assert(kLanes == 8);
-    v = pick(v, STONE_SHUFFLE(LaneInts, v, v, 4, 5, 6, 7, 0, 1, 2, 3));
-    v = pick(v, STONE_SHUFFLE(LaneInts, v, v, 2, 3, 0, 1, 6, 7, 4, 5));
-    return pick(v, STONE_SHUFFLE(LaneInts, v, v, 1, 0, 3, 2, 5, 4, 7, 6))[0];
-}
 inline std::int32_t lowest_lane(LaneInts v) {
     return fold_lanes(v, [](LaneInts a, LaneInts b) { return a < b ? a : b; });
 }

@@ -96,17 +96,21 @@ inline LaneInts lanes_of(std::uint32_t bits) {
     return ((LaneInts{} + std::int32_t(bits)) & bit) != 0;
 }
 
-// The bits of a mask's set lanes (bit i: lane i), the inverse of lanes_of: each lane's bit kept
-// where it is set, then the lanes or-ed together by halves.
+// The lanes folded into one by `pick` (lane-wise), by halves.
+template <typename F>
+std::int32_t fold_lanes(LaneInts v, F pick) {
+    static_assert(kLanes == 8);
+    v = pick(v, STONE_SHUFFLE(LaneInts, v, v, 4, 5, 6, 7, 0, 1, 2, 3));
+    v = pick(v, STONE_SHUFFLE(LaneInts, v, v, 2, 3, 0, 1, 6, 7, 4, 5));
+    return pick(v, STONE_SHUFFLE(LaneInts, v, v, 1, 0, 3, 2, 5, 4, 7, 6))[0];
+}
+
+// The bits of a mask's set lanes (bit i: lane i), the inverse of lanes_of: each lane's bit where
+// it is set, the lanes or-ed together.
 inline std::uint32_t bits_of(LaneInts mask) {
     LaneInts bit{};
     for (int i = 0; i < kLanes; ++i) bit[i] = 1 << i;
-    LaneInts v = mask & bit;
-    static_assert(kLanes == 8);
-    v |= STONE_SHUFFLE(LaneInts, v, v, 4, 5, 6, 7, 0, 1, 2, 3);
-    v |= STONE_SHUFFLE(LaneInts, v, v, 2, 3, 0, 1, 6, 7, 4, 5);
-    v |= STONE_SHUFFLE(LaneInts, v, v, 1, 0, 3, 2, 5, 4, 7, 6);
-    return std::uint32_t(v[0]);
+    return std::uint32_t(fold_lanes(mask & bit, [](LaneInts a, LaneInts b) { return a | b; }));
 }
 
 // Clamps to [0, 1] per lane; NaN maps to 0 (as stone::saturate). For eight lanes and four.
