@@ -447,15 +447,12 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
             TileVisibility::Group& g = *next++;
             const std::size_t first = tile.pixel(gx, y);  // rows are whole groups: kLanes fit
             __builtin_memcpy(&out.depth[first], &g.depth, sizeof g.depth);
-            if (!any_lane(g.triangle)) {  // nothing drawn here
-                __builtin_memcpy(&out.color[first], background, sizeof background);
-                continue;
-            }
-            // A group partly drawn gets the background under every lane first; its batches
-            // then write over the drawn ones.
+            // A group not wholly drawn gets the background under every lane first; its batches
+            // (if any) then write over the drawn ones.
             std::uint32_t covered = bits_of(g.triangle != 0);
             if (covered != (1u << kLanes) - 1)
                 __builtin_memcpy(&out.color[first], background, sizeof background);
+            if (!covered) continue;  // nothing drawn here
             // One batch per material in the group (one batch when there is one material, or one
             // triangle under every covered lane).
             const auto material_of = [&](int lane) {
