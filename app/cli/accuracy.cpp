@@ -146,6 +146,7 @@ struct Result {
     stone::ImageError error;
     double flipMean = 0.0;
     std::string reference;
+    std::size_t triangles = 0;  // in the mesh the rung draws
 };
 
 // stone::judge_ladder over one scene's rungs (results[first..]).
@@ -221,6 +222,7 @@ std::vector<stone::TimedRung> measure_errors(
         r.error = m.error;
         r.flipMean = m.flip.mean;
         r.reference = isPbr ? "pbr 1x" : (super ? "4x4" : "1x");
+        r.triangles = p.scene.mesh ? p.scene.mesh->triangle_count() : 0;
         if (!isPbr) r.ladder.error = super ? m.flip.mean : stone::flip(ref4, m.image).mean;
         const std::string stem = outDir + "/" + named.name + "-" + rung.name;
         stone::write_png(stem + ".png", m.image);
@@ -277,6 +279,7 @@ json result_json(const Result& r) {
         {"mean_abs_error", r.error.meanAbsError},
         {"flip_mean", r.flipMean},
         {"reference", r.reference},
+        {"triangles", r.triangles},
         {"pareto", r.ladder.pareto},
         {"dominated_by", r.ladder.dominatedBy.empty() ? json(nullptr) : json(r.ladder.dominatedBy)},
         {"within_noise_of",
@@ -323,9 +326,9 @@ std::string report_markdown(const app::AccuracyCommand& c, const Timing& timing,
           "Heatmaps: `<scene>-<rung>-flip.png` (magma, with its colour bar).\n";
     for (const NamedScene& named : scenes) {
         md << "\n## " << named.name << "\n\n"
-           << "| rung | median ms | interval ms | speed-up | PSNR dB | max error | mean FLIP | "
-              "FLIP vs 4x4 | reference | note |\n|---|---:|---:|---:|---:|---:|---:|---:|---|---|"
-              "\n";
+           << "| rung | triangles | median ms | interval ms | speed-up | PSNR dB | max error | "
+              "mean FLIP | FLIP vs 4x4 | reference | note |\n"
+              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n";
         for (const Result& r : results) {
             if (r.scene != named.name) continue;
             const std::string psnr =
@@ -337,11 +340,12 @@ std::string report_markdown(const app::AccuracyCommand& c, const Timing& timing,
             if (!r.ladder.withinNoiseOf.empty())
                 note += (note.empty() ? "" : "; ") + std::string("within noise of ") +
                         r.ladder.withinNoiseOf;
-            md << "| " << r.ladder.name << " | " << app::fixed(r.ladder.medianMs, 2) << " | "
-               << app::fixed(r.ladder.p25Ms, 2) << "-" << app::fixed(r.ladder.p75Ms, 2) << " | "
-               << app::fixed(r.speedUp.median, 2) << "x (" << app::fixed(r.speedUp.p25, 2) << "-"
-               << app::fixed(r.speedUp.p75, 2) << ") | " << psnr << " | "
-               << app::fixed(r.error.maxAbsError, 4) << " | " << app::fixed(r.flipMean, 5) << " | "
+            md << "| " << r.ladder.name << " | " << r.triangles << " | "
+               << app::fixed(r.ladder.medianMs, 2) << " | " << app::fixed(r.ladder.p25Ms, 2) << "-"
+               << app::fixed(r.ladder.p75Ms, 2) << " | " << app::fixed(r.speedUp.median, 2) << "x ("
+               << app::fixed(r.speedUp.p25, 2) << "-" << app::fixed(r.speedUp.p75, 2) << ") | "
+               << psnr << " | " << app::fixed(r.error.maxAbsError, 4) << " | "
+               << app::fixed(r.flipMean, 5) << " | "
                << (r.ladder.error < 0 ? "-" : app::fixed(r.ladder.error, 5)) << " | " << r.reference
                << " | " << note << " |\n";
         }

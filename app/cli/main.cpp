@@ -112,10 +112,11 @@ class SceneOptions {
             scene.camera.target = {0.0f, 0.0f, 0.0f};
             scene.camera.fovYDegrees = 45.0f;
         }
-        // The share of the triangles drawn: --lod's, else the last preset's.
-        float share = 1.0f;
+        // The share of the triangles drawn: --lod's, else the last preset's at this size.
+        const stone::QualityPreset* preset = nullptr;
         for (const Edit* e : edits)
-            if (e->meshShare) share = *e->meshShare;
+            if (e->preset) preset = e->preset;
+        const float share = preset ? app::preset_share(*preset, scene.mesh, d.settings) : 1.0f;
         scene.mesh = app::mesh_at_share(scene.mesh, lod_.value_or(share));
         for (const Edit* e : edits)
             if (e->scene) e->scene(scene);
@@ -128,7 +129,7 @@ class SceneOptions {
     struct Edit {
         SettingEdit settings;
         SceneEdit scene;
-        std::optional<float> meshShare = std::nullopt;  // a preset's
+        const stone::QualityPreset* preset = nullptr;  // for its share of the mesh
     };
 
     // An option whose text becomes an edit (parse throws CLI::ValidationError on a bad value).
@@ -190,8 +191,7 @@ class SceneOptions {
                                      stone::Scene ignored;
                                      stone::apply_quality_preset(*p, ignored, s);
                                  },
-                                 [p](stone::Scene& scene) { scene.shading = p->shading; },
-                                 p->meshShare};
+                                 [p](stone::Scene& scene) { scene.shading = p->shading; }, p};
                  });
         add_edit(command, "--subpixel-bits", "4|8",
                  "vertex snapping grid (default 8: 16.8 fixed point)", [=](const auto& t) {

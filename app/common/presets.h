@@ -19,10 +19,18 @@ inline std::shared_ptr<const stone::Mesh> mesh_at_share(std::shared_ptr<const st
     return std::make_shared<const stone::Mesh>(stone::decimate_mesh(*mesh, share));
 }
 
+// The preset's share of `mesh` in an image of the settings' size (stone::preset_mesh_share).
+inline float preset_share(const stone::QualityPreset& preset,
+                          const std::shared_ptr<const stone::Mesh>& mesh,
+                          const stone::RenderSettings& settings) {
+    return stone::preset_mesh_share(preset, mesh ? mesh->triangle_count() : 0, settings.width,
+                                    settings.height);
+}
+
 inline void apply_preset(const stone::QualityPreset& preset, stone::Scene& scene,
                          stone::RenderSettings& settings) {
     stone::apply_quality_preset(preset, scene, settings);
-    scene.mesh = mesh_at_share(scene.mesh, preset.meshShare);
+    scene.mesh = mesh_at_share(scene.mesh, preset_share(preset, scene.mesh, settings));
 }
 
 // Decimated copies of one mesh, kept while it is the one asked for (the lab draws them frame

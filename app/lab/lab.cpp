@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "inspection_json.h"
+#include "presets.h"
 #include "stone/assets/file_io.h"
 #include "stone/assets/image_io.h"
 #include "stone/assets/scene_io.h"
@@ -372,7 +373,7 @@ float Lab::apply_side(const CompareSide& side, stone::Scene& scene,
     float share = meshShare_;
     if (side.preset >= 0 && side.preset < int(presets.size())) {
         stone::apply_quality_preset(presets[std::size_t(side.preset)], scene, settings);
-        share = presets[std::size_t(side.preset)].meshShare;
+        share = app::preset_share(presets[std::size_t(side.preset)], scene.mesh, settings);
     }
     scene.shading = side.model;
     return share;

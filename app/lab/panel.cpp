@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "lab.h"
+#include "presets.h"
 #include "stone/assets/scene_io.h"
 #include "stone/measure/accuracy.h"
 #include "stone/measure/quality.h"
@@ -672,7 +673,7 @@ bool Lab::panel_accuracy() {
     for (const stone::QualityPreset& p : presets) {
         if (ImGui::Button(p.name)) {
             stone::apply_quality_preset(p, scene_, settings_);
-            meshShare_ = p.meshShare;
+            meshShare_ = app::preset_share(p, scene_.mesh, settings_);
             changed = true;
         }
         remember(std::string("preset_") + p.name);
@@ -715,7 +716,8 @@ bool Lab::panel_accuracy() {
     remember("mesh_share");
     tip("Level of detail: the mesh decimated (OpenMesh's quadric decimater, along UV and normal "
         "seams too; corners where seams meet and open edges stay) to this share of its triangles, "
-        "the vertex and setup work with it. The fast preset draws a quarter.");
+        "the vertex and setup work with it. The fast preset draws a quarter, or an eighth or a "
+        "sixteenth where a quarter would leave under 4 of the pixels it draws a triangle.");
     if (accuracyJob_.running()) {
         ImGui::TextDisabled("measuring against the reference...");
     } else if (ImGui::Button("measure against the reference")) {

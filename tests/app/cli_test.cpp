@@ -334,14 +334,17 @@ TEST(Cli, BenchSphereHasTheAskedTriangleCount) {
     const auto triangles = nlohmann::json::parse(r.out)["triangles"].get<double>();
     EXPECT_NEAR(triangles, 20000.0, 1000.0);
     EXPECT_EQ(run("bench --sphere 3").status, 2);
-    // The fast preset draws a quarter of the triangles (decimated), unless --lod says otherwise.
+    // The fast preset draws a quarter of the triangles (decimated) where that leaves at least 4
+    // drawn pixels a triangle (here 640x360 of them), a sixteenth at the most in a small image
+    // (80x45), unless --lod says otherwise.
     const auto triangles_of = [](const std::string& options) {
         const CliResult b =
             run("bench --sphere 20000 --size 160x90 --frames 1 --warmup 0 --json " + options);
         EXPECT_EQ(b.status, 0) << options << ": " << b.err;
         return nlohmann::json::parse(b.out)["triangles"].get<double>();
     };
-    EXPECT_NEAR(triangles_of("--preset fast"), 5000.0, 500.0);
+    EXPECT_NEAR(triangles_of("--preset fast --size 1280x720"), 5000.0, 500.0);
+    EXPECT_NEAR(triangles_of("--preset fast"), 1250.0, 150.0);
     EXPECT_NEAR(triangles_of("--preset fast --lod 1"), triangles, 1.0);
     EXPECT_NEAR(triangles_of("--lod 0.5 --preset fast"), 10000.0, 1000.0);
 }
@@ -484,7 +487,7 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
     int exact = 0;
     for (const nlohmann::json& rung : j["rungs"]) {
         for (const char* key : {"name", "median_ms", "p25_ms", "p75_ms", "psnr_db", "max_abs_error",
-                                "flip_mean", "within_noise_of"})
+                                "flip_mean", "within_noise_of", "triangles"})
             EXPECT_TRUE(rung.contains(key)) << key;
         // The interval holds the median.
         EXPECT_LE(rung["p25_ms"].get<double>(), rung["median_ms"].get<double>());
@@ -530,6 +533,18 @@ TEST(Cli, AccuracyWritesTheTablePlotsAndHeatmaps) {
     }
     for (const char* scene : {"stone-circle", "sphere-close-light", "textured-model"})
         EXPECT_EQ(stone::load_texture(dir.file(std::string(scene) + "-pareto.png")).width, 720);
+    // The triangles each rung drew: fast the mesh decimated to a quarter (as far as its seams let
+    // it), or a sixteenth for the 80k sphere, whose quarter would be under a pixel each in fast's
+    // 64x36.
+    const auto triangles = [&](const char* scene, const char* name) {
+        return find(nlohmann::json{{"scene", scene}}, name)["triangles"].get<double>();
+    };
+    for (const char* scene : {"stone-circle", "textured-model"}) {
+        EXPECT_LT(triangles(scene, "fast"), triangles(scene, "balanced")) << scene;
+        EXPECT_EQ(triangles(scene, "fast"), triangles(scene, "lod-25%")) << scene;
+    }
+    EXPECT_NEAR(triangles("sphere-close-light", "fast"),
+                triangles("sphere-close-light", "balanced") / 16.0, 1000.0);
     const std::string md = stone::test::read_file(dir.file("accuracy.md"));
     EXPECT_NE(md.find("| gouraud |"), std::string::npos);
     EXPECT_NE(md.find("| scale-25% |"), std::string::npos);

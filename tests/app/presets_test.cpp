@@ -29,6 +29,37 @@ TEST(Presets, FastDrawsAQuarterOfTheTrianglesAndBalancedAll) {
     EXPECT_LT(stone::find_quality_preset("fast")->meshShare, 1.0f);
 }
 
+// Fast draws fewer triangles where a quarter of them would be under 4 drawn pixels each: its
+// image is drawn at half the size on each axis, so 1280x720 draws 230400 pixels.
+TEST(Presets, FastHalvesItsShareWhereTrianglesWouldBeUnderFourPixels) {
+    const stone::QualityPreset& fast = *stone::find_quality_preset("fast");
+    const stone::QualityPreset& balanced = *stone::find_quality_preset("balanced");
+    const stone::QualityPreset& exact = *stone::find_quality_preset("exact");
+    EXPECT_EQ(stone::preset_mesh_share(fast, 230400, 1280, 720), 0.25f);  // 4 pixels each
+    EXPECT_EQ(stone::preset_mesh_share(fast, 230404, 1280, 720), 0.125f);
+    EXPECT_EQ(stone::preset_mesh_share(fast, 460800, 1280, 720), 0.125f);
+    EXPECT_EQ(stone::preset_mesh_share(fast, 460804, 1280, 720), 0.0625f);
+    EXPECT_EQ(stone::preset_mesh_share(fast, 100000000, 1280, 720), 0.0625f);  // at most twice
+    EXPECT_EQ(stone::preset_mesh_share(fast, 80000, 640, 360), 0.125f);  // the accuracy sphere
+    EXPECT_EQ(stone::preset_mesh_share(fast, 1132, 640, 360), 0.25f);    // the built-in circle
+    EXPECT_EQ(stone::preset_mesh_share(fast, 0, 0, 0), 0.25f);
+    for (std::size_t triangles : {std::size_t(0), std::size_t(100000000)}) {
+        EXPECT_EQ(stone::preset_mesh_share(balanced, triangles, 16, 16), 1.0f);
+        EXPECT_EQ(stone::preset_mesh_share(exact, triangles, 16, 16), 1.0f);
+    }
+
+    // The front ends pass the mesh and the image size.
+    const auto sphere = std::make_shared<const stone::Mesh>(stone::make_uv_sphere(8000));
+    stone::Scene scene;
+    scene.mesh = sphere;
+    stone::RenderSettings settings;
+    settings.width = 200;  // 100x50 drawn: 5000 pixels, 4 for each of 1250 triangles
+    settings.height = 100;
+    app::apply_preset(fast, scene, settings);
+    EXPECT_NEAR(double(scene.mesh->triangle_count()), 0.125 * double(sphere->triangle_count()),
+                0.02 * double(sphere->triangle_count()));
+}
+
 // The lab's cache: one decimation per mesh and share, dropped when the mesh changes.
 TEST(Presets, MeshSharesKeepsOneCopyPerShareOfTheMeshAskedFor) {
     app::MeshShares shares;
