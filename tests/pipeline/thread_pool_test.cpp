@@ -96,7 +96,9 @@ TEST(ThreadPool, WokenWorkersStayOffTheCallersCpu) {
     if (CPU_COUNT(&allowed) < 2) GTEST_SKIP() << "one CPU";
     ThreadPool pool(2);
     int checked = 0, apart = 0;
-    for (int loop = 0; loop < 10; ++loop) {
+    // Items of 2 ms: a worker woken late (under TSan, on a busy host: over 0.5 ms in half the
+    // loops of one CI run) still finds its item there rather than taken by the caller.
+    for (int loop = 0; loop < 20; ++loop) {
         std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the worker asleep
         const int callerCpu = sched_getcpu();
         std::atomic<int> workerCpuAllowed{-1};
@@ -106,15 +108,15 @@ TEST(ThreadPool, WokenWorkersStayOffTheCallersCpu) {
                 if (sched_getaffinity(0, sizeof mine, &mine) == 0)
                     workerCpuAllowed = CPU_ISSET(callerCpu, &mine) ? 1 : 0;
             }
-            std::this_thread::sleep_for(std::chrono::microseconds(500));
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
         });
         if (workerCpuAllowed.load() < 0) continue;  // the caller ran both items
         ++checked;
         apart += workerCpuAllowed.load() == 0;
     }
-    ASSERT_GT(checked, 5);
-    // Most loops: the caller may move to another CPU between its look and the pool's.
-    EXPECT_GE(apart, checked - 2);
+    ASSERT_GT(checked, 10);
+    // Four loops in five: the caller may move to another CPU between its look and the pool's.
+    EXPECT_GE(apart * 5, checked * 4) << apart << " of " << checked;
 }
 #endif
 
