@@ -31,10 +31,10 @@ struct QualityPreset {
 };
 
 // fast:     Gouraud, nearest texels, 4 subpixel bits, 1 sample, half the pixels on each axis
-//           (render scale 0.5), a quarter of the triangles (an eighth or a sixteenth for a mesh
-//           that has more than one for every 4 pixels drawn). Not fast maths (its wider highlight
-//           was most of the error on a glossy surface, and Gouraud lights vertices, so it saved
-//           nothing there) nor affine interpolation (a quarter of the error on the built-in
+//           (render scale 0.5), a quarter of the triangles (an eighth or a sixteenth where a
+//           quarter would leave under 4 drawn pixels a triangle). Not fast maths (its wider
+//           highlight was most of the error on a glossy surface, and Gouraud lights vertices, so it
+//           saved nothing there) nor affine interpolation (a quarter of the error on the built-in
 //           circle's ground, at no measurable cost at this pixel count)
 // balanced: Phong, bilinear, perspective-correct, 8 subpixel bits, 1 sample
 // exact:    balanced with 4x4 supersampling
