@@ -96,8 +96,8 @@ TEST(ThreadPool, WokenWorkersStayOffTheCallersCpu) {
     if (CPU_COUNT(&allowed) < 2) GTEST_SKIP() << "one CPU";
     ThreadPool pool(2);
     int checked = 0, apart = 0;
-    // Items of 2 ms: a worker woken late (under TSan, on a busy host: over 0.5 ms in half the
-    // loops of one CI run) still finds its item there rather than taken by the caller.
+    // Items long enough that a worker woken late (under TSan, on a busy host) still finds its
+    // item there rather than taken by the caller.
     for (int loop = 0; loop < 20; ++loop) {
         std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the worker asleep
         const int callerCpu = sched_getcpu();
