@@ -167,15 +167,16 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
 
     // Blocks of kLanes rows of one group. Hierarchical rejection: a block is skipped when one edge
     // is negative at all four of its corner pixels (edge functions are linear, so then it is
-    // negative on the whole block). Bounds inside one block skip the test: the scan finds the
-    // same pixels, and the test seldom rejects the one block of a triangle's bounds.
+    // negative on the whole block). Bounds of one block row and at most two groups skip the test:
+    // the scan finds the same pixels, and for bounds that small the test seldom rejects a block
+    // and costs about what scanning the block does.
     auto outside = [](std::int64_t e00, const Edge& e, int w, int h) {
         const std::int64_t e10 = e00 + e.stepX * w, e01 = e00 + e.stepY * h;
         const std::int64_t e11 = e10 + e.stepY * h;
         return std::max(std::max(e00, e10), std::max(e01, e11)) + e.bias < 0;
     };
     constexpr int kBlock = kLanes;
-    const bool oneBlock = y1 - y0 < kBlock && x1 < firstGroup + kLanes;
+    const bool fewBlocks = y1 - y0 < kBlock && x1 < firstGroup + 2 * kLanes;
     // Each lane width its own loop: the compiler hoists a path's set-up out of the loops, and
     // with one loop for both every triangle paid for the other path's too.
     const auto blocks = [&]<bool Narrow>() {
@@ -189,9 +190,9 @@ void rasterize_triangle(const RasterTriangle& t, std::int32_t id, int x0, int y0
                 const std::int64_t r1 = row1 + dx * e1.stepX + dy * e1.stepY;
                 const std::int64_t r2 = row2 + dx * e2.stepX + dy * e2.stepY;
                 const int skip = bx0 - gx, w = bx1 - bx0, h = by1 - by;
-                if (!oneBlock && (outside(r0 + skip * e0.stepX, e0, w, h) ||
-                                  outside(r1 + skip * e1.stepX, e1, w, h) ||
-                                  outside(r2 + skip * e2.stepX, e2, w, h)))
+                if (!fewBlocks && (outside(r0 + skip * e0.stepX, e0, w, h) ||
+                                   outside(r1 + skip * e1.stepX, e1, w, h) ||
+                                   outside(r2 + skip * e2.stepX, e2, w, h)))
                     continue;
                 const LaneInts columns = (laneIndex >= skip) & (laneIndex <= bx1 - gx);
                 triangle.template scan<Narrow>(gx, by, by1, columns, r0, r1, r2);
