@@ -314,6 +314,41 @@ TEST(ThreadChoice, TheFirstFrameOfABurstIsNotCounted) {
     EXPECT_GE(steadyAlone, 200 - int(ThreadChoice::kTryEvery) - 3 * int(ThreadChoice::kTryFrames));
 }
 
+// In bursts, a try that falls due waits for the next burst's first frame: a try inside a burst
+// had two of its frames pay for the switch to the other way's caches and back, where a caller
+// times them (the accuracy tool times the last frames of its bursts). The tries still come, as
+// far apart as in a stream without pauses or further, and where frames stop coming in bursts
+// they fall due in the stream again.
+TEST(ThreadChoice, InBurstsATryStartsWithABurst) {
+    constexpr int kBurst = 23, kBursts = 120;
+    ThreadChoice choice;
+    std::vector<bool> way;
+    for (int f = 0; f < kBurst * kBursts; ++f) {
+        const bool first = f % kBurst == 0;
+        const bool a = choice.alone(first && f > 0 ? 30.0 : 0.01);
+        way.push_back(a);
+        choice.record(first ? 0.15 : a ? 0.075 : 0.06);
+    }
+    const Runs r = runs_against(way, false, kBurst);
+    ASSERT_GE(r.starts.size(), 4u);
+    for (std::size_t k = 0; k < r.starts.size(); ++k) {
+        EXPECT_EQ(r.starts[k] % kBurst, 0) << "try " << k << " at frame " << r.starts[k];
+        EXPECT_EQ(r.lengths[k], int(ThreadChoice::kTryFrames));
+        if (k > 0) {
+            EXPECT_GE(r.starts[k] - r.starts[k - 1], int(ThreadChoice::kTryEvery));
+        }
+    }
+    // The bursts stop: a stream without pauses from here on tries again within kMostTryEvery
+    // frames of the last burst and the next due try.
+    const int streamFrom = int(way.size());
+    for (int f = 0; f < 3 * int(ThreadChoice::kMostTryEvery); ++f) {
+        const bool a = choice.alone(0.01);
+        way.push_back(a);
+        choice.record(a ? 0.075 : 0.06);
+    }
+    EXPECT_FALSE(runs_against(way, false, streamFrom).starts.empty());
+}
+
 // A slow frame now and then on the faster way (the second frame of a burst, a hiccup of the
 // host's) does not move the choice: a way's time is the median of its last frames. Averaged, one
 // frame at five times the pool's usual had the accuracy tool's fast textured-model rung drawn

@@ -253,7 +253,15 @@ bool ThreadChoice::alone(double gapMs) {
     const bool shortFrames = poolMs > 0.0 && poolMs < kShortMs;
     const bool chosen = shortFrames && aloneMs > 0.0 && aloneMs < kAloneShare * poolMs;
     bool alone = chosen;
+    const bool burst = frame_ > 0 && gapMs > std::max(kBurstGapMs, kBurstGapShare * gapMs_);
+    gapMs_ = frame_ > 0 ? 0.5 * (gapMs_ + gapMs) : gapMs;
+    if (burst) {
+        lastBurst_ = frame_;
+        sawBurst_ = true;
+    }
+    const bool inBursts = sawBurst_ && frame_ - lastBurst_ <= kMostTryEvery;
     if (shortFrames) {
+        if (short_ == nextTry_ && inBursts && !burst) ++nextTry_;  // due: waits for a burst
         // Tried alone as soon as frames are short, then from time to time the way not taken,
         // counted in short frames: a try that kept the way puts the next twice as far off, one
         // that changed it kTryEvery off.
@@ -269,8 +277,6 @@ bool ThreadChoice::alone(double gapMs) {
             alone = !triedFrom_;
         ++short_;
     }
-    const bool burst = frame_ > 0 && gapMs > std::max(kBurstGapMs, kBurstGapShare * gapMs_);
-    gapMs_ = frame_ > 0 ? 0.5 * (gapMs_ + gapMs) : gapMs;
     switched_ = frame_ < 2 || alone != alone_ || burst;
     ++frame_;
     alone_ = alone;

@@ -108,7 +108,12 @@ class ThreadPool {
 // first frame of a burst (after a pause over kBurstGapShare times the recent pauses, and over
 // kBurstGapMs) pays for waking the pool's threads and refilling its caches, which a way's frames
 // inside the burst do not: it is not counted either (counted, it had that rung drawn alone for
-// most of a burst at 0.073-0.14 ms a frame, against 0.061-0.065 ms on the pool).
+// most of a burst at 0.073-0.14 ms a frame, against 0.061-0.065 ms on the pool). So where frames
+// come in bursts (one within the last kMostTryEvery frames), a try that falls due waits for the
+// next burst's first frame, which pays for a cold start whichever way draws it: a try in the
+// middle of a burst cost two of its frames the switch to the other way's caches and back, and
+// the accuracy tool, which times the last frames of its bursts, timed rounds of a short rung on
+// them.
 class ThreadChoice {
   public:
     static constexpr double kShortMs = 0.2;
@@ -141,7 +146,9 @@ class ThreadChoice {
     std::uint64_t frame_ = 0;
     std::uint64_t short_ = 0;             // short frames so far
     std::uint64_t tryEvery_ = kTryEvery;  // short frames from the start of the last try to the next
-    std::uint64_t nextTry_ = kTryEvery;   // the short frame the next try starts on
+    std::uint64_t nextTry_ = kTryEvery;   // the short frame the next try starts on (or after)
+    std::uint64_t lastBurst_ = 0;         // the frame the last burst began on
+    bool sawBurst_ = false;               // lastBurst_ is set
     bool triedFrom_ = false;              // the way chosen when the current try began
     bool alone_ = false;                  // the way of the frame being drawn
     // It is one of the first two frames, the first after a change, or the first of a burst.
