@@ -255,11 +255,8 @@ bool ThreadChoice::alone(double gapMs) {
     bool alone = chosen;
     const bool burst = frame_ > 0 && gapMs > std::max(kBurstGapMs, kBurstGapShare * gapMs_);
     gapMs_ = frame_ > 0 ? 0.5 * (gapMs_ + gapMs) : gapMs;
-    if (burst) {
-        lastBurst_ = frame_;
-        sawBurst_ = true;
-    }
-    const bool inBursts = sawBurst_ && frame_ - lastBurst_ <= kMostTryEvery;
+    if (burst) lastBurst_ = frame_;
+    const bool inBursts = lastBurst_ > 0 && frame_ - lastBurst_ <= kMostTryEvery;
     if (shortFrames) {
         if (short_ == nextTry_ && inBursts && !burst) ++nextTry_;  // due: waits for a burst
         // Tried alone as soon as frames are short, then from time to time the way not taken,

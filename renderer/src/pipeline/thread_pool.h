@@ -147,8 +147,7 @@ class ThreadChoice {
     std::uint64_t short_ = 0;             // short frames so far
     std::uint64_t tryEvery_ = kTryEvery;  // short frames from the start of the last try to the next
     std::uint64_t nextTry_ = kTryEvery;   // the short frame the next try starts on (or after)
-    std::uint64_t lastBurst_ = 0;         // the frame the last burst began on
-    bool sawBurst_ = false;               // lastBurst_ is set
+    std::uint64_t lastBurst_ = 0;         // the frame the last burst began on (0: none yet)
     bool triedFrom_ = false;              // the way chosen when the current try began
     bool alone_ = false;                  // the way of the frame being drawn
     // It is one of the first two frames, the first after a change, or the first of a burst.
