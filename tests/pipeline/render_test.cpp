@@ -579,8 +579,11 @@ TEST(Resolve, DoublingFollowsTheBilinearRule) {
                     for (int c = 0; c < 4; ++c)
                         from.rgba[4 * (std::size_t(y) * w + x) + c] =
                             from.rgba[4 * (std::size_t(y / 2 * 2) * w + x / 23 * 23) + c];
+        // In two bands, the first ending between the two output rows that lie between source
+        // rows 0 and 1 (which the upscale draws in one pass where a band holds both).
         Image8 to{2 * w, 2 * h, std::vector<std::uint8_t>(16 * std::size_t(w) * h)};
-        upscale_bilinear(from, to, 0, to.height);
+        upscale_bilinear(from, to, 0, 2);
+        upscale_bilinear(from, to, 2, to.height);
         const auto tap = [](int o, int size, int& a, int& b) {
             const double p = (o + 0.5) / 2.0 - 0.5;
             a = std::clamp(int(std::floor(p)), 0, size - 1);

@@ -346,12 +346,25 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
     // which is the rounded-up mean of the nearer value and the rounded-down mean of the two. The
     // rounded-down mean is the complement of the rounded-up mean of the complements, so this loop
     // is two rounded-up means a byte, which the vectoriser turns into pavgb.
-    const auto quarter_bytes = [](const std::uint8_t* nearer, const std::uint8_t* farther,
-                                  std::uint8_t* out, std::size_t bytes) {
-        const auto mean_up = [](unsigned a, unsigned b) { return std::uint8_t((a + b + 1u) >> 1); };
+    const auto mean_up = [](unsigned a, unsigned b) { return std::uint8_t((a + b + 1u) >> 1); };
+    const auto mean_down = [&](std::uint8_t a, std::uint8_t b) {
+        return std::uint8_t(~mean_up(std::uint8_t(~a), std::uint8_t(~b)));
+    };
+    const auto quarter_bytes = [&](const std::uint8_t* nearer, const std::uint8_t* farther,
+                                   std::uint8_t* out, std::size_t bytes) {
         for (std::size_t i = 0; i < bytes; ++i)
-            out[i] = mean_up(nearer[i], std::uint8_t(~mean_up(std::uint8_t(~nearer[i]),
-                                                              std::uint8_t(~farther[i]))));
+            out[i] = mean_up(nearer[i], mean_down(nearer[i], farther[i]));
+    };
+    // Both outputs between two pixels at once, a quarter of the way from each to the other: the
+    // rounded-down mean is the same for the two.
+    const auto quarter_bytes_both = [&](const std::uint8_t* p, const std::uint8_t* q,
+                                        std::uint8_t* nearP, std::uint8_t* nearQ,
+                                        std::size_t bytes) {
+        for (std::size_t i = 0; i < bytes; ++i) {
+            const std::uint8_t mean = mean_down(p[i], q[i]);
+            nearP[i] = mean_up(p[i], mean);
+            nearQ[i] = mean_up(q[i], mean);
+        }
     };
     // The same blend for one pixel, in the 16-bit halves of `blend` (the row ends, where the loop
     // above costs more to set up than it saves).
@@ -512,6 +525,9 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
             std::memcpy(out + 4 * x, &v, 4);
         }
     };
+    const auto output_row = [&](int y) {
+        return &to.rgba[4 * std::size_t(y) * std::size_t(to.width)];
+    };
     for (int y = y0; y < y1; ++y) {
         const Tap row = tap_of_row(y);
         int left, right;
@@ -520,23 +536,35 @@ STONE_PACKET_CLONES void upscale_bilinear(const Image8& from, Image8& to, int y0
         row_across(row.a, row.a & 1);
         row_across(row.b, row.b & 1);
         const std::uint32_t w = std::uint32_t(row.weight);
-        std::uint8_t* out = &to.rgba[4 * std::size_t(y) * std::size_t(to.width)];
-        // Columns [x0, x1) from source column `x`'s words in the two rows, blended by the rule
-        // (which doubling's byte means below follow).
-        const auto fill = [&](int x, int x0, int x1) {
+        std::uint8_t* out = output_row(y);
+        // Columns [x0, x1) of an output row from source column `x`'s words in the two rows,
+        // blended by weight `weight` (the rule that doubling's byte means below follow).
+        const auto fill = [&](std::uint8_t* dest, std::uint32_t weight, int x, int x0, int x1) {
             if (x0 >= x1) return;
             const std::size_t rowBytes = 4 * std::size_t(from.width);
             std::uint32_t t, b;
             std::memcpy(&t, &from.rgba[std::size_t(row.a) * rowBytes + 4 * std::size_t(x)], 4);
             std::memcpy(&b, &from.rgba[std::size_t(row.b) * rowBytes + 4 * std::size_t(x)], 4);
-            fill_words(reinterpret_cast<std::uint32_t*>(out) + x0, x1 - x0, blend(t, b, w));
+            fill_words(reinterpret_cast<std::uint32_t*>(dest) + x0, x1 - x0, blend(t, b, weight));
         };
-        fill(0, 0, left);
-        fill(from.width - 1, right, to.width);
+        const auto ends = [&](std::uint8_t* dest, std::uint32_t weight) {
+            fill(dest, weight, 0, 0, left);
+            fill(dest, weight, from.width - 1, right, to.width);
+        };
+        ends(out, w);
         // Bytes [first, last) between the rows interpolated across.
         const std::size_t first = 4 * std::size_t(left), last = 4 * std::size_t(right);
         const std::uint8_t* top = across[row.a & 1].data();
         const std::uint8_t* bottom = across[row.b & 1].data();
+        if (doublingDown && w == 64 && y + 1 < y1) {
+            // Output rows 2k + 1 and 2k + 2 lie between source rows k and k + 1, a quarter of
+            // the way from each: the one below (weight 192) in the same pass.
+            std::uint8_t* below = output_row(++y);
+            ends(below, 192u);
+            quarter_bytes_both(top + first, bottom + first, out + first, below + first,
+                               last - first);
+            continue;
+        }
         if (doublingDown) {
             // The weight is 0 (the first row), 64 (the nearer row on top) or 192 (at the
             // bottom).
