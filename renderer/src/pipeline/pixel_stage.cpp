@@ -455,17 +455,24 @@ STONE_PACKET_CLONES std::uint64_t shade_tile_as(const FrameUniforms& u, TileVisi
             if (!covered) continue;  // nothing drawn here
             // One batch per material in the group (one batch when there is one material, or one
             // triangle under every covered lane).
-            const auto material_of = [&](int lane) {
-                return tile.triangles[std::size_t(g.triangle[lane])]->material;
-            };
+            const LaneInts in = lanes_of(covered);
+            const std::int32_t lead = g.triangle[__builtin_ctz(covered)];
             const bool oneMaterial =
-                u.materials.size() == 1 ||
-                !any_lane(lanes_of(covered) & (g.triangle != g.triangle[__builtin_ctz(covered)]));
+                u.materials.size() == 1 || !any_lane(in & (g.triangle != lead));
+            // Else each covered lane's (the others' the first covered lane's), for a mask per
+            // material.
+            LaneInts laneMaterial{};
+            if (!oneMaterial) {
+                const LaneInts id = in ? g.triangle : LaneInts{} + lead;
+                for (int i = 0; i < kLanes; ++i)
+                    laneMaterial[i] = std::int32_t(tile.triangles[std::size_t(id[i])]->material);
+            }
             while (covered) {
-                const std::uint32_t material = material_of(__builtin_ctz(covered));
-                std::uint32_t mask = oneMaterial ? covered : 0;
-                for (int i = 0; i < kLanes && !oneMaterial; ++i)
-                    if ((covered & (1u << i)) && material_of(i) == material) mask |= 1u << i;
+                const std::uint32_t material =
+                    tile.triangles[std::size_t(g.triangle[__builtin_ctz(covered)])]->material;
+                const std::uint32_t mask =
+                    oneMaterial ? covered
+                                : covered & bits_of(laneMaterial == std::int32_t(material));
                 const int count = __builtin_popcount(mask);
                 shaded += std::uint64_t(count);
                 covered &= ~mask;
