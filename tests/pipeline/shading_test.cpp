@@ -8,6 +8,7 @@
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+#include <limits>
 #include <set>
 
 #include "pipeline/shading_packet.h"
@@ -97,6 +98,11 @@ TEST(BlinnPhong, SingularPowersAndOppositeLight) {
     EXPECT_EQ(blinn_phong_specular(n, l, {0, 1, 0}, 0.0f), 1.0f);
     EXPECT_EQ(blinn_phong_specular(n, l, {0, 1, 0}, 1e6f), 0.0f);
     EXPECT_EQ(blinn_phong_specular(n, {0, -1, 0}, {0, 1, 0}, 1e6f), 1.0f);
+    // An infinite power is the largest (1e30): none off the normal, all on it; NaN is none.
+    const float inf = std::numeric_limits<float>::infinity();
+    EXPECT_EQ(blinn_phong_specular(n, l, {0, 1, 0}, inf), 0.0f);
+    EXPECT_EQ(blinn_phong_specular(n, {0, -1, 0}, {0, 1, 0}, inf), 1.0f);
+    EXPECT_EQ(blinn_phong_specular(n, l, {0, 1, 0}, std::numeric_limits<float>::quiet_NaN()), 1.0f);
     // Light travelling straight at the viewer: -L + V = 0, H falls back to N.
     const float opposite = blinn_phong_specular(n, {0, 1, 0}, {0, 1, 0}, 8.0f);
     EXPECT_TRUE(std::isfinite(opposite));

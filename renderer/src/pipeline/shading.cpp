@@ -119,7 +119,8 @@ struct Highlight {
         : powered(specularPower > 0.0f),
           fast(fastMath),
           whole(false),
-          power(std::fmin(specularPower, 1e30f)) {
+          // std::fmin's choice (NaN gives 1e30) without its call into libm, made every batch.
+          power(specularPower < 1e30f ? specularPower : 1e30f) {
         whole = power >= 1.0f && power <= 1024.0f && power == std::floor(power);
     }
 
