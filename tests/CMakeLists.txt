@@ -26,6 +26,7 @@ add_executable(renderer_tests
   pipeline/inspect_test.cpp
   measure/image_metrics_test.cpp
   measure/accuracy_test.cpp
+  measure/ladder_plot_test.cpp
 )
 target_include_directories(renderer_tests PRIVATE ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(renderer_tests PRIVATE

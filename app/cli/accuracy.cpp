@@ -322,7 +322,8 @@ std::string report_markdown(const app::AccuracyCommand& c, const Timing& timing,
           "supersampled reference, so aliasing counts. A rung is dominated when another is "
           "faster beyond both intervals and no less accurate; a more accurate rung within the "
           "intervals leaves it \"within noise\". Plots: `<scene>-pareto.png` (x: median ms, log "
-          "scale, with the intervals; y: FLIP vs 4x4; green = Pareto front, red = dominated). "
+          "scale, with the intervals; y: FLIP vs 4x4, log scale; green = Pareto front, red = "
+          "dominated). "
           "Heatmaps: `<scene>-<rung>-flip.png` (magma, with its colour bar).\n";
     for (const NamedScene& named : scenes) {
         md << "\n## " << named.name << "\n\n"

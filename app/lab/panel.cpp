@@ -751,7 +751,8 @@ bool Lab::panel_accuracy() {
                 ImGui::PushTextWrapPos(float(accuracyPlot_->width()));
                 ImGui::TextUnformatted(
                     "Time (log scale, bars: 25th-75th percentile of 7 interleaved rounds) against "
-                    "mean FLIP for the current settings and each preset, as stonelab-cli accuracy "
+                    "mean FLIP (log scale) for the current settings and each preset, as "
+                    "stonelab-cli accuracy "
                     "plots its ladder: green the Pareto front, red a setting another beats on "
                     "both beyond the timing noise.");
                 ImGui::PopTextWrapPos();

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
+#include <tuple>
+#include <utility>
 
 // stb_easy_font labels the plot; its unused helpers are static.
 #pragma GCC diagnostic push
@@ -89,84 +92,245 @@ void draw_text(Image8& im, float x, float y, const std::string& s, std::uint32_t
     }
 }
 
-Image8 ladder_plot(const std::vector<LadderPoint>& all, const std::string& errorAxis) {
-    constexpr int W = 720, H = 440, left = 44, right = 24, top = 24, bottom = 44;
-    Image8 im{W, H, std::vector<std::uint8_t>(std::size_t(W) * H * 4, 0)};
-    fill_rect(im, 0, 0, W - 1, H - 1, 0x101018);
+namespace {
+
+constexpr int kWidth = 720, kHeight = 440;
+constexpr int kLeft = 56, kRight = 16, kTop = 24, kBottom = 44;
+constexpr int kLabelHeight = 10;
+constexpr double kLeastMs = 1e-3;
+constexpr double kLeastError = 1e-6;  // the error axis' floor: an error of 0 is drawn there
+constexpr const char* kLegend = "green: Pareto front, red: dominated";
+
+struct Box {
+    int x0, y0, x1, y1;
+};
+
+bool overlap(const Box& a, const Box& b) {
+    return a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1;
+}
+
+// Whether the segment from (ax, ay) to (bx, by) passes through the box (sampled a pixel apart).
+bool crosses(const Box& b, double ax, double ay, double bx, double by) {
+    const int steps = int(std::max(std::fabs(bx - ax), std::fabs(by - ay))) + 1;
+    for (int i = 0; i <= steps; ++i) {
+        const double t = double(i) / steps;
+        const int x = int(std::lround(ax + (bx - ax) * t)),
+                  y = int(std::lround(ay + (by - ay) * t));
+        if (x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1) return true;
+    }
+    return false;
+}
+
+int text_width(const std::string& s) {
+    std::string copy = s;
+    return stb_easy_font_width(copy.data());
+}
+
+// log10 of [lo, hi] widened to whole quarters of a decade, at least `least` decades apart.
+std::pair<double, double> log_range(double lo, double hi, double least) {
+    const double a = std::floor(std::log10(lo) * 4.0) / 4.0;
+    return {a, std::max(a + least, std::ceil(std::log10(hi) * 4.0) / 4.0)};
+}
+
+// The values m * 10^k (m in `mantissas`) in [10^lo, 10^hi].
+std::vector<double> ticks(double lo, double hi, std::initializer_list<double> mantissas) {
+    std::vector<double> out;
+    for (int decade = int(std::floor(lo)); decade <= int(std::ceil(hi)); ++decade)
+        for (double m : mantissas) {
+            const double v = m * std::pow(10.0, decade);
+            if (std::log10(v) >= lo - 1e-9 && std::log10(v) <= hi + 1e-9) out.push_back(v);
+        }
+    return out;
+}
+
+// A tick's value with the decimals its decade needs (0.0005, 0.02, 2).
+std::string tick_label(double v) {
+    return fixed(v, std::max(0, -int(std::floor(std::log10(v) + 1e-9))));
+}
+
+// The plot's axes, logarithmic in time and in error.
+struct Axes {
+    double timeLo = 0, timeHi = 1, errorLo = 0, errorHi = 1;  // log10
+    double x(double ms) const {
+        return kLeft + (std::log10(std::max(ms, kLeastMs)) - timeLo) / (timeHi - timeLo) *
+                           (kWidth - kLeft - kRight);
+    }
+    double y(double error) const {
+        return kHeight - kBottom -
+               (std::log10(std::max(error, kLeastError)) - errorLo) / (errorHi - errorLo) *
+                   (kHeight - kTop - kBottom);
+    }
+};
+
+std::vector<const LadderPoint*> comparable_points(const std::vector<LadderPoint>& all) {
     std::vector<const LadderPoint*> rows;
     for (const LadderPoint& p : all)
         if (p.error >= 0) rows.push_back(&p);
-    if (rows.empty()) return im;
-    double lo = 1e30, hi = 1e-30, maxError = 1e-9;
+    return rows;
+}
+
+Axes axes_for(const std::vector<const LadderPoint*>& rows) {
+    double lo = 1e30, hi = kLeastMs, errorLo = 1e30, errorHi = kLeastError;
     for (const LadderPoint* r : rows) {
-        lo = std::min(lo, std::max(r->p25Ms, 1e-3));
+        lo = std::min(lo, std::max(r->p25Ms, kLeastMs));
         hi = std::max(hi, r->p75Ms);
-        maxError = std::max(maxError, r->error);
+        errorLo = std::min(errorLo, std::max(r->error, kLeastError));
+        errorHi = std::max(errorHi, r->error);
     }
-    const double logLo = std::floor(std::log10(lo) * 4.0) / 4.0;
-    const double logHi = std::max(logLo + 0.25, std::ceil(std::log10(hi) * 4.0) / 4.0);
-    maxError *= 1.1;
-    const auto px = [&](double ms) {
-        return left +
-               (std::log10(std::max(ms, 1e-3)) - logLo) / (logHi - logLo) * (W - left - right);
-    };
-    const auto py = [&](double e) { return H - bottom - e / maxError * (H - top - bottom); };
-    for (int decade = int(std::floor(logLo)); decade <= int(std::ceil(logHi)); ++decade)
-        for (double m : {1.0, 2.0, 5.0}) {
-            const double ms = m * std::pow(10.0, decade);
-            if (std::log10(ms) < logLo - 1e-9 || std::log10(ms) > logHi + 1e-9) continue;
-            line(im, px(ms), top, px(ms), H - bottom, 0x262633);
-            draw_text(im, float(px(ms)) - 8, H - bottom + 6, fixed(ms, ms < 1.0 ? 2 : 0), 0xA0A0A0);
-        }
-    for (int i = 1; i <= 10; ++i)
-        line(im, left, py(maxError * i / 10), W - right, py(maxError * i / 10), 0x262633);
-    line(im, left, H - bottom, W - right, H - bottom, 0xA0A0A0);
-    line(im, left, top, left, H - bottom, 0xA0A0A0);
-    draw_text(im, W / 2 - 150, H - bottom + 22,
-              "median frame time, ms (log scale; bars: 25th-75th percentile of rounds)", 0xC0C0C0);
-    draw_text(im, 4, 6, errorAxis + " (top of the axis: " + fixed(maxError, 4) + ")", 0xC0C0C0);
-    draw_text(im, W - 230, top + 6, "green: Pareto front, red: dominated", 0xC0C0C0);
+    Axes a;
+    std::tie(a.timeLo, a.timeHi) = log_range(lo, hi, 0.25);
+    // A little room above the largest error and below the least, so that no marker sits on the
+    // frame.
+    std::tie(a.errorLo, a.errorHi) = log_range(errorLo / 1.1, errorHi * 1.1, 0.5);
+    return a;
+}
+
+// The front's points, fastest first.
+std::vector<const LadderPoint*> front_of(const std::vector<const LadderPoint*>& rows) {
     std::vector<const LadderPoint*> front;
     for (const LadderPoint* r : rows)
         if (r->pareto) front.push_back(r);
     std::sort(front.begin(), front.end(),
               [](const LadderPoint* a, const LadderPoint* b) { return a->medianMs < b->medianMs; });
-    for (std::size_t i = 1; i < front.size(); ++i)
-        line(im, px(front[i - 1]->medianMs), py(front[i - 1]->error), px(front[i]->medianMs),
-             py(front[i]->error), 0x30C050);
-    struct Box {
-        int x0, y0, x1, y1;
-    };
-    std::vector<Box> placed;
-    const auto free = [&](const Box& b) {
-        for (const Box& o : placed)
-            if (b.x0 <= o.x1 && o.x0 <= b.x1 && b.y0 <= o.y1 && o.y0 <= b.y1) return false;
-        return b.x0 >= 0 && b.x1 < W && b.y0 >= 0 && b.y1 < H;
-    };
-    const auto color_of = [](const LadderPoint* r) -> std::uint32_t {
-        return r->pareto ? 0x40F060 : (r->dominatedBy.empty() ? 0xE0E0E0 : 0xF04040);
-    };
-    const auto point_of = [&](const LadderPoint* r) {
-        return std::pair{int(std::lround(px(r->medianMs))), int(std::lround(py(r->error)))};
-    };
+    return front;
+}
+
+Box legend_box() {
+    const int w = text_width(kLegend);
+    return {kWidth - kRight - 6 - w, kTop + 4, kWidth - kRight - 6, kTop + 4 + kLabelHeight};
+}
+
+std::uint32_t color_of(const LadderPoint& r) {
+    return r.pareto ? 0x40F060 : (r.dominatedBy.empty() ? 0xE0E0E0 : 0xF04040);
+}
+
+}  // namespace
+
+LadderLayout ladder_layout(const std::vector<LadderPoint>& all) {
+    LadderLayout layout{kLeft, kTop, kWidth - kRight, kHeight - kBottom, {}};
+    const std::vector<const LadderPoint*> rows = comparable_points(all);
+    if (rows.empty()) return layout;
+    const Axes axes = axes_for(rows);
+    const std::vector<const LadderPoint*> front = front_of(rows);
     for (const LadderPoint* r : rows) {
-        const std::uint32_t c = color_of(r);
-        const auto [x, y] = point_of(r);
-        line(im, px(r->p25Ms), y, px(r->p75Ms), y, c);
-        fill_rect(im, x - 3, y - 3, x + 3, y + 3, c);
-        placed.push_back({x - 3, y - 3, x + 3, y + 3});
+        LadderLabel l;
+        l.name = r->name;
+        l.x = int(std::lround(axes.x(r->medianMs)));
+        l.y = int(std::lround(axes.y(r->error)));
+        l.barX0 = int(std::lround(axes.x(r->p25Ms)));
+        l.barX1 = int(std::lround(axes.x(r->p75Ms)));
+        layout.labels.push_back(l);
     }
-    for (const LadderPoint* r : rows) {
-        const auto [x, y] = point_of(r);
-        const int w = stb_easy_font_width(const_cast<char*>(r->name.c_str()));
-        Box label{x + 6, y - 4, x + 6 + w, y + 5};
-        for (int step = 0; step < 24 && !free(label); ++step) {
-            const int dy = (step / 2 + 1) * 10 * (step % 2 ? -1 : 1);
-            label = step < 12 ? Box{x + 6, y - 4 + dy, x + 6 + w, y + 5 + dy}
-                              : Box{x - 6 - w, y - 4 + dy / 2, x - 6, y + 5 + dy / 2};
+    // What a label must not cover: the markers, the bars, the front's lines, the legend and
+    // the labels placed before it.
+    std::vector<Box> taken = {legend_box()};
+    for (const LadderLabel& l : layout.labels) {
+        taken.push_back({l.x - 3, l.y - 3, l.x + 3, l.y + 3});
+        taken.push_back({l.barX0, l.y - 1, l.barX1, l.y + 1});
+    }
+    const Box inside{layout.x0 + 2, layout.y0 + 2, layout.x1 - 2, layout.y1 - 2};
+    const auto conflicts = [&](const Box& b) {
+        int n = 0;
+        if (b.x0 < inside.x0 || b.x1 > inside.x1 || b.y0 < inside.y0 || b.y1 > inside.y1)
+            n += 1000;  // outside the frame: only where nothing else is
+        for (const Box& o : taken) n += overlap(b, o);
+        for (std::size_t i = 1; i < front.size(); ++i)
+            n += crosses(b, axes.x(front[i - 1]->medianMs), axes.y(front[i - 1]->error),
+                         axes.x(front[i]->medianMs), axes.y(front[i]->error));
+        return n;
+    };
+    for (LadderLabel& l : layout.labels) {
+        const int w = text_width(l.name), h = kLabelHeight;
+        // Beside the marker first (right, left, above, below, then the corners), then the same
+        // places further off, with a leader line.
+        Box best{};
+        int fewest = -1;
+        bool bestLeader = false;
+        for (int d : {0, 10, 20, 30, 45, 60, 80, 110}) {
+            const int right = l.x + 6 + d, left = l.x - 6 - w - d;
+            const int above = l.y - 6 - h - d, below = l.y + 6 + d, level = l.y - h / 2;
+            const int centre = l.x - w / 2;
+            for (const auto& [bx, by] : {std::pair{right, level},
+                                         {left, level},
+                                         {centre, above},
+                                         {centre, below},
+                                         {right, above},
+                                         {right, below},
+                                         {left, above},
+                                         {left, below}}) {
+                const Box b{bx, by, bx + w, by + h};
+                const int n = conflicts(b);
+                if (fewest < 0 || n < fewest) {
+                    best = b;
+                    fewest = n;
+                    bestLeader = d > 0;
+                }
+                if (n == 0) break;
+            }
+            if (fewest == 0) break;
         }
-        placed.push_back(label);
-        draw_text(im, float(label.x0), float(label.y0), r->name, color_of(r));
+        l.x0 = best.x0;
+        l.y0 = best.y0;
+        l.x1 = best.x1;
+        l.y1 = best.y1;
+        l.leader = bestLeader;
+        taken.push_back(best);
+    }
+    return layout;
+}
+
+Image8 ladder_plot(const std::vector<LadderPoint>& all, const std::string& errorAxis) {
+    Image8 im{kWidth, kHeight, std::vector<std::uint8_t>(std::size_t(kWidth) * kHeight * 4, 0)};
+    fill_rect(im, 0, 0, kWidth - 1, kHeight - 1, 0x101018);
+    const std::vector<const LadderPoint*> rows = comparable_points(all);
+    if (rows.empty()) return im;
+    const Axes axes = axes_for(rows);
+    const LadderLayout layout = ladder_layout(all);
+    for (double ms : ticks(axes.timeLo, axes.timeHi, {1.0, 2.0, 5.0})) {
+        line(im, axes.x(ms), layout.y0, axes.x(ms), layout.y1, 0x262633);
+        const std::string label = fixed(ms, ms < 1.0 ? 2 : 0);
+        draw_text(im, float(axes.x(ms)) - float(text_width(label)) / 2, float(layout.y1 + 6), label,
+                  0xA0A0A0);
+    }
+    // The error's grid at 1, 2 and 5 of each decade, or at every digit where that leaves fewer
+    // than two lines.
+    std::vector<double> errorTicks = ticks(axes.errorLo, axes.errorHi, {1.0, 2.0, 5.0});
+    if (errorTicks.size() < 2)
+        errorTicks =
+            ticks(axes.errorLo, axes.errorHi, {1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0});
+    for (double e : errorTicks) {
+        line(im, layout.x0, axes.y(e), layout.x1, axes.y(e), 0x262633);
+        const std::string label = tick_label(e);
+        draw_text(im, float(layout.x0 - 4 - text_width(label)), float(axes.y(e)) - 4, label,
+                  0xA0A0A0);
+    }
+    line(im, layout.x0, layout.y1, layout.x1, layout.y1, 0xA0A0A0);
+    line(im, layout.x0, layout.y0, layout.x0, layout.y1, 0xA0A0A0);
+    draw_text(im, kWidth / 2 - 150, float(layout.y1 + 22),
+              "median frame time, ms (log scale; bars: 25th-75th percentile of rounds)", 0xC0C0C0);
+    draw_text(im, 4, 6, errorAxis + " (log scale)", 0xC0C0C0);
+    const Box legend = legend_box();
+    draw_text(im, float(legend.x0), float(legend.y0), kLegend, 0xC0C0C0);
+    const std::vector<const LadderPoint*> front = front_of(rows);
+    for (std::size_t i = 1; i < front.size(); ++i)
+        line(im, axes.x(front[i - 1]->medianMs), axes.y(front[i - 1]->error),
+             axes.x(front[i]->medianMs), axes.y(front[i]->error), 0x30C050);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const LadderLabel& l = layout.labels[i];
+        if (!l.leader) continue;
+        // To the nearest point of the label's box.
+        const int tx = std::clamp(l.x, l.x0, l.x1), ty = std::clamp(l.y, l.y0, l.y1);
+        line(im, l.x, l.y, tx, ty, 0x606070);
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const LadderLabel& l = layout.labels[i];
+        const std::uint32_t c = color_of(*rows[i]);
+        line(im, l.barX0, l.y, l.barX1, l.y, c);
+        fill_rect(im, l.x - 3, l.y - 3, l.x + 3, l.y + 3, c);
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const LadderLabel& l = layout.labels[i];
+        draw_text(im, float(l.x0), float(l.y0), l.name, color_of(*rows[i]));
     }
     return im;
 }

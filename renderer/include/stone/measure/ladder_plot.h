@@ -34,10 +34,28 @@ void set_times(LadderPoint& point, const std::vector<double>& roundMs);
 // intervals leaves it "within noise" of that one. The rest make the Pareto front.
 void judge_ladder(std::vector<LadderPoint>& points);
 
-// 720x440: time on a logarithmic axis (grid at 1, 2 and 5 of each decade), error linear from 0;
-// each comparable point with its interval as a bar and its label beside it, moved until it
-// overlaps no other; the front joined in green, its points green, dominated ones red, the others
-// white. `errorAxis` names the error axis.
+// Where ladder_plot draws each comparable point (error >= 0) and its label, in pixels of the
+// 720x440 image: the marker's centre, its interval bar's ends, and the label's box (inclusive
+// corners), beside the marker, or further off with a leader line to it where every place beside
+// it was taken.
+struct LadderLabel {
+    std::string name;
+    int x = 0, y = 0;                    // the marker's centre
+    int barX0 = 0, barX1 = 0;            // the interval bar, on row y
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the label
+    bool leader = false;
+};
+struct LadderLayout {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // the plot's frame; every marker and label lies inside
+    std::vector<LadderLabel> labels;
+};
+LadderLayout ladder_layout(const std::vector<LadderPoint>& points);
+
+// 720x440: time and error on logarithmic axes (grids at 1, 2 and 5 of each decade, labelled);
+// each comparable point with its interval as a bar and its label placed to overlap no other
+// label, marker, bar or line of the front where there is room (ladder_layout); the front joined
+// in green, its points green, dominated ones red, the others white. `errorAxis` names the error
+// axis.
 Image8 ladder_plot(const std::vector<LadderPoint>& points, const std::string& errorAxis);
 
 // Text in 8-pixel-high strokes, top-left at (x, y); and filled rectangles (inclusive corners,
