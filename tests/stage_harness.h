@@ -48,7 +48,8 @@ inline StageResult run_stages(const std::vector<glm::vec4>& clipCorners, int w, 
     u.worldFromObject = glm::mat4(1.0f);
     u.worldNormalFromObject = glm::mat3(1.0f);
     u.cameraPosition = glm::vec3(0, 0, 5);
-    u.materials.push_back({glm::vec3(1.0f), nullptr, 0.0f, 1.0f, 0.0f, 0.5f, nullptr});
+    u.materials.push_back(
+        {glm::vec3(1.0f), nullptr, 0.0f, 1.0f, Highlight(1.0f, false), 0.0f, 0.5f, nullptr});
     u.shading = ShadingModel::Gouraud;
     u.background = glm::vec3(0.0f);
     u.settings.width = w;

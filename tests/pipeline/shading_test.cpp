@@ -406,7 +406,8 @@ TEST(ShadingPackets, EachLaneMatchesTheScalarModel) {
         p.roughness[i] = 0.9f - 0.1f * float(i);
     }
     p.specularIntensity = 0.7f;
-    p.specularPower = 24.0f;
+    const float power = 24.0f;
+    p.highlight = Highlight(power, false);
     Vec3Packet diffuse, specular, color, irradiance;
     shade_blinn_phong_packet(lights, p, camera, diffuse, specular);
     shade_pbr_packet(lights, p, camera, color, irradiance);
@@ -415,7 +416,7 @@ TEST(ShadingPackets, EachLaneMatchesTheScalarModel) {
                               {p.normal.x[i], p.normal.y[i], p.normal.z[i]},
                               {p.baseColor.x[i], p.baseColor.y[i], p.baseColor.z[i]},
                               p.specularIntensity,
-                              p.specularPower,
+                              power,
                               p.metallic[i],
                               p.roughness[i]};
         const LightSample bp = shade_blinn_phong(lights, s, camera);

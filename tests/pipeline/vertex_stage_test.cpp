@@ -20,7 +20,8 @@ FrameUniforms uniforms(const glm::mat4& clipFromWorld, int width, int height, in
     u.clipFromWorld = clipFromWorld;
     u.worldFromObject = glm::mat4(1.0f);
     u.worldNormalFromObject = glm::mat3(1.0f);
-    u.materials.push_back({glm::vec3(1.0f), nullptr, 0.0f, 1.0f, 0.0f, 0.5f, nullptr});
+    u.materials.push_back(
+        {glm::vec3(1.0f), nullptr, 0.0f, 1.0f, Highlight(1.0f, false), 0.0f, 0.5f, nullptr});
     u.shading = ShadingModel::Phong;
     u.settings.width = width;
     u.settings.height = height;

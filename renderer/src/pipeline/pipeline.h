@@ -94,6 +94,7 @@ struct FrameMaterial {
     const Texture* texture;  // null: untextured (or textures off)
     float specularIntensity;
     float specularPower;
+    Highlight highlight;  // of specularPower, with RenderSettings::fastMath
     float metallic;
     float roughness;
     // Material::metallicRoughnessTexture for the physically based model with textures on; null
@@ -116,13 +117,12 @@ struct FrameUniforms {
 };
 
 // A packet's material: the frame material's parameters, its base colour on every lane.
-inline void set_material(SurfacePacket& s, const FrameMaterial& m, const RenderSettings& settings) {
+inline void set_material(SurfacePacket& s, const FrameMaterial& m) {
     s.baseColor = broadcast(m.baseColor);
     s.specularIntensity = m.specularIntensity;
-    s.specularPower = m.specularPower;
+    s.highlight = m.highlight;
     s.metallic = splat(m.metallic);
     s.roughness = splat(m.roughness);
-    s.fastMath = settings.fastMath;
 }
 
 // ---- Clip space and the viewport ---------------------------------------------------------------

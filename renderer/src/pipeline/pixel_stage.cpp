@@ -223,7 +223,7 @@ SurfacePacket surface_of(const FrameUniforms& u, const FragmentBatch& batch, Sha
     const bool general = Model == kAnyModel;
     const FrameMaterial& m = u.materials[batch.triangle[0]->material];
     SurfacePacket s;
-    set_material(s, m, u.settings);
+    set_material(s, m);
     if (Textured && m.texture) {
         const Lanes lod = u.settings.filter == TextureFilter::Trilinear
                               ? texel_lod(batch, a[kAttrUv], a[kAttrUv + 1], *m.texture)
@@ -531,7 +531,7 @@ void trace_light_points(const FrameUniforms& u, FragmentTrace& out) {
             set_lane(s.normal, k, {a[kAttrNormal], a[kAttrNormal + 1], a[kAttrNormal + 2]});
         }
     }
-    set_material(s, u.materials[t.material], u.settings);
+    set_material(s, u.materials[t.material]);
     Vec3Packet diffuse, specular;
     out.shading = ShadeTrace{};
     shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular, &out.shading);

@@ -98,7 +98,7 @@ void light_faces(const Mesh& mesh, const FrameUniforms& u, const std::vector<Cli
             out[f - first].normal = normal;
             out[f - first].centroid = centroid;
         }
-        set_material(s, m, u.settings);
+        set_material(s, m);
         Vec3Packet diffuse, specular;
         shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
         for (std::size_t f = t; f < end; ++f) {

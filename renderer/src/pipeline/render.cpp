@@ -227,7 +227,8 @@ std::vector<FrameMaterial> frame_materials(const Scene& scene, const RenderSetti
         const Material m = apply_override(original, scene.materialOverride);
         out.push_back({pbr ? srgb_to_linear(m.baseColor) : m.baseColor,
                        settings.textures ? m.texture.get() : nullptr, m.specularIntensity,
-                       m.specularPower, m.metallic, m.roughness,
+                       m.specularPower, Highlight(m.specularPower, settings.fastMath), m.metallic,
+                       m.roughness,
                        pbr && settings.textures ? m.metallicRoughnessTexture.get() : nullptr});
     }
     return out;

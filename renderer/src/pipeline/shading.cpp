@@ -108,30 +108,6 @@ T v_smith_ggx_correlated(T NoV, T NoL, A alpha) {
     return 0.5f / (ggxV + ggxL);
 }
 
-// The Blinn-Phong highlight saturate(N.H)^power per lane, the power function chosen once per
-// material: whole powers (the usual Phong exponents) by squaring, others by pow01, fast maths by
-// Schlick's rational; power <= 0 gives 1 (pow(x, 0)).
-struct Highlight {
-    bool powered, fast, whole;
-    float power;
-
-    Highlight(float specularPower, bool fastMath)
-        : powered(specularPower > 0.0f),
-          fast(fastMath),
-          whole(false),
-          // std::fmin's choice (NaN gives 1e30) without its call into libm, made every batch.
-          power(specularPower < 1e30f ? specularPower : 1e30f) {
-        whole = power >= 1.0f && power <= 1024.0f && power == std::floor(power);
-    }
-
-    Lanes of(Lanes nDotH) const {
-        return !powered ? splat(1.0f)
-               : fast   ? pow01_fast(nDotH, power)
-               : whole  ? pow01_whole(nDotH, unsigned(power))
-                        : pow01(nDotH, power);
-    }
-};
-
 // Schlick's (1 - VoH)^5: F = f0 + (1 - f0) * weight.
 template <typename T>
 T schlick_weight(T VoH) {
@@ -317,7 +293,7 @@ void blinn_phong_lanes(const FrameLights& lights, const SurfacePacket& s, glm::v
     const Vec3Packet v = to_viewer(s, cameraPosition);
     Vec3Packet dif = broadcast(lights.ambient), spec{};
     const bool withSpecular = s.specularIntensity > 0.0f;
-    const Highlight highlightOf(s.specularPower, s.fastMath);
+    const Highlight& highlightOf = s.highlight;
     if (Traced) trace->toViewer = v;
     for_each_light_packet(lights, s.position, Traced, [&](const IncidentPacket& in) {
         const Lanes r = saturate(-dot(in.travel, n));
@@ -450,7 +426,7 @@ SurfacePacket one_lane(const SurfaceSample& s) {
     p.baseColor.y[0] = s.baseColor.y;
     p.baseColor.z[0] = s.baseColor.z;
     p.specularIntensity = s.specularIntensity;
-    p.specularPower = s.specularPower;
+    p.highlight = Highlight(s.specularPower, false);
     p.metallic[0] = s.metallic;
     p.roughness[0] = s.roughness;
     return p;

@@ -146,16 +146,34 @@ inline Lanes dot(const Vec3Packet& a, const Vec3Packet& b) {
     return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 
+// The Blinn-Phong highlight saturate(N.H)^power per lane, the power function chosen once per
+// material and frame (FrameMaterial): whole powers (the usual Phong exponents) by squaring, others
+// by pow01, fast maths by Schlick's rational; power <= 0 gives 1 (pow(x, 0)).
+struct Highlight {
+    bool powered = false, fast = false, whole = false;
+    float power = 0.0f;
+
+    Highlight() = default;
+    Highlight(float specularPower, bool fastMath)
+        : powered(specularPower > 0.0f),
+          fast(fastMath),
+          // std::fmin's choice (NaN gives 1e30) without its call into libm.
+          power(specularPower < 1e30f ? specularPower : 1e30f) {
+        whole = power >= 1.0f && power <= 1024.0f && power == std::floor(power);
+    }
+
+    Lanes of(Lanes nDotH) const;  // below the power functions
+};
+
 // Points on one material: position (world), unit normal (world) and base colour per lane.
 struct SurfacePacket {
     Vec3Packet position;
     Vec3Packet normal;
     Vec3Packet baseColor;  // display values for Blinn-Phong, linear for PBR
     float specularIntensity = 0.0f;
-    float specularPower = 0.0f;
-    Lanes metallic{};  // per lane: a metallic-roughness texture varies them
+    Highlight highlight;  // of the material's specular power (and RenderSettings::fastMath)
+    Lanes metallic{};     // per lane: a metallic-roughness texture varies them
     Lanes roughness{};
-    bool fastMath = false;  // RenderSettings::fastMath
 };
 
 // safe_normalize per lane, with a fallback per lane, for v whose squared length is l2 and length
@@ -342,6 +360,13 @@ inline float pow01(float x, float y) {
 inline Lanes pow01_fast(Lanes x, float n) {
     const Lanes xc = saturate(x);
     return xc / (n - n * xc + xc);
+}
+
+inline Lanes Highlight::of(Lanes nDotH) const {
+    return !powered ? splat(1.0f)
+           : fast   ? pow01_fast(nDotH, power)
+           : whole  ? pow01_whole(nDotH, unsigned(power))
+                    : pow01(nDotH, power);
 }
 
 }  // namespace stone

@@ -18,7 +18,7 @@ void light_packet(const FrameUniforms& u, const FrameMaterial& m, const Vec3Pack
     SurfacePacket s{};
     s.position = position;
     s.normal = normal;
-    set_material(s, m, u.settings);
+    set_material(s, m);
     shade_blinn_phong_packet(u.lights, s, u.cameraPosition, diffuse, specular);
 }
 
