@@ -29,6 +29,8 @@ constexpr int kPackedMost = kLanes / 2;
 // them) or three (on small triangles); those read each triangle's corners once instead of once
 // per lane.
 struct FragmentBatch {
+    // Each lane's triangle: filled for a batch on four or more triangles, and where batch_of is
+    // asked for it.
     const RasterTriangle* triangle[kLanes];
     Lanes b0, b1, b2;
     int distinct;                  // 1, 2, 3, or 4 for more
@@ -45,8 +47,11 @@ inline std::int32_t highest_lane(LaneInts v) {
     return fold_lanes(v, [](LaneInts a, LaneInts b) { return a > b ? a : b; });
 }
 
+// With `eachLane` (flat shading's faces, trilinear's level of detail, the debug views, a trace),
+// every batch's triangle[] is filled; without, only a batch's on four or more triangles (the
+// interpolation reads the others' corners through low, middle and high).
 FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& group,
-                       std::uint32_t mask) {
+                       std::uint32_t mask, bool eachLane) {
     FragmentBatch batch;
     const int lead = __builtin_ctz(mask);
     const LaneInts in = lanes_of(mask);
@@ -61,10 +66,13 @@ FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& 
     if (!any_lane(id != id[lead])) {  // one triangle: no per-lane lookups
         batch.distinct = 1;
         batch.low = batch.high = tile.triangles[std::size_t(id[lead])];
-        std::fill(std::begin(batch.triangle), std::end(batch.triangle), batch.low);
+        if (eachLane) std::fill(std::begin(batch.triangle), std::end(batch.triangle), batch.low);
         return batch;
     }
-    for (int i = 0; i < kLanes; ++i) batch.triangle[i] = tile.triangles[std::size_t(id[i])];
+    const auto lanes = [&] {
+        for (int i = 0; i < kLanes; ++i) batch.triangle[i] = tile.triangles[std::size_t(id[i])];
+    };
+    if (eachLane) lanes();
     const std::int32_t low = lowest_lane(id), high = highest_lane(id);
     batch.low = tile.triangles[std::size_t(low)];
     batch.high = tile.triangles[std::size_t(high)];
@@ -78,6 +86,7 @@ FragmentBatch batch_of(const TileVisibility& tile, const TileVisibility::Group& 
     batch.middle = tile.triangles[std::size_t(middle)];
     batch.onMiddle = id == middle;
     batch.distinct = any_lane(between & (id != middle)) ? 4 : 3;
+    if (batch.distinct == 4 && !eachLane) lanes();
     return batch;
 }
 
@@ -221,7 +230,7 @@ SurfacePacket surface_of(const FrameUniforms& u, const FragmentBatch& batch, Sha
     const bool pbr = model == ShadingModel::Pbr;
     const bool flat = model == ShadingModel::Flat;
     const bool general = Model == kAnyModel;
-    const FrameMaterial& m = u.materials[batch.triangle[0]->material];
+    const FrameMaterial& m = u.materials[batch.low->material];  // every lane's
     SurfacePacket s;
     set_material(s, m);
     if (Textured && m.texture) {
@@ -298,8 +307,10 @@ template <int Model, bool Textured, bool Debug>
 void shade_batch(const FrameUniforms& u, const TileVisibility& tile,
                  const TileVisibility::Group& group, std::uint32_t mask, BatchPixels to,
                  TileBuffers& out, FragmentTrace* trace = nullptr) {
-    const FragmentBatch batch = batch_of(tile, group, mask);
     const ShadingModel model = Model == kAnyModel ? u.shading : ShadingModel(Model);
+    const bool eachLane = Model == kAnyModel || model == ShadingModel::Flat || Debug || trace ||
+                          (Textured && u.settings.filter == TextureFilter::Trilinear);
+    const FragmentBatch batch = batch_of(tile, group, mask, eachLane);
     const bool perPixel = model == ShadingModel::Phong || model == ShadingModel::Pbr;
     const bool pbr = model == ShadingModel::Pbr;
     const bool flat = model == ShadingModel::Flat;
