@@ -25,14 +25,24 @@ std::string fixed(double v, int decimals) {
     return buffer;
 }
 
-void line(Image8& im, double x0, double y0, double x1, double y1, std::uint32_t rgb) {
+// Calls f(x, y) for the pixels of the segment from (x0, y0) to (x1, y1), a pixel apart, until f
+// returns true; returns whether it did.
+template <typename F>
+bool any_pixel_of(double x0, double y0, double x1, double y1, F&& f) {
     const int steps = int(std::max(std::fabs(x1 - x0), std::fabs(y1 - y0))) + 1;
     for (int i = 0; i <= steps; ++i) {
         const double t = double(i) / steps;
-        const int x = int(std::lround(x0 + (x1 - x0) * t)),
-                  y = int(std::lround(y0 + (y1 - y0) * t));
-        fill_rect(im, x, y, x, y, rgb);
+        if (f(int(std::lround(x0 + (x1 - x0) * t)), int(std::lround(y0 + (y1 - y0) * t))))
+            return true;
     }
+    return false;
+}
+
+void line(Image8& im, double x0, double y0, double x1, double y1, std::uint32_t rgb) {
+    any_pixel_of(x0, y0, x1, y1, [&](int x, int y) {
+        fill_rect(im, x, y, x, y, rgb);
+        return false;
+    });
 }
 
 }  // namespace
@@ -109,16 +119,16 @@ bool overlap(const Box& a, const Box& b) {
     return a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1;
 }
 
-// Whether the segment from (ax, ay) to (bx, by) passes through the box (sampled a pixel apart).
-bool crosses(const Box& b, double ax, double ay, double bx, double by) {
-    const int steps = int(std::max(std::fabs(bx - ax), std::fabs(by - ay))) + 1;
-    for (int i = 0; i <= steps; ++i) {
-        const double t = double(i) / steps;
-        const int x = int(std::lround(ax + (bx - ax) * t)),
-                  y = int(std::lround(ay + (by - ay) * t));
-        if (x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1) return true;
-    }
-    return false;
+// A segment of the front, in pixels.
+struct Segment {
+    double x0, y0, x1, y1;
+};
+
+// Whether the segment passes through the box (at the pixels line draws).
+bool crosses(const Box& b, const Segment& s) {
+    return any_pixel_of(s.x0, s.y0, s.x1, s.y1, [&](int x, int y) {
+        return x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1;
+    });
 }
 
 int text_width(const std::string& s) {
@@ -185,14 +195,18 @@ Axes axes_for(const std::vector<const LadderPoint*>& rows) {
     return a;
 }
 
-// The front's points, fastest first.
-std::vector<const LadderPoint*> front_of(const std::vector<const LadderPoint*>& rows) {
+// The front's segments, joining its points fastest first.
+std::vector<Segment> front_of(const std::vector<const LadderPoint*>& rows, const Axes& axes) {
     std::vector<const LadderPoint*> front;
     for (const LadderPoint* r : rows)
         if (r->pareto) front.push_back(r);
     std::sort(front.begin(), front.end(),
               [](const LadderPoint* a, const LadderPoint* b) { return a->medianMs < b->medianMs; });
-    return front;
+    std::vector<Segment> segments;
+    for (std::size_t i = 1; i < front.size(); ++i)
+        segments.push_back({axes.x(front[i - 1]->medianMs), axes.y(front[i - 1]->error),
+                            axes.x(front[i]->medianMs), axes.y(front[i]->error)});
+    return segments;
 }
 
 Box legend_box() {
@@ -204,15 +218,26 @@ std::uint32_t color_of(const LadderPoint& r) {
     return r.pareto ? 0x40F060 : (r.dominatedBy.empty() ? 0xE0E0E0 : 0xF04040);
 }
 
-}  // namespace
+// What the layout and the plot are made from: the comparable points, their axes and the front.
+struct Plotted {
+    std::vector<const LadderPoint*> rows;
+    Axes axes;
+    std::vector<Segment> front;
+};
 
-LadderLayout ladder_layout(const std::vector<LadderPoint>& all) {
+Plotted plotted(const std::vector<LadderPoint>& all) {
+    Plotted p;
+    p.rows = comparable_points(all);
+    if (p.rows.empty()) return p;
+    p.axes = axes_for(p.rows);
+    p.front = front_of(p.rows, p.axes);
+    return p;
+}
+
+LadderLayout layout_of(const Plotted& plotted) {
     LadderLayout layout{kLeft, kTop, kWidth - kRight, kHeight - kBottom, {}};
-    const std::vector<const LadderPoint*> rows = comparable_points(all);
-    if (rows.empty()) return layout;
-    const Axes axes = axes_for(rows);
-    const std::vector<const LadderPoint*> front = front_of(rows);
-    for (const LadderPoint* r : rows) {
+    const Axes& axes = plotted.axes;
+    for (const LadderPoint* r : plotted.rows) {
         LadderLabel l;
         l.name = r->name;
         l.x = int(std::lround(axes.x(r->medianMs)));
@@ -234,9 +259,7 @@ LadderLayout ladder_layout(const std::vector<LadderPoint>& all) {
         if (b.x0 < inside.x0 || b.x1 > inside.x1 || b.y0 < inside.y0 || b.y1 > inside.y1)
             n += 1000;  // outside the frame: only where nothing else is
         for (const Box& o : taken) n += overlap(b, o);
-        for (std::size_t i = 1; i < front.size(); ++i)
-            n += crosses(b, axes.x(front[i - 1]->medianMs), axes.y(front[i - 1]->error),
-                         axes.x(front[i]->medianMs), axes.y(front[i]->error));
+        for (const Segment& s : plotted.front) n += crosses(b, s);
         return n;
     };
     for (LadderLabel& l : layout.labels) {
@@ -279,13 +302,20 @@ LadderLayout ladder_layout(const std::vector<LadderPoint>& all) {
     return layout;
 }
 
+}  // namespace
+
+LadderLayout ladder_layout(const std::vector<LadderPoint>& all) {
+    return layout_of(plotted(all));
+}
+
 Image8 ladder_plot(const std::vector<LadderPoint>& all, const std::string& errorAxis) {
     Image8 im{kWidth, kHeight, std::vector<std::uint8_t>(std::size_t(kWidth) * kHeight * 4, 0)};
     fill_rect(im, 0, 0, kWidth - 1, kHeight - 1, 0x101018);
-    const std::vector<const LadderPoint*> rows = comparable_points(all);
-    if (rows.empty()) return im;
-    const Axes axes = axes_for(rows);
-    const LadderLayout layout = ladder_layout(all);
+    const Plotted p = plotted(all);
+    if (p.rows.empty()) return im;
+    const Axes& axes = p.axes;
+    const std::vector<const LadderPoint*>& rows = p.rows;
+    const LadderLayout layout = layout_of(p);
     for (double ms : ticks(axes.timeLo, axes.timeHi, {1.0, 2.0, 5.0})) {
         line(im, axes.x(ms), layout.y0, axes.x(ms), layout.y1, 0x262633);
         const std::string label = fixed(ms, ms < 1.0 ? 2 : 0);
@@ -311,10 +341,7 @@ Image8 ladder_plot(const std::vector<LadderPoint>& all, const std::string& error
     draw_text(im, 4, 6, errorAxis + " (log scale)", 0xC0C0C0);
     const Box legend = legend_box();
     draw_text(im, float(legend.x0), float(legend.y0), kLegend, 0xC0C0C0);
-    const std::vector<const LadderPoint*> front = front_of(rows);
-    for (std::size_t i = 1; i < front.size(); ++i)
-        line(im, axes.x(front[i - 1]->medianMs), axes.y(front[i - 1]->error),
-             axes.x(front[i]->medianMs), axes.y(front[i]->error), 0x30C050);
+    for (const Segment& s : p.front) line(im, s.x0, s.y0, s.x1, s.y1, 0x30C050);
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const LadderLabel& l = layout.labels[i];
         if (!l.leader) continue;
