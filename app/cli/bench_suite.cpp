@@ -153,6 +153,21 @@ void write_header(std::ostream& md, const json& results, bool quick) {
            << app::fixed(trips[trips.size() / 2], 0) << " ns median, "
            << app::fixed(trips.front(), 0) << "-" << app::fixed(trips.back(), 0)
            << " ns. Two-thread figures gain less from the second thread the longer it is.\n\n";
+    // And may share one path to memory between its CPUs (and with other guests).
+    std::vector<double> scalings;
+    for (const json& r : results)
+        if (r["threads"].get<int>() > 1 && r["memset_ms"].contains("floats_all_threads"))
+            scalings.push_back(app::bandwidth_scaling(
+                r["memset_ms"]["floats"], r["memset_ms"]["floats_all_threads"], r["threads"]));
+    std::sort(scalings.begin(), scalings.end());
+    if (!scalings.empty())
+        md << "Memory bandwidth with every thread writing at once (memset of 16 B/px a thread, "
+              "each case's run): the threads together wrote "
+           << app::fixed(scalings[scalings.size() / 2], 2)
+           << "x the bytes a second of one thread alone (median; "
+           << app::fixed(scalings.front(), 2) << "-" << app::fixed(scalings.back(), 2)
+           << "x). A stage bound by memory runs at most that much faster on the threads than on "
+              "one.\n\n";
     // And may give one CPU a core that another guest shares, for a while.
     std::vector<double> spreads;
     for (const json& r : results)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <barrier>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -71,6 +72,44 @@ double memset_ms(std::size_t bytes, int repeats) {
     }
     std::sort(ms.begin(), ms.end());
     return ms[ms.size() / 2];
+}
+
+double memset_together_ms(std::size_t bytes, int threads, int repeats) {
+    if (threads < 2) return memset_ms(bytes, repeats);
+    repeats = std::max(repeats, 1);
+    // Written once beforehand, as memset_ms's buffer: page faults are not counted.
+    std::vector<std::vector<unsigned char>> buffers(std::size_t(threads),
+                                                    std::vector<unsigned char>(bytes, 1));
+    // [round][thread]; round 0 is untimed (every thread started and its buffer in place).
+    std::vector<std::vector<double>> ms(std::size_t(repeats) + 1,
+                                        std::vector<double>(std::size_t(threads)));
+    std::barrier sync(threads);
+    const auto run = [&](int t) {
+        unsigned char* data = buffers[std::size_t(t)].data();
+        for (int round = 0; round <= repeats; ++round) {
+            sync.arrive_and_wait();
+            const auto start = std::chrono::steady_clock::now();
+            std::memset(data, round, bytes);
+            asm volatile("" : : "r"(data) : "memory");  // the writes are kept, as in memset_ms
+            ms[std::size_t(round)][std::size_t(t)] =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
+        }
+    };
+    std::vector<std::thread> others;
+    for (int t = 1; t < threads; ++t) others.emplace_back(run, t);
+    run(0);
+    for (std::thread& t : others) t.join();
+    std::vector<double> slowest;
+    for (std::size_t round = 1; round < ms.size(); ++round)
+        slowest.push_back(*std::max_element(ms[round].begin(), ms[round].end()));
+    std::sort(slowest.begin(), slowest.end());
+    return slowest[slowest.size() / 2];
+}
+
+double bandwidth_scaling(double aloneMs, double togetherMs, int threads) {
+    if (threads < 2 || !(aloneMs > 0.0) || !(togetherMs > 0.0)) return 1.0;
+    return double(threads) * aloneMs / togetherMs;
 }
 
 double core_round_trip_ns() {

@@ -28,6 +28,18 @@ int threads_used(int requested);
 // faults are not counted), over `repeats` runs.
 double memset_ms(std::size_t bytes, int repeats = 31);
 
+// The same memset on `threads` threads at once, each over a buffer of `bytes` of its own, the
+// threads started together each round (median over `repeats` rounds of the round's slowest
+// thread's ms). Against memset_ms(bytes), how much memory bandwidth the other threads add: a
+// virtual machine's CPUs may share one path to memory (with each other and with other guests),
+// and a stage that streams memory then gains little from more threads. memset_ms's figure for
+// one thread.
+double memset_together_ms(std::size_t bytes, int threads, int repeats = 15);
+
+// The bytes a second that `threads` threads write at once over what one writes alone, from the
+// two timings above (1 for one thread or an untimed probe).
+double bandwidth_scaling(double aloneMs, double togetherMs, int threads);
+
 // Median nanoseconds for two threads to hand one cache line there and back, over batches of
 // round trips: what each hand-over between the renderer's threads costs at least (a virtual
 // machine's two CPUs may share a core's caches or sit on different dies, and the host may move

@@ -542,11 +542,13 @@ int run_bench(const BenchCommand& c) {
     const double minMs = *std::min_element(total.begin(), total.end());
     const double maxMs = *std::max_element(total.begin(), total.end());
     // The floor: writing the frame's 8-bit image once, and 16 bytes a pixel (float colour and
-    // depth), in this process.
+    // depth), in this process; and the 16 bytes a pixel on every thread at once, the most a
+    // stage streaming memory gains from the threads here.
     const app::Host host = app::host();
     const std::size_t pixels = std::size_t(settings.width) * std::size_t(settings.height);
     const double memsetImage = app::memset_ms(4 * pixels),
-                 memsetFloats = app::memset_ms(16 * pixels);
+                 memsetFloats = app::memset_ms(16 * pixels),
+                 memsetTogether = app::memset_together_ms(16 * pixels, threads);
     const double roundTripNs = app::core_round_trip_ns();
     const std::vector<app::CpuSpeed> speeds = app::cpu_speeds();
     if (asJson) {
@@ -554,7 +556,10 @@ int run_bench(const BenchCommand& c) {
                                   {"cpu", host.cpu},
                                   {"vendor", host.vendor},
                                   {"compiler", host.compiler},
-                                  {"memset_ms", {{"image", memsetImage}, {"floats", memsetFloats}}},
+                                  {"memset_ms",
+                                   {{"image", memsetImage},
+                                    {"floats", memsetFloats},
+                                    {"floats_all_threads", memsetTogether}}},
                                   {"core_round_trip_ns", roundTripNs},
                                   {"cpu_probe_ms", app::to_json(speeds)},
                                   {"min_ms", minMs},
@@ -588,6 +593,11 @@ int run_bench(const BenchCommand& c) {
         "frame / image memset %.1fx\n",
         4e-6 * double(pixels), memsetImage, 16e-6 * double(pixels), memsetFloats,
         median(total) / memsetImage);
+    if (threads > 1)
+        std::printf(
+            "memset of 16 B/px on %d threads at once (a buffer each) %.3f ms: %.2fx the bytes a "
+            "second of one thread, the most a stage bound by memory gains from them\n",
+            threads, memsetTogether, app::bandwidth_scaling(memsetFloats, memsetTogether, threads));
     if (roundTripNs > 0.0)
         std::printf("core-to-core round trip %.0f ns (two threads passing a cache line)\n",
                     roundTripNs);

@@ -291,6 +291,10 @@ TEST(Cli, BenchPrintsTheDocumentedJson) {
     // The floor is timed: 16 bytes a pixel cost more than the 4 of the 8-bit image.
     EXPECT_GT(j["memset_ms"]["image"].get<double>(), 0.0);
     EXPECT_GT(j["memset_ms"]["floats"].get<double>(), j["memset_ms"]["image"].get<double>());
+    // And on both threads at once (timed: the host's noise makes its ratio to one thread's
+    // anything from about 1 to 2).
+    EXPECT_GT(j["memset_ms"]["floats_all_threads"].get<double>(), 0.0);
+    EXPECT_LT(j["memset_ms"]["floats_all_threads"].get<double>(), 1000.0);
     // A cache line between two CPUs takes tens to hundreds of nanoseconds each way; 0 says the
     // probe got no answer (one CPU, or the other thread starved by a busy machine).
     const double trip = j["core_round_trip_ns"];
