@@ -9,6 +9,7 @@
 #include <glm/ext/matrix_clip_space.hpp>
 #include <glm/ext/matrix_transform.hpp>
 #include <random>
+#include <set>
 
 #include "render_helpers.h"
 #include "stone/assets/scene_io.h"
@@ -19,6 +20,7 @@
 #include "stone/model/math.h"
 #include "stone/model/mesh_shapes.h"
 #include "stone/pipeline/resolve.h"
+#include "stone/pipeline/star_field.h"
 
 namespace stone {
 namespace {
@@ -673,6 +675,50 @@ TEST(Render, StarsStayBehindTheScene) {
         EXPECT_GE(without.depth[i], 1.0f) << "a star drew over geometry at " << i;
     }
     EXPECT_GT(starPixels, 100);
+}
+
+// Each star lights the pixel its direction projects to, and no other: the frame's star pixels are
+// the set worked out here star by star from the camera's matrices, for cameras turned every way,
+// fields of view from narrow to very wide and sizes that are no multiple of a tile (the renderer
+// first tests stars a packet at a time against the view, and must keep every one at its edges).
+TEST(Render, StarsLandWhereTheirDirectionsProject) {
+    Scene scene = builtin();
+    scene.mesh = std::make_shared<const Mesh>(make_uv_sphere(40, 0.01f));
+    scene.stars.count = 20000;
+    const std::vector<Star> stars = generate_stars(scene.stars);
+    std::mt19937 random(5);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    Renderer renderer;
+    for (int view = 0; view < 12; ++view) {
+        const RenderSettings settings{.width = 97 + 61 * (view % 4),
+                                      .height = 53 + 37 * (view % 3)};
+        // Looking away from the mesh at the origin.
+        const glm::vec3 toward =
+            glm::normalize(glm::vec3(unit(random), unit(random), unit(random)));
+        scene.camera.eye = 50.0f * toward;
+        scene.camera.target = scene.camera.eye + toward;
+        scene.camera.fovYDegrees = 10.0f + 15.0f * float(view);  // 10 to 175 degrees
+        const Framebuffer fb = test::render_floats(renderer, scene, settings);
+        const glm::mat4 clipFromWorld =
+            clip_from_view(scene.camera, float(settings.width) / float(settings.height)) *
+            view_from_world(scene.camera);
+        std::set<std::size_t> expected;
+        for (const Star& star : stars) {
+            const glm::vec4 clip = clipFromWorld * glm::vec4(star.direction, 0.0f);
+            if (!(clip.w > 1e-6f)) continue;
+            const float sx = (clip.x / clip.w * 0.5f + 0.5f) * float(settings.width);
+            const float sy = (0.5f - clip.y / clip.w * 0.5f) * float(settings.height);
+            if (sx >= 0.0f && sx < float(settings.width) && sy >= 0.0f &&
+                sy < float(settings.height))
+                expected.insert(std::size_t(int(sy)) * std::size_t(settings.width) +
+                                std::size_t(int(sx)));
+        }
+        std::set<std::size_t> lit;
+        for (std::size_t i = 0; i < fb.color.size(); ++i)
+            if (fb.color[i] != scene.background) lit.insert(i);
+        EXPECT_GT(expected.size(), 20u) << "view " << view;
+        EXPECT_EQ(lit, expected) << "view " << view << ", fov " << scene.camera.fovYDegrees;
+    }
 }
 
 // Stars are infinitely far: a camera thousands of units away (a model in millimetres, framed)

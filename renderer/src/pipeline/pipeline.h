@@ -420,10 +420,13 @@ struct PlacedStar {
     glm::vec3 color;
 };
 
-// A star field's stars (generate_stars), generated once for its settings (`madeFor`).
+// A star field's stars (generate_stars), generated once for its settings (`madeFor`), and their
+// directions by component (x[i], y[i], z[i] of stars[i]), padded with zeros to whole packets of
+// four, for the frame's first test of which stars can land in it.
 struct StarSet {
     StarField madeFor;
     std::vector<Star> stars;
+    std::vector<float> x, y, z;
 };
 
 // The stars in front of the camera and inside the frame, in order, each listed under the tile
