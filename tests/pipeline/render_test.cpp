@@ -363,31 +363,43 @@ TEST(Render, RandomTrianglesBitIdenticalForAnyThreadCount) {
     }
 }
 
-// A renderer keeps what it worked out from the mesh and the star field between frames; a new
-// mesh (here the same geometry with its materials swapped) or new star settings must be drawn as
-// a fresh renderer draws them.
+// A renderer keeps what it worked out from the mesh and the star field between frames (the
+// stars' places while the view stays); a new mesh (here the same geometry with its materials
+// swapped), new star settings, a turned camera, another size or colour space, or the field
+// turned off and on again must be drawn as a fresh renderer draws them, on 1 thread and on 2 (a
+// copy of the geometry per thread).
 TEST(Render, OneRendererFollowsAChangedMeshAndStarField) {
-    Scene scene = builtin();
-    scene.shading = ShadingModel::Gouraud;  // per-vertex materials too
-    auto swapped = std::make_shared<Mesh>(*scene.mesh);
-    ASSERT_GE(swapped->groups.size(), 2u);
-    std::swap(swapped->groups.front().material, swapped->groups.back().material);
-    const RenderSettings settings{.width = 320, .height = 180};
-    Renderer kept;
-    Framebuffer first = test::render_floats(kept, scene, settings);
-    for (int change = 0; change < 2; ++change) {
-        if (change == 0) scene.mesh = swapped;
-        if (change == 1) scene.stars.seed = 7;
-        const Framebuffer fb = test::render_floats(kept, scene, settings);
-        Renderer other;
-        const Framebuffer fresh = test::render_floats(other, scene, settings);
-        EXPECT_EQ(0, std::memcmp(fb.color.data(), fresh.color.data(),
-                                 fb.color.size() * sizeof(glm::vec3)))
-            << "change " << change;
-        EXPECT_NE(0, std::memcmp(fb.color.data(), first.color.data(),
-                                 fb.color.size() * sizeof(glm::vec3)))
-            << "change " << change << " changed nothing";
-        first = fb;
+    for (int threads : {1, 2}) {
+        Scene scene = builtin();
+        scene.shading = ShadingModel::Gouraud;  // per-vertex materials too
+        auto swapped = std::make_shared<Mesh>(*scene.mesh);
+        ASSERT_GE(swapped->groups.size(), 2u);
+        std::swap(swapped->groups.front().material, swapped->groups.back().material);
+        RenderSettings settings{.width = 320, .height = 180, .threads = threads};
+        Renderer kept;
+        Framebuffer first = test::render_floats(kept, scene, settings);
+        for (int change = 0; change < 7; ++change) {
+            if (change == 0) scene.mesh = swapped;
+            if (change == 1) scene.stars.seed = 7;
+            if (change == 2) scene.camera.target += glm::vec3(0.0f, 2.0f, 0.0f);
+            if (change == 3) settings.width = 400;
+            if (change == 4) scene.shading = ShadingModel::Pbr;
+            if (change == 5) scene.stars.enabled = false;
+            if (change == 6) scene.stars.enabled = true;
+            const Framebuffer fb = test::render_floats(kept, scene, settings);
+            Renderer other;
+            const Framebuffer fresh = test::render_floats(other, scene, settings);
+            ASSERT_EQ(fb.color.size(), fresh.color.size());
+            EXPECT_EQ(0, std::memcmp(fb.color.data(), fresh.color.data(),
+                                     fb.color.size() * sizeof(glm::vec3)))
+                << "change " << change << ", " << threads << " threads";
+            if (fb.color.size() == first.color.size()) {
+                EXPECT_NE(0, std::memcmp(fb.color.data(), first.color.data(),
+                                         fb.color.size() * sizeof(glm::vec3)))
+                    << "change " << change << " changed nothing";
+            }
+            first = fb;
+        }
     }
 }
 

@@ -16,6 +16,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
+#include <optional>
 #include <vector>
 
 #include "shading_packet.h"
@@ -427,11 +428,22 @@ struct StarSet {
     StarField madeFor;
     std::vector<Star> stars;
     std::vector<float> x, y, z;
+    // What the stars' places depend on, as they were last placed (none: not placed since they
+    // were generated, or the field is off). A frame with the same view, size and colour space
+    // keeps the last frame's places: the camera stands still while lights and materials change.
+    struct Placement {
+        glm::mat4 clipFromWorld;
+        int width, height, tilesX;
+        bool linear;
+        bool operator==(const Placement&) const = default;
+    };
+    std::optional<Placement> placedFor;
 };
 
 // The stars in front of the camera and inside the frame, in order, each listed under the tile
 // holding its pixel (tileStars[tileY * tilesX + tileX], one list per tile); `set` keeps the
-// generated stars between frames.
+// generated stars between frames, and the lists stand as they are where the stars would be placed
+// as they were last (StarSet::placedFor).
 void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, StarSet& set,
                       std::vector<std::vector<PlacedStar>>& tileStars);
 

@@ -51,10 +51,17 @@ std::vector<Star> generate_stars(const StarField& field) {
 
 void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, StarSet& set,
                       std::vector<std::vector<PlacedStar>>& tileStars) {
-    for (std::vector<PlacedStar>& list : tileStars) list.clear();
-    if (!stars.enabled || stars.count <= 0) return;
+    const auto clear = [&] {
+        for (std::vector<PlacedStar>& list : tileStars) list.clear();
+    };
+    if (!stars.enabled || stars.count <= 0) {
+        clear();
+        set.placedFor.reset();
+        return;
+    }
     if (!(set.madeFor == stars) || set.stars.empty()) {
         set.madeFor = stars;
+        set.placedFor.reset();
         set.stars = generate_stars(stars);
         const std::size_t padded = (set.stars.size() + 3) / 4 * 4;
         set.x.assign(padded, 0.0f);
@@ -70,6 +77,10 @@ void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX
     const float w = float(width);
     const float h = float(height);
     const bool linear = u.shading == ShadingModel::Pbr;
+    const StarSet::Placement placement{u.clipFromWorld, width, height, tilesX, linear};
+    if (set.placedFor == placement) return;
+    set.placedFor = placement;
+    clear();
     // Most stars lie outside the view. Four directions at a time are first tested, without a
     // division, against the frustum's side planes (|x| <= w, |y| <= w in clip space) and in front
     // (w > 0), loosened by `slack`, far more than the float rounding of the clip coordinates (each
