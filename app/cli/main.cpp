@@ -541,6 +541,8 @@ int run_bench(const BenchCommand& c) {
     const int threads = app::threads_used(settings.threads);
     const double minMs = *std::min_element(total.begin(), total.end());
     const double maxMs = *std::max_element(total.begin(), total.end());
+    // The frames' peak, before the probes below allocate their buffers.
+    const double peakRss = peak_rss_mb();
     // The floor: writing the frame's 8-bit image once, and 16 bytes a pixel (float colour and
     // depth), in this process; and the 16 bytes a pixel on every thread at once, the most a
     // stage streaming memory gains from the threads here.
@@ -572,7 +574,7 @@ int run_bench(const BenchCommand& c) {
                                   {"pixels_shaded", stats.pixelsShaded},
                                   {"shading", stone::to_string(scene.shading)},
                                   {"size", {settings.width, settings.height}},
-                                  {"peak_rss_mb", peak_rss_mb()},
+                                  {"peak_rss_mb", peakRss},
                                   {"stages_median_ms",
                                    {{"vertex", median(vertex)},
                                     {"setup", median(setup)},
@@ -606,7 +608,7 @@ int run_bench(const BenchCommand& c) {
                 median(vertex), median(setup), median(raster), median(stars));
     if (settings.renderScale < 1.0f) std::printf("  upscale %.3f", median(upscale));
     std::printf("\n");
-    std::printf("peak RSS %.0f MB\n", peak_rss_mb());
+    std::printf("peak RSS %.0f MB\n", peakRss);
     return 0;
 }
 
