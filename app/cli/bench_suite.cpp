@@ -56,9 +56,8 @@ json run_case(const std::string& self, const Case& c, bool quick) {
 // The cases drawn through OpenGL as well (the built-in scene in every model at 720p, the
 // spheres), each CPU frame's anchor on this machine.
 bool anchored(const json& r) {
-    const bool oneThread = r["threads"] == 1 && r["group"] == "sphere";  // the same GL frame
-    return (r["group"] == "builtin" && r["size"][0] == 1280) ||
-           (r["group"] == "sphere" && !oneThread) || r["group"] == "triangles";
+    return (r["group"] == "builtin" && r["size"][0] == 1280) || r["group"] == "sphere" ||
+           r["group"] == "triangles";
 }
 
 // The same case through OpenGL (bench --gl), into r["opengl_ms"]; false when there is no
@@ -84,17 +83,20 @@ bool run_gl_case(const std::string& self, json& r, bool quick, std::string& why)
 const char* const kModels[] = {"flat", "gouraud", "phong", "pbr"};
 const char* const kSizes[] = {"640x360", "1280x720", "1920x1080", "3840x2160"};
 
-// The cases the targets read (an empty frame, the built-in scene on 1 and on 2 threads, the
-// 100k sphere) run three times, at the start, the middle and the end of the suite, and their
-// targets take the median of the three: the host's speed drifts over minutes, and one 30-frame
-// run can land in a slow spell.
+// The cases the targets read (an empty frame, the built-in scene and the 1M sphere on 1 and on 2
+// threads, the 100k sphere) run three times, at the start, the middle and the end of the suite,
+// and their targets take the median of the three: the host's speed drifts over minutes, and one
+// run can land in a slow spell. A speed-up is the median of the three runs' ratios, each of two
+// runs one after the other.
 std::vector<Case> target_runs(int round) {
     const std::string n = " #" + std::to_string(round);
     return {
         {"empty", "1280x720, 1 thread" + n, std::string(kEmpty) + " --size 1280x720 --threads 1"},
         {"threads", "1" + n, "--size 1280x720 --threads 1"},
         {"threads", "2" + n, "--size 1280x720 --threads 2"},
-        {"target sphere", "100k sphere" + n, "--sphere 100000 --size 1280x720"}};
+        {"target sphere", "100k sphere" + n, "--sphere 100000 --size 1280x720"},
+        {"target 1M", "1 thread" + n, "--sphere 1000000 --size 1920x1080 --threads 1", true},
+        {"target 1M", "2 threads" + n, "--sphere 1000000 --size 1920x1080 --threads 2", true}};
 }
 
 // Every case in the order run.
@@ -108,8 +110,6 @@ std::vector<Case> suite_cases() {
     cases.push_back({"sphere", "100k sphere 1280x720 phong", "--sphere 100000 --size 1280x720"});
     cases.push_back(
         {"sphere", "1M sphere 1920x1080 phong", "--sphere 1000000 --size 1920x1080", true});
-    cases.push_back({"sphere", "1M sphere 1920x1080 phong, 1 thread",
-                     "--sphere 1000000 --size 1920x1080 --threads 1", true});
     for (const char* size : {"1280x720", "1920x1080"})
         for (const char* threads : {"1", "2"})
             cases.push_back({"floor", std::string(size) + ", " + threads + " thread(s)",
@@ -311,20 +311,50 @@ std::vector<Target> measure_targets(std::ostream& md, const json& results) {
         emptyRatios.push_back(r["median_ms"].get<double>() / r["memset_ms"]["image"].get<double>());
     }
     std::sort(emptyRatios.begin(), emptyRatios.end());
+    // The median over the rounds of the 1-thread run's time over the 2-thread run's, and the
+    // ratios as "a / b / c".
+    const auto speed_up = [&](const std::string& group, const std::string& one,
+                              const std::string& two) {
+        std::vector<double> v;
+        std::string runs;
+        for (int round = 1; round <= 3; ++round) {
+            const std::string n = " #" + std::to_string(round);
+            v.push_back(find(group, one + n)["median_ms"].get<double>() /
+                        find(group, two + n)["median_ms"].get<double>());
+            runs += (round > 1 ? " / " : "") + app::fixed(v.back()) + "x";
+        }
+        std::sort(v.begin(), v.end());
+        return std::make_pair(v[1], runs);
+    };
     const auto [one, oneRuns] = of_runs("threads", "1");
     const auto [two, twoRuns] = of_runs("threads", "2");
     const auto [sphere, sphereRuns] = of_runs("target sphere", "100k sphere");
+    const auto [millionOne, millionOneRuns] = of_runs("target 1M", "1 thread");
+    const auto [million, millionRuns] = of_runs("target 1M", "2 threads");
+    const auto [builtinUp, builtinUpRuns] = speed_up("threads", "1", "2");
+    const auto [millionUp, millionUpRuns] = speed_up("target 1M", "1 thread", "2 threads");
+    double millionRss = 0.0;  // the most of the three 2-thread runs
+    for (int round = 1; round <= 3; ++round)
+        millionRss = std::max(
+            millionRss,
+            find("target 1M", "2 threads #" + std::to_string(round))["peak_rss_mb"].get<double>());
     md << "\n## Targets' cases, three runs each (start, middle and end of the suite)\n\n"
-          "| case | median of the runs, ms | runs, ms |\n|---|---|---|\n"
-       << "| empty 1280x720, 1 thread | " << app::fixed(empty, 3) << " | " << emptyRuns << " |\n"
-       << "| built-in 1280x720 Phong, 1 thread | " << app::fixed(one) << " | " << oneRuns << " |\n"
-       << "| built-in 1280x720 Phong, 2 threads | " << app::fixed(two) << " | " << twoRuns << " |\n"
-       << "| 100k sphere 1280x720 Phong | " << app::fixed(sphere) << " | " << sphereRuns << " |\n"
-       << "\nSpeed-up of 2 threads over 1: " << app::fixed(one / two) << "x\n";
-
-    const json& million = find("sphere", "1M sphere 1920x1080 phong");
-    const double millionOne =
-        find("sphere", "1M sphere 1920x1080 phong, 1 thread")["median_ms"].get<double>();
+          "| case | median of the runs | runs |\n|---|---|---|\n"
+       << "| empty 1280x720, 1 thread | " << app::fixed(empty, 3) << " ms | " << emptyRuns << " |\n"
+       << "| built-in 1280x720 Phong, 1 thread | " << app::fixed(one) << " ms | " << oneRuns
+       << " |\n"
+       << "| built-in 1280x720 Phong, 2 threads | " << app::fixed(two) << " ms | " << twoRuns
+       << " |\n"
+       << "| built-in, 2 threads vs 1 (each run's pair) | " << app::fixed(builtinUp) << "x | "
+       << builtinUpRuns << " |\n"
+       << "| 100k sphere 1280x720 Phong | " << app::fixed(sphere) << " ms | " << sphereRuns
+       << " |\n"
+       << "| 1M sphere 1920x1080 Phong, 1 thread | " << app::fixed(millionOne) << " ms | "
+       << millionOneRuns << " |\n"
+       << "| 1M sphere 1920x1080 Phong, 2 threads | " << app::fixed(million) << " ms | "
+       << millionRuns << " |\n"
+       << "| 1M sphere, 2 threads vs 1 (each run's pair) | " << app::fixed(millionUp) << "x | "
+       << millionUpRuns << " |\n";
     // The sphere's limit is the vendor's: the target was set where each host stood against
     // llvmpipe (Intel's host has much less memory bandwidth).
     const bool intel = results.front()["vendor"] == "GenuineIntel";
@@ -335,11 +365,10 @@ std::vector<Target> measure_targets(std::ostream& md, const json& results) {
         {std::string("100k sphere 1280x720 Phong, 2 threads (") + (intel ? "Intel" : "other") +
              " host)",
          sphere, intel ? 6.0 : 4.5, false, "ms"},
-        {"1M triangles 1920x1080", million["median_ms"], 40.0, false, "ms"},
-        {"1M triangles peak RSS", million["peak_rss_mb"], 400.0, false, "MB"},
-        {"1M triangles, 2 threads vs 1 speed-up", millionOne / million["median_ms"].get<double>(),
-         1.8, true, "x"},
-        {"built-in, 2 threads vs 1 speed-up", one / two, 1.8, true, "x"},
+        {"1M triangles 1920x1080, 2 threads", million, 40.0, false, "ms"},
+        {"1M triangles peak RSS", millionRss, 400.0, false, "MB"},
+        {"1M triangles, 2 threads vs 1 speed-up", millionUp, 1.8, true, "x"},
+        {"built-in, 2 threads vs 1 speed-up", builtinUp, 1.8, true, "x"},
     };
 }
 
