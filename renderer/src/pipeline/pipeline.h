@@ -423,14 +423,16 @@ struct PlacedStar {
 
 // A star field's stars (generate_stars), generated once for its settings (`madeFor`), and their
 // directions by component (x[i], y[i], z[i] of stars[i]), padded with zeros to whole packets of
-// four, for the frame's first test of which stars can land in it.
+// four, for the frame's first test of which stars can land in it; and where they land.
 struct StarSet {
     StarField madeFor;
     std::vector<Star> stars;
     std::vector<float> x, y, z;
-    // What the stars' places depend on, as they were last placed (none: not placed since they
-    // were generated, or the field is off). A frame with the same view, size and colour space
-    // keeps the last frame's places: the camera stands still while lights and materials change.
+    // [tileY * tilesX + tileX]: the stars landing in that tile, in order.
+    std::vector<std::vector<PlacedStar>> tiles;
+    // What `tiles` was placed for (none: not placed since the stars were generated, or the field
+    // is off). A frame with the same view, size and colour space keeps the last frame's places:
+    // the camera stands still while lights and materials change.
     struct Placement {
         glm::mat4 clipFromWorld;
         int width, height, tilesX;
@@ -441,11 +443,11 @@ struct StarSet {
 };
 
 // The stars in front of the camera and inside the frame, in order, each listed under the tile
-// holding its pixel (tileStars[tileY * tilesX + tileX], one list per tile); `set` keeps the
-// generated stars between frames, and the lists stand as they are where the stars would be placed
-// as they were last (StarSet::placedFor).
-void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, StarSet& set,
-                      std::vector<std::vector<PlacedStar>>& tileStars);
+// holding its pixel (set.tiles, one list for each of the frame's `tileCount` tiles); `set` keeps
+// the generated stars between frames, and its lists stand as they are where the stars would be
+// placed as they were last (StarSet::placedFor).
+void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, int tileCount,
+                      StarSet& set);
 
 // Draws the stars in the tile's rows where no surface is (depth still 1), after the tile is
 // shaded; their pixels must lie in the tile's spans (cover them before shading).

@@ -335,7 +335,6 @@ struct FrameGeometry {
     // bins[chunk][tile]: that chunk's triangles overlapping the tile, in order.
     std::vector<std::vector<std::vector<const RasterTriangle*>>> bins;
     StarSet stars;
-    std::vector<std::vector<PlacedStar>> tileStars;  // [tile]: the stars landing in it, in order
     // The bins view: [tile] triangles binned to it, and the most any tile holds.
     std::vector<std::uint32_t> tileTriangles;
     std::uint32_t mostBinned = 0;
@@ -558,8 +557,7 @@ void Renderer::Impl::set_up_chunk(const Scene& scene, const FrameUniforms& u, co
 void Renderer::Impl::place_stars(const Scene& scene, const FrameUniforms& u, const TileGrid& grid,
                                  FrameGeometry& g) {
     const Clock::time_point start = Clock::now();
-    g.tileStars.resize(std::size_t(grid.count));
-    place_star_field(scene.stars, u, grid.tilesX, g.stars, g.tileStars);
+    place_star_field(scene.stars, u, grid.tilesX, grid.count, g.stars);
     g.starsMs = ms_since(start);
 }
 
@@ -639,7 +637,7 @@ void Renderer::Impl::draw_tile(const TilePass& pass, int job, int thread) {
     TileScratch& tileScratch = scratch[std::size_t(thread)];
     TileVisibility& visibility = tileScratch.visibility;
     visibility.reset(x0, y0, x1, y1);
-    const std::vector<PlacedStar>& starsHere = g.tileStars[std::size_t(tile)];
+    const std::vector<PlacedStar>& starsHere = g.stars.tiles[std::size_t(tile)];
     bool empty = starsHere.empty() && !pass.wholeTiles;  // background only: no span to draw
     for (int c = 0; c < grid.chunks && empty; ++c) empty = g.bins[c][tile].empty();
     // An empty job costs its fill alone, about the same for each: it is left untimed (cost 0),

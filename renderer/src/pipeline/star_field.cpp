@@ -49,10 +49,11 @@ std::vector<Star> generate_stars(const StarField& field) {
     return stars;
 }
 
-void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, StarSet& set,
-                      std::vector<std::vector<PlacedStar>>& tileStars) {
+void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX, int tileCount,
+                      StarSet& set) {
+    set.tiles.resize(std::size_t(tileCount));
     const auto clear = [&] {
-        for (std::vector<PlacedStar>& list : tileStars) list.clear();
+        for (std::vector<PlacedStar>& list : set.tiles) list.clear();
     };
     if (!stars.enabled || stars.count <= 0) {
         clear();
@@ -125,7 +126,7 @@ void place_star_field(const StarField& stars, const FrameUniforms& u, int tilesX
             const float sy = (0.5f - clip.y / clip.w * 0.5f) * h;
             if (!(sx >= 0.0f && sx < w && sy >= 0.0f && sy < h)) continue;
             const int x = int(sx), y = int(sy);
-            tileStars[std::size_t(y / kTileSize) * tilesX + std::size_t(x / kTileSize)].push_back(
+            set.tiles[std::size_t(y / kTileSize) * tilesX + std::size_t(x / kTileSize)].push_back(
                 {x, y, linear ? srgb_to_linear(star.color) : star.color});
         }
     }
